@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.20)
+project(subsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SUBSIM_BUILD_TESTS "Build the tests" ON)
+option(SUBSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Ceres 2.1 REQUIRED)
+
+# Warnings for the project's own targets only (no global flags).
+add_library(subsim_warnings INTERFACE)
+target_compile_options(subsim_warnings INTERFACE -Wall -Wextra -Wpedantic)
+add_library(subsim::warnings ALIAS subsim_warnings)
+
+add_subdirectory(model)
+add_subdirectory(datasets)
+add_subdirectory(apps)
+
+if(SUBSIM_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

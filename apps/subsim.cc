@@ -1,0 +1,204 @@
+// subsim: the command line. Parses options, loads, calls one library function per stage,
+// reports, and maps errors to a message and an exit code (0 ok, 1 internal error, 2 bad input
+// or a diverged run). See docs/cli.md.
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "datasets/catalog.h"
+#include "model/atomic_file.h"
+#include "model/simulator.h"
+#include "model/vehicle_io.h"
+
+namespace po = boost::program_options;
+using namespace subsim;
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+struct Usage : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kTopHelp =
+    "subsim: submarine and UUV maneuvering simulator (Revised Standard 6-DOF equations)\n"
+    "\n"
+    "usage: subsim COMMAND [options]     (subsim COMMAND --help for the options)\n"
+    "\n"
+    "commands:\n"
+    "  simulate    run a vehicle through a maneuver, write the trajectory as CSV\n"
+    "  describe    mass properties and straight-line stability indices of a vehicle\n"
+    "  vehicles    list the shipped vehicle files\n"
+    "  maneuvers   list the shipped maneuver files\n";
+
+po::variables_map parse(const std::string& cmd, po::options_description& desc, int argc,
+                        char** argv, const char* synopsis) {
+  desc.add_options()("help,h", "show this help");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+    if (vm.count("help")) {
+      std::cout << "usage: subsim " << cmd << " " << synopsis << "\n\n" << desc << "\n";
+      std::exit(0);
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw Usage(std::string(e.what()) + " (see subsim " + cmd + " --help)");
+  }
+  return vm;
+}
+
+std::vector<Override> overrides_of(const po::variables_map& vm) {
+  std::vector<Override> o;
+  if (vm.count("set"))
+    for (const auto& s : vm["set"].as<std::vector<std::string>>()) o.push_back(parse_override(s));
+  return o;
+}
+
+int cmd_simulate(int argc, char** argv) {
+  po::options_description d("simulate options");
+  d.add_options()
+      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")
+      ("maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")
+      ("model", po::value<std::string>(), "revised | augmented (default: the maneuver's, else revised)")
+      ("mode", po::value<std::string>()->default_value("consistent"), "consistent | listing")
+      ("dt", po::value<double>(), "RK4 step in s (default: the maneuver's, 0.05)")
+      ("output-dt", po::value<double>(), "output interval in s (default: the maneuver's)")
+      ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
+      ("set", po::value<std::vector<std::string>>()->composing(),
+       "override a scalar of either file: vehicle.KEY.PATH=VALUE or maneuver.KEY.PATH=VALUE (repeatable)")
+      ("out", po::value<std::string>()->required(), "output CSV file");
+  auto vm = parse("simulate", d, argc, argv, "--vehicle V --maneuver M --out FILE.csv [options]");
+  const auto ov = overrides_of(vm);
+  const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
+  const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
+  SimSettings s;
+  s.model = man.model.value_or(ModelKind::Revised);
+  if (vm.count("model")) {
+    const auto m = vm["model"].as<std::string>();
+    if (m != "revised" && m != "augmented")
+      throw Usage("--model: expected revised or augmented, got `" + m + "`");
+    s.model = m == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  }
+  const auto mode = vm["mode"].as<std::string>();
+  if (mode != "consistent" && mode != "listing")
+    throw Usage("--mode: expected consistent or listing, got `" + mode + "`");
+  s.mode = mode == "listing" ? Mode::Listing : Mode::Consistent;
+  auto positive = [&](const char* k) -> std::optional<double> {
+    if (!vm.count(k)) return std::nullopt;
+    const double x = vm[k].as<double>();
+    if (!(x > 0) || !std::isfinite(x)) throw Usage(std::string("--") + k + ": expected a positive number");
+    return x;
+  };
+  s.dt = positive("dt");
+  s.output_dt = positive("output-dt");
+  s.duration = positive("duration");
+  if (s.model == ModelKind::Augmented) {
+    std::cerr << "subsim simulate: --model augmented is not available yet: the augmented model "
+                 "(zero-speed crossflow, propeller race, effective angles) is not implemented; "
+                 "use --model revised\n";
+    return kExitBadInput;
+  }
+  const Trajectory<double> tr = simulate(veh, man, s);
+  const std::string out = vm["out"].as<std::string>();
+  write_csv(out, tr);
+  const auto& last = tr.rows.back();
+  std::printf("%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
+              man.name.c_str(), veh.name.c_str(), "revised", mode.c_str(), tr.rows.size(),
+              out.c_str(), last[cT], last[cX], last[cY], last[cZ], last[cPsi], last[cU]);
+  return 0;
+}
+
+int cmd_list(int argc, char** argv, bool vehicles) {
+  po::options_description d(vehicles ? "vehicles options" : "maneuvers options");
+  parse(vehicles ? "vehicles" : "maneuvers", d, argc, argv, "");
+  const auto list = vehicles ? shipped_vehicles() : shipped_maneuvers();
+  for (const auto& e : list) std::printf("%-22s %s\n", e.name.c_str(), e.description.c_str());
+  return 0;
+}
+
+int cmd_describe(int argc, char** argv) {
+  po::options_description d("describe options");
+  d.add_options()
+      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")
+      ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
+      ("json", "print JSON instead of text");
+  auto vm = parse("describe", d, argc, argv, "--vehicle V [--json]");
+  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
+  const auto si = stability_indices(v);
+  const double disp_volume = v.buoyancy / (v.constants.rho * v.constants.g);
+  nlohmann::ordered_json j;
+  j["name"] = v.name;
+  j["file"] = v.file;
+  j["units"] = v.units == Units::SI ? "si" : "fss";
+  j["length"] = v.length;
+  j["mass"] = v.mass();
+  j["weight"] = v.weight;
+  j["buoyancy"] = v.buoyancy;
+  j["displacement_volume"] = disp_volume;
+  j["displacement_mass"] = disp_volume * v.constants.rho;
+  j["w_minus_b"] = v.weight - v.buoyancy;
+  j["bg"] = {v.cg[0] - v.cb[0], v.cg[1] - v.cb[1], v.cg[2] - v.cb[2]};
+  j["m_prime"] = si.m_prime;
+  j["gv"] = si.gv;
+  j["gh"] = si.gh;
+  j["hull_stations"] = v.hull.size();
+  if (vm.count("json")) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  const bool s = v.units == Units::SI;
+  const char* L = s ? "m" : "ft";
+  const char* F = s ? "N" : "lbf";
+  std::printf("vehicle        %s (%s)\n", v.name.c_str(), v.file.c_str());
+  std::printf("length         %.4f %s\n", v.length, L);
+  std::printf("mass           %.6g %s\n", v.mass(), s ? "kg" : "slug");
+  std::printf("displacement   %.6g %s^3 (%.6g %s)\n", disp_volume, L, disp_volume * v.constants.rho,
+              s ? "kg" : "slug");
+  std::printf("W - B          %.6g %s\n", v.weight - v.buoyancy, F);
+  std::printf("BG (x, y, z)   %.6g, %.6g, %.6g %s\n", v.cg[0] - v.cb[0], v.cg[1] - v.cb[1],
+              v.cg[2] - v.cb[2], L);
+  std::printf("m'             %.6f\n", si.m_prime);
+  std::printf("G_v (vertical) %.6f  (%s)\n", si.gv, si.gv > 0 ? "stable" : "unstable");
+  std::printf("G_h (horizon.) %.6f  (%s)\n", si.gh, si.gh > 0 ? "stable" : "unstable");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
+      std::string(argv[1]) == "help") {
+    std::cout << kTopHelp;
+    return argc < 2 ? kExitBadInput : 0;
+  }
+  const std::string cmd = argv[1];
+  try {
+    if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
+    if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);
+    if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
+    if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
+    std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;
+    return kExitBadInput;
+  } catch (const InputError& e) {
+    for (const auto& m : e.messages()) std::cerr << "error: " << m << "\n";
+    return kExitBadInput;
+  } catch (const DivergenceError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const Usage& e) {
+    std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "subsim " << cmd << ": internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

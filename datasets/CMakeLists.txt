@@ -1,0 +1,5 @@
+add_library(subsim_datasets catalog.cc)
+add_library(subsim::datasets ALIAS subsim_datasets)
+target_include_directories(subsim_datasets PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(subsim_datasets PRIVATE SUBSIM_DATASETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(subsim_datasets PUBLIC yaml-cpp PRIVATE subsim::warnings)

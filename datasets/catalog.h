@@ -1,0 +1,25 @@
+// The shipped datasets: where they are and what they hold (`subsim vehicles`, `subsim maneuvers`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace subsim {
+
+// The datasets folder: $SUBSIM_DATASETS if set, else the source tree's datasets/.
+std::string datasets_dir();
+
+struct CatalogEntry {
+  std::string name;         // file stem, e.g. "nps_auv2"
+  std::string path;         // full path
+  std::string description;  // the file's `description:` first line
+};
+std::vector<CatalogEntry> shipped_vehicles();
+std::vector<CatalogEntry> shipped_maneuvers();
+
+// Resolves a --vehicle/--maneuver argument: an existing path as is, else a shipped name
+// ("nps_auv2" -> datasets/vehicles/nps_auv2.yaml). Returns the argument unchanged if neither.
+std::string resolve_vehicle(const std::string& arg);
+std::string resolve_maneuver(const std::string& arg);
+
+}  // namespace subsim

@@ -1,0 +1,18 @@
+add_library(subsim_model
+  atomic_file.cc
+  dynamics.cc
+  input.cc
+  maneuver.cc
+  schedule.cc
+  simulator.cc
+  terms.cc
+  vehicle.cc
+  vehicle_io.cc
+)
+add_library(subsim::model ALIAS subsim_model)
+target_include_directories(subsim_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(subsim_model
+  PUBLIC Eigen3::Eigen yaml-cpp
+  PRIVATE subsim::warnings)
+# sqrt without errno lets the crossflow strip loop vectorise.
+target_compile_options(subsim_model PUBLIC -fno-math-errno)

@@ -1,0 +1,5 @@
+#include "model/dynamics.h"
+
+namespace subsim {
+template class Dynamics<double>;
+}  // namespace subsim

@@ -1,0 +1,189 @@
+// The forward model ẋ = f(t, x, p, controls): Revised Standard Submarine Equations of Motion
+// (Feldman 1979; spec §2–5, §12), templated on the scalar so that double and ceres::Jet run
+// the same code.
+//
+// Dynamics<T> is built once per run from the constant Vehicle and the T-valued dimensional
+// coefficients (so that Jets can carry derivatives with respect to any coefficient, added masses
+// included). It holds no per-run state: every method is const.
+//
+// The force terms, in the order they are summed (spec §3.1, RHS = BRHS + LOFRAC·DRHS + UPFRAC·ZRHS):
+//   rigid_body()      rigid-body velocity terms moved to the RHS      §2.3
+//   hydrostatics()    weight and buoyancy                              §2.4
+//   propulsion()      F_xp = thrust − drag, and the shaft torque       §5
+//   crossflow()       constant-C_D strip integral (CROSS)              §4.3, §4.5
+//   polynomial()      the Revised Standard / 2510 terms (DRHS)         §3.3
+// and accelerations() solves A·ẋ = RHS with the 6×6 mass matrix A of §2.2.
+#pragma once
+
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "model/maneuver.h"
+#include "model/math.h"
+#include "model/terms.h"
+#include "model/vehicle.h"
+
+namespace subsim {
+
+template <typename T>
+struct ControlInputs {
+  T dr{0.0}, dss{0.0}, dsp{0.0}, db{0.0};  // rad
+  T command{0.0};                          // per MotorCommand
+};
+
+// Buoyancy in force at a time: B and the buoyancy moment arm sum Σ r_i B_i (piecewise constant).
+struct BuoyancyState {
+  double b = 0;
+  std::array<double, 3> moment{};  // Σ r_i B_i
+};
+
+// Everything a right-hand-side evaluation can report (the diagnostic output columns).
+template <typename T>
+struct Diagnostics {
+  T alpha{0.0}, beta{0.0}, speed{0.0};
+  T thrust{0.0}, drag{0.0}, fxp{0.0}, qprop{0.0}, eta{0.0}, eta_factor{0.0}, rpm{0.0};
+  T lofrac{1.0}, upfrac{0.0};
+  std::array<T, 6> cross{};
+  std::array<T, 6> rhs{};
+  double w_minus_b = 0;
+};
+
+template <typename T>
+struct PropulsionOut {
+  T thrust{0.0}, drag{0.0}, fxp{0.0};
+  T qprop{0.0};       // torque entering K (before prop_torque_sign)
+  T eta{0.0};         // η
+  T eta_factor{0.0};  // multiplier of the η terms: (η − 1), (Cη − 1) or Healey's ε
+  T rps_dot{0.0};     // shaft acceleration (torque and power motors)
+  T rps{0.0};         // the shaft speed used
+};
+
+// Consistent-mode state: body velocities, earth position, unit quaternion (scalar first), shaft.
+enum StateIndex : int {
+  kU = 0, kV, kW, kP, kQ, kR, kXe, kYe, kZe, kQ0, kQ1, kQ2, kQ3, kRps, kStateSize
+};
+
+template <typename T>
+using State = std::array<T, kStateSize>;
+
+template <typename T>
+class Dynamics {
+ public:
+  Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> coef, MotorCommand motor);
+
+  const Vehicle& vehicle() const { return *veh_; }
+  const ModelOptions& options() const { return opt_; }
+  MotorCommand motor() const { return motor_; }
+  const std::vector<T>& coefficients() const { return coef_; }
+
+  // Consistent mode: the whole ODE.
+  void derivative(const T& t, const State<T>& x, const ControlInputs<T>& c,
+                  const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag) const;
+
+  // --- building blocks (shared by both modes) ---
+  // Forces and moments on the body, given velocities nu = (u,v,w,p,q,r), the gravity direction in
+  // body axes gb = R^T e_z, the controls and the propulsion and crossflow already evaluated.
+  void body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb, const ControlInputs<T>& c,
+                const BuoyancyState& b, const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
+                std::array<T, 6>& rhs) const;
+  PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state,
+                              const T& command) const;
+  std::array<T, 6> crossflow(const std::array<T, 6>& nu) const;
+  void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
+  void diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const;
+  // Motor torque Q_m for the torque and power commands at shaft speed rps (rev/s).
+  T motor_torque(const T& command, const T& rps) const;
+
+  // Mass matrix (for tests and reports).
+  const Eigen::Matrix<T, 6, 6>& mass_matrix() const { return a_; }
+
+  // Shaft speed (rev/s) in steady self-propulsion at forward speed u; NaN-free for any u.
+  double steady_rps(double u) const;
+
+ private:
+  void rigid_body(const std::array<T, 6>& nu, std::array<T, 6>& f) const;
+  void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
+  void polynomial(const std::array<T, 6>& nu, const ControlInputs<T>& c, const T& eta_factor,
+                  std::array<T, 6>& f) const;
+  void monomials(const std::array<T, 6>& nu, const ControlInputs<T>& c,
+                 std::array<T, kMonoCount>& m) const;
+  PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;
+
+  const Vehicle* veh_;
+  ModelOptions opt_;
+  std::vector<T> coef_;
+  MotorCommand motor_;
+  Eigen::Matrix<T, 6, 6> a_, ainv_;
+  double mass_;
+  // Active polynomial terms (nonzero coefficient): equation, monomial, coefficient id.
+  struct Active {
+    int eq, mono, id;
+  };
+  std::vector<Active> hull_terms_, eta_terms_;
+  int k4s_id_, cdy_, cdz_, cdm_, cdn_;
+  // Crossflow station weights, precomputed: w·h, w·b, w·x·b, w·x·h and x.
+  std::vector<double> cx_, cwh_, cwb_, cwxb_, cwxh_;
+};
+
+// Rotation body -> earth from a (not necessarily unit) quaternion, scalar first.
+template <typename T>
+void rotation_from_quaternion(const T& q0, const T& q1, const T& q2, const T& q3,
+                              Eigen::Matrix<T, 3, 3>& R) {
+  using std::sqrt;
+  const T n = sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
+  const T a = q0 / n, b = q1 / n, c = q2 / n, d = q3 / n;
+  R(0, 0) = T(1.0) - T(2.0) * (c * c + d * d);
+  R(0, 1) = T(2.0) * (b * c - a * d);
+  R(0, 2) = T(2.0) * (b * d + a * c);
+  R(1, 0) = T(2.0) * (b * c + a * d);
+  R(1, 1) = T(1.0) - T(2.0) * (b * b + d * d);
+  R(1, 2) = T(2.0) * (c * d - a * b);
+  R(2, 0) = T(2.0) * (b * d - a * c);
+  R(2, 1) = T(2.0) * (c * d + a * b);
+  R(2, 2) = T(1.0) - T(2.0) * (b * b + c * c);
+}
+
+// CTRN of spec §2.5 with the AMBIG-01 fix: rotation R (body -> earth) from Euler angles.
+template <typename T>
+void rotation_from_euler(const T& phi, const T& theta, const T& psi, Eigen::Matrix<T, 3, 3>& R) {
+  using std::cos;
+  using std::sin;
+  const T c4 = cos(phi), s4 = sin(phi), c5 = cos(theta), s5 = sin(theta), c6 = cos(psi),
+          s6 = sin(psi);
+  R(0, 0) = c5 * c6;
+  R(0, 1) = -c4 * s6 + s4 * s5 * c6;
+  R(0, 2) = s4 * s6 + c4 * s5 * c6;
+  R(1, 0) = c5 * s6;
+  R(1, 1) = c4 * c6 + s4 * s5 * s6;
+  R(1, 2) = -s4 * c6 + c4 * s5 * s6;  // AMBIG-01: the listing has DC6 for DC4 here
+  R(2, 0) = -s5;
+  R(2, 1) = c5 * s4;
+  R(2, 2) = c5 * c4;
+}
+
+template <typename T>
+std::array<T, 4> quaternion_from_euler(const T& phi, const T& theta, const T& psi) {
+  using std::cos;
+  using std::sin;
+  const T cr = cos(phi / 2.0), sr = sin(phi / 2.0), cp = cos(theta / 2.0), sp = sin(theta / 2.0),
+          cy = cos(psi / 2.0), sy = sin(psi / 2.0);
+  return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+          cr * cp * sy - sr * sp * cy};
+}
+
+// Z-Y-X Euler angles (phi, theta, psi) of a rotation matrix; psi in (−π, π].
+template <typename T>
+std::array<T, 3> euler_from_rotation(const Eigen::Matrix<T, 3, 3>& R) {
+  using std::asin;
+  using std::atan2;
+  const T s = clamp_s(T(-R(2, 0)), -1.0, 1.0);
+  return {atan2(R(2, 1), R(2, 2)), asin(s), atan2(R(1, 0), R(0, 0))};
+}
+
+extern template class Dynamics<double>;
+
+}  // namespace subsim
+
+#include "model/dynamics_impl.h"

@@ -1,0 +1,483 @@
+// Template definitions of Dynamics<T>; included by dynamics.h. Dynamics<double> is
+// instantiated once in dynamics.cc.
+#pragma once
+
+#include <stdexcept>
+
+namespace subsim {
+
+namespace detail {
+template <typename T>
+bool is_zero(const T& x) {
+  if constexpr (std::is_same_v<T, double>) {
+    return x == 0.0;
+  } else {
+    return x.a == 0.0 && x.v.isZero();
+  }
+}
+}  // namespace detail
+
+template <typename T>
+Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> coef,
+                      MotorCommand motor)
+    : veh_(&v), opt_(opt), coef_(std::move(coef)), motor_(motor), mass_(v.mass()) {
+  if (static_cast<int>(coef_.size()) != term_count())
+    throw std::logic_error("Dynamics: coefficient vector has the wrong size");
+  const auto& tab = term_table();
+  auto C = [&](const char* n) { return coef_[term_id_or_die(n)]; };
+  const double m = mass_, xg = v.cg[0], yg = v.cg[1], zg = v.cg[2];
+  // Mass matrix A of spec §2.2 (rigid body plus added mass; not symmetric in general).
+  a_.setZero();
+  a_(0, 0) = T(m) - C("XUDOT");
+  a_(0, 4) = T(m * zg);
+  a_(0, 5) = T(-m * yg);
+  a_(1, 1) = T(m) - C("YVDOT");
+  a_(1, 3) = T(-m * zg) - C("YPDOT");
+  a_(1, 5) = T(m * xg) - C("YRDOT");
+  a_(2, 2) = T(m) - C("ZWDOT");
+  a_(2, 3) = T(m * yg);
+  a_(2, 4) = T(-m * xg) - C("ZQDOT");
+  a_(3, 1) = T(-m * zg) - C("KVDOT");
+  a_(3, 2) = T(m * yg);
+  a_(3, 3) = T(v.ixx) - C("KPDOT");
+  a_(3, 4) = T(-v.ixy);
+  a_(3, 5) = T(-v.ixz) - C("KRDOT");
+  a_(4, 0) = T(m * zg);
+  a_(4, 2) = T(-m * xg) - C("MWDOT");
+  a_(4, 3) = T(-v.ixy);
+  a_(4, 4) = T(v.iyy) - C("MQDOT");
+  a_(4, 5) = T(-v.iyz);
+  a_(5, 0) = T(-m * yg);
+  a_(5, 1) = T(m * xg) - C("NVDOT");
+  a_(5, 3) = T(-v.ixz) - C("NPDOT");
+  a_(5, 4) = T(-v.iyz);
+  a_(5, 5) = T(v.izz) - C("NRDOT");
+  ainv_ = a_.inverse();  // once per run (AINV)
+
+  for (int i = 0; i < term_count(); ++i) {
+    const auto& t = tab[i];
+    if (t.mono == Mono::special || detail::is_zero(coef_[i])) continue;
+    const Active a{static_cast<int>(t.eq), static_cast<int>(t.mono), i};
+    if (t.group == Group::Hull) hull_terms_.push_back(a);
+    if (t.group == Group::Eta) eta_terms_.push_back(a);
+  }
+  k4s_id_ = term_id_or_die("K4S");
+  cdy_ = term_id_or_die("CDY");
+  cdz_ = term_id_or_die("CDZ");
+  cdm_ = term_id_or_die("CDM");
+  cdn_ = term_id_or_die("CDN");
+  for (size_t i = 0; i < v.hull.size(); ++i) {
+    const auto& s = v.hull[i];
+    const double w = v.simpson_weights[i];
+    cx_.push_back(s.x);
+    cwh_.push_back(w * s.h);
+    cwb_.push_back(w * s.b);
+    cwxb_.push_back(w * s.x * s.b);
+    cwxh_.push_back(w * s.x * s.h);
+  }
+}
+
+// §2.3: rigid-body terms moved to the right-hand side. The full set keeps y_G and the products
+// of inertia; the listing subset (full_rigid_body = false) drops them and −(I_z−I_y)qr in K.
+template <typename T>
+void Dynamics<T>::rigid_body(const std::array<T, 6>& nu, std::array<T, 6>& f) const {
+  const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
+  const Vehicle& vh = *veh_;
+  const double m = mass_, xg = vh.cg[0], zg = vh.cg[2];
+  const double ix = vh.ixx, iy = vh.iyy, iz = vh.izz;
+  f[0] = -m * (w * q - v * r - xg * (q * q + r * r) + zg * p * r);
+  f[1] = -m * (u * r - w * p + xg * p * q + zg * q * r);
+  f[2] = -m * (v * p - u * q + xg * p * r - zg * (p * p + q * q));
+  f[3] = m * zg * (u * r - w * p);
+  f[4] = (iz - ix) * p * r + m * (-zg * (w * q - v * r) + xg * (v * p - u * q));
+  f[5] = (ix - iy) * p * q - m * xg * (u * r - w * p);
+  if (!opt_.full_rigid_body) return;
+  const double yg = vh.cg[1], ixy = vh.ixy, iyz = vh.iyz, izx = vh.ixz;
+  f[0] += -m * yg * p * q;
+  f[1] += m * yg * (r * r + p * p);
+  f[2] += -m * yg * r * q;
+  f[3] += -(iz - iy) * q * r - ((r * r - q * q) * iyz - p * q * izx + p * r * ixy) -
+          m * yg * (v * p - u * q);
+  f[4] += -((p * p - r * r) * izx - q * r * ixy + q * p * iyz);
+  f[5] += -((q * q - p * p) * ixy - r * p * iyz + r * q * izx) + m * yg * (w * q - v * r);
+}
+
+// §2.4: hydrostatics, with the gravity direction gb = (−sθ, cθ sφ, cθ cφ) in body axes.
+template <typename T>
+void Dynamics<T>::hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b,
+                               std::array<T, 6>& f) const {
+  const Vehicle& v = *veh_;
+  const double wmb = v.weight - b.b;
+  const double ax = v.cg[0] * v.weight - b.moment[0];
+  const double ay = v.cg[1] * v.weight - b.moment[1];
+  const double az = v.cg[2] * v.weight - b.moment[2];
+  f[0] += wmb * gb[0];
+  f[1] += wmb * gb[1];
+  f[2] += wmb * gb[2];
+  f[3] += ay * gb[2] - az * gb[1];  // (r_G W − Σ r_B B) × gb
+  f[4] += az * gb[0] - ax * gb[2];
+  f[5] += ax * gb[1] - ay * gb[0];
+}
+
+template <typename T>
+void Dynamics<T>::monomials(const std::array<T, 6>& nu, const ControlInputs<T>& c,
+                            std::array<T, kMonoCount>& mo) const {
+  const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
+  auto M = [&](Mono k) -> T& { return mo[static_cast<int>(k)]; };
+  const T uu = u * u, uw = u * w, uq = u * q;
+  const T ds = 0.5 * (c.dss + c.dsp);  // mean stern-plane angle
+  const T R = hypot_s(v, w);
+  M(Mono::qq) = q * q;
+  M(Mono::rr) = r * r;
+  M(Mono::rp) = r * p;
+  M(Mono::vr) = v * r;
+  M(Mono::wq) = w * q;
+  M(Mono::vv) = v * v;
+  M(Mono::ww) = w * w;
+  M(Mono::pp) = p * p;
+  M(Mono::vp) = v * p;
+  M(Mono::vq) = v * q;
+  M(Mono::wr) = w * r;
+  M(Mono::vw) = v * w;
+  M(Mono::qr) = q * r;
+  M(Mono::pq) = p * q;
+  M(Mono::uw) = uw;
+  M(Mono::uq) = uq;
+  M(Mono::uv) = u * v;
+  M(Mono::ur) = u * r;
+  M(Mono::up) = u * p;
+  M(Mono::wp) = w * p;
+  M(Mono::uu) = uu;
+  M(Mono::u_absu) = x_abs_x(u);
+  M(Mono::u_absv) = u * abs_s(v);
+  M(Mono::u_absw) = u * abs_s(w);
+  M(Mono::v_absv) = x_abs_x(v);
+  M(Mono::w_absw) = x_abs_x(w);
+  M(Mono::p_absp) = x_abs_x(p);
+  M(Mono::q_absq) = x_abs_x(q);
+  M(Mono::r_absr) = x_abs_x(r);
+  M(Mono::v_R) = v * R;
+  M(Mono::w_R) = w * R;
+  M(Mono::absw_R) = abs_s(w) * R;
+  M(Mono::uu_dr) = uu * c.dr;
+  M(Mono::uu_dss) = uu * c.dss;
+  M(Mono::uu_dsp) = uu * c.dsp;
+  M(Mono::uu_db) = uu * c.db;
+  M(Mono::uu_dr2) = uu * c.dr * c.dr;
+  M(Mono::uu_dss2) = uu * c.dss * c.dss;
+  M(Mono::uu_dsp2) = uu * c.dsp * c.dsp;
+  M(Mono::uu_db2) = uu * c.db * c.db;
+  M(Mono::uu_ds2) = uu * ds * ds;
+  M(Mono::uw_dss) = uw * c.dss;
+  M(Mono::uw_dsp) = uw * c.dsp;
+  M(Mono::uw_db) = uw * c.db;
+  M(Mono::uw_ds) = uw * ds;
+  M(Mono::uq_dss) = uq * c.dss;
+  M(Mono::uq_dsp) = uq * c.dsp;
+  M(Mono::uq_db) = uq * c.db;
+  M(Mono::uq_ds) = uq * ds;
+  M(Mono::uv_dr) = u * v * c.dr;
+  M(Mono::ur_dr) = u * r * c.dr;
+  // Crossflow at the control surfaces (§3.1): v_s = v + x_s r, w_s = w − x_s q.
+  const double xs = veh_->x_stern;
+  const T vs = v + xs * r, ws = w - xs * q;
+  M(Mono::vs_absvs) = x_abs_x(vs);
+  M(Mono::ws_absws) = x_abs_x(ws);
+  // Stern-flow roll terms (§3.3 K): zero unless |v_s| or |w_s| > 0.001 (listing guard).
+  M(Mono::k4s) = T(0.0);
+  M(Mono::k8s) = T(0.0);
+  if (std::abs(value_of(vs)) > 0.001 || std::abs(value_of(ws)) > 0.001) {
+    using std::atan2;
+    using std::sin;
+    using std::sqrt;
+    const T r2 = vs * vs + ws * ws;
+    const T beta_s = atan2(sqrt(r2), u);
+    const T phi_s = atan2(ws, -vs);
+    const T kbeta = beta_s * beta_s * (uu + r2);
+    M(Mono::k4s) = kbeta * sin(4.0 * phi_s);
+    M(Mono::k8s) = kbeta * sin(8.0 * phi_s);
+  }
+}
+
+// §3.3: DRHS, the Revised Standard / 2510 polynomial; η terms carry eta_factor.
+template <typename T>
+void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const ControlInputs<T>& c,
+                             const T& eta_factor, std::array<T, 6>& f) const {
+  std::array<T, kMonoCount> mo;
+  monomials(nu, c, mo);
+  for (const auto& a : hull_terms_) f[a.eq] += coef_[a.id] * mo[a.mono];
+  if (!eta_terms_.empty()) {
+    std::array<T, 6> e{};
+    for (auto& x : e) x = T(0.0);
+    for (const auto& a : eta_terms_) e[a.eq] += coef_[a.id] * mo[a.mono];
+    for (int i = 0; i < 6; ++i) f[i] += e[i] * eta_factor;
+  }
+  if (opt_.arap_roll_term) {  // AMBIG-28: the listing's duplicate K4S·(v_s²+w_s²) sin 4φ_s
+    const double xs = veh_->x_stern;
+    const T vs = nu[1] + xs * nu[5], ws = nu[2] - xs * nu[4];
+    const T r2 = vs * vs + ws * ws;
+    if (value_of(r2) > 0.0) f[3] += coef_[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
+  }
+}
+
+// §4.3: constant-C_D crossflow over all hull stations (Simpson weights precomputed), with the
+// signs of the listing and Appendix A: drag opposes the local crossflow.
+template <typename T>
+std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu) const {
+  std::array<T, 6> out;
+  for (auto& x : out) x = T(0.0);
+  if (opt_.crosopt == CrossflowOption::None || cx_.empty()) return out;
+  const T &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
+  T sy(0.0), sz(0.0), sm(0.0), sn(0.0);
+  for (size_t i = 0; i < cx_.size(); ++i) {
+    const T vx = v + cx_[i] * r;  // v(x) = v + x r   (AMBIG-36)
+    const T wx = w - cx_[i] * q;  // w(x) = w − x q
+    const T uc = hypot_s(vx, wx);
+    const T vu = vx * uc, wu = wx * uc;
+    sy += cwh_[i] * vu;
+    sn += cwxh_[i] * vu;
+    sz += cwb_[i] * wu;
+    sm += cwxb_[i] * wu;
+  }
+  const double half_rho = 0.5 * veh_->constants.rho;
+  out[1] = -half_rho * coef_[cdy_] * sy;
+  out[2] = -half_rho * coef_[cdz_] * sz;
+  out[4] = half_rho * coef_[cdm_] * sm;
+  out[5] = -half_rho * coef_[cdn_] * sn;
+  return out;
+}
+
+// §5.4: RIHSIM propulsion, evaluated from the given state (consistent mode: every stage).
+template <typename T>
+PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& rps_state,
+                                          const T& command) const {
+  using std::sin;
+  using std::sqrt;
+  const Vehicle& veh = *veh_;
+  const auto& pr = veh.propulsion.rihsim;
+  const double rho = veh.constants.rho, D = pr.diameter, knot = veh.constants.knot;
+  const double xp = veh.propulsion.x_prop;
+  const T &u = nu[0], &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
+  PropulsionOut<T> o;
+  o.rps = motor_ == MotorCommand::Rpm ? T(command / 60.0) : rps_state;
+  const T& n = o.rps;
+  // Inflow at the propeller (β_p, wake and thrust deduction with their β dependence).
+  const T vp = v + xp * r, wp = w - xp * q;
+  T sin_bp(0.0);
+  if (value_of(u) > 0.01) sin_bp = sin(atan2_s(hypot_s(vp, wp), u));  // β_p = 0 unless u > 0.01
+  const T wake = (1.0 - pr.wake) + pr.wake_beta * sin_bp;
+  const T thst = (1.0 - pr.thrust_deduction) + pr.thrust_beta * sin_bp;
+  const T va = wake * u;
+  const T nd = n * D;
+  const T s = va * va + nd * nd;
+  // β-form advance coordinate, robust at n = 0 and V_a = 0 (AMBIG-22): JB = nD/√(V_a² + (nD)²),
+  // 0 at rest. This is the listing's commented "SLIME" form; it differs from the spec's
+  // recommended sign(V_a)·nD/√(...) only for V_a < 0, where it keeps the thrust sign with n and
+  // the torque opposing the rotation (the signed form drives the shaft away when the boat backs
+  // with the propeller turning ahead). `jb_rule: signed` restores the recommended form.
+  T jb(0.0);
+  if (value_of(s) > 0.0) {
+    const double sg = opt_.jb_signed ? sign_of(va) : 1.0;
+    jb = sg * nd / sqrt(s);
+  }
+  const T ct = pr.ktt(jb), cq = pr.kqq(jb);
+  o.thrust = rho * D * D * s * ct * thst;
+  o.qprop = rho * D * D * D * s * cq;
+  // Drag from the EHP table: DRAG = P·EHP(V)/u with EHP/V² interpolated in knots. Written as
+  // P·(EHP/V²)·u/knot², which equals the listing for |u| > 0.01 and is smooth through u = 0.
+  const T uk = abs_s(u) / knot;
+  o.drag = veh.constants.power_unit * pr.ehp_over_v2(uk) * u / (knot * knot);
+  o.fxp = o.thrust - o.drag;
+  // Shaft dynamics (torque and power motors): d(rps)/dt = (η_s Q_m − Q_p)/(2π I_DT).
+  if (motor_ == MotorCommand::Torque || motor_ == MotorCommand::Power)
+    o.rps_dot = (pr.shaft_efficiency * motor_torque(command, n) - o.qprop) /
+                (2.0 * kPi * pr.shaft_inertia);
+  // η = ±u_c/u with u_c the steady speed at |rpm| (AMBIG-18); 0 for |u| <= 0.01.
+  const T rpm = 60.0 * n;
+  if (std::abs(value_of(u)) > 0.01 && !pr.speed_of_rpm.empty()) {
+    const T uc = pr.speed_of_rpm(abs_s(rpm)) * knot;
+    const double sgn = opt_.eta_rule == EtaRule::Signed ? sign_of(rpm) : 1.0;
+    o.eta = sgn * uc / u;
+  }
+  o.eta_factor = o.eta - 1.0;
+  return o;
+}
+
+template <typename T>
+T Dynamics<T>::motor_torque(const T& command, const T& n) const {
+  if (motor_ != MotorCommand::Power) return command;
+  // Q = P/(2π n); guard n = 0 (AMBIG-41) with a floor of 1 rpm.
+  const double nmin = 1.0 / 60.0;
+  const T nn = std::abs(value_of(n)) < nmin ? T(sign_of(n) * nmin) : n;
+  return command * veh_->constants.power_unit / (2.0 * kPi * nn);
+}
+
+template <typename T>
+PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rps_state,
+                                         const T& command) const {
+  using std::log10;
+  using std::sqrt;
+  const Vehicle& veh = *veh_;
+  const T& u = nu[0];
+  PropulsionOut<T> o;
+  switch (veh.propulsion.kind) {
+    case PropulsionKind::None:
+      return o;
+    case PropulsionKind::Rihsim: {
+      if (motor_ != MotorCommand::Speed) return prop_rihsim(nu, rps_state, command);
+      // §5.5, PROPOPT 4: Feldman/2510 F_xp from the command speed u_c = command.
+      const auto& pr = veh.propulsion.rihsim;
+      const T& uc = command;
+      if (std::abs(value_of(u)) > 0.01) {
+        o.eta = uc / u;
+        if (value_of(o.eta) > 5.0) o.eta = T(5.0);  // listing cap
+      }
+      const T ul = value_of(u) > 0.01 ? u : T(0.01);  // log10 guard (AMBIG-39)
+      const T lg = pr.delx[2] + log10(ul);
+      const T dx = pr.delx[0] + pr.delx[1] / (lg * lg);
+      const T cf = pr.etac[0] + pr.etac[3] * sqrt(abs_s(T(pr.etac[1] + pr.etac[2] * dx)) + 1e-300);
+      const double e = value_of(o.eta);
+      const int i = e >= pr.fxp_div[0] ? 0 : e >= pr.fxp_div[1] ? 1 : e >= pr.fxp_div[2] ? 2 : 3;
+      const double r2 = 0.5 * veh.constants.rho * veh.length * veh.length;
+      o.fxp = r2 * ((pr.fxp_a[i] + dx) * u * u + pr.fxp_b[i] * cf * u * uc +
+                    pr.fxp_c[i] * cf * cf * uc * uc);
+      o.thrust = o.fxp;
+      o.eta_factor = opt_.eta_c_factor ? T(cf * o.eta - 1.0) : T(o.eta - 1.0);  // AMBIG-19
+      return o;
+    }
+    case PropulsionKind::EtaModel: {
+      // Healey & Lienard 1993: η = k n/u (n in rad/s), X_prop = r2 Cd0 (|η|η − 1) u², written
+      // as r2 Cd0 (k² n|n| − u|u|), equal for u > 0 and smooth through u = 0.
+      const auto& em = veh.propulsion.eta;
+      const T n = command * (2.0 * kPi / 60.0);
+      o.rps = command / 60.0;
+      const double r2 = 0.5 * veh.constants.rho * veh.length * veh.length;
+      o.thrust = r2 * em.cd0 * em.k_eta * em.k_eta * x_abs_x(n);
+      o.drag = r2 * em.cd0 * x_abs_x(u);
+      o.fxp = o.thrust - o.drag;
+      if (std::abs(value_of(u)) > 0.01) o.eta = em.k_eta * n / u;  // η = 0 at rest (§9.6)
+      // ε = −1 + sign(n)/sign(u)·(√(Ct+1) − 1)/(√(Ct1+1) − 1), Ct = ct|η|η, Ct1 = ct.
+      T ct1 = em.ct * x_abs_x(o.eta) + 1.0;
+      if (value_of(ct1) < 0.0) ct1 = T(0.0);  // √ of a negative loading: clamp
+      const double s = sign_of(n) * sign_of(u);
+      const T root = value_of(ct1) > 0.0 ? T(sqrt(ct1)) : T(0.0);
+      o.eta_factor = -1.0 + s * (root - 1.0) / (std::sqrt(em.ct + 1.0) - 1.0);
+      return o;
+    }
+    case PropulsionKind::Quadratic: {
+      const auto& qm = veh.propulsion.quad;
+      const T n = command * (2.0 * kPi / 60.0);
+      o.rps = command / 60.0;
+      o.thrust = qm.t_nn * x_abs_x(n);
+      o.qprop = qm.q_nn * x_abs_x(n);
+      o.fxp = o.thrust;
+      return o;
+    }
+  }
+  return o;
+}
+
+template <typename T>
+void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb,
+                           const ControlInputs<T>& c, const BuoyancyState& b,
+                           const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
+                           std::array<T, 6>& rhs) const {
+  rigid_body(nu, rhs);
+  hydrostatics(gb, b, rhs);
+  rhs[0] += prop.fxp;
+  rhs[3] += opt_.prop_torque_sign * prop.qprop;  // AMBIG-29
+  for (int i = 0; i < 6; ++i) rhs[i] += cross[i];
+  polynomial(nu, c, prop.eta_factor, rhs);
+}
+
+template <typename T>
+void Dynamics<T>::accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const {
+  for (int i = 0; i < 6; ++i) {
+    T s = ainv_(i, 0) * rhs[0];
+    for (int j = 1; j < 6; ++j) s += ainv_(i, j) * rhs[j];
+    acc[i] = s;
+  }
+}
+
+template <typename T>
+void Dynamics<T>::diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const {
+  using std::asin;
+  const T &u = nu[0], &v = nu[1], &w = nu[2];
+  d.speed = hypot_s(u, v, w);
+  // α (§1.1, AMBIG-11): robust rule atan2(w, u) when √(u²+w²) > 0.01; listing rule needs
+  // |w| > 1e-11 and |u| > 0.01.
+  d.alpha = T(0.0);
+  if (opt_.alpha_rule == AlphaRule::Robust) {
+    if (value_of(hypot_s(u, w)) > 0.01) d.alpha = atan2_s(w, u);
+  } else if (std::abs(value_of(w)) > 1e-11 && std::abs(value_of(u)) > 0.01) {
+    d.alpha = atan2_s(w, u);
+  }
+  d.beta = T(0.0);
+  if (std::abs(value_of(v)) > 1e-21 && value_of(d.speed) > 0.01)
+    d.beta = asin(clamp_s(T(-v / d.speed), -1.0, 1.0));
+}
+
+template <typename T>
+void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<T>& c,
+                             const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag) const {
+  (void)t;
+  const std::array<T, 6> nu = {x[kU], x[kV], x[kW], x[kP], x[kQ], x[kR]};
+  Eigen::Matrix<T, 3, 3> R;
+  rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
+  const std::array<T, 3> gb = {R(2, 0), R(2, 1), R(2, 2)};  // R^T e_z
+  const PropulsionOut<T> prop = propulsion(nu, x[kRps], c.command);
+  const std::array<T, 6> cross = crossflow(nu);
+  std::array<T, 6> rhs;
+  body_rhs(nu, gb, c, b, prop, cross, rhs);
+  std::array<T, 6> acc;
+  accelerations(rhs, acc);
+  for (int i = 0; i < 6; ++i) dx[i] = acc[i];
+  // Kinematics: earth velocity R·(u, v, w); q̇ = ½ q ⊗ (0, p, q, r).
+  for (int i = 0; i < 3; ++i) dx[kXe + i] = R(i, 0) * nu[0] + R(i, 1) * nu[1] + R(i, 2) * nu[2];
+  const T &q0 = x[kQ0], &q1 = x[kQ1], &q2 = x[kQ2], &q3 = x[kQ3];
+  const T &p = nu[3], &q = nu[4], &r = nu[5];
+  dx[kQ0] = 0.5 * (-q1 * p - q2 * q - q3 * r);
+  dx[kQ1] = 0.5 * (q0 * p + q2 * r - q3 * q);
+  dx[kQ2] = 0.5 * (q0 * q - q1 * r + q3 * p);
+  dx[kQ3] = 0.5 * (q0 * r + q1 * q - q2 * p);
+  dx[kRps] = prop.rps_dot;
+  if (diag) {
+    diagnostics_common(nu, *diag);
+    diag->thrust = prop.thrust;
+    diag->drag = prop.drag;
+    diag->fxp = prop.fxp;
+    diag->qprop = prop.qprop;
+    diag->eta = prop.eta;
+    diag->eta_factor = prop.eta_factor;
+    diag->rpm = 60.0 * prop.rps;
+    diag->cross = cross;
+    diag->rhs = rhs;
+    diag->w_minus_b = veh_->weight - b.b;
+  }
+}
+
+template <typename T>
+double Dynamics<T>::steady_rps(double u) const {
+  const Vehicle& v = *veh_;
+  switch (v.propulsion.kind) {
+    case PropulsionKind::Rihsim: {
+      const auto& pr = v.propulsion.rihsim;
+      if (pr.rpm_of_speed.empty()) return 0.0;
+      return sign_of(u) * pr.rpm_of_speed(std::abs(u) / v.constants.knot) / 60.0;
+    }
+    case PropulsionKind::EtaModel:  // η = 1: n = u/k (rad/s)
+      return u / v.propulsion.eta.k_eta / (2.0 * kPi);
+    case PropulsionKind::Quadratic: {
+      // Thrust balances the axial drag X_u|u| u|u| when that term is given.
+      const double xuu = v.coefficient("XUABU");
+      const double tnn = v.propulsion.quad.t_nn;
+      if (tnn <= 0 || xuu >= 0) return 0.0;
+      return sign_of(u) * std::abs(u) * std::sqrt(-xuu / tnn) / (2.0 * kPi);
+    }
+    case PropulsionKind::None:
+      return 0.0;
+  }
+  return 0.0;
+}
+
+}  // namespace subsim

@@ -1,0 +1,113 @@
+// Strict YAML input: error collection with file, key path and line; a reader that marks every
+// key it consumes so that unknown keys are errors; `--set PATH=VALUE` overrides; `extends:`.
+//
+// Loading is three steps (see docs/files.md): parse to a YAML tree (overrides applied there),
+// validate while reading into plain structs (every error collected, not just the first), then
+// build the runtime model.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <functional>
+#include <initializer_list>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace subsim {
+
+// A bad-input error: one or more messages, each naming file, key path and line.
+class InputError : public std::runtime_error {
+ public:
+  explicit InputError(std::vector<std::string> messages);
+  const std::vector<std::string>& messages() const { return messages_; }
+
+ private:
+  std::vector<std::string> messages_;
+};
+
+class ErrorList {
+ public:
+  void add(std::string msg) { msgs_.push_back(std::move(msg)); }
+  bool empty() const { return msgs_.empty(); }
+  void throw_if_any() const {
+    if (!msgs_.empty()) throw InputError(msgs_);
+  }
+
+ private:
+  std::vector<std::string> msgs_;
+};
+
+// Parses a YAML file; follows `extends: OTHER.yaml` (relative to the file) by deep-merging this
+// document over the other. Throws InputError on a syntax error (with line and column).
+YAML::Node load_yaml_file(const std::string& path);
+
+// One `--set` override: `vehicle.coefficients.YVU=-0.1`.
+struct Override {
+  std::string document;  // "vehicle" or "maneuver"
+  std::vector<std::string> path;
+  std::string value;
+  std::string text;  // as typed, for messages
+};
+// Parses "DOC.key.path=VALUE". Throws InputError if malformed or DOC is unknown.
+Override parse_override(const std::string& text);
+// Applies the overrides of `document` to `root`. A key that does not exist is created (the
+// validator then rejects it if the schema does not know it); a path through a scalar, or a
+// sequence index out of range, is an error.
+void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
+                     const std::string& document, ErrorList& errors);
+
+// Reads one YAML mapping strictly.
+class MapReader {
+ public:
+  MapReader(YAML::Node node, std::string file, std::string path, ErrorList& errors);
+  ~MapReader() = default;
+
+  bool has(const std::string& key) const;
+  // Numbers: finite, optionally bounded.
+  double number(const std::string& key, std::optional<double> fallback = std::nullopt);
+  std::optional<double> optional_number(const std::string& key);
+  double positive(const std::string& key, std::optional<double> fallback = std::nullopt);
+  int integer(const std::string& key, std::optional<int> fallback = std::nullopt);
+  bool boolean(const std::string& key, std::optional<bool> fallback = std::nullopt);
+  std::string string(const std::string& key, std::optional<std::string> fallback = std::nullopt);
+  // A string from a fixed list.
+  std::string choice(const std::string& key, std::initializer_list<const char*> allowed,
+                     std::optional<std::string> fallback = std::nullopt);
+  std::vector<double> vector(const std::string& key, size_t size);  // fixed size
+  // A table: a sequence of rows of `width` numbers. min_rows rows at least.
+  std::vector<std::vector<double>> rows(const std::string& key, size_t width, size_t min_rows,
+                                        bool required = true);
+  // A nested mapping (nullopt if absent and not required).
+  std::optional<MapReader> map(const std::string& key, bool required = false);
+  // Every key of this mapping, each marked as consumed; for open-ended maps (coefficients).
+  std::vector<std::string> keys_consuming_all();
+  YAML::Node node(const std::string& key);  // raw (marks the key)
+
+  // Reports every key that nobody read.
+  void finish();
+
+  std::string where(const std::string& key) const;  // "file:line: path.key"
+  std::string where() const;                        // the map itself
+  void error(const std::string& key, const std::string& what);
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return file_; }
+  ErrorList& errors() { return *errors_; }
+
+ private:
+  YAML::Node node_;
+  std::string file_, path_;
+  ErrorList* errors_;
+  std::map<std::string, bool> used_;
+  bool ok_ = true;
+};
+
+// Reads a scalar as a finite double; nullopt (and an error) otherwise.
+std::optional<double> read_finite(const YAML::Node& n, const std::string& where, ErrorList& errs);
+
+std::string key_path(const std::string& parent, const std::string& key);
+int line_of(const YAML::Node& n);  // 1-based, 0 if unknown
+
+}  // namespace subsim

@@ -1,0 +1,230 @@
+#include "model/maneuver.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/math.h"
+#include "model/vehicle_io.h"
+
+namespace subsim {
+namespace {
+
+Schedule read_schedule(MapReader& r, const std::string& key, double scale) {
+  auto rows = r.rows(key, 2, 1, false);
+  if (rows.empty()) return Schedule();
+  std::vector<double> t, y;
+  for (auto& row : rows) t.push_back(row[0]), y.push_back(row[1] * scale);
+  try {
+    return Schedule(t, y);
+  } catch (const std::exception& e) {
+    r.error(key, std::string("non-monotonic schedule: ") + e.what());
+    return Schedule();
+  }
+}
+
+std::array<double, 3> read_position(MapReader& r, const std::string& key, const Vehicle& v) {
+  YAML::Node n = r.node(key);
+  if (!n) return v.cg;
+  if (n.IsScalar()) {
+    if (n.Scalar() == "cg") return v.cg;
+    if (n.Scalar() == "cb") return v.cb;
+  }
+  if (n.IsMap()) {  // {from: cg|cb, offset_lengths: [x, y, z]}: an offset in vehicle lengths
+    MapReader m(n, r.file(), key_path(r.path(), key), r.errors());
+    const std::string from = m.choice("from", {"cg", "cb"});
+    const auto off = m.vector("offset_lengths", 3);
+    m.finish();
+    std::array<double, 3> a = from == "cb" ? v.cb : v.cg;
+    for (size_t i = 0; i < 3; ++i) a[i] += off[i] * v.length;
+    return a;
+  }
+  if (n.IsSequence() && n.size() == 3) {
+    std::array<double, 3> a{};
+    for (size_t i = 0; i < 3; ++i) a[i] = read_finite(n[i], r.where(key), r.errors()).value_or(0);
+    return a;
+  }
+  r.error(key, "expected cg, cb, a list [x, y, z] or {from: cg|cb, offset_lengths: [x, y, z]}");
+  return v.cg;
+}
+
+}  // namespace
+
+std::vector<double> Maneuver::breakpoints() const {
+  std::vector<double> b;
+  for (const Schedule* s : {&rudder, &stern_starboard, &stern_port, &bow, &command})
+    b.insert(b.end(), s->times().begin(), s->times().end());
+  for (const auto& s : buoyancy_steps) b.push_back(s.t);
+  if (zigzag) b.push_back(zigzag->start);
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  b.erase(std::remove_if(b.begin(), b.end(), [&](double t) { return t <= 0 || t >= duration; }),
+          b.end());
+  return b;
+}
+
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
+                       const std::vector<Override>& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  ErrorList errors;
+  apply_overrides(root, overrides, "maneuver", errors);
+  errors.throw_if_any();
+
+  Maneuver m;
+  m.file = path;
+  MapReader top(root, path, "", errors);
+  m.name = top.string("name");
+  m.description = top.string("description", std::string());
+  m.duration = top.positive("duration");
+  m.dt = top.positive("dt", 0.05);
+  m.output_dt = top.positive("output_dt", 0.5);
+  if (top.has("model"))
+    m.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented
+                                                                          : ModelKind::Revised;
+
+  if (auto in = top.map("initial", true)) {
+    auto& s = m.initial;
+    s.u = in->number("u", 0.0);
+    // Forward speed in knots or in vehicle lengths per second, for maneuvers shared by vehicles
+    // of either unit system and of any size.
+    const int given = in->has("u") + in->has("u_kt") + in->has("u_lengths_per_s");
+    if (given > 1) in->error("u", "give only one of u, u_kt, u_lengths_per_s");
+    if (in->has("u_kt")) s.u = in->number("u_kt") * vehicle.constants.knot;
+    if (in->has("u_lengths_per_s")) s.u = in->number("u_lengths_per_s") * vehicle.length;
+    s.v = in->number("v", 0.0);
+    s.w = in->number("w", 0.0);
+    s.p = in->number("p", 0.0) * kDegToRad;
+    s.q = in->number("q", 0.0) * kDegToRad;
+    s.r = in->number("r", 0.0) * kDegToRad;
+    s.x = in->number("x", 0.0);
+    s.y = in->number("y", 0.0);
+    s.z = in->number("z", 0.0);
+    s.phi = in->number("phi", 0.0) * kDegToRad;
+    s.theta = in->number("theta", 0.0) * kDegToRad;
+    s.psi = in->number("psi", 0.0) * kDegToRad;
+    if (in->has("rpm")) {
+      YAML::Node n = in->node("rpm");
+      if (!(n.IsScalar() && n.Scalar() == "steady")) s.rpm = read_finite(n, in->where("rpm"), errors);
+    }
+    if (std::abs(s.theta) > 89.0 * kDegToRad)
+      in->error("theta", "initial pitch must lie within ±89° (Euler angles are singular at ±90°)");
+    in->finish();
+  }
+
+  if (auto c = top.map("controls")) {
+    m.rudder = read_schedule(*c, "rudder", kDegToRad);
+    Schedule both = read_schedule(*c, "stern_planes", kDegToRad);
+    m.stern_starboard = read_schedule(*c, "stern_starboard", kDegToRad);
+    m.stern_port = read_schedule(*c, "stern_port", kDegToRad);
+    if (!both.empty()) {
+      if (!m.stern_starboard.empty() || !m.stern_port.empty())
+        c->error("stern_planes", "give either stern_planes or stern_starboard/stern_port");
+      m.stern_starboard = both;
+      m.stern_port = both;
+    }
+    m.bow = read_schedule(*c, "bow_planes", kDegToRad);
+    c->finish();
+  }
+
+  if (auto p = top.map("propulsion")) {
+    const std::string cmd =
+        p->choice("command", {"torque", "power", "rpm", "rpm_ratio", "speed"}, "rpm");
+    m.motor = cmd == "torque"  ? MotorCommand::Torque
+              : cmd == "power" ? MotorCommand::Power
+              : cmd == "speed" ? MotorCommand::Speed
+                               : MotorCommand::Rpm;
+    m.command = read_schedule(*p, "table", 1.0);
+    m.rpm_ratio = cmd == "rpm_ratio";
+    if (m.command.empty() && m.motor != MotorCommand::Rpm)
+      p->error("table", "a " + cmd + " command needs a table [[t, value], ...]");
+    if (m.rpm_ratio && m.command.empty())
+      p->error("table", "an rpm_ratio command needs a table [[t, ratio], ...]");
+    p->finish();
+    const auto kind = vehicle.propulsion.kind;
+    if (m.motor != MotorCommand::Rpm && kind != PropulsionKind::Rihsim) {
+      // Models without a shaft: a torque command of zero means no drive (the propeller is
+      // stopped and unloaded, as a free-wheeling propeller nearly is); anything else is an error.
+      bool zero_torque = m.motor == MotorCommand::Torque;
+      for (double y : m.command.values()) zero_torque = zero_torque && y == 0.0;
+      if (zero_torque) {
+        m.motor = MotorCommand::Rpm;
+        m.command = Schedule(0.0);
+        m.initial.rpm = 0.0;
+      } else {
+        errors.add(p->where() + ": command `" + cmd +
+                   "` needs the rihsim propulsion model; this vehicle's propulsion takes rpm "
+                   "(or a zero torque: no drive)");
+      }
+    }
+    if (m.motor == MotorCommand::Speed && !vehicle.propulsion.rihsim.has_fxp)
+      errors.add(p->where() + ": command `speed` needs propulsion.rihsim.command_speed in the vehicle");
+  }
+
+  if (top.has("buoyancy_steps")) {
+    YAML::Node seq = top.node("buoyancy_steps");
+    if (!seq.IsSequence()) {
+      top.error("buoyancy_steps", "expected a list of {t, fraction_of_weight | delta, at}");
+    } else {
+      for (size_t i = 0; i < seq.size(); ++i) {
+        MapReader b(seq[i], path, "buoyancy_steps[" + std::to_string(i) + "]", errors);
+        BuoyancyStep s;
+        s.t = b.number("t");
+        const bool frac = b.has("fraction_of_weight"), abs = b.has("delta");
+        if (frac == abs) b.error("fraction_of_weight", "give exactly one of fraction_of_weight, delta");
+        if (frac) s.delta = b.number("fraction_of_weight") * vehicle.weight;
+        if (abs) s.delta = b.number("delta");
+        s.at = read_position(b, "at", vehicle);
+        if (s.t < 0) b.error("t", "must be >= 0");
+        b.finish();
+        m.buoyancy_steps.push_back(s);
+      }
+    }
+  }
+
+  if (top.has("events")) {
+    YAML::Node seq = top.node("events");
+    if (!seq.IsSequence()) {
+      top.error("events", "expected a list of events");
+    } else {
+      for (size_t i = 0; i < seq.size(); ++i) {
+        MapReader e(seq[i], path, "events[" + std::to_string(i) + "]", errors);
+        const std::string type = e.choice("type", {"zigzag"});
+        if (type == "zigzag") {
+          if (m.zigzag) e.error("type", "only one zigzag event per maneuver");
+          ZigZag z;
+          z.rudder = e.number("rudder") * kDegToRad;
+          z.heading = e.positive("heading") * kDegToRad;
+          z.start = e.number("start", 0.0);
+          if (z.rudder == 0) e.error("rudder", "the zig-zag rudder angle must not be 0");
+          if (!m.rudder.empty()) e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
+          m.zigzag = z;
+        }
+        e.finish();
+      }
+    }
+  }
+
+  if (top.has("options")) {
+    m.options = YAML::Clone(top.node("options"));
+    ModelOptions scratch;
+    MapReader o(m.options, path, "options", errors);
+    read_model_options(o, scratch);
+    o.finish();
+  }
+  if (m.dt > m.duration) top.error("dt", "the time step exceeds the duration");
+  top.finish();
+  errors.throw_if_any();
+  return m;
+}
+
+ModelOptions effective_options(const Vehicle& v, const Maneuver& m) {
+  ModelOptions o = v.options;
+  if (m.options && m.options.IsMap()) {
+    ErrorList errors;
+    MapReader r(m.options, m.file, "options", errors);
+    read_model_options(r, o);
+    errors.throw_if_any();
+  }
+  return o;
+}
+
+}  // namespace subsim

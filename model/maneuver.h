@@ -1,0 +1,69 @@
+// A maneuver: initial state, control schedules, buoyancy steps, events, run settings
+// (docs/files.md). Angles in the file are degrees; here they are radians.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/input.h"
+#include "model/schedule.h"
+#include "model/vehicle.h"
+
+namespace subsim {
+
+enum class MotorCommand { Torque = 1, Power = 2, Rpm = 3, Speed = 4 };  // PROPOPT 1..4
+
+struct InitialState {
+  double u = 0, v = 0, w = 0;    // speed units
+  double p = 0, q = 0, r = 0;    // rad/s
+  double x = 0, y = 0, z = 0;    // earth, z down
+  double phi = 0, theta = 0, psi = 0;  // rad
+  std::optional<double> rpm;     // nullopt: steady rpm at the initial speed
+};
+
+// A step change of buoyancy (spec §10): B += delta at time t, acting at `at` (body coordinates).
+struct BuoyancyStep {
+  double t = 0;
+  double delta = 0;  // force units
+  std::array<double, 3> at{};
+};
+
+// Automatic zig-zag (spec §9.4): rudder ±`rudder` flipped when the heading change reaches
+// ±`heading` from the initial heading; starts at `start` with +rudder.
+struct ZigZag {
+  double rudder = 0;   // rad, signed: the first deflection
+  double heading = 0;  // rad, > 0
+  double start = 0;    // s
+};
+
+enum class ModelKind { Revised, Augmented };
+enum class Mode { Consistent, Listing };
+
+struct Maneuver {
+  std::string name, file, description;
+  double duration = 0, dt = 0.05, output_dt = 0.5;
+  InitialState initial;
+  Schedule rudder, stern_starboard, stern_port, bow;  // rad
+  MotorCommand motor = MotorCommand::Rpm;
+  Schedule command;  // torque, power, rpm or speed, per `motor`; empty: hold the initial rpm
+  bool rpm_ratio = false;  // rpm command given as a multiple of the initial rpm
+  std::vector<BuoyancyStep> buoyancy_steps;
+  std::optional<ZigZag> zigzag;
+  std::optional<ModelKind> model;  // a default for `simulate --model`
+  // Flags set by the maneuver, applied over the vehicle's (read by read_model_options).
+  YAML::Node options;
+  // All times at which an input is discontinuous in value or slope (the integrators stop there).
+  std::vector<double> breakpoints() const;
+};
+
+// Throws InputError listing every problem found. The vehicle is needed to place buoyancy
+// steps given "at: cg" and as fractions of the weight.
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
+                       const std::vector<Override>& overrides = {});
+
+// Vehicle options with the maneuver's `options:` applied over them.
+ModelOptions effective_options(const Vehicle& v, const Maneuver& m);
+
+}  // namespace subsim

@@ -1,0 +1,75 @@
+// Running a maneuver: the fixed-step RK4 integrators of both modes (spec §9, §13), control
+// schedules, buoyancy steps, the zig-zag event, divergence detection and the output table.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/dynamics.h"
+#include "model/maneuver.h"
+#include "model/vehicle.h"
+
+namespace subsim {
+
+struct SimSettings {
+  ModelKind model = ModelKind::Revised;
+  Mode mode = Mode::Consistent;
+  std::optional<double> dt, output_dt, duration;  // override the maneuver's
+};
+
+// Output columns, in order (docs/cli.md lists each with its unit).
+enum Column : int {
+  cT, cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR, cRpm, cDr, cDss, cDsp, cDb,
+  cAlpha, cBeta, cSpeed, cThrust, cDrag, cFxp, cQprop, cEta, cEtaFactor, cLofrac, cUpfrac,
+  cWminusB, cCrossY, cCrossZ, cCrossM, cCrossN, cRhsZ, cRhsM, cQuatNorm, kColumnCount
+};
+const std::array<const char*, kColumnCount>& column_names();
+const std::array<const char*, kColumnCount>& column_units(Units u);
+
+template <typename T>
+struct Trajectory {
+  std::vector<std::array<T, kColumnCount>> rows;
+  std::vector<double> event_times;  // zig-zag rudder flips
+  ModelKind model = ModelKind::Revised;
+  Mode mode = Mode::Consistent;
+};
+
+// A run that leaves the physically meaningful range: non-finite state, runaway speed or rates,
+// or (listing mode) pitch at ±90° where Euler angles are singular.
+class DivergenceError : public std::runtime_error {
+ public:
+  DivergenceError(double t, const std::string& what) : std::runtime_error(what), time(t) {}
+  double time;
+};
+
+// Runs the maneuver with the given dimensional coefficients (size term_count()).
+template <typename T>
+Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                       const std::vector<T>& coefficients);
+
+// Runs the maneuver with the vehicle's own coefficients.
+Trajectory<double> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s);
+
+// The vehicle's dimensional coefficients as scalars of type T.
+template <typename T>
+std::vector<T> coefficients_as(const Vehicle& v) {
+  std::vector<T> c;
+  c.reserve(v.dimensional.size());
+  for (double d : v.dimensional) c.push_back(T(d));
+  return c;
+}
+
+// Writes the trajectory as CSV (atomically: a temporary file renamed into place).
+void write_csv(const std::string& path, const Trajectory<double>& tr);
+std::string csv_text(const Trajectory<double>& tr);
+
+extern template Trajectory<double> simulate<double>(const Vehicle&, const Maneuver&,
+                                                    const SimSettings&,
+                                                    const std::vector<double>&);
+
+}  // namespace subsim
+
+#include "model/simulator_impl.h"

@@ -1,0 +1,456 @@
+// Template definitions of simulate<T>(); included by simulator.h.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace subsim {
+namespace detail {
+
+// The pieces of every schedule in force over one step, and the buoyancy then.
+struct StepInputs {
+  int dr = -1, dss = -1, dsp = -1, db = -1, cmd = -1;
+  BuoyancyState buoyancy;
+};
+
+inline StepInputs step_inputs(const Vehicle& v, const Maneuver& m, double t) {
+  StepInputs s;
+  s.dr = m.rudder.piece(t);
+  s.dss = m.stern_starboard.piece(t);
+  s.dsp = m.stern_port.piece(t);
+  s.db = m.bow.piece(t);
+  s.cmd = m.command.piece(t);
+  s.buoyancy.b = v.buoyancy;
+  for (int i = 0; i < 3; ++i) s.buoyancy.moment[i] = v.cb[i] * v.buoyancy;
+  for (const auto& b : m.buoyancy_steps) {
+    if (b.t <= t) {
+      s.buoyancy.b += b.delta;
+      for (int i = 0; i < 3; ++i) s.buoyancy.moment[i] += b.at[i] * b.delta;
+    }
+  }
+  return s;
+}
+
+inline std::string format_state(const std::vector<std::pair<const char*, double>>& kv) {
+  std::ostringstream o;
+  o.precision(6);
+  for (size_t i = 0; i < kv.size(); ++i) o << (i ? ", " : "") << kv[i].first << "=" << kv[i].second;
+  return o.str();
+}
+
+template <typename T>
+class Runner {
+ public:
+  Runner(const Vehicle& v, const Maneuver& m, const SimSettings& s, const std::vector<T>& coef)
+      : v_(v),
+        m_(m),
+        opt_(options_for(v, m, s.mode)),
+        dyn_(v, opt_, coef, m.motor),
+        mode_(s.mode),
+        dt_(s.dt.value_or(m.dt)),
+        out_dt_(s.output_dt.value_or(m.output_dt)),
+        duration_(s.duration.value_or(m.duration)) {
+    if (!(dt_ > 0) || !(out_dt_ > 0) || !(duration_ > 0))
+      throw std::invalid_argument("dt, output_dt and duration must be positive");
+    breaks_ = m.breakpoints();
+    const double u0 = m.initial.u;
+    rpm0_ = m.initial.rpm ? *m.initial.rpm : 60.0 * dyn_.steady_rps(u0);
+    if (m.zigzag) {
+      zz_rudder_ = m.zigzag->rudder;
+      // Target direction d = sign(N_δr δr) (§9.4): a positive N gives ψ̇ > 0.
+      const double ndr = v.coefficient("NDR") + v.coefficient("NDRE");
+      zz_dir_ = (ndr * zz_rudder_ >= 0) ? 1.0 : -1.0;
+      if (ndr == 0) zz_dir_ = zz_rudder_ > 0 ? 1.0 : -1.0;
+    }
+    speed_limit_ = 100.0 * std::max(1.0, v.length);
+  }
+
+  Trajectory<T> run() {
+    return mode_ == Mode::Consistent ? run_consistent() : run_listing();
+  }
+
+ private:
+  static ModelOptions options_for(const Vehicle& v, const Maneuver& m, Mode mode) {
+    ModelOptions o = effective_options(v, m);
+    if (mode == Mode::Listing) {  // the program as printed (§13)
+      o.alpha_rule = AlphaRule::Listing;
+      o.eta_rule = EtaRule::Listing;
+      o.full_rigid_body = false;
+      o.arap_roll_term = true;
+    }
+    return o;
+  }
+
+  ControlInputs<T> controls(const StepInputs& in, const T& t) const {
+    ControlInputs<T> c;
+    c.dr = m_.zigzag ? T(zz_active_ ? zz_rudder_ : 0.0) : m_.rudder.eval(in.dr, t);
+    c.dss = m_.stern_starboard.eval(in.dss, t);
+    c.dsp = m_.stern_port.eval(in.dsp, t);
+    c.db = m_.bow.eval(in.db, t);
+    c.command = m_.command.empty() ? T(rpm0_) : m_.command.eval(in.cmd, t);
+    if (m_.rpm_ratio) c.command = c.command * rpm0_;
+    return c;
+  }
+
+  // Next stop after t: the next grid point n·dt, breakpoint, output time or the end.
+  double next_stop(double t) const {
+    const double eps = 1e-9 * dt_;
+    double nxt = (std::floor(t / dt_ + 1e-9) + 1.0) * dt_;
+    const double nout = (std::floor(t / out_dt_ + 1e-9) + 1.0) * out_dt_;
+    nxt = std::min(nxt, nout);
+    auto it = std::upper_bound(breaks_.begin(), breaks_.end(), t + eps);
+    if (it != breaks_.end()) nxt = std::min(nxt, *it);
+    return std::min(nxt, duration_);
+  }
+
+  bool is_output_time(double t) const {
+    const double k = std::round(t / out_dt_);
+    return std::abs(t - k * out_dt_) <= 1e-9 * std::max(1.0, t) || std::abs(t - duration_) < 1e-12;
+  }
+
+  // ---------------- consistent mode: one ODE, RK4 over it ----------------
+  void f(double t, const State<T>& x, const StepInputs& in, State<T>& dx,
+         Diagnostics<T>* d = nullptr) const {
+    dyn_.derivative(T(t), x, controls(in, T(t)), in.buoyancy, dx, d);
+  }
+
+  // Classical RK4 (4 stages, weights 1/6 1/3 1/3 1/6) with the controls of the step's pieces
+  // evaluated at each stage time.
+  State<T> rk4(const State<T>& x, double t, double h, const StepInputs& in) const {
+    State<T> k1, k2, k3, k4, y;
+    f(t, x, in, k1);  // stage 1 at t
+    for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + (0.5 * h) * k1[i];
+    f(t + 0.5 * h, y, in, k2);  // stage 2 at t + h/2
+    for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + (0.5 * h) * k2[i];
+    f(t + 0.5 * h, y, in, k3);  // stage 3 at t + h/2
+    for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + h * k3[i];
+    f(t + h, y, in, k4);  // stage 4 at t + h
+    for (int i = 0; i < kStateSize; ++i)
+      y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    return y;
+  }
+
+  double heading_of(const State<T>& x) const {
+    Eigen::Matrix<double, 3, 3> R;
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
+                             value_of(x[kQ3]), R);
+    return std::atan2(R(1, 0), R(0, 0));
+  }
+  // Zig-zag event function: d·(ψ − ψ0) − heading, ψ − ψ0 wrapped to (−π, π].
+  double zz_g(double psi) const {
+    double d = psi - m_.initial.psi;
+    d = std::remainder(d, 2.0 * kPi);
+    return zz_dir_ * d - m_.zigzag->heading;
+  }
+
+  void check(double t, const std::array<double, 12>& s) const {
+    bool bad = false;
+    for (double x : s) bad |= !std::isfinite(x);
+    const double speed = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+    const double rate = std::max({std::abs(s[3]), std::abs(s[4]), std::abs(s[5])});
+    std::string why;
+    if (bad) why = "a state became non-finite";
+    else if (speed > speed_limit_) why = "speed exceeds 100 vehicle lengths per second";
+    else if (rate > 100.0) why = "an angular rate exceeds 100 rad/s";
+    if (why.empty()) return;
+    throw DivergenceError(
+        t, "the run diverged at t = " + std::to_string(t) + " s: " + why + " (" +
+               format_state({{"u", s[0]}, {"v", s[1]}, {"w", s[2]}, {"p", s[3]}, {"q", s[4]},
+                             {"r", s[5]}, {"x", s[6]}, {"y", s[7]}, {"z", s[8]},
+                             {"phi_deg", s[9] * kRadToDeg}, {"theta_deg", s[10] * kRadToDeg},
+                             {"psi_deg", s[11] * kRadToDeg}}) +
+               ")");
+  }
+
+  void record_consistent(double t, const State<T>& x, const StepInputs& in, Trajectory<T>& tr) {
+    State<T> dx;
+    Diagnostics<T> d;
+    const ControlInputs<T> c = controls(in, T(t));
+    dyn_.derivative(T(t), x, c, in.buoyancy, dx, &d);
+    Eigen::Matrix<T, 3, 3> R;
+    rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
+    std::array<T, 3> e = euler_from_rotation(R);
+    // Unwrap the heading so that turns give a continuous ψ.
+    if (have_psi_) {
+      const double jump = value_of(e[2]) + psi_offset_ - last_psi_;
+      psi_offset_ -= 2.0 * kPi * std::round(jump / (2.0 * kPi));
+    }
+    e[2] = e[2] + psi_offset_;
+    last_psi_ = value_of(e[2]);
+    have_psi_ = true;
+    using std::sqrt;
+    const T qn = sqrt(x[kQ0] * x[kQ0] + x[kQ1] * x[kQ1] + x[kQ2] * x[kQ2] + x[kQ3] * x[kQ3]);
+    push_row(t, {x[kXe], x[kYe], x[kZe]}, e, x, c, d, qn, tr);
+  }
+
+  void push_row(double t, const std::array<T, 3>& pos, const std::array<T, 3>& e,
+                const State<T>& x, const ControlInputs<T>& c, const Diagnostics<T>& d,
+                const T& qn, Trajectory<T>& tr) const {
+    std::array<T, kColumnCount> row;
+    row[cT] = T(t);
+    row[cX] = pos[0];
+    row[cY] = pos[1];
+    row[cZ] = pos[2];
+    row[cPhi] = e[0] * kRadToDeg;
+    row[cTheta] = e[1] * kRadToDeg;
+    row[cPsi] = e[2] * kRadToDeg;
+    row[cU] = x[kU];
+    row[cV] = x[kV];
+    row[cW] = x[kW];
+    row[cP] = x[kP] * kRadToDeg;
+    row[cQ] = x[kQ] * kRadToDeg;
+    row[cR] = x[kR] * kRadToDeg;
+    row[cRpm] = d.rpm;
+    row[cDr] = c.dr * kRadToDeg;
+    row[cDss] = c.dss * kRadToDeg;
+    row[cDsp] = c.dsp * kRadToDeg;
+    row[cDb] = c.db * kRadToDeg;
+    row[cAlpha] = d.alpha * kRadToDeg;
+    row[cBeta] = d.beta * kRadToDeg;
+    row[cSpeed] = d.speed;
+    row[cThrust] = d.thrust;
+    row[cDrag] = d.drag;
+    row[cFxp] = d.fxp;
+    row[cQprop] = d.qprop;
+    row[cEta] = d.eta;
+    row[cEtaFactor] = d.eta_factor;
+    row[cLofrac] = d.lofrac;
+    row[cUpfrac] = d.upfrac;
+    row[cWminusB] = T(d.w_minus_b);
+    row[cCrossY] = d.cross[1];
+    row[cCrossZ] = d.cross[2];
+    row[cCrossM] = d.cross[4];
+    row[cCrossN] = d.cross[5];
+    row[cRhsZ] = d.rhs[2];
+    row[cRhsM] = d.rhs[4];
+    row[cQuatNorm] = qn;
+    tr.rows.push_back(row);
+  }
+
+  Trajectory<T> run_consistent() {
+    Trajectory<T> tr;
+    tr.mode = Mode::Consistent;
+    const auto& s0 = m_.initial;
+    State<T> x;
+    x[kU] = T(s0.u), x[kV] = T(s0.v), x[kW] = T(s0.w);
+    x[kP] = T(s0.p), x[kQ] = T(s0.q), x[kR] = T(s0.r);
+    x[kXe] = T(s0.x), x[kYe] = T(s0.y), x[kZe] = T(s0.z);
+    const auto q = quaternion_from_euler(s0.phi, s0.theta, s0.psi);
+    for (int i = 0; i < 4; ++i) x[kQ0 + i] = T(q[i]);
+    x[kRps] = T(rpm0_ / 60.0);
+    double t = 0.0;
+    zz_active_ = m_.zigzag && m_.zigzag->start <= 0.0;
+    record_consistent(t, x, step_inputs(v_, m_, t), tr);
+    while (t < duration_ - 1e-9 * dt_) {
+      const double t1 = next_stop(t);
+      double h = t1 - t;
+      const StepInputs in = step_inputs(v_, m_, t);
+      State<T> y = rk4(x, t, h, in);
+      bool flip = false;
+      if (m_.zigzag && zz_active_) {
+        const double g0 = zz_g(heading_of(x)), g1 = zz_g(heading_of(y));
+        if (g0 < 0.0 && g1 >= 0.0) {
+          // Locate the flip in time: Illinois-modified regula falsi on the step length,
+          // re-integrating from the step start each time.
+          // Stops at |g| < 1e-12 rad (then the flip is taken there) or on a bracket narrower
+          // than 1e-12 s (then at its right end, where g >= 0).
+          double a = 0.0, fa = g0, b = h, fb = g1, root = h;
+          int side = 0;
+          for (int it = 0; it < 60 && b - a > 1e-12 * std::max(1.0, t); ++it) {
+            const double c = b - fb * (b - a) / (fb - fa);
+            const double fc = zz_g(heading_of(rk4(x, t, c, in)));
+            root = b;
+            if (std::abs(fc) < 1e-12) {
+              root = c;
+              break;
+            }
+            if (fc > 0.0) {
+              b = c, fb = fc, root = b;
+              if (side == -1) fa *= 0.5;
+              side = -1;
+            } else {
+              a = c, fa = fc;
+              if (side == +1) fb *= 0.5;
+              side = +1;
+            }
+          }
+          h = root;
+          y = rk4(x, t, h, in);
+          flip = true;
+        }
+      }
+      t = t + h;
+      if (std::abs(t - t1) < 1e-12 * std::max(1.0, t1)) t = t1;
+      x = y;
+      {
+        Eigen::Matrix<double, 3, 3> R;
+        rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
+                                 value_of(x[kQ3]), R);
+        const auto e = euler_from_rotation(R);
+        check(t, {value_of(x[kU]), value_of(x[kV]), value_of(x[kW]), value_of(x[kP]),
+                  value_of(x[kQ]), value_of(x[kR]), value_of(x[kXe]), value_of(x[kYe]),
+                  value_of(x[kZe]), e[0], e[1], e[2]});
+      }
+      if (flip) {
+        zz_rudder_ = -zz_rudder_;
+        zz_dir_ = -zz_dir_;
+        tr.event_times.push_back(t);
+      }
+      if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;
+      if (is_output_time(t)) record_consistent(t, x, step_inputs(v_, m_, t), tr);
+    }
+    return tr;
+  }
+
+  // ---------------- listing mode: the program as printed (§9.1, §9.2) ----------------
+  Trajectory<T> run_listing() {
+    Trajectory<T> tr;
+    tr.mode = Mode::Listing;
+    const auto& s0 = m_.initial;
+    // E = (u, v, w, p, q, r), P = (x, y, z, φ, θ, ψ).
+    std::array<T, 12> s;
+    const double init[12] = {s0.u, s0.v, s0.w, s0.p, s0.q, s0.r,
+                             s0.x, s0.y, s0.z, s0.phi, s0.theta, s0.psi};
+    for (int i = 0; i < 12; ++i) s[i] = T(init[i]);
+    T rps = T(rpm0_ / 60.0), rpsdot_old(0.0), qprop_old(0.0);
+    const bool shaft = v_.propulsion.kind == PropulsionKind::Rihsim &&
+                       (m_.motor == MotorCommand::Torque || m_.motor == MotorCommand::Power);
+    double t = 0.0;
+    zz_active_ = m_.zigzag && m_.zigzag->start <= 0.0;
+    // PROP initialisation before the first RHS (AMBIG-25): the held values at t = 0.
+    auto nu_of = [](const std::array<T, 12>& st) {
+      return std::array<T, 6>{st[0], st[1], st[2], st[3], st[4], st[5]};
+    };
+    {
+      const StepInputs in = step_inputs(v_, m_, t);
+      const ControlInputs<T> c = controls(in, T(t));
+      qprop_old = dyn_.propulsion(nu_of(s), rps, c.command).qprop;
+    }
+    PropulsionOut<T> held_prop;
+    std::array<T, 6> held_cross;
+    auto stage = [&](const std::array<T, 12>& st, const ControlInputs<T>& c,
+                     const BuoyancyState& b, std::array<T, 12>& ds, std::array<T, 6>* rhs_out) {
+      using std::cos;
+      using std::sin;
+      using std::tan;
+      const auto nu = nu_of(st);
+      const T &phi = st[9], &th = st[10];
+      if (std::abs(std::cos(value_of(th))) < 1e-6)
+        throw DivergenceError(t, "listing mode: pitch reached ±90° at t = " + std::to_string(t) +
+                                     " s, where the Euler-angle kinematics are singular; use "
+                                     "--mode consistent (quaternions)");
+      const std::array<T, 3> gb = {-sin(th), cos(th) * sin(phi), cos(th) * cos(phi)};
+      std::array<T, 6> rhs, acc;
+      dyn_.body_rhs(nu, gb, c, b, held_prop, held_cross, rhs);
+      dyn_.accelerations(rhs, acc);
+      Eigen::Matrix<T, 3, 3> R;
+      rotation_from_euler(st[9], st[10], st[11], R);
+      for (int i = 0; i < 6; ++i) ds[i] = acc[i];
+      for (int i = 0; i < 3; ++i) ds[6 + i] = R(i, 0) * nu[0] + R(i, 1) * nu[1] + R(i, 2) * nu[2];
+      const T &p = nu[3], &q = nu[4], &r = nu[5];
+      const T tt = tan(th), ct = cos(th), sp = sin(phi), cp = cos(phi);
+      ds[9] = p + sp * tt * q + cp * tt * r;
+      ds[10] = cp * q - sp * r;
+      ds[11] = sp / ct * q + cp / ct * r;
+      if (rhs_out) *rhs_out = rhs;
+    };
+    auto record = [&](double tr_t, const std::array<T, 12>& st, const StepInputs& in) {
+      const ControlInputs<T> c = controls(in, T(tr_t));
+      Diagnostics<T> d;
+      dyn_.diagnostics_common(nu_of(st), d);
+      const PropulsionOut<T> pr = dyn_.propulsion(nu_of(st), rps, c.command);
+      d.thrust = pr.thrust, d.drag = pr.drag, d.fxp = pr.fxp, d.qprop = pr.qprop;
+      d.eta = pr.eta, d.eta_factor = pr.eta_factor, d.rpm = 60.0 * pr.rps;
+      d.cross = dyn_.crossflow(nu_of(st));
+      held_prop = pr;
+      held_cross = d.cross;
+      std::array<T, 12> ds;
+      stage(st, c, in.buoyancy, ds, &d.rhs);
+      d.w_minus_b = v_.weight - in.buoyancy.b;
+      State<T> x{};
+      for (int i = 0; i < 6; ++i) x[i] = st[i];
+      push_row(tr_t, {st[6], st[7], st[8]}, {st[9], st[10], st[11]}, x, c, d, T(1.0), tr);
+    };
+    record(t, s, step_inputs(v_, m_, t));
+    while (t < duration_ - 1e-9 * dt_) {
+      const double t1 = next_stop(t);
+      const double h = t1 - t;
+      const StepInputs in = step_inputs(v_, m_, t);
+      const ControlInputs<T> c = controls(in, T(t));  // held over the step (AMBIG-42)
+      // Once per step, with the start-of-step state (§9.2): PROP (shaft by the two-point rule
+      // with the previous step's torque), CROSFLOW.
+      if (shaft) {
+        const auto& pr = v_.propulsion.rihsim;
+        const T rpsdot = (pr.shaft_efficiency * dyn_.motor_torque(c.command, rps) - qprop_old) /
+                         (2.0 * kPi * pr.shaft_inertia);
+        rps = rps + (rpsdot + rpsdot_old) * (0.5 * h);
+        rpsdot_old = rpsdot;
+      }
+      held_prop = dyn_.propulsion(nu_of(s), rps, c.command);
+      if (!shaft) rps = held_prop.rps;
+      qprop_old = held_prop.qprop;
+      held_cross = dyn_.crossflow(nu_of(s));
+      // RK4 as in MOTION.
+      std::array<T, 12> k1, k2, k3, k4, y;
+      stage(s, c, in.buoyancy, k1, nullptr);
+      for (int i = 0; i < 12; ++i) y[i] = s[i] + (0.5 * h) * k1[i];
+      stage(y, c, in.buoyancy, k2, nullptr);
+      for (int i = 0; i < 12; ++i) y[i] = s[i] + (0.5 * h) * k2[i];
+      stage(y, c, in.buoyancy, k3, nullptr);
+      for (int i = 0; i < 12; ++i) y[i] = s[i] + h * k3[i];
+      stage(y, c, in.buoyancy, k4, nullptr);
+      for (int i = 0; i < 12; ++i)
+        s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+      t = t1;
+      std::array<double, 12> sv;
+      for (int i = 0; i < 12; ++i) sv[i] = value_of(s[i]);
+      check(t, sv);
+      // Zig-zag logic after the step (§9.4), unlocated as in the listing.
+      if (m_.zigzag && zz_active_ && zz_g(sv[11]) >= 0.0) {
+        zz_rudder_ = -zz_rudder_;
+        zz_dir_ = -zz_dir_;
+        tr.event_times.push_back(t);
+      }
+      if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;
+      if (is_output_time(t)) {
+        const PropulsionOut<T> keep_p = held_prop;
+        const std::array<T, 6> keep_c = held_cross;
+        record(t, s, step_inputs(v_, m_, t));
+        held_prop = keep_p, held_cross = keep_c;
+      }
+    }
+    return tr;
+  }
+
+  const Vehicle& v_;
+  const Maneuver& m_;
+  ModelOptions opt_;
+  Dynamics<T> dyn_;
+  Mode mode_;
+  double dt_, out_dt_, duration_;
+  std::vector<double> breaks_;
+  double rpm0_ = 0;
+  double zz_rudder_ = 0, zz_dir_ = 1;
+  bool zz_active_ = false;
+  double speed_limit_ = 0;
+  bool have_psi_ = false;
+  double last_psi_ = 0, psi_offset_ = 0;
+};
+
+}  // namespace detail
+
+template <typename T>
+Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                       const std::vector<T>& coefficients) {
+  if (s.model == ModelKind::Augmented)
+    throw std::invalid_argument(
+        "--model augmented: the augmented model (zero-speed crossflow, propeller race, "
+        "effective angles) is not implemented yet; use --model revised");
+  detail::Runner<T> r(v, m, s, coefficients);
+  Trajectory<T> tr = r.run();
+  tr.model = s.model;
+  return tr;
+}
+
+}  // namespace subsim

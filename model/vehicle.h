@@ -1,0 +1,153 @@
+// The constant vehicle model: everything read from a vehicle file, converted once to the
+// dimensional form the equations use (spec §1.4). Built by load_vehicle(); never changed by a
+// run. Per-run data (state, held values, outputs) live in the simulator.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/table.h"
+#include "model/terms.h"
+
+namespace subsim {
+
+enum class Units { FootSlugSecond, SI };
+
+struct Constants {
+  double rho = 1.9905;      // fluid density (AMBIG-49)
+  double g = 32.2;          // gravity
+  double nu = 1.2e-5;       // kinematic viscosity
+  double knot = 1.6878;     // speed units per knot (KNTOF)
+  double power_unit = 550;  // power-table unit in force·length/s (hp = 550 ft·lbf/s; W = 1)
+};
+
+// Model flags of spec §11.1 that the Revised model uses (the augmented model adds its own).
+enum class AlphaRule { Listing, Robust };
+enum class EtaRule { Listing, Signed };
+enum class CrossflowOption { None = 1, Revised = 2, Blended = 3 };
+
+struct ModelOptions {
+  CrossflowOption crosopt = CrossflowOption::Revised;
+  AlphaRule alpha_rule = AlphaRule::Robust;
+  EtaRule eta_rule = EtaRule::Signed;
+  double prop_torque_sign = +1.0;  // AMBIG-29: +1 listing, -1 Feldman
+  bool full_rigid_body = true;     // AMBIG-30
+  bool arap_roll_term = false;     // AMBIG-28 (listing duplicate K4S)
+  bool eta_c_factor = false;       // AMBIG-19: use (Cη − 1) with the command-speed model
+  bool jb_signed = false;          // AMBIG-22: JB = sign(V_a)·nD/√(V_a²+(nD)²) instead of nD/√(..)
+};
+
+struct HullStation {
+  double x;  // body x (positive forward), ascending
+  double b;  // full breadth
+  double h;  // full height
+};
+
+enum class PropulsionKind {
+  None,       // no propulsor (gliders, towed bodies, tests)
+  Rihsim,     // K_T/K_Q four-quadrant tables, shaft, wake, EHP drag (spec §5)
+  EtaModel,   // Healey & Lienard's η-model (NPS AUV II)
+  Quadratic,  // T = t_nn n|n|, Q = q_nn n|n| (constant-coefficient thrusters, Prestero/Allen)
+};
+
+// Spec §5: RIHSIM propulsion data, preprocessed (§5.2).
+struct RihsimPropulsion {
+  double diameter = 0, wake = 0, thrust_deduction = 0, wake_beta = 0, thrust_beta = 0;
+  double shaft_efficiency = 1, shaft_inertia = 0;  // η_s, I_DT
+  // Open-water curves on the β-form coordinate JB (ascending): KTT = KT·JB², KQQ = KQ·JB².
+  Table1D ktt, kqq, kt_raw;
+  std::vector<double> table_j, table_kt, table_kq;  // as given (for reports and tests)
+  // Self-propulsion table (speed in knots, ascending): rpm, EHP and SHP in power units.
+  std::vector<double> sp_speed_kt, sp_rpm, sp_ehp, sp_shp;
+  Table1D ehp_over_v2;   // EHP/V² against knots (EHP ∝ V³ makes this near linear)
+  Table1D rpm_of_speed;  // knots -> rpm (steady self-propulsion)
+  Table1D speed_of_rpm;  // rpm -> knots (its inverse; u_c for η)
+  // Command-speed model (PROPOPT 4, §5.5): Feldman/2510 F_xp coefficients.
+  bool has_fxp = false;
+  std::array<double, 4> fxp_a{}, fxp_b{}, fxp_c{};
+  std::array<double, 3> fxp_div{}, delx{};
+  std::array<double, 4> etac{};  // ETAC6..ETAC9
+};
+
+struct EtaModelPropulsion {
+  double k_eta = 0.012;  // η = k_eta·n/u, n in rad/s
+  double cd0 = 0;        // X_prop' = Cd0 (|η|η − 1)
+  double ct = 0;         // Ct = ct·|η|η  (Healey: 0.008 L²/2)
+};
+
+struct QuadraticPropulsion {
+  double t_nn = 0;  // thrust per (rad/s)²
+  double q_nn = 0;  // roll moment on the vehicle per (rad/s)² (enters K with prop_torque_sign)
+};
+
+struct Propulsion {
+  PropulsionKind kind = PropulsionKind::None;
+  double x_prop = 0;  // propeller x (body)
+  RihsimPropulsion rihsim;
+  EtaModelPropulsion eta;
+  QuadraticPropulsion quad;
+};
+
+// Propeller-race geometry for the augmented model (spec §6.2); carried by vehicle files now.
+struct RaceGeometry {
+  bool present = false;
+  double rudder_area_top = 0, rudder_area_bottom = 0;    // AREATR, AREABR
+  double rudder_in_race_top = 0, rudder_in_race_bottom = 0;  // ARRCTR, ARRCBR
+  double stern_area = 0, stern_in_race = 0;              // AREAST, ARRCST
+  bool k_given = false;
+  double k_forward = 0, k_reversed = 0;  // race factor k, overriding the Savart table when given
+};
+
+struct Vehicle {
+  std::string name;
+  std::string file;
+  std::string description;
+  Units units = Units::FootSlugSecond;
+  Constants constants;
+  double length = 0;  // reference length l of the primes (SLEN)
+
+  double weight = 0, buoyancy = 0;  // W, B
+  std::array<double, 3> cg{}, cb{};
+  double ixx = 0, iyy = 0, izz = 0, ixy = 0, iyz = 0, ixz = 0;
+  double mass() const { return weight / constants.g; }
+
+  double x_stern = 0;   // control-surface quarter chord (XSTERN)
+  double x_forward = 0; // forward perpendicular x (XFORWARD)
+
+  std::vector<HullStation> hull;        // ascending x
+  std::vector<double> simpson_weights;  // composite (non-uniform) Simpson weights over `hull`
+
+  // Coefficients, indexed by term id: primes as given, dimensional (C = (rho/2) l^k C'), scale.
+  std::vector<double> prime;
+  std::vector<double> dimensional;
+  std::vector<double> scale;
+  std::vector<bool> given;
+
+  Propulsion propulsion;
+  RaceGeometry race;
+  Table1D cd_of_re;  // local C_D(Re) for the zero-speed crossflow (augmented model)
+  ModelOptions options;
+
+  double coefficient(std::string_view name) const { return dimensional[term_id_or_die(name)]; }
+  double prime_of(std::string_view name) const { return prime[term_id_or_die(name)]; }
+};
+
+// (rho/2) l^k, with k = 0 meaning a pure number (scale 1).
+double prime_scale(const Vehicle& v, int term);
+
+// Recomputes `dimensional` and `scale` from `prime`, rho and l.
+void convert_primes(Vehicle& v);
+
+// Composite Simpson weights for arbitrary (ascending) abscissae: Simpson's rule on each pair of
+// intervals (exact for quadratics on a non-uniform grid), the trapezoid on a last odd interval.
+std::vector<double> simpson_weights(const std::vector<double>& x);
+
+// Straight-line stability indices of spec §12 from the primes.
+struct StabilityIndices {
+  double gv, gh;
+  double m_prime;
+};
+StabilityIndices stability_indices(const Vehicle& v);
+
+}  // namespace subsim

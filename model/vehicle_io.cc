@@ -1,0 +1,306 @@
+#include "model/vehicle_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace subsim {
+namespace {
+
+void read_constants(MapReader& top, Vehicle& v) {
+  if (v.units == Units::SI) v.constants = Constants{1025.0, 9.81, 1.19e-6, 0.514444, 1.0};
+  auto c = top.map("constants");
+  if (!c) return;
+  v.constants.rho = c->positive("rho", v.constants.rho);
+  v.constants.g = c->positive("g", v.constants.g);
+  v.constants.nu = c->positive("nu", v.constants.nu);
+  c->finish();
+}
+
+void read_mass(MapReader& top, Vehicle& v) {
+  auto m = top.map("mass", true);
+  if (!m) return;
+  v.weight = m->positive("weight");
+  v.buoyancy = m->positive("buoyancy");
+  auto cg = m->vector("cg", 3), cb = m->vector("cb", 3);
+  std::copy(cg.begin(), cg.end(), v.cg.begin());
+  std::copy(cb.begin(), cb.end(), v.cb.begin());
+  if (auto in = m->map("inertia", true)) {
+    v.ixx = in->positive("ixx");
+    v.iyy = in->positive("iyy");
+    v.izz = in->positive("izz");
+    v.ixy = in->number("ixy", 0.0);
+    v.iyz = in->number("iyz", 0.0);
+    v.ixz = in->number("ixz", 0.0);
+    in->finish();
+  }
+  m->finish();
+}
+
+void read_hull(MapReader& top, Vehicle& v) {
+  auto g = top.map("geometry", true);
+  if (g) {
+    v.x_stern = g->number("x_stern");
+    v.x_forward = g->number("x_forward");
+    g->finish();
+  }
+  auto h = top.map("hull");
+  if (!h) return;
+  auto rows = h->rows("offsets", 3, 3);
+  // XOFF_in: distance aft of the forward perpendicular, strictly increasing (spec §4.1).
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (i > 0 && !(rows[i][0] > rows[i - 1][0])) {
+      h->error("offsets", "hull offsets out of order: row " + std::to_string(i) +
+                              " (distance aft of FP " + std::to_string(rows[i][0]) +
+                              ") is not aft of row " + std::to_string(i - 1));
+      rows.clear();
+      break;
+    }
+    if (rows[i][1] < 0 || rows[i][2] < 0) {
+      h->error("offsets", "row " + std::to_string(i) + ": half-breadth and half-height must be >= 0");
+      rows.clear();
+      break;
+    }
+  }
+  v.hull.clear();
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it)  // reverse: ascending body x
+    v.hull.push_back({v.x_forward - (*it)[0], 2.0 * (*it)[1], 2.0 * (*it)[2]});
+  std::vector<double> xs;
+  for (const auto& s : v.hull) xs.push_back(s.x);
+  v.simpson_weights = simpson_weights(xs);
+  if (h->has("cd_re_table")) {
+    auto t = h->rows("cd_re_table", 2, 2);
+    std::vector<double> re, cd;
+    for (auto& r : t) re.push_back(r[0]), cd.push_back(r[1]);
+    try {
+      if (!t.empty()) v.cd_of_re = Table1D(re, cd);
+    } catch (const std::exception& e) {
+      h->error("cd_re_table", std::string("non-monotonic table: ") + e.what());
+    }
+  }
+  h->finish();
+}
+
+Table1D make_table(MapReader& r, const std::string& key, std::vector<double> x,
+                   std::vector<double> y) {
+  try {
+    return Table1D(std::move(x), std::move(y));
+  } catch (const std::exception& e) {
+    r.error(key, std::string("non-monotonic table: ") + e.what());
+    return {};
+  }
+}
+
+void read_rihsim(MapReader& p, Vehicle& v) {
+  auto& r = v.propulsion.rihsim;
+  r.diameter = p.positive("diameter");
+  r.wake = p.number("wake_fraction", 0.0);
+  r.thrust_deduction = p.number("thrust_deduction", 0.0);
+  r.wake_beta = p.number("wake_beta", 0.0);
+  r.thrust_beta = p.number("thrust_beta", 0.0);
+  r.shaft_efficiency = p.positive("shaft_efficiency", 1.0);
+  r.shaft_inertia = p.positive("shaft_inertia");
+  // Open water: rows [J, KT, 10·KQ] (AMBIG-21: KQ tabulated times ten). J = -0.0 means bollard
+  // astern (JB = -1).
+  auto ow = p.rows("open_water", 3, 2);
+  struct Node { double jb, j, kt, kq; };
+  std::vector<Node> nodes;
+  for (auto& row : ow) {
+    const double j = row[0];
+    const double s = std::signbit(j) ? -1.0 : 1.0;
+    nodes.push_back({s / std::sqrt(1.0 + j * j), j, row[1], 0.1 * row[2]});
+  }
+  std::sort(nodes.begin(), nodes.end(), [](auto& a, auto& b) { return a.jb < b.jb; });
+  std::vector<double> jb, ktt, kqq, kt;
+  for (auto& n : nodes) {
+    jb.push_back(n.jb);
+    ktt.push_back(n.kt * n.jb * n.jb);
+    kqq.push_back(n.kq * n.jb * n.jb);
+    kt.push_back(n.kt);
+    r.table_j.push_back(n.j);
+    r.table_kt.push_back(n.kt);
+    r.table_kq.push_back(n.kq);
+  }
+  if (!nodes.empty()) {
+    r.ktt = make_table(p, "open_water", jb, ktt);
+    r.kqq = make_table(p, "open_water", jb, kqq);
+    r.kt_raw = make_table(p, "open_water", jb, kt);
+  }
+  // Self propulsion: rows [speed (kt), rpm, EHP, SHP] (power in the file's power unit).
+  auto sp = p.rows("self_propulsion", 4, 2);
+  std::vector<double> spd, rpm, e_v2;
+  for (auto& row : sp) {
+    r.sp_speed_kt.push_back(row[0]);
+    r.sp_rpm.push_back(row[1]);
+    r.sp_ehp.push_back(row[2]);
+    r.sp_shp.push_back(row[3]);
+    spd.push_back(row[0]);
+    rpm.push_back(row[1]);
+  }
+  if (!sp.empty()) {
+    if (sp.front()[0] != 0.0 || sp.front()[1] != 0.0)
+      p.error("self_propulsion", "the first row must be speed 0 kt at 0 rpm");
+    for (size_t i = 0; i < sp.size(); ++i) {
+      const double kt = sp[i][0];
+      e_v2.push_back(kt > 0 ? sp[i][2] / (kt * kt) : 0.0);
+    }
+    if (e_v2.size() > 1) e_v2[0] = e_v2[1];  // EHP/V² at V = 0: continue the first segment
+    r.ehp_over_v2 = make_table(p, "self_propulsion", spd, e_v2);
+    r.rpm_of_speed = make_table(p, "self_propulsion", spd, rpm);
+    r.speed_of_rpm = make_table(p, "self_propulsion", rpm, spd);
+  }
+  if (auto c = p.map("command_speed")) {  // PROPOPT 4 (spec §5.5)
+    r.has_fxp = true;
+    auto a = c->vector("a", 4), b = c->vector("b", 4), cc = c->vector("c", 4);
+    auto div = c->vector("eta_divisions", 3), dx = c->vector("delta_x", 3);
+    auto e = c->vector("eta_c", 4);
+    std::copy(a.begin(), a.end(), r.fxp_a.begin());
+    std::copy(b.begin(), b.end(), r.fxp_b.begin());
+    std::copy(cc.begin(), cc.end(), r.fxp_c.begin());
+    std::copy(div.begin(), div.end(), r.fxp_div.begin());
+    std::copy(dx.begin(), dx.end(), r.delx.begin());
+    std::copy(e.begin(), e.end(), r.etac.begin());
+    c->finish();
+  }
+}
+
+void read_propulsion(MapReader& top, Vehicle& v) {
+  auto p = top.map("propulsion");
+  if (!p) return;
+  const std::string kind = p->choice("model", {"none", "rihsim", "eta", "quadratic"});
+  v.propulsion.x_prop = p->number("x_prop", 0.0);
+  if (kind == "none") {
+    v.propulsion.kind = PropulsionKind::None;
+  } else if (kind == "rihsim") {
+    v.propulsion.kind = PropulsionKind::Rihsim;
+    if (auto r = p->map("rihsim", true)) {
+      read_rihsim(*r, v);
+      r->finish();
+    }
+  } else if (kind == "eta") {
+    v.propulsion.kind = PropulsionKind::EtaModel;
+    if (auto e = p->map("eta", true)) {
+      v.propulsion.eta.k_eta = e->positive("k_eta");
+      v.propulsion.eta.cd0 = e->number("cd0");
+      v.propulsion.eta.ct = e->positive("ct");
+      e->finish();
+    }
+  } else if (kind == "quadratic") {
+    v.propulsion.kind = PropulsionKind::Quadratic;
+    if (auto q = p->map("quadratic", true)) {
+      v.propulsion.quad.t_nn = q->number("t_nn");
+      v.propulsion.quad.q_nn = q->number("q_nn", 0.0);
+      q->finish();
+    }
+  }
+  p->finish();
+}
+
+void read_race(MapReader& top, Vehicle& v) {
+  auto r = top.map("race");
+  if (!r) return;
+  auto& g = v.race;
+  g.present = true;
+  g.rudder_area_top = r->positive("rudder_area_top");
+  g.rudder_area_bottom = r->positive("rudder_area_bottom");
+  g.rudder_in_race_top = r->number("rudder_in_race_top");
+  g.rudder_in_race_bottom = r->number("rudder_in_race_bottom");
+  g.stern_area = r->positive("stern_plane_area");
+  g.stern_in_race = r->number("stern_plane_in_race");
+  if (g.rudder_in_race_top < 0 || g.rudder_in_race_top > g.rudder_area_top)
+    r->error("rudder_in_race_top", "must lie between 0 and rudder_area_top");
+  if (g.rudder_in_race_bottom < 0 || g.rudder_in_race_bottom > g.rudder_area_bottom)
+    r->error("rudder_in_race_bottom", "must lie between 0 and rudder_area_bottom");
+  if (g.stern_in_race < 0 || g.stern_in_race > g.stern_area)
+    r->error("stern_plane_in_race", "must lie between 0 and stern_plane_area");
+  if (r->has("k_forward") || r->has("k_reversed")) {
+    g.k_given = true;
+    g.k_forward = r->number("k_forward");
+    g.k_reversed = r->number("k_reversed");
+  }
+  r->finish();
+}
+
+void read_coefficients(MapReader& top, Vehicle& v) {
+  const int n = term_count();
+  v.prime.assign(n, 0.0);
+  v.given.assign(n, false);
+  auto c = top.map("coefficients", true);
+  if (!c) return;
+  for (const std::string& key : c->keys_consuming_all()) {
+    auto id = term_id(key);
+    if (!id) {
+      c->error(key, "unknown coefficient (see docs/model.md for the names)");
+      continue;
+    }
+    YAML::Node val = c->node(key);
+    auto x = read_finite(val, c->where(key), c->errors());
+    v.given[*id] = true;  // present, even if malformed (reported above, not again as missing)
+    if (x) v.prime[*id] = *x;
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto& t = term_table()[i];
+    if (t.required && !v.given[i])
+      top.errors().add(c->where() + ": missing required coefficient `" + std::string(t.name) +
+                       "` (" + std::string(t.doc) + ")");
+  }
+}
+
+}  // namespace
+
+void read_model_options(MapReader& r, ModelOptions& o) {
+  if (r.has("crosopt")) {
+    const int c = r.integer("crosopt");
+    if (c < 1 || c > 3)
+      r.error("crosopt", "expected 1 (no crossflow), 2 (Revised) or 3 (blended)");
+    else
+      o.crosopt = static_cast<CrossflowOption>(c);
+  }
+  if (r.has("alpha_rule"))
+    o.alpha_rule = r.choice("alpha_rule", {"robust", "listing"}) == "listing" ? AlphaRule::Listing
+                                                                              : AlphaRule::Robust;
+  if (r.has("eta_rule"))
+    o.eta_rule = r.choice("eta_rule", {"signed", "listing"}) == "listing" ? EtaRule::Listing
+                                                                          : EtaRule::Signed;
+  if (r.has("prop_torque_sign")) {
+    const double s = r.number("prop_torque_sign");
+    if (s != 1.0 && s != -1.0) r.error("prop_torque_sign", "expected +1 or -1");
+    o.prop_torque_sign = s;
+  }
+  o.full_rigid_body = r.boolean("full_rigid_body", o.full_rigid_body);
+  o.arap_roll_term = r.boolean("arap_roll_term", o.arap_roll_term);
+  o.eta_c_factor = r.boolean("eta_c_factor", o.eta_c_factor);
+  if (r.has("jb_rule")) o.jb_signed = r.choice("jb_rule", {"slime", "signed"}) == "signed";
+}
+
+Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  ErrorList errors;
+  apply_overrides(root, overrides, "vehicle", errors);
+  errors.throw_if_any();
+
+  Vehicle v;
+  v.file = path;
+  MapReader top(root, path, "", errors);
+  v.name = top.string("name");
+  v.description = top.string("description", std::string());
+  v.units = top.choice("units", {"fss", "si"}) == "si" ? Units::SI : Units::FootSlugSecond;
+  read_constants(top, v);
+  v.length = top.positive("length");
+  read_mass(top, v);
+  read_hull(top, v);
+  read_propulsion(top, v);
+  read_race(top, v);
+  if (auto o = top.map("options")) {
+    read_model_options(*o, v.options);
+    o->finish();
+  }
+  read_coefficients(top, v);
+  top.finish();
+  errors.throw_if_any();
+
+  convert_primes(v);
+  return v;
+}
+
+}  // namespace subsim

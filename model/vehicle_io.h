@@ -1,0 +1,19 @@
+// Loading a vehicle file (docs/files.md): strict, every error collected with file, key path and
+// line, overrides applied before validation.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/input.h"
+#include "model/vehicle.h"
+
+namespace subsim {
+
+// Throws InputError listing every problem found.
+Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overrides = {});
+
+// Reads the model flags of an `options:` mapping into `opt` (shared by vehicle and maneuver).
+void read_model_options(MapReader& r, ModelOptions& opt);
+
+}  // namespace subsim

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs the Debian packages subsim builds and runs with; installs only what is missing.
+# Usage: scripts/install_deps.sh            (needs root or sudo; apt-get)
+set -euo pipefail
+
+packages=(
+  build-essential cmake ccache pkg-config
+  libeigen3-dev            # Eigen 3.4
+  libceres-dev             # Ceres 2.1 (Jets now; least squares for fitting)
+  libboost-program-options-dev libboost-dev
+  libyaml-cpp-dev          # vehicle and maneuver files
+  nlohmann-json3-dev       # JSON reports
+  libgtest-dev googletest  # tests
+  libbenchmark-dev         # benchmarks
+  gnuplot-nox              # plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install_deps: installing ${missing[*]}"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# One test executable per source file; each is registered with ctest test by test.
+function(subsim_test name)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE subsim::model subsim::datasets GTest::gtest_main
+                                        Ceres::ceres subsim::warnings)
+  target_compile_definitions(${name} PRIVATE
+    SUBSIM_BINARY="$<TARGET_FILE:subsim>"
+    SUBSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+subsim_test(terms_test model/terms_test.cc)
+subsim_test(geometry_test model/geometry_test.cc)
+subsim_test(physics_test model/physics_test.cc)
+subsim_test(convergence_test model/convergence_test.cc)
+subsim_test(derivatives_test model/derivatives_test.cc)
+subsim_test(datasets_test datasets/datasets_test.cc)
+subsim_test(cli_test apps/cli_test.cc)
+add_dependencies(cli_test subsim)
+
+if(SUBSIM_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_simulate bench/bench_simulate.cc)
+  target_link_libraries(bench_simulate PRIVATE subsim::model subsim::datasets benchmark::benchmark
+                                               Ceres::ceres subsim::warnings)
+  target_compile_definitions(bench_simulate PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
+endif()

@@ -1,0 +1,179 @@
+// End-to-end tests of the `subsim` command line: the good path, and one test per bad-input case
+// (each must exit with code 2, name the file and key path or the time and state, and leave no
+// output file behind, nor touch an existing one).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "test_util.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("subsim_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  Result run(const std::string& args) {
+    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
+    const std::string cmd = std::string(SUBSIM_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string();
+    const int st = std::system(cmd.c_str());
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+  }
+  std::string data(const std::string& n) { return subsim::test::data_path(n); }
+  fs::path out() { return dir_ / "out.csv"; }
+
+  // A bad input: exit 2, every expected fragment in stderr, no output file.
+  void expect_rejected(const std::string& args, std::initializer_list<std::string> fragments) {
+    const Result r = run(args + " --out " + out().string());
+    EXPECT_EQ(r.code, 2) << r.err;
+    for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
+    EXPECT_FALSE(fs::exists(out())) << "an output file was left behind";
+    for (const auto& e : fs::directory_iterator(dir_))
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(Cli, SimulateWritesTheDocumentedHeader) {
+  const Result r = run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 10 --out " + out().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(out());
+  const std::string head = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(head.rfind("t,x,y,z,phi,theta,psi,u,v,w,p,q,r,rpm,dr,dss,dsp,db,", 0), 0u) << head;
+  EXPECT_NE(head.find("alpha,beta"), std::string::npos);
+  EXPECT_NE(head.find("thrust,drag"), std::string::npos);
+  EXPECT_NE(head.find(",eta,"), std::string::npos);
+  // 10 s at the maneuver's 0.5 s output step: 21 rows plus the header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 22);
+}
+
+TEST_F(Cli, SetOverridesAVehicleCoefficientAndAManeuverValue) {
+  ASSERT_EQ(run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 20 --out " + out().string()).code, 0);
+  const std::string base = slurp(out());
+  fs::remove(out());
+  const Result r = run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 20 "
+                       "--set vehicle.coefficients.NDR=-0.026 --set maneuver.initial.z=50 --out " + out().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string changed = slurp(out());
+  EXPECT_NE(base, changed);
+  EXPECT_NE(changed.find("\n0.000000,0,0,50,"), std::string::npos);
+}
+
+TEST_F(Cli, HelpOnEveryCommand) {
+  for (const char* c : {"simulate", "describe", "vehicles", "maneuvers"}) {
+    const Result r = run(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("usage: subsim"), std::string::npos) << c;
+  }
+}
+
+TEST_F(Cli, VehiclesAndManeuversListTheShippedFiles) {
+  const Result v = run("vehicles");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("nps_auv2"), std::string::npos);
+  EXPECT_NE(v.out.find("uuv_representative"), std::string::npos);
+  const Result m = run("maneuvers");
+  EXPECT_NE(m.out.find("crashback"), std::string::npos);
+}
+
+TEST_F(Cli, DescribeJson) {
+  const Result r = run("describe --vehicle suboff --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"gv\": -1.16"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"m_prime\""), std::string::npos);
+}
+
+TEST_F(Cli, MalformedYaml) {
+  expect_rejected("simulate --vehicle " + data("bad_malformed.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_malformed.yaml:", "malformed YAML"});
+}
+
+TEST_F(Cli, UnknownKey) {
+  expect_rejected("simulate --vehicle " + data("bad_unknown_key.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_unknown_key.yaml", "mass.wieght", "unknown key"});
+}
+
+TEST_F(Cli, MissingRequiredCoefficient) {
+  expect_rejected("simulate --vehicle " + data("bad_missing_coefficient.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_missing_coefficient.yaml", "coefficients", "missing required coefficient `YVU`"});
+}
+
+TEST_F(Cli, WrongType) {
+  expect_rejected("simulate --vehicle " + data("bad_wrong_type.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_wrong_type.yaml:2: length", "expected a number, got `five`"});
+}
+
+TEST_F(Cli, NonFiniteNumber) {
+  expect_rejected("simulate --vehicle " + data("bad_nonfinite.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_nonfinite.yaml:3: coefficients.YRU", "finite"});
+}
+
+TEST_F(Cli, NonMonotonicTable) {
+  expect_rejected("simulate --vehicle " + data("bad_table.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_table.yaml", "propulsion.rihsim.self_propulsion", "non-monotonic"});
+}
+
+TEST_F(Cli, HullOffsetsOutOfOrder) {
+  expect_rejected("simulate --vehicle " + data("bad_offsets.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_offsets.yaml", "hull.offsets", "out of order"});
+}
+
+TEST_F(Cli, UnknownEvent) {
+  expect_rejected("simulate --vehicle " + data("minimal_vehicle.yaml") + " --maneuver " + data("bad_event.yaml"),
+                  {"bad_event.yaml:5: events[0].type", "expected one of zigzag", "snap_roll"});
+}
+
+TEST_F(Cli, RunThatDivergesNamesTheTimeAndState) {
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver heavy_sink",
+                  {"diverged at t = 11.", "u=", "theta_deg="});
+}
+
+TEST_F(Cli, UnknownSetPath) {
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --set vehicle.mass.volume=3",
+                  {"nps_auv2.yaml", "mass.volume", "unknown key"});
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --set vehicle.coefficients.YFOO=1",
+                  {"coefficients.YFOO", "unknown coefficient"});
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --set maneuver.nothing.x=1",
+                  {"unknown key path"});
+}
+
+TEST_F(Cli, AugmentedModelIsNotAvailableYet) {
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --model augmented",
+                  {"augmented", "not"});
+}
+
+TEST_F(Cli, AFailedRunLeavesAnExistingOutputFileUntouched) {
+  { std::ofstream(out()) << "previous results\n"; }
+  const Result r = run("simulate --vehicle " + data("bad_wrong_type.yaml") + " --maneuver " +
+                       data("ok_maneuver.yaml") + " --out " + out().string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(slurp(out()), "previous results\n");
+}
+
+}  // namespace

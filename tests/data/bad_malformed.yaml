@@ -1,0 +1,3 @@
+name: bad
+units: si
+length: [1, 2

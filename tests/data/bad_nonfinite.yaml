@@ -1,0 +1,3 @@
+extends: minimal_vehicle.yaml
+coefficients:
+  YRU: .nan

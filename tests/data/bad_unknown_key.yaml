@@ -1,0 +1,3 @@
+extends: minimal_vehicle.yaml
+mass:
+  wieght: 1.0

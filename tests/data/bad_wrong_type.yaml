@@ -1,0 +1,2 @@
+extends: minimal_vehicle.yaml
+length: five

@@ -1,0 +1,74 @@
+// Derivatives of a trajectory with respect to coefficients: ceres::Jet through the whole model
+// and RK4 agree with central finite differences (spec §2 of the simulator issue).
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/simulator.h"
+#include "test_util.h"
+
+namespace subsim {
+namespace {
+
+constexpr int kN = 6;
+using Jet = ceres::Jet<double, kN>;
+
+struct Case {
+  std::string vehicle, maneuver;
+  double duration;
+  std::array<const char*, kN> params;
+};
+
+void check(const Case& c) {
+  const Vehicle v = load_vehicle(test::vehicle_path(c.vehicle));
+  const Maneuver m = load_maneuver(test::maneuver_path(c.maneuver), v);
+  SimSettings s;
+  s.duration = c.duration;
+  s.output_dt = c.duration;
+  std::vector<Jet> coef = coefficients_as<Jet>(v);
+  for (int k = 0; k < kN; ++k) coef[term_id_or_die(c.params[k])].v[k] = 1.0;
+  const auto jt = simulate<Jet>(v, m, s, coef);
+  const auto& jrow = jt.rows.back();
+  for (int k = 0; k < kN; ++k) {
+    const int id = term_id_or_die(c.params[k]);
+    const double h = 1e-5 * std::max(std::abs(v.dimensional[id]), 1e-3);
+    std::vector<double> plus = v.dimensional, minus = v.dimensional;
+    plus[id] += h;
+    minus[id] -= h;
+    const auto tp = simulate<double>(v, m, s, plus), tm = simulate<double>(v, m, s, minus);
+    const std::array<int, 9> cols = {cX, cY, cZ, cU, cV, cW, cPsi, cTheta, cRpm};
+    std::array<double, 9> fd{};
+    double scale = 0;
+    for (size_t i = 0; i < cols.size(); ++i) {
+      fd[i] = (tp.rows.back()[cols[i]] - tm.rows.back()[cols[i]]) / (2 * h);
+      scale = std::max(scale, std::abs(fd[i]));
+    }
+    ASSERT_GT(scale, 0.0) << c.params[k] << " moves nothing: the case cannot test it";
+    for (size_t i = 0; i < cols.size(); ++i) {
+      const double ad = jrow[cols[i]].v[k];
+      // Central differences carry O(h²) truncation and O(eps/h) rounding error.
+      const double rounding = 50.0 * 2.2e-16 * (1.0 + std::abs(jrow[cols[i]].a)) / h;
+      EXPECT_NEAR(ad, fd[i], 2e-5 * std::abs(fd[i]) + 1e-7 * scale + rounding)
+          << c.vehicle << " d(" << column_names()[cols[i]] << ")/d" << c.params[k];
+    }
+    // The Jet's value part is the double trajectory.
+    EXPECT_NEAR(jrow[cX].a, simulate(v, m, s).rows.back()[cX], 1e-9);
+  }
+}
+
+TEST(JetDerivatives, NpsAuv2TurnAgreesWithFiniteDifferences) {
+  check({"nps_auv2", "turning_circle", 15.0, {"YVU", "NRU", "NDR", "XUDOT", "CDY", "ZWN"}});
+}
+
+TEST(JetDerivatives, RepresentativeUuvTurnAgreesWithFiniteDifferences) {
+  check({"uuv_representative", "turn15", 12.0, {"YRU", "NVU", "MQDOT", "XVR", "KPU", "CDN"}});
+}
+
+TEST(JetDerivatives, BuoyantRiseFromRestHasFiniteDerivatives) {
+  // Starts at exactly zero speed: every singular point of spec §9.6 is visited.
+  check({"uuv_representative", "buoyant_rise", 5.0, {"ZWDOT", "CDZ", "MWU", "ZWU", "MQDOT", "CDM"}});
+}
+
+}  // namespace
+}  // namespace subsim
