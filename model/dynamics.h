@@ -60,6 +60,19 @@ struct PropulsionOut {
   T rps{0.0};         // the shaft speed used
 };
 
+// The pairwise products of the body velocities, formed once per evaluation and shared by the
+// rigid-body terms and the hydrodynamic monomials.
+template <typename T>
+struct Products {
+  T uu, uv, uw, up, uq, ur, vv, vw, vp, vq, vr, ww, wp, wq, wr, pp, pq, pr, qq, qr, rr;
+  explicit Products(const std::array<T, 6>& n)
+      : uu(n[0] * n[0]), uv(n[0] * n[1]), uw(n[0] * n[2]), up(n[0] * n[3]), uq(n[0] * n[4]),
+        ur(n[0] * n[5]), vv(n[1] * n[1]), vw(n[1] * n[2]), vp(n[1] * n[3]), vq(n[1] * n[4]),
+        vr(n[1] * n[5]), ww(n[2] * n[2]), wp(n[2] * n[3]), wq(n[2] * n[4]), wr(n[2] * n[5]),
+        pp(n[3] * n[3]), pq(n[3] * n[4]), pr(n[3] * n[5]), qq(n[4] * n[4]), qr(n[4] * n[5]),
+        rr(n[5] * n[5]) {}
+};
+
 // Consistent-mode state: body velocities, earth position, unit quaternion (scalar first), shaft.
 enum StateIndex : int {
   kU = 0, kV, kW, kP, kQ, kR, kXe, kYe, kZe, kQ0, kQ1, kQ2, kQ3, kRps, kStateSize
@@ -103,11 +116,11 @@ class Dynamics {
   double steady_rps(double u) const;
 
  private:
-  void rigid_body(const std::array<T, 6>& nu, std::array<T, 6>& f) const;
+  void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
   void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
-  void polynomial(const std::array<T, 6>& nu, const ControlInputs<T>& c, const T& eta_factor,
-                  std::array<T, 6>& f) const;
-  void monomials(const std::array<T, 6>& nu, const ControlInputs<T>& c,
+  void polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
+                  const T& eta_factor, std::array<T, 6>& f) const;
+  void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
                  std::array<T, kMonoCount>& m) const;
   PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;
 
@@ -116,15 +129,19 @@ class Dynamics {
   std::vector<T> coef_;
   MotorCommand motor_;
   Eigen::Matrix<T, 6, 6> a_, ainv_;
+  Eigen::Matrix<double, 6, 6> ainvd_;
+  bool ainv_const_ = true;
+  std::array<bool, kMonoCount> need_{};  // monomials used by an active term
   double mass_;
   // Active polynomial terms (nonzero coefficient): equation, monomial, coefficient id.
   struct Active {
     int eq, mono, id;
   };
-  std::vector<Active> hull_terms_, eta_terms_;
+  std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_;
+  std::vector<double> cval_;  // value parts of coef_
   int k4s_id_, cdy_, cdz_, cdm_, cdn_;
   // Crossflow station weights, precomputed: w·h, w·b, w·x·b, w·x·h and x.
-  std::vector<double> cx_, cwh_, cwb_, cwxb_, cwxh_;
+  std::vector<double> cx_, cwh_, cwb_, cwxb_, cwxh_, cwxxb_, cwxxh_;
 };
 
 // Rotation body -> earth from a (not necessarily unit) quaternion, scalar first.
@@ -132,8 +149,8 @@ template <typename T>
 void rotation_from_quaternion(const T& q0, const T& q1, const T& q2, const T& q3,
                               Eigen::Matrix<T, 3, 3>& R) {
   using std::sqrt;
-  const T n = sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
-  const T a = q0 / n, b = q1 / n, c = q2 / n, d = q3 / n;
+  const T inv = 1.0 / sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
+  const T a = q0 * inv, b = q1 * inv, c = q2 * inv, d = q3 * inv;
   R(0, 0) = T(1.0) - T(2.0) * (c * c + d * d);
   R(0, 1) = T(2.0) * (b * c - a * d);
   R(0, 2) = T(2.0) * (b * d + a * c);

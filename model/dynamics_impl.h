@@ -7,12 +7,13 @@
 namespace subsim {
 
 namespace detail {
+// True if a coefficient carries a derivative (a Jet with a nonzero dual part).
 template <typename T>
-bool is_zero(const T& x) {
+bool has_derivative(const T& x) {
   if constexpr (std::is_same_v<T, double>) {
-    return x == 0.0;
+    return false;
   } else {
-    return x.a == 0.0 && x.v.isZero();
+    return !x.v.isZero();
   }
 }
 }  // namespace detail
@@ -53,13 +54,24 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
   a_(5, 4) = T(-v.iyz);
   a_(5, 5) = T(v.izz) - C("NRDOT");
   ainv_ = a_.inverse();  // once per run (AINV)
+  ainv_const_ = true;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      ainvd_(i, j) = value_of(ainv_(i, j));
+      ainv_const_ = ainv_const_ && !detail::has_derivative(ainv_(i, j));
+    }
 
+  // Terms whose coefficient is constant for this run (no derivative) are summed with a double
+  // coefficient (a scalar-times-Jet product); only the free coefficients multiply as Jets.
   for (int i = 0; i < term_count(); ++i) {
     const auto& t = tab[i];
-    if (t.mono == Mono::special || detail::is_zero(coef_[i])) continue;
+    const bool var = detail::has_derivative(coef_[i]);
+    cval_.push_back(value_of(coef_[i]));
+    if (t.mono == Mono::special || (!var && cval_.back() == 0.0)) continue;
     const Active a{static_cast<int>(t.eq), static_cast<int>(t.mono), i};
-    if (t.group == Group::Hull) hull_terms_.push_back(a);
-    if (t.group == Group::Eta) eta_terms_.push_back(a);
+    if (t.group == Group::Hull) (var ? hull_var_ : hull_const_).push_back(a);
+    if (t.group == Group::Eta) (var ? eta_var_ : eta_const_).push_back(a);
+    if (t.group == Group::Hull || t.group == Group::Eta) need_[static_cast<int>(t.mono)] = true;
   }
   k4s_id_ = term_id_or_die("K4S");
   cdy_ = term_id_or_die("CDY");
@@ -74,32 +86,34 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
     cwb_.push_back(w * s.b);
     cwxb_.push_back(w * s.x * s.b);
     cwxh_.push_back(w * s.x * s.h);
+    cwxxb_.push_back(w * s.x * s.x * s.b);
+    cwxxh_.push_back(w * s.x * s.x * s.h);
   }
 }
 
 // §2.3: rigid-body terms moved to the right-hand side. The full set keeps y_G and the products
 // of inertia; the listing subset (full_rigid_body = false) drops them and −(I_z−I_y)qr in K.
 template <typename T>
-void Dynamics<T>::rigid_body(const std::array<T, 6>& nu, std::array<T, 6>& f) const {
-  const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
+void Dynamics<T>::rigid_body(const Products<T>& P, std::array<T, 6>& f) const {
   const Vehicle& vh = *veh_;
   const double m = mass_, xg = vh.cg[0], zg = vh.cg[2];
   const double ix = vh.ixx, iy = vh.iyy, iz = vh.izz;
-  f[0] = -m * (w * q - v * r - xg * (q * q + r * r) + zg * p * r);
-  f[1] = -m * (u * r - w * p + xg * p * q + zg * q * r);
-  f[2] = -m * (v * p - u * q + xg * p * r - zg * (p * p + q * q));
-  f[3] = m * zg * (u * r - w * p);
-  f[4] = (iz - ix) * p * r + m * (-zg * (w * q - v * r) + xg * (v * p - u * q));
-  f[5] = (ix - iy) * p * q - m * xg * (u * r - w * p);
+  const T ur_wp = P.ur - P.wp, wq_vr = P.wq - P.vr, vp_uq = P.vp - P.uq;
+  f[0] = -m * (wq_vr - xg * (P.qq + P.rr) + zg * P.pr);
+  f[1] = -m * (ur_wp + xg * P.pq + zg * P.qr);
+  f[2] = -m * (vp_uq + xg * P.pr - zg * (P.pp + P.qq));
+  f[3] = (m * zg) * ur_wp;
+  f[4] = (iz - ix) * P.pr + m * (-zg * wq_vr + xg * vp_uq);
+  f[5] = (ix - iy) * P.pq - (m * xg) * ur_wp;
   if (!opt_.full_rigid_body) return;
   const double yg = vh.cg[1], ixy = vh.ixy, iyz = vh.iyz, izx = vh.ixz;
-  f[0] += -m * yg * p * q;
-  f[1] += m * yg * (r * r + p * p);
-  f[2] += -m * yg * r * q;
-  f[3] += -(iz - iy) * q * r - ((r * r - q * q) * iyz - p * q * izx + p * r * ixy) -
-          m * yg * (v * p - u * q);
-  f[4] += -((p * p - r * r) * izx - q * r * ixy + q * p * iyz);
-  f[5] += -((q * q - p * p) * ixy - r * p * iyz + r * q * izx) + m * yg * (w * q - v * r);
+  f[0] += (-m * yg) * P.pq;
+  f[1] += (m * yg) * (P.rr + P.pp);
+  f[2] += (-m * yg) * P.qr;
+  f[3] += -(iz - iy) * P.qr - ((P.rr - P.qq) * iyz - P.pq * izx + P.pr * ixy) -
+          (m * yg) * vp_uq;
+  f[4] += -((P.pp - P.rr) * izx - P.qr * ixy + P.pq * iyz);
+  f[5] += -((P.qq - P.pp) * ixy - P.pr * iyz + P.qr * izx) + (m * yg) * wq_vr;
 }
 
 // §2.4: hydrostatics, with the gravity direction gb = (−sθ, cθ sφ, cθ cφ) in body axes.
@@ -120,69 +134,73 @@ void Dynamics<T>::hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& 
 }
 
 template <typename T>
-void Dynamics<T>::monomials(const std::array<T, 6>& nu, const ControlInputs<T>& c,
-                            std::array<T, kMonoCount>& mo) const {
+void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P,
+                            const ControlInputs<T>& c, std::array<T, kMonoCount>& mo) const {
   const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
+  // Only the monomials that some active term uses are formed (the others stay unset).
   auto M = [&](Mono k) -> T& { return mo[static_cast<int>(k)]; };
-  const T uu = u * u, uw = u * w, uq = u * q;
+  const T &uu = P.uu, &uw = P.uw, &uq = P.uq;
   const T ds = 0.5 * (c.dss + c.dsp);  // mean stern-plane angle
-  const T R = hypot_s(v, w);
-  M(Mono::qq) = q * q;
-  M(Mono::rr) = r * r;
-  M(Mono::rp) = r * p;
-  M(Mono::vr) = v * r;
-  M(Mono::wq) = w * q;
-  M(Mono::vv) = v * v;
-  M(Mono::ww) = w * w;
-  M(Mono::pp) = p * p;
-  M(Mono::vp) = v * p;
-  M(Mono::vq) = v * q;
-  M(Mono::wr) = w * r;
-  M(Mono::vw) = v * w;
-  M(Mono::qr) = q * r;
-  M(Mono::pq) = p * q;
-  M(Mono::uw) = uw;
-  M(Mono::uq) = uq;
-  M(Mono::uv) = u * v;
-  M(Mono::ur) = u * r;
-  M(Mono::up) = u * p;
-  M(Mono::wp) = w * p;
-  M(Mono::uu) = uu;
-  M(Mono::u_absu) = x_abs_x(u);
-  M(Mono::u_absv) = u * abs_s(v);
-  M(Mono::u_absw) = u * abs_s(w);
-  M(Mono::v_absv) = x_abs_x(v);
-  M(Mono::w_absw) = x_abs_x(w);
-  M(Mono::p_absp) = x_abs_x(p);
-  M(Mono::q_absq) = x_abs_x(q);
-  M(Mono::r_absr) = x_abs_x(r);
-  M(Mono::v_R) = v * R;
-  M(Mono::w_R) = w * R;
-  M(Mono::absw_R) = abs_s(w) * R;
-  M(Mono::uu_dr) = uu * c.dr;
-  M(Mono::uu_dss) = uu * c.dss;
-  M(Mono::uu_dsp) = uu * c.dsp;
-  M(Mono::uu_db) = uu * c.db;
-  M(Mono::uu_dr2) = uu * c.dr * c.dr;
-  M(Mono::uu_dss2) = uu * c.dss * c.dss;
-  M(Mono::uu_dsp2) = uu * c.dsp * c.dsp;
-  M(Mono::uu_db2) = uu * c.db * c.db;
-  M(Mono::uu_ds2) = uu * ds * ds;
-  M(Mono::uw_dss) = uw * c.dss;
-  M(Mono::uw_dsp) = uw * c.dsp;
-  M(Mono::uw_db) = uw * c.db;
-  M(Mono::uw_ds) = uw * ds;
-  M(Mono::uq_dss) = uq * c.dss;
-  M(Mono::uq_dsp) = uq * c.dsp;
-  M(Mono::uq_db) = uq * c.db;
-  M(Mono::uq_ds) = uq * ds;
-  M(Mono::uv_dr) = u * v * c.dr;
-  M(Mono::ur_dr) = u * r * c.dr;
+  const bool need_r = need_[static_cast<int>(Mono::v_R)] || need_[static_cast<int>(Mono::w_R)] ||
+                      need_[static_cast<int>(Mono::absw_R)];
+  const T R = need_r ? hypot_s(v, w) : T(0.0);
+  if (need_[static_cast<int>(Mono::qq)]) M(Mono::qq) = P.qq;
+  if (need_[static_cast<int>(Mono::rr)]) M(Mono::rr) = P.rr;
+  if (need_[static_cast<int>(Mono::rp)]) M(Mono::rp) = P.pr;
+  if (need_[static_cast<int>(Mono::vr)]) M(Mono::vr) = P.vr;
+  if (need_[static_cast<int>(Mono::wq)]) M(Mono::wq) = P.wq;
+  if (need_[static_cast<int>(Mono::vv)]) M(Mono::vv) = P.vv;
+  if (need_[static_cast<int>(Mono::ww)]) M(Mono::ww) = P.ww;
+  if (need_[static_cast<int>(Mono::pp)]) M(Mono::pp) = P.pp;
+  if (need_[static_cast<int>(Mono::vp)]) M(Mono::vp) = P.vp;
+  if (need_[static_cast<int>(Mono::vq)]) M(Mono::vq) = P.vq;
+  if (need_[static_cast<int>(Mono::wr)]) M(Mono::wr) = P.wr;
+  if (need_[static_cast<int>(Mono::vw)]) M(Mono::vw) = P.vw;
+  if (need_[static_cast<int>(Mono::qr)]) M(Mono::qr) = P.qr;
+  if (need_[static_cast<int>(Mono::pq)]) M(Mono::pq) = P.pq;
+  if (need_[static_cast<int>(Mono::uw)]) M(Mono::uw) = uw;
+  if (need_[static_cast<int>(Mono::uq)]) M(Mono::uq) = uq;
+  if (need_[static_cast<int>(Mono::uv)]) M(Mono::uv) = P.uv;
+  if (need_[static_cast<int>(Mono::ur)]) M(Mono::ur) = P.ur;
+  if (need_[static_cast<int>(Mono::up)]) M(Mono::up) = P.up;
+  if (need_[static_cast<int>(Mono::wp)]) M(Mono::wp) = P.wp;
+  if (need_[static_cast<int>(Mono::uu)]) M(Mono::uu) = uu;
+  if (need_[static_cast<int>(Mono::u_absu)]) M(Mono::u_absu) = x_abs_x(u);
+  if (need_[static_cast<int>(Mono::u_absv)]) M(Mono::u_absv) = u * abs_s(v);
+  if (need_[static_cast<int>(Mono::u_absw)]) M(Mono::u_absw) = u * abs_s(w);
+  if (need_[static_cast<int>(Mono::v_absv)]) M(Mono::v_absv) = x_abs_x(v);
+  if (need_[static_cast<int>(Mono::w_absw)]) M(Mono::w_absw) = x_abs_x(w);
+  if (need_[static_cast<int>(Mono::p_absp)]) M(Mono::p_absp) = x_abs_x(p);
+  if (need_[static_cast<int>(Mono::q_absq)]) M(Mono::q_absq) = x_abs_x(q);
+  if (need_[static_cast<int>(Mono::r_absr)]) M(Mono::r_absr) = x_abs_x(r);
+  if (need_[static_cast<int>(Mono::v_R)]) M(Mono::v_R) = v * R;
+  if (need_[static_cast<int>(Mono::w_R)]) M(Mono::w_R) = w * R;
+  if (need_[static_cast<int>(Mono::absw_R)]) M(Mono::absw_R) = abs_s(w) * R;
+  if (need_[static_cast<int>(Mono::uu_dr)]) M(Mono::uu_dr) = uu * c.dr;
+  if (need_[static_cast<int>(Mono::uu_dss)]) M(Mono::uu_dss) = uu * c.dss;
+  if (need_[static_cast<int>(Mono::uu_dsp)]) M(Mono::uu_dsp) = uu * c.dsp;
+  if (need_[static_cast<int>(Mono::uu_db)]) M(Mono::uu_db) = uu * c.db;
+  if (need_[static_cast<int>(Mono::uu_dr2)]) M(Mono::uu_dr2) = uu * c.dr * c.dr;
+  if (need_[static_cast<int>(Mono::uu_dss2)]) M(Mono::uu_dss2) = uu * c.dss * c.dss;
+  if (need_[static_cast<int>(Mono::uu_dsp2)]) M(Mono::uu_dsp2) = uu * c.dsp * c.dsp;
+  if (need_[static_cast<int>(Mono::uu_db2)]) M(Mono::uu_db2) = uu * c.db * c.db;
+  if (need_[static_cast<int>(Mono::uu_ds2)]) M(Mono::uu_ds2) = uu * ds * ds;
+  if (need_[static_cast<int>(Mono::uw_dss)]) M(Mono::uw_dss) = uw * c.dss;
+  if (need_[static_cast<int>(Mono::uw_dsp)]) M(Mono::uw_dsp) = uw * c.dsp;
+  if (need_[static_cast<int>(Mono::uw_db)]) M(Mono::uw_db) = uw * c.db;
+  if (need_[static_cast<int>(Mono::uw_ds)]) M(Mono::uw_ds) = uw * ds;
+  if (need_[static_cast<int>(Mono::uq_dss)]) M(Mono::uq_dss) = uq * c.dss;
+  if (need_[static_cast<int>(Mono::uq_dsp)]) M(Mono::uq_dsp) = uq * c.dsp;
+  if (need_[static_cast<int>(Mono::uq_db)]) M(Mono::uq_db) = uq * c.db;
+  if (need_[static_cast<int>(Mono::uq_ds)]) M(Mono::uq_ds) = uq * ds;
+  if (need_[static_cast<int>(Mono::uv_dr)]) M(Mono::uv_dr) = P.uv * c.dr;
+  if (need_[static_cast<int>(Mono::ur_dr)]) M(Mono::ur_dr) = P.ur * c.dr;
   // Crossflow at the control surfaces (§3.1): v_s = v + x_s r, w_s = w − x_s q.
   const double xs = veh_->x_stern;
   const T vs = v + xs * r, ws = w - xs * q;
   M(Mono::vs_absvs) = x_abs_x(vs);
   M(Mono::ws_absws) = x_abs_x(ws);
+  if (!need_[static_cast<int>(Mono::k4s)] && !need_[static_cast<int>(Mono::k8s)]) return;
   // Stern-flow roll terms (§3.3 K): zero unless |v_s| or |w_s| > 0.001 (listing guard).
   M(Mono::k4s) = T(0.0);
   M(Mono::k8s) = T(0.0);
@@ -201,15 +219,18 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const ControlInputs<T>& 
 
 // §3.3: DRHS, the Revised Standard / 2510 polynomial; η terms carry eta_factor.
 template <typename T>
-void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const ControlInputs<T>& c,
-                             const T& eta_factor, std::array<T, 6>& f) const {
+void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P,
+                             const ControlInputs<T>& c, const T& eta_factor,
+                             std::array<T, 6>& f) const {
   std::array<T, kMonoCount> mo;
-  monomials(nu, c, mo);
-  for (const auto& a : hull_terms_) f[a.eq] += coef_[a.id] * mo[a.mono];
-  if (!eta_terms_.empty()) {
+  monomials(nu, P, c, mo);
+  for (const auto& a : hull_const_) f[a.eq] += cval_[a.id] * mo[a.mono];
+  for (const auto& a : hull_var_) f[a.eq] += coef_[a.id] * mo[a.mono];
+  if (!eta_const_.empty() || !eta_var_.empty()) {
     std::array<T, 6> e{};
     for (auto& x : e) x = T(0.0);
-    for (const auto& a : eta_terms_) e[a.eq] += coef_[a.id] * mo[a.mono];
+    for (const auto& a : eta_const_) e[a.eq] += cval_[a.id] * mo[a.mono];
+    for (const auto& a : eta_var_) e[a.eq] += coef_[a.id] * mo[a.mono];
     for (int i = 0; i < 6; ++i) f[i] += e[i] * eta_factor;
   }
   if (opt_.arap_roll_term) {  // AMBIG-28: the listing's duplicate K4S·(v_s²+w_s²) sin 4φ_s
@@ -229,15 +250,52 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu) const {
   if (opt_.crosopt == CrossflowOption::None || cx_.empty()) return out;
   const T &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
   T sy(0.0), sz(0.0), sm(0.0), sn(0.0);
-  for (size_t i = 0; i < cx_.size(); ++i) {
-    const T vx = v + cx_[i] * r;  // v(x) = v + x r   (AMBIG-36)
-    const T wx = w - cx_[i] * q;  // w(x) = w − x q
-    const T uc = hypot_s(vx, wx);
-    const T vu = vx * uc, wu = wx * uc;
-    sy += cwh_[i] * vu;
-    sn += cwxh_[i] * vu;
-    sz += cwb_[i] * wu;
-    sm += cwxb_[i] * wu;
+  if constexpr (std::is_same_v<T, double>) {
+    for (size_t i = 0; i < cx_.size(); ++i) {
+      const double vx = v + cx_[i] * r;  // v(x) = v + x r   (AMBIG-36)
+      const double wx = w - cx_[i] * q;  // w(x) = w − x q
+      const double uc = std::sqrt(vx * vx + wx * wx);
+      const double vu = vx * uc, wu = wx * uc;
+      sy += cwh_[i] * vu;
+      sn += cwxh_[i] * vu;
+      sz += cwb_[i] * wu;
+      sm += cwxb_[i] * wu;
+    }
+  } else {
+    // The same sums in double, with their partial derivatives with respect to (v, w, q, r)
+    // accumulated alongside (forward mode by hand): the station loop then costs no Jet
+    // arithmetic. d(vx·Uc)/dvx = Uc + vx²/Uc, d(vx·Uc)/dwx = vx·wx/Uc; at Uc = 0 both are 0
+    // (the limit of the C1 function vx·Uc at the origin).
+    const double v0 = v.a, w0 = w.a, q0 = q.a, r0 = r.a;
+    // s: sums; d: their partials in the order (v, w, q, r). For sy = Σ c_h vx·Uc with
+    // vx = v + x r: d/dr = Σ c_h x fv = Σ c_xh fv, which is why c·x·x weights appear for sn, sm.
+    double s[4] = {0, 0, 0, 0};  // sy, sz, sm, sn
+    double d[4][4] = {};
+    for (size_t i = 0; i < cx_.size(); ++i) {
+      const double x = cx_[i];
+      const double vx = v0 + x * r0, wx = w0 - x * q0;
+      const double uc = std::sqrt(vx * vx + wx * wx);
+      double fv = 0, fw = 0, gw = 0;  // d(vx·Uc)/dvx, d(vx·Uc)/dwx = d(wx·Uc)/dvx, d(wx·Uc)/dwx
+      if (uc > 0.0) {
+        const double inv = 1.0 / uc;
+        fv = uc + vx * vx * inv;
+        fw = vx * wx * inv;
+        gw = uc + wx * wx * inv;
+      }
+      const double vu = vx * uc, wu = wx * uc;
+      const double h = cwh_[i], xh = cwxh_[i], xxh = cwxxh_[i];
+      const double b = cwb_[i], xb = cwxb_[i], xxb = cwxxb_[i];
+      s[0] += h * vu, d[0][0] += h * fv, d[0][1] += h * fw, d[0][2] -= xh * fw, d[0][3] += xh * fv;
+      s[3] += xh * vu, d[3][0] += xh * fv, d[3][1] += xh * fw, d[3][2] -= xxh * fw, d[3][3] += xxh * fv;
+      s[1] += b * wu, d[1][0] += b * fw, d[1][1] += b * gw, d[1][2] -= xb * gw, d[1][3] += xb * fw;
+      s[2] += xb * wu, d[2][0] += xb * fw, d[2][1] += xb * gw, d[2][2] -= xxb * gw, d[2][3] += xxb * fw;
+    }
+    T* outs[4] = {&sy, &sz, &sm, &sn};
+    for (int k = 0; k < 4; ++k) {
+      T& o = *outs[k];
+      o.a = s[k];
+      o.v = d[k][0] * v.v + d[k][1] * w.v + d[k][2] * q.v + d[k][3] * r.v;
+    }
   }
   const double half_rho = 0.5 * veh_->constants.rho;
   out[1] = -half_rho * coef_[cdy_] * sy;
@@ -263,8 +321,11 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
   const T& n = o.rps;
   // Inflow at the propeller (β_p, wake and thrust deduction with their β dependence).
   const T vp = v + xp * r, wp = w - xp * q;
+  // sin β_p with β_p = atan2(√(v_p²+w_p²), u), 0 unless u > 0.01; only needed when the wake or
+  // the thrust deduction depend on it.
   T sin_bp(0.0);
-  if (value_of(u) > 0.01) sin_bp = sin(atan2_s(hypot_s(vp, wp), u));  // β_p = 0 unless u > 0.01
+  if (value_of(u) > 0.01 && (pr.wake_beta != 0.0 || pr.thrust_beta != 0.0))
+    sin_bp = sin(atan2_s(hypot_s(vp, wp), u));
   const T wake = (1.0 - pr.wake) + pr.wake_beta * sin_bp;
   const T thst = (1.0 - pr.thrust_deduction) + pr.thrust_beta * sin_bp;
   const T va = wake * u;
@@ -382,16 +443,25 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
                            const ControlInputs<T>& c, const BuoyancyState& b,
                            const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
                            std::array<T, 6>& rhs) const {
-  rigid_body(nu, rhs);
+  const Products<T> P(nu);
+  rigid_body(P, rhs);
   hydrostatics(gb, b, rhs);
   rhs[0] += prop.fxp;
   rhs[3] += opt_.prop_torque_sign * prop.qprop;  // AMBIG-29
   for (int i = 0; i < 6; ++i) rhs[i] += cross[i];
-  polynomial(nu, c, prop.eta_factor, rhs);
+  polynomial(nu, P, c, prop.eta_factor, rhs);
 }
 
 template <typename T>
 void Dynamics<T>::accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const {
+  if (ainv_const_) {  // no added mass is free: a double inverse (scalar-times-Jet products)
+    for (int i = 0; i < 6; ++i) {
+      T s = ainvd_(i, 0) * rhs[0];
+      for (int j = 1; j < 6; ++j) s += ainvd_(i, j) * rhs[j];
+      acc[i] = s;
+    }
+    return;
+  }
   for (int i = 0; i < 6; ++i) {
     T s = ainv_(i, 0) * rhs[0];
     for (int j = 1; j < 6; ++j) s += ainv_(i, j) * rhs[j];
