@@ -24,6 +24,7 @@
 #include "model/math.h"
 #include "model/terms.h"
 #include "model/vehicle.h"
+#include "model/vortex.h"
 
 namespace subsim {
 
@@ -46,6 +47,7 @@ struct Diagnostics {
   T thrust{0.0}, drag{0.0}, fxp{0.0}, qprop{0.0}, eta{0.0}, eta_factor{0.0}, rpm{0.0};
   T lofrac{1.0}, upfrac{0.0};
   std::array<T, 6> cross{};
+  std::array<T, 6> vort{};
   std::array<T, 6> rhs{};
   double w_minus_b = 0;
 };
@@ -59,6 +61,7 @@ struct PropulsionOut {
   T rps_dot{0.0};     // shaft acceleration (torque and power motors)
   T rps{0.0};         // the shaft speed used
 };
+
 
 // The pairwise products of the body velocities, formed once per evaluation and shared by the
 // rigid-body terms and the hydrodynamic monomials.
@@ -74,8 +77,9 @@ struct Products {
 };
 
 // Consistent-mode state: body velocities, earth position, unit quaternion (scalar first), shaft.
+// kDist is the distance travelled along body x, ∫u dt (the sail vortex's delay coordinate).
 enum StateIndex : int {
-  kU = 0, kV, kW, kP, kQ, kR, kXe, kYe, kZe, kQ0, kQ1, kQ2, kQ3, kRps, kStateSize
+  kU = 0, kV, kW, kP, kQ, kR, kXe, kYe, kZe, kQ0, kQ1, kQ2, kQ3, kRps, kDist, kStateSize
 };
 
 template <typename T>
@@ -92,15 +96,20 @@ class Dynamics {
   const std::vector<T>& coefficients() const { return coef_; }
 
   // Consistent mode: the whole ODE.
+  // `vortex` is the shed-vorticity history (nullptr when the sail vortex is off).
   void derivative(const T& t, const State<T>& x, const ControlInputs<T>& c,
-                  const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag) const;
+                  const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag,
+                  const VortexHistory<T>* vortex = nullptr) const;
+  bool vortex_on() const { return vortex_on_; }
+  // Sideslip |β| (spec §1.1) as a double (blending, vortex peel-off).
+  double beta_abs(const std::array<T, 6>& nu) const;
 
   // --- building blocks (shared by both modes) ---
   // Forces and moments on the body, given velocities nu = (u,v,w,p,q,r), the gravity direction in
   // body axes gb = R^T e_z, the controls and the propulsion and crossflow already evaluated.
   void body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb, const ControlInputs<T>& c,
                 const BuoyancyState& b, const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
-                std::array<T, 6>& rhs) const;
+                std::array<T, 6>& rhs, const VortexOut<T>* vort = nullptr) const;
   PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state,
                               const T& command) const;
   std::array<T, 6> crossflow(const std::array<T, 6>& nu) const;
@@ -132,6 +141,8 @@ class Dynamics {
   Eigen::Matrix<double, 6, 6> ainvd_;
   bool ainv_const_ = true;
   std::array<bool, kMonoCount> need_{};  // monomials used by an active term
+  bool vortex_on_ = false;
+  int ki_id_ = -1;
   double mass_;
   // Active polynomial terms (nonzero coefficient): equation, monomial, coefficient id.
   struct Active {

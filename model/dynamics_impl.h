@@ -2,6 +2,7 @@
 // instantiated once in dynamics.cc.
 #pragma once
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace subsim {
@@ -74,6 +75,8 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
     if (t.group == Group::Hull || t.group == Group::Eta) need_[static_cast<int>(t.mono)] = true;
   }
   k4s_id_ = term_id_or_die("K4S");
+  ki_id_ = term_id_or_die("KI");
+  vortex_on_ = opt_.vortex_mode != VortexMode::Off && v.sail.present;
   cdy_ = term_id_or_die("CDY");
   cdz_ = term_id_or_die("CDZ");
   cdm_ = term_id_or_die("CDM");
@@ -442,7 +445,7 @@ template <typename T>
 void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb,
                            const ControlInputs<T>& c, const BuoyancyState& b,
                            const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
-                           std::array<T, 6>& rhs) const {
+                           std::array<T, 6>& rhs, const VortexOut<T>* vort) const {
   const Products<T> P(nu);
   rigid_body(P, rhs);
   hydrostatics(gb, b, rhs);
@@ -450,6 +453,18 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
   rhs[3] += opt_.prop_torque_sign * prop.qprop;  // AMBIG-29
   for (int i = 0; i < 6; ++i) rhs[i] += cross[i];
   polynomial(nu, P, c, prop.eta_factor, rhs);
+  if (vort) {  // VORT in BRHS, K_i (u) v_FW(t − τ_T) in DRHS4 (AMBIG-27)
+    for (int i = 0; i < 6; ++i) rhs[i] += vort->force[i];
+    rhs[3] += coef_[ki_id_] * (opt_.ki_times_u ? T(nu[0] * vort->vattail) : vort->vattail);
+  }
+}
+
+template <typename T>
+double Dynamics<T>::beta_abs(const std::array<T, 6>& nu) const {
+  const double u = value_of(nu[0]), v = value_of(nu[1]), w = value_of(nu[2]);
+  const double U = std::sqrt(u * u + v * v + w * w);
+  if (std::abs(v) > 1e-21 && U > 0.01) return std::abs(std::asin(std::clamp(-v / U, -1.0, 1.0)));
+  return 0.0;
 }
 
 template <typename T>
@@ -489,7 +504,8 @@ void Dynamics<T>::diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>&
 
 template <typename T>
 void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<T>& c,
-                             const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag) const {
+                             const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag,
+                             const VortexHistory<T>* vortex) const {
   (void)t;
   const std::array<T, 6> nu = {x[kU], x[kV], x[kW], x[kP], x[kQ], x[kR]};
   Eigen::Matrix<T, 3, 3> R;
@@ -498,7 +514,11 @@ void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<
   const PropulsionOut<T> prop = propulsion(nu, x[kRps], c.command);
   const std::array<T, 6> cross = crossflow(nu);
   std::array<T, 6> rhs;
-  body_rhs(nu, gb, c, b, prop, cross, rhs);
+  VortexOut<T> vort;
+  const bool use_vortex = vortex_on_ && vortex != nullptr;
+  if (use_vortex)
+    vort = vortex_consistent(veh_->sail, opt_.vortex_mode, nu, value_of(x[kDist]), beta_abs(nu), *vortex);
+  body_rhs(nu, gb, c, b, prop, cross, rhs, use_vortex ? &vort : nullptr);
   std::array<T, 6> acc;
   accelerations(rhs, acc);
   for (int i = 0; i < 6; ++i) dx[i] = acc[i];
@@ -511,7 +531,9 @@ void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<
   dx[kQ2] = 0.5 * (q0 * q - q1 * r + q3 * p);
   dx[kQ3] = 0.5 * (q0 * r + q1 * q - q2 * p);
   dx[kRps] = prop.rps_dot;
+  dx[kDist] = nu[0];
   if (diag) {
+    diag->vort = vort.force;
     diagnostics_common(nu, *diag);
     diag->thrust = prop.thrust;
     diag->drag = prop.drag;

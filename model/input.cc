@@ -127,13 +127,8 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
         ok = false;
         break;
       }
+      if (!cur[k]) cur[k] = YAML::Node(YAML::NodeType::Map);  // the schema reader judges it
       YAML::Node next = cur[k];
-      if (!next) {
-        errors.add("--set " + o.text + ": unknown key path (no `" + k + "` in the " + document +
-                   " document)");
-        ok = false;
-        break;
-      }
       cur.reset(next);
     }
     if (!ok) continue;

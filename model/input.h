@@ -53,9 +53,9 @@ struct Override {
 };
 // Parses "DOC.key.path=VALUE". Throws InputError if malformed or DOC is unknown.
 Override parse_override(const std::string& text);
-// Applies the overrides of `document` to `root`. A key that does not exist is created (the
-// validator then rejects it if the schema does not know it); a path through a scalar, or a
-// sequence index out of range, is an error.
+// Applies the overrides of `document` to `root`. Keys that do not exist are created (the
+// validator then rejects them, with "unknown key", if the schema does not know them); a path
+// through a scalar, or a sequence index out of range, is an error.
 void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
                      const std::string& document, ErrorList& errors);
 

@@ -112,7 +112,15 @@ class Runner {
   // ---------------- consistent mode: one ODE, RK4 over it ----------------
   void f(double t, const State<T>& x, const StepInputs& in, State<T>& dx,
          Diagnostics<T>* d = nullptr) const {
-    dyn_.derivative(T(t), x, controls(in, T(t)), in.buoyancy, dx, d);
+    dyn_.derivative(T(t), x, controls(in, T(t)), in.buoyancy, dx, d,
+                    dyn_.vortex_on() ? &vortex_ : nullptr);
+  }
+
+  void push_vortex(const State<T>& x) {
+    if (!dyn_.vortex_on()) return;
+    const auto& sv = v_.sail;
+    vortex_.push(value_of(x[kDist]), x[kV] + sv.x_fw * x[kR] - sv.z_fw * x[kP],
+                 x[kV] + sv.x25 * x[kR] - sv.z_fw * x[kP]);
   }
 
   // Classical RK4 (4 stages, weights 1/6 1/3 1/3 1/6) with the controls of the step's pieces
@@ -167,7 +175,7 @@ class Runner {
     State<T> dx;
     Diagnostics<T> d;
     const ControlInputs<T> c = controls(in, T(t));
-    dyn_.derivative(T(t), x, c, in.buoyancy, dx, &d);
+    dyn_.derivative(T(t), x, c, in.buoyancy, dx, &d, dyn_.vortex_on() ? &vortex_ : nullptr);
     Eigen::Matrix<T, 3, 3> R;
     rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
     std::array<T, 3> e = euler_from_rotation(R);
@@ -239,8 +247,11 @@ class Runner {
     const auto q = quaternion_from_euler(s0.phi, s0.theta, s0.psi);
     for (int i = 0; i < 4; ++i) x[kQ0 + i] = T(q[i]);
     x[kRps] = T(rpm0_ / 60.0);
+    x[kDist] = T(0.0);
     double t = 0.0;
     zz_active_ = m_.zigzag && m_.zigzag->start <= 0.0;
+    vortex_.reset();
+    push_vortex(x);
     record_consistent(t, x, step_inputs(v_, m_, t), tr);
     while (t < duration_ - 1e-9 * dt_) {
       const double t1 = next_stop(t);
@@ -283,6 +294,7 @@ class Runner {
       t = t + h;
       if (std::abs(t - t1) < 1e-12 * std::max(1.0, t1)) t = t1;
       x = y;
+      push_vortex(x);
       {
         Eigen::Matrix<double, 3, 3> R;
         rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
@@ -329,6 +341,9 @@ class Runner {
     }
     PropulsionOut<T> held_prop;
     std::array<T, 6> held_cross;
+    VortexOut<T> held_vort;
+    const bool vortex = dyn_.vortex_on();
+    if (vortex) line_.init(v_.sail, s0.u, dt_);
     auto stage = [&](const std::array<T, 12>& st, const ControlInputs<T>& c,
                      const BuoyancyState& b, std::array<T, 12>& ds, std::array<T, 6>* rhs_out) {
       using std::cos;
@@ -342,7 +357,7 @@ class Runner {
                                      "--mode consistent (quaternions)");
       const std::array<T, 3> gb = {-sin(th), cos(th) * sin(phi), cos(th) * cos(phi)};
       std::array<T, 6> rhs, acc;
-      dyn_.body_rhs(nu, gb, c, b, held_prop, held_cross, rhs);
+      dyn_.body_rhs(nu, gb, c, b, held_prop, held_cross, rhs, vortex ? &held_vort : nullptr);
       dyn_.accelerations(rhs, acc);
       Eigen::Matrix<T, 3, 3> R;
       rotation_from_euler(st[9], st[10], st[11], R);
@@ -391,6 +406,9 @@ class Runner {
       if (!shaft) rps = held_prop.rps;
       qprop_old = held_prop.qprop;
       held_cross = dyn_.crossflow(nu_of(s));
+      if (vortex)
+        held_vort = line_.step(nu_of(s), opt_.vortex_mode, dyn_.beta_abs(nu_of(s)),
+                               opt_.vortex_listing_quirks);
       // RK4 as in MOTION.
       std::array<T, 12> k1, k2, k3, k4, y;
       stage(s, c, in.buoyancy, k1, nullptr);
@@ -436,6 +454,8 @@ class Runner {
   double speed_limit_ = 0;
   bool have_psi_ = false;
   double last_psi_ = 0, psi_offset_ = 0;
+  VortexHistory<T> vortex_;
+  VortexDelayLine<T> line_;
 };
 
 }  // namespace detail

@@ -26,6 +26,7 @@ struct Constants {
 enum class AlphaRule { Listing, Robust };
 enum class EtaRule { Listing, Signed };
 enum class CrossflowOption { None = 1, Revised = 2, Blended = 3 };
+enum class VortexMode { Off, FixedEnd, PeelOff };
 
 struct ModelOptions {
   CrossflowOption crosopt = CrossflowOption::Revised;
@@ -36,6 +37,9 @@ struct ModelOptions {
   bool arap_roll_term = false;     // AMBIG-28 (listing duplicate K4S)
   bool eta_c_factor = false;       // AMBIG-19: use (Cη − 1) with the command-speed model
   bool jb_signed = false;          // AMBIG-22: JB = sign(V_a)·nD/√(V_a²+(nD)²) instead of nD/√(..)
+  VortexMode vortex_mode = VortexMode::Off;  // AMBIG-31 (needs sail_vortex in the vehicle)
+  bool vortex_listing_quirks = false;        // AMBIG-31: the listing's arm and end correction
+  bool ki_times_u = true;                    // AMBIG-27: K_i u v_FW (Feldman) or K_i v_FW
 };
 
 struct HullStation {
@@ -99,6 +103,20 @@ struct RaceGeometry {
   double k_forward = 0, k_reversed = 0;  // race factor k, overriding the Savart table when given
 };
 
+// Sail vortex geometry and lift (spec §8). Positions are body x and z (z negative above).
+struct SailVortex {
+  bool present = false;
+  double x_fw = 0, z_fw = 0;  // sail reference point (quarter chord, 42 % span)
+  double x25 = 0;             // sail quarter-chord x (tail interaction)
+  double x_vend = 0;          // normal end of the vortex integration
+  double x_tail = 0;          // control-surface x
+  double start1 = 0, start2 = 0, beta_st = 0;  // peel-off law (beta_st in rad)
+  double z_hcl = 0;           // z of the line of action of the side force (roll moment)
+  double cl_bar = 0;          // C̄_L (nondimensional); CL = (ρ/2) l C̄_L
+  double cl = 0;              // dimensional CL
+  double umin = 8.44;         // below this forward speed the vortex is off (listing UMIN, 5 kt)
+};
+
 struct Vehicle {
   std::string name;
   std::string file;
@@ -126,6 +144,7 @@ struct Vehicle {
 
   Propulsion propulsion;
   RaceGeometry race;
+  SailVortex sail;
   Table1D cd_of_re;  // local C_D(Re) for the zero-speed crossflow (augmented model)
   ModelOptions options;
 

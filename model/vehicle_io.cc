@@ -221,6 +221,26 @@ void read_race(MapReader& top, Vehicle& v) {
   r->finish();
 }
 
+void read_sail(MapReader& top, Vehicle& v) {
+  auto r = top.map("sail_vortex");
+  if (!r) return;
+  auto& s = v.sail;
+  s.present = true;
+  s.x_fw = r->number("x_fw");
+  s.z_fw = r->number("z_fw");
+  s.x25 = r->number("x25");
+  s.x_vend = r->number("x_vend");
+  s.x_tail = r->number("x_tail");
+  s.start1 = r->number("start1", 0.0);
+  s.start2 = r->number("start2", 0.0);
+  s.beta_st = r->number("beta_st_deg", 90.0) * 3.14159265358979323846 / 180.0;
+  s.z_hcl = r->number("z_hcl", 0.0);
+  s.cl_bar = r->number("cl_bar");
+  s.umin = r->number("u_min", 5.0) * v.constants.knot;
+  if (!(s.x_vend < s.x_fw)) r->error("x_vend", "must lie aft of x_fw");
+  r->finish();
+}
+
 void read_coefficients(MapReader& top, Vehicle& v) {
   const int n = term_count();
   v.prime.assign(n, 0.0);
@@ -271,6 +291,13 @@ void read_model_options(MapReader& r, ModelOptions& o) {
   o.arap_roll_term = r.boolean("arap_roll_term", o.arap_roll_term);
   o.eta_c_factor = r.boolean("eta_c_factor", o.eta_c_factor);
   if (r.has("jb_rule")) o.jb_signed = r.choice("jb_rule", {"slime", "signed"}) == "signed";
+  if (r.has("vortex_mode")) {
+    const std::string m = r.choice("vortex_mode", {"off", "fixed_end", "peel_off"});
+    o.vortex_mode = m == "off" ? VortexMode::Off : m == "fixed_end" ? VortexMode::FixedEnd
+                                                                    : VortexMode::PeelOff;
+  }
+  o.vortex_listing_quirks = r.boolean("vortex_listing_quirks", o.vortex_listing_quirks);
+  o.ki_times_u = r.boolean("ki_times_u", o.ki_times_u);
 }
 
 Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overrides) {
@@ -291,6 +318,7 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   read_hull(top, v);
   read_propulsion(top, v);
   read_race(top, v);
+  read_sail(top, v);
   if (auto o = top.map("options")) {
     read_model_options(*o, v.options);
     o->finish();
@@ -300,6 +328,9 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   errors.throw_if_any();
 
   convert_primes(v);
+  v.sail.cl = 0.5 * v.constants.rho * v.length * v.sail.cl_bar;
+  if (v.options.vortex_mode != VortexMode::Off && !v.sail.present)
+    throw InputError({path + ": options.vortex_mode: the vortex model needs a sail_vortex section"});
   return v;
 }
 

@@ -160,7 +160,7 @@ TEST_F(Cli, UnknownSetPath) {
   expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --set vehicle.coefficients.YFOO=1",
                   {"coefficients.YFOO", "unknown coefficient"});
   expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --set maneuver.nothing.x=1",
-                  {"unknown key path"});
+                  {"turning_circle.yaml", "nothing", "unknown key"});
 }
 
 TEST_F(Cli, AugmentedModelIsNotAvailableYet) {
