@@ -177,3 +177,56 @@ TEST(Consistency, RihsimSteadyRpmHoldsTheSpeed) {
 
 }  // namespace
 }  // namespace subsim
+
+namespace subsim {
+namespace {
+
+// Feldman's command-speed F_xp (spec §5.5, PROPOPT 4), written out here independently.
+TEST(CommandSpeed, FxpFollowsFeldmansFormulaInEachEtaBand) {
+  const Vehicle v = load_vehicle(test::data_path("command_speed_vehicle.yaml"));
+  const auto& p = v.propulsion.rihsim;
+  ASSERT_TRUE(p.has_fxp);
+  Dynamics<double> d(v, v.options, v.dimensional, MotorCommand::Speed);
+  const double u = 2.0;
+  for (double uc : {4.0, 2.5, 1.5, 0.5}) {  // η = 2, 1.25, 0.75, 0.25: one per band
+    const auto o = d.propulsion({u, 0, 0, 0, 0, 0}, 0.0, uc);
+    const double eta = uc / u;
+    const int i = eta >= 1.5 ? 0 : eta >= 1.0 ? 1 : eta >= 0.5 ? 2 : 3;
+    const double dx = 0.0001 + 0.02 / std::pow(2.0 + std::log10(u), 2);
+    const double C = 1.0 + 1.0 * std::sqrt(std::abs(0.04 - 2.0 * dx));
+    const double r2 = 0.5 * v.constants.rho * v.length * v.length;
+    const double a[4] = {-0.004, -0.003, -0.002, -0.001}, b[4] = {0.001, 0.002, 0.003, 0.004},
+                 c[4] = {0.0030, 0.0025, 0.0020, 0.0015};
+    const double fxp = r2 * ((a[i] + dx) * u * u + b[i] * C * u * uc + c[i] * C * C * uc * uc);
+    EXPECT_NEAR(o.fxp, fxp, 1e-9 * std::abs(fxp)) << "eta = " << eta;
+    EXPECT_NEAR(o.eta, eta, 1e-12);
+    EXPECT_NEAR(o.eta_factor, eta - 1.0, 1e-12);
+  }
+}
+
+// The shaft driven by a torque command settles where the propeller absorbs it, in both modes
+// (the listing's two-point shaft rule and the consistent mode's integrated rps).
+TEST(Shaft, TorqueCommandSettlesAtTheSameRpmInBothModes) {
+  const Vehicle v = load_vehicle(test::vehicle_path("uuv_representative"));
+  Maneuver m = load_maneuver(test::maneuver_path("zigzag10"), v);
+  m.zigzag.reset();
+  m.duration = 300;
+  m.output_dt = 5;
+  // The torque that the table's propeller absorbs at 10 kt and 316.9 rpm, from a steady run.
+  SimSettings s;
+  Maneuver steady = m;
+  steady.duration = 20;
+  const double q = simulate(v, steady, s).rows.back()[cQprop];
+  m.motor = MotorCommand::Torque;
+  m.command = Schedule(q / v.propulsion.rihsim.shaft_efficiency);
+  m.initial.rpm = 250.0;  // start the shaft slow
+  const auto a = simulate(v, m, s);
+  s.mode = Mode::Listing;
+  const auto b = simulate(v, m, s);
+  EXPECT_NEAR(a.rows.back()[cRpm], 316.878, 0.01 * 316.878);
+  EXPECT_NEAR(b.rows.back()[cRpm], a.rows.back()[cRpm], 1e-3 * a.rows.back()[cRpm]);
+  EXPECT_NEAR(b.rows.back()[cU], a.rows.back()[cU], 1e-3 * a.rows.back()[cU]);
+}
+
+}  // namespace
+}  // namespace subsim
