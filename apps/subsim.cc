@@ -98,18 +98,13 @@ int cmd_simulate(int argc, char** argv) {
   s.dt = positive("dt");
   s.output_dt = positive("output-dt");
   s.duration = positive("duration");
-  if (s.model == ModelKind::Augmented) {
-    std::cerr << "subsim simulate: --model augmented is not available yet: the augmented model "
-                 "(zero-speed crossflow, propeller race, effective angles) is not implemented; "
-                 "use --model revised\n";
-    return kExitBadInput;
-  }
   const Trajectory<double> tr = simulate(veh, man, s);
   const std::string out = vm["out"].as<std::string>();
   write_csv(out, tr);
   const auto& last = tr.rows.back();
   std::printf("%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
-              man.name.c_str(), veh.name.c_str(), "revised", mode.c_str(), tr.rows.size(),
+              man.name.c_str(), veh.name.c_str(),
+              s.model == ModelKind::Augmented ? "augmented" : "revised", mode.c_str(), tr.rows.size(),
               out.c_str(), last[cT], last[cX], last[cY], last[cZ], last[cPsi], last[cU]);
   return 0;
 }

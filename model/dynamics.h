@@ -23,6 +23,7 @@
 #include "model/maneuver.h"
 #include "model/math.h"
 #include "model/terms.h"
+#include "model/race.h"
 #include "model/vehicle.h"
 #include "model/vortex.h"
 
@@ -40,12 +41,21 @@ struct BuoyancyState {
   std::array<double, 3> moment{};  // Σ r_i B_i
 };
 
+// Effective angles of attack (spec §7.1).
+template <typename T>
+struct EffectiveAngles {
+  T dre{0.0}, dsse{0.0}, dspe{0.0};
+};
+
 // Everything a right-hand-side evaluation can report (the diagnostic output columns).
 template <typename T>
 struct Diagnostics {
   T alpha{0.0}, beta{0.0}, speed{0.0};
   T thrust{0.0}, drag{0.0}, fxp{0.0}, qprop{0.0}, eta{0.0}, eta_factor{0.0}, rpm{0.0};
   T lofrac{1.0}, upfrac{0.0};
+  RaceOut<T> race;
+  EffectiveAngles<T> eff;
+  T gv{0.0}, gh{0.0};  // race-corrected stability indices (spec §12, derived)
   std::array<T, 6> cross{};
   std::array<T, 6> vort{};
   std::array<T, 6> rhs{};
@@ -60,7 +70,24 @@ struct PropulsionOut {
   T eta_factor{0.0};  // multiplier of the η terms: (η − 1), (Cη − 1) or Healey's ε
   T rps_dot{0.0};     // shaft acceleration (torque and power motors)
   T rps{0.0};         // the shaft speed used
+  T va{0.0};          // advance speed V_a (rihsim)
+  T s_adv{0.0};       // V_a² + (nD)² (rihsim)
+  T ktt{0.0};         // β-form thrust coefficient KTT(JB) (rihsim)
 };
+
+// The hydrodynamic state of one evaluation that the listing holds over a step: the blended
+// crossflow CROSS, the blending fractions and the propeller race (spec §4.6, §6).
+template <typename T>
+struct Aero {
+  std::array<T, 6> cross{};
+  T lofrac{1.0}, upfrac{0.0};
+  RaceOut<T> race;
+  bool has_race = false;
+  Aero() {
+    for (auto& c : cross) c = T(0.0);
+  }
+};
+
 
 
 // The pairwise products of the body velocities, formed once per evaluation and shared by the
@@ -108,11 +135,19 @@ class Dynamics {
   // Forces and moments on the body, given velocities nu = (u,v,w,p,q,r), the gravity direction in
   // body axes gb = R^T e_z, the controls and the propulsion and crossflow already evaluated.
   void body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb, const ControlInputs<T>& c,
-                const BuoyancyState& b, const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
-                std::array<T, 6>& rhs, const VortexOut<T>* vort = nullptr) const;
+                const BuoyancyState& b, const PropulsionOut<T>& prop, const Aero<T>& aero,
+                std::array<T, 6>& rhs, const VortexOut<T>* vort = nullptr,
+                EffectiveAngles<T>* eff_out = nullptr) const;
+  // Crossflow (revised, zero-speed or blended), blending fractions and race for one state.
+  Aero<T> aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop) const;
+  // Race-corrected stability indices G_v, G_h at the given race (spec §12).
+  std::pair<T, T> race_indices(const std::array<T, 6>& nu, const RaceOut<T>& race) const;
+  bool race_on() const { return opt_.race_model; }
   PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state,
                               const T& command) const;
-  std::array<T, 6> crossflow(const std::array<T, 6>& nu) const;
+  // Constant-C_D crossflow (§4.3) and, when `zero` is given, the zero-speed local-C_D(Re)
+  // integral between x_t and x_b (§4.4) from the same station loop.
+  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr) const;
   void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
   void diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const;
   // Motor torque Q_m for the torque and power commands at shaft speed rps (rev/s).
@@ -127,8 +162,12 @@ class Dynamics {
  private:
   void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
   void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
+  // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.
   void polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
-                  const T& eta_factor, std::array<T, 6>& f) const;
+                  const T& eta_factor, const T& lofrac, const T& upfrac,
+                  std::array<T, 6>& f) const;
+  void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r,
+                   std::array<T, 6>& f, EffectiveAngles<T>* eff_out) const;
   void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
                  std::array<T, kMonoCount>& m) const;
   PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;
@@ -148,11 +187,21 @@ class Dynamics {
   struct Active {
     int eq, mono, id;
   };
-  std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_;
+  std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_, high_const_, high_var_;
+  // Race EOM coefficient ids and signs (§7.4).
+  int xdre2_, xdsse2_, xdspe2_, ydre_, ydre3_, ydre3r_, ndre_, ndre3_, ndre3r_, kdre_, kdre3_;
+  int zdsse_, zdspe_, zdsse3_, zdspe3_, zdsse3r_, zdspe3r_, mdsse_, mdspe_, mdsse3_, mdspe3_;
+  int mdsse3r_, mdspe3r_, kdsse_, kdspe_, kdsse3_, kdspe3_, kdsse3r_, kdspe3r_, kpabp_;
+  double sigma_r_ = 1, sigma_s_ = 1;
+  RaceConstants race_c_;
+  bool has_race_ = false;  // rihsim propulsion and race geometry present
+  // Zero-speed integral weights over the stations (Simpson inside [x_t, x_b], trapezoid end
+  // slivers folded in) and each station's mean diameter (b + h)/2.
+  std::vector<double> zw_, zd_;
   std::vector<double> cval_;  // value parts of coef_
   int k4s_id_, cdy_, cdz_, cdm_, cdn_;
   // Crossflow station weights, precomputed: w·h, w·b, w·x·b, w·x·h and x.
-  std::vector<double> cx_, cwh_, cwb_, cwxb_, cwxh_, cwxxb_, cwxxh_;
+  std::vector<double> cx_, cwh_, cwb_, cwxb_, cwxh_, cwxxb_, cwxxh_, ch_, cb_;
 };
 
 // Rotation body -> earth from a (not necessarily unit) quaternion, scalar first.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <tuple>
 
 namespace subsim {
 
@@ -64,16 +65,73 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
 
   // Terms whose coefficient is constant for this run (no derivative) are summed with a double
   // coefficient (a scalar-times-Jet product); only the free coefficients multiply as Jets.
+  // With the race model on (spec §3.5), the race EOM replaces the η terms, the linear control
+  // terms and the control-surface drag of the Revised EOM.
+  auto replaced_by_race = [](std::string_view n) {
+    for (const char* r : {"YDR", "ZDSS", "ZDSP", "KDR", "KDSS", "KDSP", "MDSS", "MDSP", "NDR",
+                          "XDRDR", "XDSSDSS", "XDSPDSP"})
+      if (n == r) return true;
+    return false;
+  };
   for (int i = 0; i < term_count(); ++i) {
     const auto& t = tab[i];
     const bool var = detail::has_derivative(coef_[i]);
     cval_.push_back(value_of(coef_[i]));
     if (t.mono == Mono::special || (!var && cval_.back() == 0.0)) continue;
+    if (opt_.race_model && (t.group == Group::Eta || replaced_by_race(t.name))) continue;
     const Active a{static_cast<int>(t.eq), static_cast<int>(t.mono), i};
     if (t.group == Group::Hull) (var ? hull_var_ : hull_const_).push_back(a);
     if (t.group == Group::Eta) (var ? eta_var_ : eta_const_).push_back(a);
-    if (t.group == Group::Hull || t.group == Group::Eta) need_[static_cast<int>(t.mono)] = true;
+    if (t.group == Group::HighAngle) (var ? high_var_ : high_const_).push_back(a);
+    if (t.group == Group::Hull || t.group == Group::Eta || t.group == Group::HighAngle)
+      need_[static_cast<int>(t.mono)] = true;
   }
+  need_[static_cast<int>(Mono::p_absp)] = true;  // KPABP also enters ZRHS4
+  auto id = [](const char* n) { return term_id_or_die(n); };
+  xdre2_ = id("XDRE2"), xdsse2_ = id("XDSSE2"), xdspe2_ = id("XDSPE2");
+  ydre_ = id("YDRE"), ydre3_ = id("YDRE3"), ydre3r_ = id("YDRE3R");
+  ndre_ = id("NDRE"), ndre3_ = id("NDRE3"), ndre3r_ = id("NDRE3R");
+  kdre_ = id("KDRE"), kdre3_ = id("KDRE3");
+  zdsse_ = id("ZDSSE"), zdspe_ = id("ZDSPE"), zdsse3_ = id("ZDSSE3"), zdspe3_ = id("ZDSPE3");
+  zdsse3r_ = id("ZDSSE3R"), zdspe3r_ = id("ZDSPE3R");
+  mdsse_ = id("MDSSE"), mdspe_ = id("MDSPE"), mdsse3_ = id("MDSSE3"), mdspe3_ = id("MDSPE3");
+  mdsse3r_ = id("MDSSE3R"), mdspe3r_ = id("MDSPE3R");
+  kdsse_ = id("KDSSE"), kdspe_ = id("KDSPE"), kdsse3_ = id("KDSSE3"), kdspe3_ = id("KDSPE3");
+  kdsse3r_ = id("KDSSE3R"), kdspe3r_ = id("KDSPE3R"), kpabp_ = id("KPABP");
+  // σ = sign of the linear race coefficient (AMBIG-17): +1 for thesis-convention data.
+  sigma_r_ = opt_.fin_sign_auto && cval_[ydre_] < 0 ? -1.0 : 1.0;
+  sigma_s_ = opt_.fin_sign_auto && cval_[zdsse_] < 0 ? -1.0 : 1.0;
+  // Race constants (spec §5.3, §6.2).
+  const auto& pr = v.propulsion.rihsim;
+  has_race_ = v.propulsion.kind == PropulsionKind::Rihsim && v.race.present;
+  if (has_race_) {
+    const auto& g = v.race;
+    race_c_.racet3 = (g.rudder_in_race_top + g.rudder_in_race_bottom) /
+                     (g.rudder_area_top + g.rudder_area_bottom);
+    race_c_.racet4 = 0.5 * ((g.rudder_area_top - g.rudder_in_race_top) / g.rudder_area_top +
+                            (g.rudder_area_bottom - g.rudder_in_race_bottom) / g.rudder_area_bottom);
+    race_c_.racet5 = g.stern_in_race / g.stern_area;
+    race_c_.racet6 = (g.stern_area - g.stern_in_race) / g.stern_area;
+    if (g.k_given) {
+      race_c_.k_forward = g.k_forward, race_c_.k_reversed = g.k_reversed;
+    } else {  // Savart table at x' = 2(x_s − x_p)/D propeller radii (positive: surfaces ahead)
+      race_c_.k_forward = savart_k_table()(2.0 * (v.x_stern - v.propulsion.x_prop) / pr.diameter);
+      race_c_.k_reversed = 1.0 - race_c_.k_forward;
+    }
+    if (!pr.sp_shp.empty() && pr.sp_speed_kt.back() > 0 && pr.sp_rpm.back() > 0) {
+      const double vmax = pr.sp_speed_kt.back() * v.constants.knot, rpm = pr.sp_rpm.back();
+      race_c_.ktss = v.constants.power_unit * pr.sp_shp.back() * pr.shaft_efficiency * 3600.0 /
+                     (vmax * v.constants.rho * rpm * rpm * std::pow(pr.diameter, 4));
+    }
+  }
+  if (opt_.race_model && !has_race_)
+    throw std::invalid_argument(
+        v.file + ": the propeller-race model needs rihsim propulsion (K_T curves) and a race: "
+                 "section; for the zero-speed crossflow alone set options.race_model: off");
+  if (opt_.race_model && motor == MotorCommand::Speed)
+    throw std::invalid_argument(
+        "the propeller-race model cannot run with the command-speed propulsion (PROPOPT 4 "
+        "computes no rpm and no race; spec AMBIG-26)");
   k4s_id_ = term_id_or_die("K4S");
   ki_id_ = term_id_or_die("KI");
   vortex_on_ = opt_.vortex_mode != VortexMode::Off && v.sail.present;
@@ -91,6 +149,39 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
     cwxh_.push_back(w * s.x * s.h);
     cwxxb_.push_back(w * s.x * s.x * s.b);
     cwxxh_.push_back(w * s.x * s.x * s.h);
+    ch_.push_back(s.h);
+    cb_.push_back(s.b);
+    zd_.push_back(0.5 * (s.b + s.h));
+  }
+  // Zero-speed integral limits (spec §4.1): aft at the propeller, forward one hull radius aft of
+  // the bow (half the full breadth at station NXOFF/2, AMBIG-05).
+  zw_.assign(cx_.size(), 0.0);
+  if (cx_.size() >= 2) {
+    const size_t n = cx_.size();
+    const double xa = std::max(v.propulsion.kind == PropulsionKind::None ? cx_.front()
+                                                                         : v.propulsion.x_prop,
+                               cx_.front());
+    const double xb = std::max(std::min(cx_.back() - 0.5 * v.hull[n / 2 - (n >= 2 ? 1 : 0)].b,
+                                        cx_.back()),
+                               xa);
+    size_t ia = 0, ib = n - 1;
+    while (ia < n && cx_[ia] < xa) ++ia;
+    while (ib > 0 && cx_[ib] > xb) --ib;
+    if (ia <= ib && ia < n) {
+      std::vector<double> sub(cx_.begin() + ia, cx_.begin() + ib + 1);
+      const auto w = simpson_weights(sub);
+      for (size_t k = 0; k < sub.size(); ++k) zw_[ia + k] += w[k];
+      // End slivers by the trapezoid, the integrand interpolated linearly at the limits.
+      auto sliver = [&](double xl, size_t inner, size_t outer) {
+        const double len = std::abs(cx_[inner] - xl);
+        if (len <= 0 || inner == outer) return;
+        const double f = (xl - cx_[outer]) / (cx_[inner] - cx_[outer]);  // weight of `inner`
+        zw_[inner] += 0.5 * len * (1.0 + f);
+        zw_[outer] += 0.5 * len * (1.0 - f);
+      };
+      if (ia > 0) sliver(xa, ia, ia - 1);
+      if (ib + 1 < n) sliver(xb, ib, ib + 1);
+    }
   }
 }
 
@@ -220,65 +311,210 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P,
   }
 }
 
-// §3.3: DRHS, the Revised Standard / 2510 polynomial; η terms carry eta_factor.
+// §3.3: DRHS, the Revised Standard / 2510 polynomial (η terms carry eta_factor), weighted by
+// LOFRAC; §3.4: ZRHS, the zero-speed fin crossflow drag and K_p|p| p|p|, weighted by UPFRAC.
 template <typename T>
 void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P,
-                             const ControlInputs<T>& c, const T& eta_factor,
-                             std::array<T, 6>& f) const {
+                             const ControlInputs<T>& c, const T& eta_factor, const T& lofrac,
+                             const T& upfrac, std::array<T, 6>& f) const {
   std::array<T, kMonoCount> mo;
   monomials(nu, P, c, mo);
-  for (const auto& a : hull_const_) f[a.eq] += cval_[a.id] * mo[a.mono];
-  for (const auto& a : hull_var_) f[a.eq] += coef_[a.id] * mo[a.mono];
+  std::array<T, 6> d;
+  for (auto& x : d) x = T(0.0);
+  for (const auto& a : hull_const_) d[a.eq] += cval_[a.id] * mo[a.mono];
+  for (const auto& a : hull_var_) d[a.eq] += coef_[a.id] * mo[a.mono];
   if (!eta_const_.empty() || !eta_var_.empty()) {
-    std::array<T, 6> e{};
+    std::array<T, 6> e;
     for (auto& x : e) x = T(0.0);
     for (const auto& a : eta_const_) e[a.eq] += cval_[a.id] * mo[a.mono];
     for (const auto& a : eta_var_) e[a.eq] += coef_[a.id] * mo[a.mono];
-    for (int i = 0; i < 6; ++i) f[i] += e[i] * eta_factor;
+    for (int i = 0; i < 6; ++i) d[i] += e[i] * eta_factor;
   }
   if (opt_.arap_roll_term) {  // AMBIG-28: the listing's duplicate K4S·(v_s²+w_s²) sin 4φ_s
     const double xs = veh_->x_stern;
     const T vs = nu[1] + xs * nu[5], ws = nu[2] - xs * nu[4];
     const T r2 = vs * vs + ws * ws;
-    if (value_of(r2) > 0.0) f[3] += coef_[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
+    if (value_of(r2) > 0.0) d[3] += coef_[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
   }
+  const bool pure_revised = value_of(upfrac) == 0.0 && !detail::has_derivative(upfrac);
+  if (pure_revised) {
+    for (int i = 0; i < 6; ++i) f[i] += d[i];  // LOFRAC = 1
+    return;
+  }
+  std::array<T, 6> z;
+  for (auto& x : z) x = T(0.0);
+  for (const auto& a : high_const_) z[a.eq] += cval_[a.id] * mo[a.mono];
+  for (const auto& a : high_var_) z[a.eq] += coef_[a.id] * mo[a.mono];
+  // ZRHS4 = K_p|p| p|p|: roll damping is never blended away (the listing uses it in both).
+  z[3] += coef_[kpabp_] * mo[static_cast<int>(Mono::p_absp)];
+  for (int i = 0; i < 6; ++i) f[i] += lofrac * d[i] + upfrac * z[i];
 }
 
-// §4.3: constant-C_D crossflow over all hull stations (Simpson weights precomputed), with the
-// signs of the listing and Appendix A: drag opposes the local crossflow.
+// §7: effective angles and the race EOM (listing form, with the AMBIG-03/04 fixes and the σ
+// signs of AMBIG-17).
 template <typename T>
-std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu) const {
+void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c,
+                              const RaceOut<T>& rc, std::array<T, 6>& f,
+                              EffectiveAngles<T>* eff_out) const {
+  const T &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
+  const double xs = veh_->x_stern;
+  const T vs = v + xs * r, ws = w - xs * q;
+  const bool pr = opt_.eff_angle_principal;
+  EffectiveAngles<T> e;
+  e.dre = effective_angle(c.dr, vs, rc.cr, sigma_r_, pr);
+  e.dsse = effective_angle(c.dss, ws, rc.cs, sigma_s_, pr);
+  e.dspe = effective_angle(c.dsp, ws, rc.cs, sigma_s_, pr);
+  if (eff_out) *eff_out = e;
+  if (!opt_.race_model) return;  // REVISED: logged, not applied (§3.5)
+  const T cr2 = rc.cr * rc.cr, cs2 = rc.cs * rc.cs;
+  const bool rev_r = opt_.reversed_cubic && value_of(rc.cr) <= 0.0;
+  const bool rev_s = opt_.reversed_cubic && value_of(rc.cs) <= 0.0;
+  const auto& C = coef_;
+  // Rudders: (c_r − c_r0)(−v − x_s r) + δr c_r², the cubic on δ_re.
+  const T rud = sigma_r_ * (rc.cr - rc.cr0) * (-v - xs * r);
+  const T dre3 = e.dre * e.dre * e.dre * cr2;
+  f[1] += C[ydre_] * (rud + c.dr * cr2) + C[rev_r ? ydre3r_ : ydre3_] * dre3;
+  f[5] += C[ndre_] * (rud + c.dr * cr2) + C[rev_r ? ndre3r_ : ndre3_] * dre3;
+  f[3] += C[kdre_] * (rud + c.dr * cr2) + C[kdre3_] * dre3;
+  // Stern planes: (c_s − c_s0)(x_s q − w) + δ c_s², the cubic on δ_se.
+  const T pl = sigma_s_ * (rc.cs - rc.cs0) * (xs * q - w);
+  const T ss3 = e.dsse * e.dsse * e.dsse * cs2, sp3 = e.dspe * e.dspe * e.dspe * cs2;
+  const T ss = pl + c.dss * cs2, sp = pl + c.dsp * cs2;
+  f[2] += C[zdsse_] * ss + C[zdspe_] * sp + C[rev_s ? zdsse3r_ : zdsse3_] * ss3 +
+          C[rev_s ? zdspe3r_ : zdspe3_] * sp3;
+  f[4] += C[mdsse_] * ss + C[mdspe_] * sp + C[rev_s ? mdsse3r_ : mdsse3_] * ss3 +
+          C[rev_s ? mdspe3r_ : mdspe3_] * sp3;
+  f[3] += C[kdsse_] * ss + C[kdspe_] * sp + C[rev_s ? kdsse3r_ : kdsse3_] * ss3 +
+          C[rev_s ? kdspe3r_ : kdspe3_] * sp3;
+  // Control-surface drag.
+  f[0] += C[xdre2_] * e.dre * e.dre * cr2 +
+          (C[xdsse2_] * e.dsse * e.dsse + C[xdspe2_] * e.dspe * e.dspe) * cs2;
+}
+
+// §4.6 blending, §4.3/§4.4 crossflow, §6 race: the hydrodynamic state of one evaluation.
+template <typename T>
+Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop) const {
+  Aero<T> a;
+  if (opt_.crosopt == CrossflowOption::Blended) {
+    std::array<T, 6> zero;
+    const std::array<T, 6> rev = crossflow(nu, &zero);
+    // |α| and |β| (§1.1) as scalars, so that the fractions carry derivatives.
+    using std::asin;
+    using std::atan2;
+    const T &u = nu[0], &v = nu[1], &w = nu[2];
+    T alpha(0.0), beta(0.0);
+    const T uu = opt_.alpha_fold_astern ? abs_s(u) : u;
+    if (opt_.alpha_rule == AlphaRule::Robust) {
+      if (value_of(hypot_s(u, w)) > 0.01) alpha = atan2_s(w, uu);
+    } else if (std::abs(value_of(w)) > 1e-11 && std::abs(value_of(u)) > 0.01) {
+      alpha = atan2_s(w, uu);
+    }
+    const T U = hypot_s(u, v, w);
+    if (std::abs(value_of(v)) > 1e-21 && value_of(U) > 0.01)
+      beta = asin(clamp_s(T(-v / U), -1.0, 1.0));
+    const T aa = abs_s(alpha), bb = abs_s(beta);
+    const double lim = 30.0 * kDegToRad, up = 60.0 * kDegToRad, frac = up - lim;
+    const double av = value_of(aa), bv = value_of(bb);
+    T lo(1.0);
+    if (opt_.blend_max) {
+      const T ang = av > bv ? aa : bb;
+      lo = clamp_s(T(1.0 - (ang - lim) / frac), 0.0, 1.0);
+    } else if (bv <= lim && av <= lim) {
+      lo = T(1.0);
+    } else if ((lim < bv && bv < up) || (lim < av && av < up)) {
+      const T ang = bv > lim ? bb : aa;  // β takes precedence (AMBIG-10), fractions clamped
+      lo = clamp_s(T(1.0 - (ang - lim) / frac), 0.0, 1.0);
+    } else {
+      lo = T(0.0);
+    }
+    a.lofrac = lo;
+    a.upfrac = 1.0 - lo;
+    for (int i = 0; i < 6; ++i) a.cross[i] = lo * rev[i] + a.upfrac * zero[i];
+  } else {
+    a.cross = crossflow(nu);
+  }
+  if (has_race_ && motor_ != MotorCommand::Speed) {
+    const auto& pr = veh_->propulsion.rihsim;
+    T n_c0 = prop.rps;
+    if (opt_.c0_steady_at_speed) n_c0 = T(steady_rps(value_of(nu[0])));
+    a.race = race_velocities(race_c_, prop.va, pr.diameter, prop.ktt, prop.s_adv, n_c0);
+    a.has_race = true;
+  }
+  return a;
+}
+
+template <typename T>
+std::pair<T, T> Dynamics<T>::race_indices(const std::array<T, 6>& nu,
+                                          const RaceOut<T>& rc) const {
+  const Vehicle& v = *veh_;
+  const auto si = stability_indices(v);
+  const double u = value_of(nu[0]);
+  if (std::abs(u) <= 0.01 || !has_race_) return {T(si.gv), T(si.gh)};
+  const double xs = v.x_stern / v.length;
+  const double dcr = value_of(rc.cr) - value_of(rc.cr0), dcs = value_of(rc.cs) - value_of(rc.cs0);
+  auto pr = [&](int id) { return v.prime[id]; };
+  const double ydre = sigma_r_ * pr(ydre_), ndre = sigma_r_ * pr(ndre_);
+  const double zdse = sigma_s_ * (pr(zdsse_) + pr(zdspe_)), mdse = sigma_s_ * (pr(mdsse_) + pr(mdspe_));
+  const double yv = v.prime_of("YVU") - ydre * dcr / u, yr = v.prime_of("YRU") - ydre * dcr * xs / u;
+  const double nv = v.prime_of("NVU") - ndre * dcr / u, nr = v.prime_of("NRU") - ndre * dcr * xs / u;
+  const double zw = v.prime_of("ZWU") - zdse * dcs / u, zq = v.prime_of("ZQU") + zdse * dcs * xs / u;
+  const double mw = v.prime_of("MWU") - mdse * dcs / u, mq = v.prime_of("MQU") + mdse * dcs * xs / u;
+  return {T(1.0 - mw * (zq + si.m_prime) / (zw * mq)), T(1.0 - nv * (yr - si.m_prime) / (yv * nr))};
+}
+
+template <typename T>
+std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu,
+                                        std::array<T, 6>* zero) const {
   std::array<T, 6> out;
   for (auto& x : out) x = T(0.0);
-  if (opt_.crosopt == CrossflowOption::None || cx_.empty()) return out;
+  if (zero)
+    for (auto& x : *zero) x = T(0.0);
+  if (cx_.empty()) return out;
   const T &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
-  T sy(0.0), sz(0.0), sm(0.0), sn(0.0);
+  const Table1D& cdt = veh_->cd_of_re;
+  const double nu_k = veh_->constants.nu;
+  // Sums: [0..3] the revised integrals (Y, Z, M, N); [4..7] the zero-speed ones.
+  std::array<T, 8> S;
+  for (auto& x : S) x = T(0.0);
   if constexpr (std::is_same_v<T, double>) {
     for (size_t i = 0; i < cx_.size(); ++i) {
       const double vx = v + cx_[i] * r;  // v(x) = v + x r   (AMBIG-36)
       const double wx = w - cx_[i] * q;  // w(x) = w − x q
       const double uc = std::sqrt(vx * vx + wx * wx);
       const double vu = vx * uc, wu = wx * uc;
-      sy += cwh_[i] * vu;
-      sn += cwxh_[i] * vu;
-      sz += cwb_[i] * wu;
-      sm += cwxb_[i] * wu;
+      S[0] += cwh_[i] * vu;
+      S[1] += cwb_[i] * wu;
+      S[2] += cwxb_[i] * wu;
+      S[3] += cwxh_[i] * vu;
+      if (zero && zw_[i] != 0.0) {  // local C_D at the local crossflow Reynolds number (§4.4)
+        const double cd = cdt(uc * zd_[i] / nu_k) * zw_[i];
+        S[4] += cd * ch_[i] * vu;
+        S[5] += cd * cb_[i] * wu;
+        S[6] += cd * cx_[i] * cb_[i] * wu;
+        S[7] += cd * cx_[i] * ch_[i] * vu;
+      }
     }
   } else {
     // The same sums in double, with their partial derivatives with respect to (v, w, q, r)
     // accumulated alongside (forward mode by hand): the station loop then costs no Jet
-    // arithmetic. d(vx·Uc)/dvx = Uc + vx²/Uc, d(vx·Uc)/dwx = vx·wx/Uc; at Uc = 0 both are 0
-    // (the limit of the C1 function vx·Uc at the origin).
+    // arithmetic. With F = vx·Uc, G = wx·Uc: dF/dvx = Uc + vx²/Uc, dF/dwx = dG/dvx = vx·wx/Uc,
+    // dG/dwx = Uc + wx²/Uc, all 0 at Uc = 0 (the limits of these C1 functions). The zero-speed
+    // sums add C_D(Re)'s slope: d(C_D F)/dvx = C_D dF/dvx + C_D'·(D/ν)·vx², and so on.
     const double v0 = v.a, w0 = w.a, q0 = q.a, r0 = r.a;
-    // s: sums; d: their partials in the order (v, w, q, r). For sy = Σ c_h vx·Uc with
-    // vx = v + x r: d/dr = Σ c_h x fv = Σ c_xh fv, which is why c·x·x weights appear for sn, sm.
-    double s[4] = {0, 0, 0, 0};  // sy, sz, sm, sn
-    double d[4][4] = {};
+    double s[8] = {};
+    double d[8][4] = {};  // partials in the order (v, w, q, r)
+    auto acc = [&](int k, double c, double x, double val, double pv, double pw) {
+      s[k] += c * val;
+      d[k][0] += c * pv;
+      d[k][1] += c * pw;
+      d[k][2] -= c * x * pw;  // dwx/dq = −x
+      d[k][3] += c * x * pv;  // dvx/dr = x
+    };
     for (size_t i = 0; i < cx_.size(); ++i) {
       const double x = cx_[i];
       const double vx = v0 + x * r0, wx = w0 - x * q0;
       const double uc = std::sqrt(vx * vx + wx * wx);
-      double fv = 0, fw = 0, gw = 0;  // d(vx·Uc)/dvx, d(vx·Uc)/dwx = d(wx·Uc)/dvx, d(wx·Uc)/dwx
+      double fv = 0, fw = 0, gw = 0;
       if (uc > 0.0) {
         const double inv = 1.0 / uc;
         fv = uc + vx * vx * inv;
@@ -286,25 +522,41 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu) const {
         gw = uc + wx * wx * inv;
       }
       const double vu = vx * uc, wu = wx * uc;
-      const double h = cwh_[i], xh = cwxh_[i], xxh = cwxxh_[i];
-      const double b = cwb_[i], xb = cwxb_[i], xxb = cwxxb_[i];
-      s[0] += h * vu, d[0][0] += h * fv, d[0][1] += h * fw, d[0][2] -= xh * fw, d[0][3] += xh * fv;
-      s[3] += xh * vu, d[3][0] += xh * fv, d[3][1] += xh * fw, d[3][2] -= xxh * fw, d[3][3] += xxh * fv;
-      s[1] += b * wu, d[1][0] += b * fw, d[1][1] += b * gw, d[1][2] -= xb * gw, d[1][3] += xb * fw;
-      s[2] += xb * wu, d[2][0] += xb * fw, d[2][1] += xb * gw, d[2][2] -= xxb * gw, d[2][3] += xxb * fw;
+      acc(0, cwh_[i], x, vu, fv, fw);
+      acc(1, cwb_[i], x, wu, fw, gw);
+      acc(2, cwxb_[i], x, wu, fw, gw);
+      acc(3, cwxh_[i], x, vu, fv, fw);
+      if (zero && zw_[i] != 0.0) {
+        const double re = uc * zd_[i] / nu_k;
+        const double cd = cdt(re), dcd = cdt.slope(re) * zd_[i] / nu_k;  // dC_D/dUc
+        // d(C_D F)/dvx = C_D fv + F dC_D/dUc · vx/Uc = C_D fv + dcd·vx², etc.
+        const double zfv = cd * fv + dcd * vx * vx, zfw = cd * fw + dcd * vx * wx;
+        const double zgv = cd * fw + dcd * wx * vx, zgw = cd * gw + dcd * wx * wx;
+        const double z = zw_[i];
+        acc(4, z * ch_[i], x, cd * vu, zfv, zfw);
+        acc(5, z * cb_[i], x, cd * wu, zgv, zgw);
+        acc(6, z * x * cb_[i], x, cd * wu, zgv, zgw);
+        acc(7, z * x * ch_[i], x, cd * vu, zfv, zfw);
+      }
     }
-    T* outs[4] = {&sy, &sz, &sm, &sn};
-    for (int k = 0; k < 4; ++k) {
-      T& o = *outs[k];
-      o.a = s[k];
-      o.v = d[k][0] * v.v + d[k][1] * w.v + d[k][2] * q.v + d[k][3] * r.v;
+    for (int k = 0; k < 8; ++k) {
+      S[k].a = s[k];
+      S[k].v = d[k][0] * v.v + d[k][1] * w.v + d[k][2] * q.v + d[k][3] * r.v;
     }
   }
   const double half_rho = 0.5 * veh_->constants.rho;
-  out[1] = -half_rho * coef_[cdy_] * sy;
-  out[2] = -half_rho * coef_[cdz_] * sz;
-  out[4] = half_rho * coef_[cdm_] * sm;
-  out[5] = -half_rho * coef_[cdn_] * sn;
+  if (opt_.crosopt != CrossflowOption::None) {
+    out[1] = -half_rho * coef_[cdy_] * S[0];
+    out[2] = -half_rho * coef_[cdz_] * S[1];
+    out[4] = half_rho * coef_[cdm_] * S[2];
+    out[5] = -half_rho * coef_[cdn_] * S[3];
+  }
+  if (zero) {
+    (*zero)[1] = -half_rho * S[4];
+    (*zero)[2] = -half_rho * S[5];
+    (*zero)[4] = half_rho * S[6];
+    (*zero)[5] = -half_rho * S[7];
+  }
   return out;
 }
 
@@ -335,16 +587,33 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
   const T nd = n * D;
   const T s = va * va + nd * nd;
   // β-form advance coordinate, robust at n = 0 and V_a = 0 (AMBIG-22): JB = nD/√(V_a² + (nD)²),
-  // 0 at rest. This is the listing's commented "SLIME" form; it differs from the spec's
-  // recommended sign(V_a)·nD/√(...) only for V_a < 0, where it keeps the thrust sign with n and
-  // the torque opposing the rotation (the signed form drives the shaft away when the boat backs
-  // with the propeller turning ahead). `jb_rule: signed` restores the recommended form.
-  T jb(0.0);
+  // 0 at rest (the listing's commented "SLIME" form). Moving astern (V_a < 0) the table, which
+  // covers V_a >= 0, is read for the mirrored flow (−V_a, −n) with the signs of thrust and torque
+  // flipped, T(V_a, n) = −T(−V_a, −n); the two readings are blended linearly over astern advance
+  // ratios |J| < 0.3 so that thrust and torque stay continuous through V_a = 0 (jb_rule: blend,
+  // the default). jb_rule: slime uses nD/√(..) for all V_a; jb_rule: signed the spec's
+  // recommended sign(V_a)·nD/√(..). See docs/model.md.
+  T ct(0.0), cq(0.0);
   if (value_of(s) > 0.0) {
-    const double sg = opt_.jb_signed ? sign_of(va) : 1.0;
-    jb = sg * nd / sqrt(s);
+    const T jb = nd / sqrt(s);
+    if (opt_.jb_rule == JbRule::Signed) {
+      const T jbs = sign_of(va) * jb;
+      ct = pr.ktt(jbs), cq = pr.kqq(jbs);
+    } else if (opt_.jb_rule == JbRule::Slime || value_of(va) >= 0.0) {
+      ct = pr.ktt(jb), cq = pr.kqq(jb);
+    } else {
+      const T ct_m = -pr.ktt(T(-jb)), cq_m = -pr.kqq(T(-jb));
+      const double jabs = std::abs(value_of(nd)) > 0.0 ? std::abs(value_of(va) / value_of(nd)) : 1e9;
+      if (jabs >= 0.3) {
+        ct = ct_m, cq = cq_m;
+      } else {
+        const T wgt = abs_s(va) / (0.3 * abs_s(nd));
+        ct = (1.0 - wgt) * pr.ktt(jb) + wgt * ct_m;
+        cq = (1.0 - wgt) * pr.kqq(jb) + wgt * cq_m;
+      }
+    }
   }
-  const T ct = pr.ktt(jb), cq = pr.kqq(jb);
+  o.va = va, o.s_adv = s, o.ktt = ct;
   o.thrust = rho * D * D * s * ct * thst;
   o.qprop = rho * D * D * D * s * cq;
   // Drag from the EHP table: DRAG = P·EHP(V)/u with EHP/V² interpolated in knots. Written as
@@ -444,15 +713,17 @@ PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rp
 template <typename T>
 void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb,
                            const ControlInputs<T>& c, const BuoyancyState& b,
-                           const PropulsionOut<T>& prop, const std::array<T, 6>& cross,
-                           std::array<T, 6>& rhs, const VortexOut<T>* vort) const {
+                           const PropulsionOut<T>& prop, const Aero<T>& aero,
+                           std::array<T, 6>& rhs, const VortexOut<T>* vort,
+                           EffectiveAngles<T>* eff_out) const {
   const Products<T> P(nu);
   rigid_body(P, rhs);
   hydrostatics(gb, b, rhs);
   rhs[0] += prop.fxp;
   rhs[3] += opt_.prop_torque_sign * prop.qprop;  // AMBIG-29
-  for (int i = 0; i < 6; ++i) rhs[i] += cross[i];
-  polynomial(nu, P, c, prop.eta_factor, rhs);
+  for (int i = 0; i < 6; ++i) rhs[i] += aero.cross[i];
+  polynomial(nu, P, c, prop.eta_factor, aero.lofrac, aero.upfrac, rhs);
+  if (aero.has_race && (opt_.race_model || eff_out)) race_forces(nu, c, aero.race, rhs, eff_out);
   if (vort) {  // VORT in BRHS, K_i (u) v_FW(t − τ_T) in DRHS4 (AMBIG-27)
     for (int i = 0; i < 6; ++i) rhs[i] += vort->force[i];
     rhs[3] += coef_[ki_id_] * (opt_.ki_times_u ? T(nu[0] * vort->vattail) : vort->vattail);
@@ -512,13 +783,14 @@ void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<
   rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
   const std::array<T, 3> gb = {R(2, 0), R(2, 1), R(2, 2)};  // R^T e_z
   const PropulsionOut<T> prop = propulsion(nu, x[kRps], c.command);
-  const std::array<T, 6> cross = crossflow(nu);
+  const Aero<T> ae = aero(nu, prop);
   std::array<T, 6> rhs;
   VortexOut<T> vort;
   const bool use_vortex = vortex_on_ && vortex != nullptr;
   if (use_vortex)
     vort = vortex_consistent(veh_->sail, opt_.vortex_mode, nu, value_of(x[kDist]), beta_abs(nu), *vortex);
-  body_rhs(nu, gb, c, b, prop, cross, rhs, use_vortex ? &vort : nullptr);
+  EffectiveAngles<T> eff;
+  body_rhs(nu, gb, c, b, prop, ae, rhs, use_vortex ? &vort : nullptr, diag ? &eff : nullptr);
   std::array<T, 6> acc;
   accelerations(rhs, acc);
   for (int i = 0; i < 6; ++i) dx[i] = acc[i];
@@ -542,7 +814,12 @@ void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<
     diag->eta = prop.eta;
     diag->eta_factor = prop.eta_factor;
     diag->rpm = 60.0 * prop.rps;
-    diag->cross = cross;
+    diag->cross = ae.cross;
+    diag->lofrac = ae.lofrac;
+    diag->upfrac = ae.upfrac;
+    diag->race = ae.race;
+    diag->eff = eff;
+    std::tie(diag->gv, diag->gh) = race_indices(nu, ae.race);
     diag->rhs = rhs;
     diag->w_minus_b = veh_->weight - b.b;
   }

@@ -16,7 +16,8 @@ const std::array<const char*, kColumnCount>& column_names() {
       "v",      "w",          "p",      "q",       "r",      "rpm",     "dr",     "dss",
       "dsp",    "db",         "alpha",  "beta",    "speed",  "thrust",  "drag",   "fxp",
       "qprop",  "eta",        "eta_factor", "lofrac", "upfrac", "w_minus_b", "cross_y",
-      "cross_z", "cross_m",   "cross_n", "rhs_z",  "rhs_m",  "quat_norm"};
+      "cross_z", "cross_m",   "cross_n", "rhs_z",  "rhs_m",  "c_r", "c_s", "c_r0", "c_s0",
+      "u_ainf", "dre", "dsse", "dspe", "gv", "gh", "quat_norm"};
   return names;
 }
 
@@ -25,12 +26,14 @@ const std::array<const char*, kColumnCount>& column_units(Units u) {
       "s",  "ft",    "ft",    "ft",    "deg",   "deg",   "deg",  "ft/s", "ft/s", "ft/s",
       "deg/s", "deg/s", "deg/s", "rpm", "deg", "deg", "deg", "deg", "deg", "deg",
       "ft/s", "lbf", "lbf", "lbf", "ft*lbf", "-", "-", "-", "-", "lbf", "lbf", "lbf",
-      "ft*lbf", "ft*lbf", "lbf", "ft*lbf", "-"};
+      "ft*lbf", "ft*lbf", "lbf", "ft*lbf", "ft/s", "ft/s", "ft/s", "ft/s", "ft/s", "deg", "deg",
+      "deg", "-", "-", "-"};
   static const std::array<const char*, kColumnCount> si = {
       "s",  "m",     "m",     "m",     "deg",   "deg",   "deg",  "m/s",  "m/s",  "m/s",
       "deg/s", "deg/s", "deg/s", "rpm", "deg", "deg", "deg", "deg", "deg", "deg",
       "m/s", "N", "N", "N", "N*m", "-", "-", "-", "-", "N", "N", "N",
-      "N*m", "N*m", "N", "N*m", "-"};
+      "N*m", "N*m", "N", "N*m", "m/s", "m/s", "m/s", "m/s", "m/s", "deg", "deg", "deg", "-", "-",
+      "-"};
   return u == Units::SI ? si : fss;
 }
 

@@ -24,7 +24,8 @@ struct SimSettings {
 enum Column : int {
   cT, cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR, cRpm, cDr, cDss, cDsp, cDb,
   cAlpha, cBeta, cSpeed, cThrust, cDrag, cFxp, cQprop, cEta, cEtaFactor, cLofrac, cUpfrac,
-  cWminusB, cCrossY, cCrossZ, cCrossM, cCrossN, cRhsZ, cRhsM, cQuatNorm, kColumnCount
+  cWminusB, cCrossY, cCrossZ, cCrossM, cCrossN, cRhsZ, cRhsM, cCr, cCs, cCr0, cCs0, cUainf,
+  cDre, cDsse, cDspe, cGv, cGh, cQuatNorm, kColumnCount
 };
 const std::array<const char*, kColumnCount>& column_names();
 const std::array<const char*, kColumnCount>& column_units(Units u);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 namespace subsim {
 namespace detail {
@@ -45,7 +46,7 @@ class Runner {
   Runner(const Vehicle& v, const Maneuver& m, const SimSettings& s, const std::vector<T>& coef)
       : v_(v),
         m_(m),
-        opt_(options_for(v, m, s.mode)),
+        opt_(options_for(v, m, s.mode, s.model)),
         dyn_(v, opt_, coef, m.motor),
         mode_(s.mode),
         dt_(s.dt.value_or(m.dt)),
@@ -71,8 +72,13 @@ class Runner {
   }
 
  private:
-  static ModelOptions options_for(const Vehicle& v, const Maneuver& m, Mode mode) {
+  static ModelOptions options_for(const Vehicle& v, const Maneuver& m, Mode mode,
+                                  ModelKind kind) {
     ModelOptions o = effective_options(v, m);
+    // Model configurations of spec §3.5 unless a file set the flag.
+    const bool aug = kind == ModelKind::Augmented;
+    if (!o.crosopt_set) o.crosopt = aug ? CrossflowOption::Blended : CrossflowOption::Revised;
+    if (!o.race_set) o.race_model = aug;
     if (mode == Mode::Listing) {  // the program as printed (§13)
       o.alpha_rule = AlphaRule::Listing;
       o.eta_rule = EtaRule::Listing;
@@ -232,6 +238,16 @@ class Runner {
     row[cCrossN] = d.cross[5];
     row[cRhsZ] = d.rhs[2];
     row[cRhsM] = d.rhs[4];
+    row[cCr] = d.race.cr;
+    row[cCs] = d.race.cs;
+    row[cCr0] = d.race.cr0;
+    row[cCs0] = d.race.cs0;
+    row[cUainf] = d.race.uainf;
+    row[cDre] = d.eff.dre * kRadToDeg;
+    row[cDsse] = d.eff.dsse * kRadToDeg;
+    row[cDspe] = d.eff.dspe * kRadToDeg;
+    row[cGv] = d.gv;
+    row[cGh] = d.gh;
     row[cQuatNorm] = qn;
     tr.rows.push_back(row);
   }
@@ -340,12 +356,13 @@ class Runner {
       qprop_old = dyn_.propulsion(nu_of(s), rps, c.command).qprop;
     }
     PropulsionOut<T> held_prop;
-    std::array<T, 6> held_cross;
+    Aero<T> held_aero, prev_aero;
     VortexOut<T> held_vort;
     const bool vortex = dyn_.vortex_on();
     if (vortex) line_.init(v_.sail, s0.u, dt_);
     auto stage = [&](const std::array<T, 12>& st, const ControlInputs<T>& c,
-                     const BuoyancyState& b, std::array<T, 12>& ds, std::array<T, 6>* rhs_out) {
+                     const BuoyancyState& b, std::array<T, 12>& ds, std::array<T, 6>* rhs_out,
+                     const Aero<T>& ae, EffectiveAngles<T>* eff = nullptr) {
       using std::cos;
       using std::sin;
       using std::tan;
@@ -357,7 +374,7 @@ class Runner {
                                      "--mode consistent (quaternions)");
       const std::array<T, 3> gb = {-sin(th), cos(th) * sin(phi), cos(th) * cos(phi)};
       std::array<T, 6> rhs, acc;
-      dyn_.body_rhs(nu, gb, c, b, held_prop, held_cross, rhs, vortex ? &held_vort : nullptr);
+      dyn_.body_rhs(nu, gb, c, b, held_prop, ae, rhs, vortex ? &held_vort : nullptr, eff);
       dyn_.accelerations(rhs, acc);
       Eigen::Matrix<T, 3, 3> R;
       rotation_from_euler(st[9], st[10], st[11], R);
@@ -377,16 +394,25 @@ class Runner {
       const PropulsionOut<T> pr = dyn_.propulsion(nu_of(st), rps, c.command);
       d.thrust = pr.thrust, d.drag = pr.drag, d.fxp = pr.fxp, d.qprop = pr.qprop;
       d.eta = pr.eta, d.eta_factor = pr.eta_factor, d.rpm = 60.0 * pr.rps;
-      d.cross = dyn_.crossflow(nu_of(st));
+      const Aero<T> ae = dyn_.aero(nu_of(st), pr);
+      d.cross = ae.cross, d.lofrac = ae.lofrac, d.upfrac = ae.upfrac, d.race = ae.race;
+      std::tie(d.gv, d.gh) = dyn_.race_indices(nu_of(st), ae.race);
+      const PropulsionOut<T> keep = held_prop;
       held_prop = pr;
-      held_cross = d.cross;
       std::array<T, 12> ds;
-      stage(st, c, in.buoyancy, ds, &d.rhs);
+      stage(st, c, in.buoyancy, ds, &d.rhs, ae, &d.eff);
+      held_prop = keep;
       d.w_minus_b = v_.weight - in.buoyancy.b;
       State<T> x{};
       for (int i = 0; i < 6; ++i) x[i] = st[i];
       push_row(tr_t, {st[6], st[7], st[8]}, {st[9], st[10], st[11]}, x, c, d, T(1.0), tr);
     };
+    // PROP and CROSFLOW before the first RHS (AMBIG-25): the race of t = 0 is steady.
+    {
+      const StepInputs in = step_inputs(v_, m_, t);
+      held_prop = dyn_.propulsion(nu_of(s), rps, controls(in, T(t)).command);
+      held_aero = dyn_.aero(nu_of(s), held_prop);
+    }
     record(t, s, step_inputs(v_, m_, t));
     while (t < duration_ - 1e-9 * dt_) {
       const double t1 = next_stop(t);
@@ -405,19 +431,23 @@ class Runner {
       held_prop = dyn_.propulsion(nu_of(s), rps, c.command);
       if (!shaft) rps = held_prop.rps;
       qprop_old = held_prop.qprop;
-      held_cross = dyn_.crossflow(nu_of(s));
+      prev_aero = held_aero;
+      held_aero = dyn_.aero(nu_of(s), held_prop);
+      // Stage 1 sees the previous step's race (the listing's ordering, AMBIG-53).
+      Aero<T> stage1 = held_aero;
+      if (opt_.listing_stage1_lag) stage1.race = prev_aero.race;
       if (vortex)
         held_vort = line_.step(nu_of(s), opt_.vortex_mode, dyn_.beta_abs(nu_of(s)),
                                opt_.vortex_listing_quirks);
       // RK4 as in MOTION.
       std::array<T, 12> k1, k2, k3, k4, y;
-      stage(s, c, in.buoyancy, k1, nullptr);
+      stage(s, c, in.buoyancy, k1, nullptr, stage1);
       for (int i = 0; i < 12; ++i) y[i] = s[i] + (0.5 * h) * k1[i];
-      stage(y, c, in.buoyancy, k2, nullptr);
+      stage(y, c, in.buoyancy, k2, nullptr, held_aero);
       for (int i = 0; i < 12; ++i) y[i] = s[i] + (0.5 * h) * k2[i];
-      stage(y, c, in.buoyancy, k3, nullptr);
+      stage(y, c, in.buoyancy, k3, nullptr, held_aero);
       for (int i = 0; i < 12; ++i) y[i] = s[i] + h * k3[i];
-      stage(y, c, in.buoyancy, k4, nullptr);
+      stage(y, c, in.buoyancy, k4, nullptr, held_aero);
       for (int i = 0; i < 12; ++i)
         s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       t = t1;
@@ -431,12 +461,7 @@ class Runner {
         tr.event_times.push_back(t);
       }
       if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;
-      if (is_output_time(t)) {
-        const PropulsionOut<T> keep_p = held_prop;
-        const std::array<T, 6> keep_c = held_cross;
-        record(t, s, step_inputs(v_, m_, t));
-        held_prop = keep_p, held_cross = keep_c;
-      }
+      if (is_output_time(t)) record(t, s, step_inputs(v_, m_, t));
     }
     return tr;
   }
@@ -463,10 +488,6 @@ class Runner {
 template <typename T>
 Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
                        const std::vector<T>& coefficients) {
-  if (s.model == ModelKind::Augmented)
-    throw std::invalid_argument(
-        "--model augmented: the augmented model (zero-speed crossflow, propeller race, "
-        "effective angles) is not implemented yet; use --model revised");
   detail::Runner<T> r(v, m, s, coefficients);
   Trajectory<T> tr = r.run();
   tr.model = s.model;

@@ -36,6 +36,13 @@ class Table1D {
     return std::min(i, x_.size() - 2);
   }
 
+  // dy/dx at q: the segment's slope inside the table, 0 outside (where it is clamped).
+  double slope(double q) const {
+    if (q <= x_.front() || q >= x_.back()) return 0.0;
+    const size_t i = segment(q);
+    return (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+  }
+
   template <typename T>
   T operator()(const T& q) const {
     const double qv = value_of(q);

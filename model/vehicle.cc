@@ -4,6 +4,16 @@
 
 namespace subsim {
 
+const Table1D& default_cd_of_re() {
+  static const Table1D t(
+      {1.0e4, 1.425e4, 2e4, 3e4, 4e4, 5e4, 6e4, 7e4, 8e4, 9e4, 1.0e5, 1.425e5, 2e5, 3e5, 4e5, 5e5,
+       6e5, 7e5, 8e5, 9e5, 1.0e6, 1.425e6, 2e6, 3e6, 4e6, 5e6, 6e6, 7e6, 8e6, 9e6, 1.0e7},
+      {1.208, 1.205, 1.206, 1.210, 1.211, 1.211, 1.211, 1.210, 1.209, 1.209, 1.210,
+       1.211, 1.212, 1.101, 0.745, 0.468, 0.311, 0.292, 0.311, 0.339, 0.370, 0.476,
+       0.558, 0.632, 0.657, 0.678, 0.678, 0.678, 0.678, 0.678, 0.678});
+  return t;
+}
+
 double prime_scale(const Vehicle& v, int term) {
   const int k = term_table()[term].k;
   if (k == 0) return 1.0;

@@ -27,16 +27,29 @@ enum class AlphaRule { Listing, Robust };
 enum class EtaRule { Listing, Signed };
 enum class CrossflowOption { None = 1, Revised = 2, Blended = 3 };
 enum class VortexMode { Off, FixedEnd, PeelOff };
+enum class JbRule { Blend, Slime, Signed };
 
 struct ModelOptions {
+  // crosopt and race_model default per model (revised: 2 and off; augmented: 3 and on) unless
+  // a file sets them (the *_set flags record that).
   CrossflowOption crosopt = CrossflowOption::Revised;
+  bool crosopt_set = false;
+  bool race_model = false;          // §3.5: race EOM on, η and linear δ terms off
+  bool race_set = false;
+  bool blend_max = false;           // AMBIG-10: blend on max(|α|, |β|) instead of β precedence
+  bool alpha_fold_astern = false;   // AMBIG-11: α' = atan(w/|u|)
+  bool eff_angle_principal = false; // AMBIG-14: principal arctan instead of atan2
+  bool fin_sign_auto = true;        // AMBIG-17: σ from the coefficient signs
+  bool reversed_cubic = true;       // AMBIG-16: the *3R cubic coefficients when c <= 0
+  bool c0_steady_at_speed = false;  // AMBIG-23: c0 from the steady rps at the current speed
+  bool listing_stage1_lag = true;   // AMBIG-53: listing mode's stage 1 uses the previous race
   AlphaRule alpha_rule = AlphaRule::Robust;
   EtaRule eta_rule = EtaRule::Signed;
   double prop_torque_sign = +1.0;  // AMBIG-29: +1 listing, -1 Feldman
   bool full_rigid_body = true;     // AMBIG-30
   bool arap_roll_term = false;     // AMBIG-28 (listing duplicate K4S)
   bool eta_c_factor = false;       // AMBIG-19: use (Cη − 1) with the command-speed model
-  bool jb_signed = false;          // AMBIG-22: JB = sign(V_a)·nD/√(V_a²+(nD)²) instead of nD/√(..)
+  JbRule jb_rule = JbRule::Blend;  // AMBIG-22: reading the open-water table moving astern
   VortexMode vortex_mode = VortexMode::Off;  // AMBIG-31 (needs sail_vortex in the vehicle)
   bool vortex_listing_quirks = false;        // AMBIG-31: the listing's arm and end correction
   bool ki_times_u = true;                    // AMBIG-27: K_i u v_FW (Feldman) or K_i v_FW
@@ -151,6 +164,10 @@ struct Vehicle {
   double coefficient(std::string_view name) const { return dimensional[term_id_or_die(name)]; }
   double prime_of(std::string_view name) const { return prime[term_id_or_die(name)]; }
 };
+
+// The default local C_D(Re) of a circular section: DNV-RP-C205 smooth cylinder at the listing's
+// RETAB points (spec §4.4, reference data §7).
+const Table1D& default_cd_of_re();
 
 // (rho/2) l^k, with k = 0 meaning a pure number (scale 1).
 double prime_scale(const Vehicle& v, int term);

@@ -274,8 +274,21 @@ void read_model_options(MapReader& r, ModelOptions& o) {
     if (c < 1 || c > 3)
       r.error("crosopt", "expected 1 (no crossflow), 2 (Revised) or 3 (blended)");
     else
-      o.crosopt = static_cast<CrossflowOption>(c);
+      o.crosopt = static_cast<CrossflowOption>(c), o.crosopt_set = true;
   }
+  if (r.has("race_model")) {
+    o.race_model = r.choice("race_model", {"on", "off"}) == "on";
+    o.race_set = true;
+  }
+  if (r.has("blend_angle")) o.blend_max = r.choice("blend_angle", {"listing", "max"}) == "max";
+  o.alpha_fold_astern = r.boolean("alpha_fold_astern", o.alpha_fold_astern);
+  if (r.has("eff_angle"))
+    o.eff_angle_principal = r.choice("eff_angle", {"atan2", "principal"}) == "principal";
+  o.fin_sign_auto = r.boolean("fin_sign_auto", o.fin_sign_auto);
+  o.reversed_cubic = r.boolean("reversed_cubic", o.reversed_cubic);
+  if (r.has("c0_rps"))
+    o.c0_steady_at_speed = r.choice("c0_rps", {"current", "steady_at_speed"}) == "steady_at_speed";
+  o.listing_stage1_lag = r.boolean("listing_stage1_lag", o.listing_stage1_lag);
   if (r.has("alpha_rule"))
     o.alpha_rule = r.choice("alpha_rule", {"robust", "listing"}) == "listing" ? AlphaRule::Listing
                                                                               : AlphaRule::Robust;
@@ -290,7 +303,10 @@ void read_model_options(MapReader& r, ModelOptions& o) {
   o.full_rigid_body = r.boolean("full_rigid_body", o.full_rigid_body);
   o.arap_roll_term = r.boolean("arap_roll_term", o.arap_roll_term);
   o.eta_c_factor = r.boolean("eta_c_factor", o.eta_c_factor);
-  if (r.has("jb_rule")) o.jb_signed = r.choice("jb_rule", {"slime", "signed"}) == "signed";
+  if (r.has("jb_rule")) {
+    const std::string j = r.choice("jb_rule", {"blend", "slime", "signed"});
+    o.jb_rule = j == "slime" ? JbRule::Slime : j == "signed" ? JbRule::Signed : JbRule::Blend;
+  }
   if (r.has("vortex_mode")) {
     const std::string m = r.choice("vortex_mode", {"off", "fixed_end", "peel_off"});
     o.vortex_mode = m == "off" ? VortexMode::Off : m == "fixed_end" ? VortexMode::FixedEnd
@@ -328,6 +344,7 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   errors.throw_if_any();
 
   convert_primes(v);
+  if (v.cd_of_re.empty()) v.cd_of_re = default_cd_of_re();
   v.sail.cl = 0.5 * v.constants.rho * v.length * v.sail.cl_bar;
   if (v.options.vortex_mode != VortexMode::Off && !v.sail.present)
     throw InputError({path + ": options.vortex_mode: the vortex model needs a sail_vortex section"});

@@ -163,9 +163,14 @@ TEST_F(Cli, UnknownSetPath) {
                   {"turning_circle.yaml", "nothing", "unknown key"});
 }
 
-TEST_F(Cli, AugmentedModelIsNotAvailableYet) {
+TEST_F(Cli, AugmentedModelNeedsThePropellerCurvesForTheRace) {
   expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --model augmented",
-                  {"augmented", "not"});
+                  {"nps_auv2.yaml", "race model needs rihsim propulsion", "race_model: off"});
+  // Without the race the zero-speed crossflow runs on any vehicle with hull offsets.
+  const Result r = run("simulate --vehicle nps_auv2 --maneuver turning_circle --model augmented "
+                       "--duration 10 --set vehicle.options.race_model=off --out " + out().string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("(augmented, consistent)"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, AFailedRunLeavesAnExistingOutputFileUntouched) {
