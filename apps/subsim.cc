@@ -4,6 +4,8 @@
 #include <boost/program_options.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -12,6 +14,7 @@
 #include "datasets/catalog.h"
 #include "model/atomic_file.h"
 #include "model/simulator.h"
+#include "model/thesis.h"
 #include "model/vehicle_io.h"
 
 namespace po = boost::program_options;
@@ -33,6 +36,7 @@ const char* kTopHelp =
     "commands:\n"
     "  simulate    run a vehicle through a maneuver, write the trajectory as CSV\n"
     "  describe    mass properties and straight-line stability indices of a vehicle\n"
+    "  thesis-report  run the thesis maneuvers in both models; claims, plots, mode differences\n"
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
 
@@ -164,6 +168,46 @@ int cmd_describe(int argc, char** argv) {
   return 0;
 }
 
+
+int cmd_thesis_report(int argc, char** argv) {
+  po::options_description d("thesis-report options");
+  d.add_options()
+      ("vehicle", po::value<std::string>()->default_value("uuv_representative"), "vehicle file or shipped name")
+      ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
+      ("no-plots", "do not run gnuplot")
+      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+  auto vm = parse("thesis-report", d, argc, argv, "--out DIR [--vehicle V]");
+  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
+  const std::string out = vm["out"].as<std::string>();
+  std::filesystem::create_directories(out);
+  const auto cases = run_thesis_cases(v, datasets_dir() + "/maneuvers");
+  const auto claims = evaluate_thesis_claims(cases);
+  const auto diffs = mode_differences(cases);
+  for (const auto& c : cases) {
+    write_csv(out + "/" + c.maneuver + "_revised.csv", c.revised);
+    write_csv(out + "/" + c.maneuver + "_augmented.csv", c.augmented);
+    write_csv(out + "/" + c.maneuver + "_revised_listing.csv", c.revised_listing);
+    write_csv(out + "/" + c.maneuver + "_augmented_listing.csv", c.augmented_listing);
+  }
+  write_file_atomic(out + "/plots.gp", thesis_gnuplot_script(cases));
+  write_file_atomic(out + "/summary.md", thesis_summary_markdown(v, claims, diffs));
+  int holds = 0;
+  for (const auto& c : claims) holds += c.holds;
+  std::printf("thesis-report on %s: %d of %zu claims hold; summary in %s/summary.md\n",
+              v.name.c_str(), holds, claims.size(), out.c_str());
+  for (const auto& c : claims)
+    std::printf("  %-6s %-13s %-4s %s\n", c.id.c_str(), c.maneuver.c_str(), c.holds ? "yes" : "NO",
+                c.measured.c_str());
+  if (!vm.count("no-plots")) {
+    if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+      const std::string cmd = "cd '" + out + "' && gnuplot plots.gp 2>/dev/null";
+      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "thesis-report: gnuplot failed; plots.gp is in %s\n", out.c_str());
+    } else {
+      std::fprintf(stderr, "thesis-report: gnuplot not found; run `gnuplot plots.gp` in %s\n", out.c_str());
+    }
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -176,6 +220,7 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
     if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);
+    if (cmd == "thesis-report") return cmd_thesis_report(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;

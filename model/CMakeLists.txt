@@ -6,6 +6,7 @@ add_library(subsim_model
   schedule.cc
   simulator.cc
   terms.cc
+  thesis.cc
   vehicle.cc
   vehicle_io.cc
 )

@@ -98,6 +98,7 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
   mdsse3r_ = id("MDSSE3R"), mdspe3r_ = id("MDSPE3R");
   kdsse_ = id("KDSSE"), kdspe_ = id("KDSPE"), kdsse3_ = id("KDSSE3"), kdspe3_ = id("KDSPE3");
   kdsse3r_ = id("KDSSE3R"), kdspe3r_ = id("KDSPE3R"), kpabp_ = id("KPABP");
+  kfwd_ = id("KFWD"), krev_ = id("KREV");
   // σ = sign of the linear race coefficient (AMBIG-17): +1 for thesis-convention data.
   sigma_r_ = opt_.fin_sign_auto && cval_[ydre_] < 0 ? -1.0 : 1.0;
   sigma_s_ = opt_.fin_sign_auto && cval_[zdsse_] < 0 ? -1.0 : 1.0;
@@ -112,12 +113,6 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
                             (g.rudder_area_bottom - g.rudder_in_race_bottom) / g.rudder_area_bottom);
     race_c_.racet5 = g.stern_in_race / g.stern_area;
     race_c_.racet6 = (g.stern_area - g.stern_in_race) / g.stern_area;
-    if (g.k_given) {
-      race_c_.k_forward = g.k_forward, race_c_.k_reversed = g.k_reversed;
-    } else {  // Savart table at x' = 2(x_s − x_p)/D propeller radii (positive: surfaces ahead)
-      race_c_.k_forward = savart_k_table()(2.0 * (v.x_stern - v.propulsion.x_prop) / pr.diameter);
-      race_c_.k_reversed = 1.0 - race_c_.k_forward;
-    }
     if (!pr.sp_shp.empty() && pr.sp_speed_kt.back() > 0 && pr.sp_rpm.back() > 0) {
       const double vmax = pr.sp_speed_kt.back() * v.constants.knot, rpm = pr.sp_rpm.back();
       race_c_.ktss = v.constants.power_unit * pr.sp_shp.back() * pr.shaft_efficiency * 3600.0 /
@@ -437,7 +432,8 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
     const auto& pr = veh_->propulsion.rihsim;
     T n_c0 = prop.rps;
     if (opt_.c0_steady_at_speed) n_c0 = T(steady_rps(value_of(nu[0])));
-    a.race = race_velocities(race_c_, prop.va, pr.diameter, prop.ktt, prop.s_adv, n_c0);
+    a.race = race_velocities(race_c_, coef_[kfwd_], coef_[krev_], prop.va, pr.diameter, prop.ktt,
+                             prop.s_adv, n_c0);
     a.has_race = true;
   }
   return a;

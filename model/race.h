@@ -29,28 +29,27 @@ struct RaceOut {
   T cr{0.0}, cs{0.0};    // race velocity at the rudders and at the stern planes (signed)
   T cr0{0.0}, cs0{0.0};  // steady-race reference (the Revised coefficients contain the fins at c0)
   T uainf{0.0};          // far-field induced velocity u_a∞
-  double k = 0;          // race factor used (forward or reversed)
+  T k{0.0};              // race factor used (forward or reversed)
   T va{0.0};             // advance speed
 };
 
 struct RaceConstants {
   double racet3 = 0, racet4 = 1, racet5 = 0, racet6 = 1;  // in-race and out-of-race fractions
-  double k_forward = 0, k_reversed = 1;                    // KUFOR, KUAFT
   double ktss = 0;                                         // steady-state K_T (§5.3)
 };
 
 // §6.3: race at the surfaces from V_a, D, the β-form thrust coefficient KTT(JB) and
 // S = V_a² + (nD)² (K_T·(nD)² = KTT·S, finite at n = 0); n_c0 is the shaft speed (rps) of c0.
 template <typename T>
-RaceOut<T> race_velocities(const RaceConstants& rc, const T& va, double D, const T& ktt,
-                           const T& s, const T& n_c0) {
+RaceOut<T> race_velocities(const RaceConstants& rc, const T& k_forward, const T& k_reversed,
+                           const T& va, double D, const T& ktt, const T& s, const T& n_c0) {
   using std::sqrt;
   RaceOut<T> o;
   o.va = va;
   const double c8pi = 8.0 / kPi;
   const T s1 = va * va + c8pi * ktt * s;
   o.uainf = -va + signed_sqrt(s1);
-  o.k = value_of(o.uainf) > 0.0 ? rc.k_forward : rc.k_reversed;  // flow reversal
+  o.k = value_of(o.uainf) > 0.0 ? k_forward : k_reversed;  // flow reversal
   const T tt = va + o.k * o.uainf;
   const T tt2 = sign_of(tt) * tt * tt;
   o.cr = signed_sqrt(T(rc.racet3 * tt2 + rc.racet4 * va * va));
@@ -59,7 +58,7 @@ RaceOut<T> race_velocities(const RaceConstants& rc, const T& va, double D, const
   // steady rps at the current speed: option c0_rps, AMBIG-23).
   const T nd = n_c0 * D;
   const T uss = -va + hypot_s(va, T(std::sqrt(c8pi * std::max(rc.ktss, 0.0)) * nd));
-  const T t0 = va + rc.k_forward * uss;
+  const T t0 = va + k_forward * uss;
   o.cr0 = hypot_s(T(sqrt(rc.racet3) * t0), T(sqrt(rc.racet4) * va));
   o.cs0 = hypot_s(T(sqrt(rc.racet5) * t0), T(sqrt(rc.racet6) * va));
   return o;

@@ -210,6 +210,10 @@ const std::vector<TermInfo> kTable = {
   {"CDZ", E::Z, M::special, 0, G::Crossflow, false, A::none, "C_D for Z crossflow"},
   {"CDM", E::M, M::special, 0, G::Crossflow, false, A::none, "C_D for M crossflow"},
   {"CDN", E::N, M::special, 0, G::Crossflow, false, A::none, "C_D for N crossflow"},
+
+  // ---- race factor k (§6.2): from race.k_forward/k_reversed or the Savart table ----
+  {"KFWD", E::X, M::special, 0, G::RaceFactor, false, A::none, "race factor k, race ahead"},
+  {"KREV", E::X, M::special, 0, G::RaceFactor, false, A::none, "race factor k, race reversed"},
 };
 // clang-format on
 

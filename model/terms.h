@@ -44,6 +44,7 @@ enum class Group {
   Race,       // race EOM of §7.4 (augmented model)
   Vortex,     // sail vortex coefficient K_i (§8)
   Crossflow,  // pure drag coefficients C_D of the constant-C_D integral (§4.3); no l factor
+  RaceFactor, // race factor k, forward and reversed flow (§6.2, §6.4); pure numbers
 };
 
 // For added-mass entries: which acceleration the coefficient multiplies (column of A).

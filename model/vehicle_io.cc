@@ -1,5 +1,7 @@
 #include "model/vehicle_io.h"
 
+#include "model/race.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -249,6 +251,10 @@ void read_coefficients(MapReader& top, Vehicle& v) {
   if (!c) return;
   for (const std::string& key : c->keys_consuming_all()) {
     auto id = term_id(key);
+    if (id && term_table()[*id].group == Group::RaceFactor) {
+      c->error(key, "give the race factor as race.k_forward and race.k_reversed");
+      continue;
+    }
     if (!id) {
       c->error(key, "unknown coefficient (see docs/model.md for the names)");
       continue;
@@ -343,6 +349,17 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   top.finish();
   errors.throw_if_any();
 
+  // Race factor k into the coefficient slots (so that it can be fitted like a coefficient):
+  // as given, or from the Savart table at x' = 2(x_s − x_p)/D propeller radii (spec §6.4).
+  if (v.race.present && v.propulsion.kind == PropulsionKind::Rihsim) {
+    double kf = v.race.k_forward, kr = v.race.k_reversed;
+    if (!v.race.k_given) {
+      kf = savart_k_table()(2.0 * (v.x_stern - v.propulsion.x_prop) / v.propulsion.rihsim.diameter);
+      kr = 1.0 - kf;
+    }
+    v.prime[term_id_or_die("KFWD")] = kf;
+    v.prime[term_id_or_die("KREV")] = kr;
+  }
   convert_primes(v);
   if (v.cd_of_re.empty()) v.cd_of_re = default_cd_of_re();
   v.sail.cl = 0.5 * v.constants.rho * v.length * v.sail.cl_bar;

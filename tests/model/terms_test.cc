@@ -49,7 +49,8 @@ TEST(TermTable, LengthExponentsFollowTheRuleOfSection1_4) {
     int expected = 0;
     switch (t.group) {
       case Group::Crossflow:
-        expected = 0;  // pure C_D, no l factor
+      case Group::RaceFactor:
+        expected = 0;  // pure numbers, no l factor
         break;
       case Group::AddedMass: {
         const bool angular = t.accel == Accel::pdot || t.accel == Accel::qdot || t.accel == Accel::rdot;
