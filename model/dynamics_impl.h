@@ -391,8 +391,6 @@ template <typename T>
 Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop) const {
   Aero<T> a;
   if (opt_.crosopt == CrossflowOption::Blended) {
-    std::array<T, 6> zero;
-    const std::array<T, 6> rev = crossflow(nu, &zero);
     // |α| and |β| (§1.1) as scalars, so that the fractions carry derivatives.
     using std::asin;
     using std::atan2;
@@ -424,7 +422,13 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
     }
     a.lofrac = lo;
     a.upfrac = 1.0 - lo;
-    for (int i = 0; i < 6; ++i) a.cross[i] = lo * rev[i] + a.upfrac * zero[i];
+    if (value_of(lo) == 1.0 && !detail::has_derivative(lo)) {
+      a.cross = crossflow(nu);  // both angles below 30°: the zero-speed integral has weight 0
+    } else {
+      std::array<T, 6> zero;
+      const std::array<T, 6> rev = crossflow(nu, &zero);
+      for (int i = 0; i < 6; ++i) a.cross[i] = lo * rev[i] + a.upfrac * zero[i];
+    }
   } else {
     a.cross = crossflow(nu);
   }

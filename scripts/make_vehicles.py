@@ -419,7 +419,21 @@ def uuv():
         sp.append((kt_speed, 60 * nps, R * V / 550, 2 * math.pi * nps * Q / (550 * eta_s)))
 
     xs_fin = -18.5
+    x_prop = -20.0
     a_lift = 3.0  # /rad, fin lift slope (ASSUMED, aspect ratio about 2)
+    # Steady race at the fins (spec §6.3, with the race areas below): the Revised control
+    # derivatives hold the fins at the steady race c0, so the race coefficients are scaled to
+    # give the same force there: Y_dre c0² = Y_dr u², i.e. Y_dre = Y_dr (u/c0)².
+    racet3 = racet5 = 1.0 / 2.8
+    racet4 = racet6 = 0.5 * (0.9 / 1.4 + 0.9 / 1.4)
+    shp_max, v_max, rpm_max = sp[-1][3], sp[-1][0] * 1.6878, sp[-1][1]
+    ktss = 550 * shp_max * eta_s * 3600 / (v_max * rho * rpm_max ** 2 * D ** 4)
+    k_fwd = 0.118  # Savart table at x' = 2 (x_s - x_p) / D = 1.0
+    V = 10 * 1.6878
+    Va, nD = (1 - w) * V, sp[5][1] / 60 * D
+    uss = -Va + math.sqrt(Va * Va + 8 * ktss * nD * nD / math.pi)
+    c0 = math.sqrt(racet3 * (Va + k_fwd * uss) ** 2 + racet4 * Va * Va)
+    race_scale = (V / c0) ** 2
     S_fin = 1.4
     ydr = 2 * S_fin * a_lift / L ** 2
     ndr = xs_fin / L * ydr
@@ -473,21 +487,25 @@ def uuv():
           ("ZHWABW", yhv, "spec §3.4"),
           ("NHVABV", nhv, "spec §3.4: x_s/L x Y_HV|V|"),
           ("MHWABW", mhw, "spec §3.4: -x_s/L x Z_HW|W|"),
-          ("YDRE", ydr, "spec §7.3: Y_dre = Y_dr"), ("NDRE", ndr, "N_dre = N_dr"),
-          ("ZDSSE", zds, "Z_dsse = Z_dss"), ("ZDSPE", zds, "Z_dspe = Z_dsp"),
-          ("MDSSE", mds, "M_dsse = M_dss"), ("MDSPE", mds, "M_dspe = M_dsp"),
-          ("YDRE3", cubic * ydr, "32-degree rule, spec §7.3"),
-          ("NDRE3", cubic * ndr, "32-degree rule"),
-          ("ZDSSE3", cubic * zds, "32-degree rule"), ("ZDSPE3", cubic * zds, "32-degree rule"),
-          ("MDSSE3", cubic * mds, "32-degree rule"), ("MDSPE3", cubic * mds, "32-degree rule"),
-          ("YDRE3R", cubic * ydr, "reversed flow = forward (listing, AMBIG-16)"),
-          ("NDRE3R", cubic * ndr, "reversed flow = forward"),
-          ("ZDSSE3R", cubic * zds, "reversed flow = forward"),
-          ("ZDSPE3R", cubic * zds, "reversed flow = forward"),
-          ("MDSSE3R", cubic * mds, "reversed flow = forward"),
-          ("MDSPE3R", cubic * mds, "reversed flow = forward"),
-          ("XDRE2", -0.37 * ydr, "as XDRDR"), ("XDSSE2", 0.37 * zds, "as XDSSDSS"),
-          ("XDSPE2", 0.37 * zds, "as XDSPDSP"),
+          ("YDRE", race_scale * ydr, f"Y_dr (u/c0)^2 = Y_dr x {race_scale:.4f}: the same force at the steady race"),
+          ("NDRE", race_scale * ndr, "N_dr (u/c0)^2"),
+          ("ZDSSE", race_scale * zds, "Z_dss (u/c0)^2"), ("ZDSPE", race_scale * zds, "Z_dsp (u/c0)^2"),
+          ("MDSSE", race_scale * mds, "M_dss (u/c0)^2"), ("MDSPE", race_scale * mds, "M_dsp (u/c0)^2"),
+          ("YDRE3", cubic * race_scale * ydr, "32-degree rule, spec §7.3"),
+          ("NDRE3", cubic * race_scale * ndr, "32-degree rule"),
+          ("ZDSSE3", cubic * race_scale * zds, "32-degree rule"),
+          ("ZDSPE3", cubic * race_scale * zds, "32-degree rule"),
+          ("MDSSE3", cubic * race_scale * mds, "32-degree rule"),
+          ("MDSPE3", cubic * race_scale * mds, "32-degree rule"),
+          ("YDRE3R", cubic * race_scale * ydr, "reversed flow = forward (listing, AMBIG-16)"),
+          ("NDRE3R", cubic * race_scale * ndr, "reversed flow = forward"),
+          ("ZDSSE3R", cubic * race_scale * zds, "reversed flow = forward"),
+          ("ZDSPE3R", cubic * race_scale * zds, "reversed flow = forward"),
+          ("MDSSE3R", cubic * race_scale * mds, "reversed flow = forward"),
+          ("MDSPE3R", cubic * race_scale * mds, "reversed flow = forward"),
+          ("XDRE2", -0.37 * race_scale * ydr, "as XDRDR, (u/c0)^2"),
+          ("XDSSE2", 0.37 * race_scale * zds, "as XDSSDSS, (u/c0)^2"),
+          ("XDSPE2", 0.37 * race_scale * zds, "as XDSPDSP, (u/c0)^2"),
           ("CDY", 0.6, "ASSUMED: supercritical cylinder, DNV C_D near 0.6 at Re ~ 2e6"),
           ("CDZ", 0.6, "as CDY"), ("CDM", 0.6, "as CDY"), ("CDN", 0.6, "as CDY")]
 
@@ -510,7 +528,8 @@ def uuv():
 #   fuller, box-like body and made this hull's roll stiff and unstable; they are not used.)
 # - Control derivatives from the fin geometry (lift slope 3.0/rad, ASSUMED). Stern planes in
 #   the DTNSRDC sign convention (Z_ds < 0 for trailing edge down).
-# - Zero-speed fin terms, race and stall coefficients by spec §3.4 and §7.3.
+# - Zero-speed fin terms by spec §3.4; race coefficients Y_dre = Y_dr (u/c0)^2 (the Revised
+#   derivatives hold the fins at the steady race c0, spec §7.4) and stall by the 32-degree rule.
 # - Propeller: Wageningen B4-70, P/D = 1.0, D = {D} ft, 4 quadrants as stated in the script;
 #   self-propulsion table from R = rho/2 S C_T V^2 (S = {fmt(wetted)} ft^2, C_T = {c_t}, ASSUMED)
 #   with wake fraction {w}, thrust deduction {t}, shaft efficiency {eta_s}.
@@ -572,7 +591,8 @@ coefficients:
         lines.append(f"  {nme}: {fmt(val)}   # {note}")
     with open(os.path.join(OUT, "uuv_representative.yaml"), "w") as f:
         f.write("\n".join(lines) + "\n")
-    print(f"uuv: V = {vol:.1f} ft^3, S = {wetted:.1f} ft^2, m' = {m_prime:.5f}, J = {J:.4f}")
+    print(f"uuv: V = {vol:.1f} ft^3, S = {wetted:.1f} ft^2, m' = {m_prime:.5f}, J = {J:.4f}, "
+          f"c0/u = {c0 / V:.4f}, race scale {race_scale:.4f}")
     for row in sp:
         print("  ", [round(x, 2) for x in row])
 

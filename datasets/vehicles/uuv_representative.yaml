@@ -17,7 +17,8 @@
 #   fuller, box-like body and made this hull's roll stiff and unstable; they are not used.)
 # - Control derivatives from the fin geometry (lift slope 3.0/rad, ASSUMED). Stern planes in
 #   the DTNSRDC sign convention (Z_ds < 0 for trailing edge down).
-# - Zero-speed fin terms, race and stall coefficients by spec §3.4 and §7.3.
+# - Zero-speed fin terms by spec §3.4; race coefficients Y_dre = Y_dr (u/c0)^2 (the Revised
+#   derivatives hold the fins at the steady race c0, spec §7.4) and stall by the 32-degree rule.
 # - Propeller: Wageningen B4-70, P/D = 1.0, D = 3.0 ft, 4 quadrants as stated in the script;
 #   self-propulsion table from R = rho/2 S C_T V^2 (S = 463.7768786 ft^2, C_T = 0.0032, ASSUMED)
 #   with wake fraction 0.2, thrust deduction 0.1, shaft efficiency 0.95.
@@ -223,27 +224,27 @@ coefficients:
   ZHWABW: -0.001888888889   # spec §3.4
   NHVABV: 0.000832010582   # spec §3.4: x_s/L x Y_HV|V|
   MHWABW: -0.000832010582   # spec §3.4: -x_s/L x Z_HW|W|
-  YDRE: 0.004761904762   # spec §7.3: Y_dre = Y_dr
-  NDRE: -0.002097505669   # N_dre = N_dr
-  ZDSSE: -0.002380952381   # Z_dsse = Z_dss
-  ZDSPE: -0.002380952381   # Z_dspe = Z_dsp
-  MDSSE: -0.001048752834   # M_dsse = M_dss
-  MDSPE: -0.001048752834   # M_dspe = M_dsp
-  YDRE3: -0.005088773203   # 32-degree rule, spec §7.3
-  NDRE3: 0.002241483435   # 32-degree rule
-  ZDSSE3: 0.002544386602   # 32-degree rule
-  ZDSPE3: 0.002544386602   # 32-degree rule
-  MDSSE3: 0.001120741717   # 32-degree rule
-  MDSPE3: 0.001120741717   # 32-degree rule
-  YDRE3R: -0.005088773203   # reversed flow = forward (listing, AMBIG-16)
-  NDRE3R: 0.002241483435   # reversed flow = forward
-  ZDSSE3R: 0.002544386602   # reversed flow = forward
-  ZDSPE3R: 0.002544386602   # reversed flow = forward
-  MDSSE3R: 0.001120741717   # reversed flow = forward
-  MDSPE3R: 0.001120741717   # reversed flow = forward
-  XDRE2: -0.001761904762   # as XDRDR
-  XDSSE2: -0.000880952381   # as XDSSDSS
-  XDSPE2: -0.000880952381   # as XDSPDSP
+  YDRE: 0.007320968865   # Y_dr (u/c0)^2 = Y_dr x 1.5374: the same force at the steady race
+  NDRE: -0.003224712476   # N_dr (u/c0)^2
+  ZDSSE: -0.003660484433   # Z_dss (u/c0)^2
+  ZDSPE: -0.003660484433   # Z_dsp (u/c0)^2
+  MDSSE: -0.001612356238   # M_dss (u/c0)^2
+  MDSPE: -0.001612356238   # M_dsp (u/c0)^2
+  YDRE3: -0.007823497539   # 32-degree rule, spec §7.3
+  NDRE3: 0.003446064392   # 32-degree rule
+  ZDSSE3: 0.003911748769   # 32-degree rule
+  ZDSPE3: 0.003911748769   # 32-degree rule
+  MDSSE3: 0.001723032196   # 32-degree rule
+  MDSPE3: 0.001723032196   # 32-degree rule
+  YDRE3R: -0.007823497539   # reversed flow = forward (listing, AMBIG-16)
+  NDRE3R: 0.003446064392   # reversed flow = forward
+  ZDSSE3R: 0.003911748769   # reversed flow = forward
+  ZDSPE3R: 0.003911748769   # reversed flow = forward
+  MDSSE3R: 0.001723032196   # reversed flow = forward
+  MDSPE3R: 0.001723032196   # reversed flow = forward
+  XDRE2: -0.00270875848   # as XDRDR, (u/c0)^2
+  XDSSE2: -0.00135437924   # as XDSSDSS, (u/c0)^2
+  XDSPE2: -0.00135437924   # as XDSPDSP, (u/c0)^2
   CDY: 0.6   # ASSUMED: supercritical cylinder, DNV C_D near 0.6 at Re ~ 2e6
   CDZ: 0.6   # as CDY
   CDM: 0.6   # as CDY

@@ -63,8 +63,37 @@ void BM_SimulateListing100s(benchmark::State& st) {
   }
 }
 
+// The augmented model (blended zero-speed crossflow with C_D(Re), race, effective angles):
+// target ≤ 2× the revised model per step.
+void BM_SimulateAugmented100s(benchmark::State& st) {
+  const auto& S = setup();
+  SimSettings s = S.s;
+  s.model = ModelKind::Augmented;
+  for (auto _ : st) {
+    auto tr = simulate(S.v, S.m, s);
+    benchmark::DoNotOptimize(tr.rows.back()[cX]);
+  }
+}
+
+// Worst case for the augmented model: the buoyant rise, at high angles throughout (the
+// zero-speed integral with C_D(Re) at every stage), against the revised model on the same run.
+template <bool Augmented>
+void BM_BuoyantRise100s(benchmark::State& st) {
+  const auto& S = setup();
+  const Maneuver m = load_maneuver(std::string(SUBSIM_DATASETS) + "/maneuvers/buoyant_rise.yaml", S.v);
+  SimSettings s = S.s;
+  s.model = Augmented ? ModelKind::Augmented : ModelKind::Revised;
+  for (auto _ : st) {
+    auto tr = simulate(S.v, m, s);
+    benchmark::DoNotOptimize(tr.rows.back()[cX]);
+  }
+}
+BENCHMARK(BM_BuoyantRise100s<false>)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_BuoyantRise100s<true>)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
 BENCHMARK(BM_Simulate100sDouble)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_Simulate100sJet<10>)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_SimulateAugmented100s)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimulateListing100s)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace

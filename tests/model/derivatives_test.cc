@@ -18,6 +18,8 @@ struct Case {
   std::string vehicle, maneuver;
   double duration;
   std::array<const char*, kN> params;
+  ModelKind model = ModelKind::Revised;
+  double rtol = 2e-5;  // relative agreement asked of the two derivatives
 };
 
 void check(const Case& c) {
@@ -26,6 +28,7 @@ void check(const Case& c) {
   SimSettings s;
   s.duration = c.duration;
   s.output_dt = c.duration;
+  s.model = c.model;
   std::vector<Jet> coef = coefficients_as<Jet>(v);
   for (int k = 0; k < kN; ++k) coef[term_id_or_die(c.params[k])].v[k] = 1.0;
   const auto jt = simulate<Jet>(v, m, s, coef);
@@ -49,11 +52,11 @@ void check(const Case& c) {
       const double ad = jrow[cols[i]].v[k];
       // Central differences carry O(h²) truncation and O(eps/h) rounding error.
       const double rounding = 50.0 * 2.2e-16 * (1.0 + std::abs(jrow[cols[i]].a)) / h;
-      EXPECT_NEAR(ad, fd[i], 2e-5 * std::abs(fd[i]) + 1e-7 * scale + rounding)
+      EXPECT_NEAR(ad, fd[i], c.rtol * std::abs(fd[i]) + 1e-7 * scale + rounding)
           << c.vehicle << " d(" << column_names()[cols[i]] << ")/d" << c.params[k];
     }
     // The Jet's value part is the double trajectory.
-    EXPECT_NEAR(jrow[cX].a, simulate(v, m, s).rows.back()[cX], 1e-9);
+    EXPECT_NEAR(jrow[cX].a, simulate<double>(v, m, s, v.dimensional).rows.back()[cX], 1e-9);
   }
 }
 
@@ -68,6 +71,26 @@ TEST(JetDerivatives, RepresentativeUuvTurnAgreesWithFiniteDifferences) {
 TEST(JetDerivatives, BuoyantRiseFromRestHasFiniteDerivatives) {
   // Starts at exactly zero speed: every singular point of spec §9.6 is visited.
   check({"uuv_representative", "buoyant_rise", 5.0, {"ZWDOT", "CDZ", "MWU", "ZWU", "MQDOT", "CDM"}});
+}
+
+}  // namespace
+}  // namespace subsim
+
+namespace subsim {
+namespace {
+
+// The augmented model: the stall coefficient, a zero-speed coefficient and the race factor k.
+TEST(JetDerivatives, AugmentedTurnWithRaceAndStallCoefficients) {
+  check({"uuv_representative", "turn15", 12.0, {"YDRE3", "NDRE", "KFWD", "XDRE2", "CDY", "YRU"},
+         ModelKind::Augmented});
+}
+
+TEST(JetDerivatives, AugmentedBuoyantRiseThroughTheBlendingBand) {
+  // 40 s: from rest (UPFRAC = 1) into the blending band, with the local C_D(Re). The run
+  // crosses kinks of the piecewise-linear C_D(Re) table and of the blending law, where the RHS
+  // is only continuous: central differences then lose their O(h²) accuracy, hence 1e-4.
+  check({"uuv_representative", "buoyant_rise", 40.0,
+         {"MHWABW", "ZHWABW", "KPABP", "MWU", "ZWDOT", "MQDOT"}, ModelKind::Augmented, 1e-4});
 }
 
 }  // namespace
