@@ -283,9 +283,14 @@ std::vector<ModeDifference> mode_differences(const std::vector<ThesisCase>& case
         const auto &x = a.rows[i], &y = b.rows[i];
         d.position = std::max(d.position, std::sqrt(std::pow(x[cX] - y[cX], 2) + std::pow(x[cY] - y[cY], 2) +
                                                     std::pow(x[cZ] - y[cZ], 2)));
-        // Listing ψ is the integrated Euler angle; compare modulo 360°.
+        // Attitude: the angle of the rotation between the two attitudes (Euler angles differ
+        // in representation past the vertical, this does not).
+        Eigen::Matrix3d Ra, Rb;
+        rotation_from_euler(x[cPhi] * kDegToRad, x[cTheta] * kDegToRad, x[cPsi] * kDegToRad, Ra);
+        rotation_from_euler(y[cPhi] * kDegToRad, y[cTheta] * kDegToRad, y[cPsi] * kDegToRad, Rb);
+        const double tr = std::clamp(((Ra.transpose() * Rb).trace() - 1.0) / 2.0, -1.0, 1.0);
+        d.attitude = std::max(d.attitude, std::acos(tr) * kRadToDeg);
         d.heading = std::max(d.heading, std::abs(std::remainder(x[cPsi] - y[cPsi], 360.0)));
-        d.pitch = std::max(d.pitch, std::abs(x[cTheta] - y[cTheta]));
         d.speed = std::max(d.speed, std::abs(x[cU] - y[cU]));
       }
       out.push_back(d);
@@ -296,6 +301,11 @@ std::vector<ModeDifference> mode_differences(const std::vector<ThesisCase>& case
 
 std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& claims,
                                     const std::vector<ModeDifference>& diffs) {
+  auto cell = [](const std::string& t) {  // a pipe inside a table cell must be escaped
+    std::string r;
+    for (char ch : t) r += ch == '|' ? std::string("\\|") : std::string(1, ch);
+    return r;
+  };
   std::ostringstream o;
   int holds = 0;
   for (const auto& c : claims) holds += c.holds;
@@ -311,17 +321,18 @@ std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& 
     << "| id | maneuver | thesis claim | judged by | measured | holds |\n"
     << "|---|---|---|---|---|---|\n";
   for (const auto& c : claims)
-    o << "| " << c.id << " | " << c.maneuver << " | " << c.statement << " | " << c.criterion
-      << " | " << c.measured << " | " << (c.holds ? "yes" : "**no**") << " |\n";
+    o << "| " << c.id << " | " << c.maneuver << " | " << cell(c.statement) << " | "
+      << cell(c.criterion) << " | " << cell(c.measured) << " | " << (c.holds ? "yes" : "**no**")
+      << " |\n";
   o << "\n## Listing mode against the consistent mode (Δt = 0.05 s)\n\n"
     << "Largest difference over each run between the program as printed (once-per-step "
        "propulsion, crossflow and race, held controls, two-point shaft rule, Euler angles) and "
        "the consistent ODE.\n\n"
-    << "| maneuver | model | position | heading (deg) | pitch (deg) | u |\n|---|---|---|---|---|---|\n";
+    << "| maneuver | model | position | attitude (deg) | heading (deg) | u |\n|---|---|---|---|---|---|\n";
   for (const auto& d : diffs) {
     char b[256];
     std::snprintf(b, sizeof b, "| %s | %s | %.3g | %.3g | %.3g | %.3g |\n", d.maneuver.c_str(),
-                  d.model.c_str(), d.position, d.heading, d.pitch, d.speed);
+                  d.model.c_str(), d.position, d.attitude, d.heading, d.speed);
     o << b;
   }
   o << "\nLengths and speeds in the vehicle's units ("

@@ -33,8 +33,8 @@ std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases);
 struct ModeDifference {
   std::string maneuver, model;
   double position = 0;  // max |Δ(x, y, z)| over the run
-  double heading = 0;   // max |Δψ|, deg
-  double pitch = 0;     // max |Δθ|, deg
+  double attitude = 0;  // max angle between the two attitudes, deg
+  double heading = 0;   // max |Δψ| modulo 360°, deg
   double speed = 0;     // max |Δu|
 };
 std::vector<ModeDifference> mode_differences(const std::vector<ThesisCase>& cases);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds in Release and runs the demo on the shipped data:
-# every shipped maneuver on the representative thesis-scale UUV and the NPS AUV II, written to
-# demo_out/ (CSV trajectories and their plots when gnuplot is available).
+# Installs the dependencies, builds in Release and runs the demo on the shipped data: the thesis
+# maneuvers in both models (subsim thesis-report: claims, figures, listing differences) and the
+# other shipped maneuvers on the representative UUV and NPS AUV II, written to demo_out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh
@@ -13,7 +13,9 @@ $bin vehicles
 echo
 $bin describe --vehicle uuv_representative
 echo
-for m in buoyant_rise heavy_sink turn15 zigzag10 crashback turning_circle depth_change sternplane_jam; do
+$bin thesis-report --vehicle uuv_representative --out "$out/thesis"
+echo
+for m in turning_circle depth_change sternplane_jam; do
   $bin simulate --vehicle uuv_representative --maneuver "$m" --out "$out/uuv_representative_$m.csv"
 done
 for m in turning_circle zigzag20 depth_change; do
@@ -22,4 +24,4 @@ done
 if command -v gnuplot >/dev/null; then
   scripts/plot.sh "$out"
 fi
-echo "demo: outputs in $out/"
+echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md)"
