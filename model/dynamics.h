@@ -139,7 +139,9 @@ class Dynamics {
                 std::array<T, 6>& rhs, const VortexOut<T>* vort = nullptr,
                 EffectiveAngles<T>* eff_out = nullptr) const;
   // Crossflow (revised, zero-speed or blended), blending fractions and race for one state.
-  Aero<T> aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop) const;
+  // The race is computed when the race model is on, or for the log (`with_race_log`).
+  Aero<T> aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop,
+               bool with_race_log = false) const;
   // Race-corrected stability indices G_v, G_h at the given race (spec §12).
   std::pair<T, T> race_indices(const std::array<T, 6>& nu, const RaceOut<T>& race) const;
   bool race_on() const { return opt_.race_model; }

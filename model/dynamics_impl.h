@@ -388,7 +388,8 @@ void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>
 
 // §4.6 blending, §4.3/§4.4 crossflow, §6 race: the hydrodynamic state of one evaluation.
 template <typename T>
-Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop) const {
+Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop,
+                          bool with_race_log) const {
   Aero<T> a;
   if (opt_.crosopt == CrossflowOption::Blended) {
     // |α| and |β| (§1.1) as scalars, so that the fractions carry derivatives.
@@ -432,7 +433,7 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
   } else {
     a.cross = crossflow(nu);
   }
-  if (has_race_ && motor_ != MotorCommand::Speed) {
+  if (has_race_ && motor_ != MotorCommand::Speed && (opt_.race_model || with_race_log)) {
     const auto& pr = veh_->propulsion.rihsim;
     T n_c0 = prop.rps;
     if (opt_.c0_steady_at_speed) n_c0 = T(steady_rps(value_of(nu[0])));
@@ -522,10 +523,13 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu,
         gw = uc + wx * wx * inv;
       }
       const double vu = vx * uc, wu = wx * uc;
-      acc(0, cwh_[i], x, vu, fv, fw);
-      acc(1, cwb_[i], x, wu, fw, gw);
-      acc(2, cwxb_[i], x, wu, fw, gw);
-      acc(3, cwxh_[i], x, vu, fv, fw);
+      // The revised sums, unrolled (c·x·x weights precomputed): sy, sz, sm, sn.
+      const double h = cwh_[i], xh = cwxh_[i], xxh = cwxxh_[i];
+      const double b = cwb_[i], xb = cwxb_[i], xxb = cwxxb_[i];
+      s[0] += h * vu, d[0][0] += h * fv, d[0][1] += h * fw, d[0][2] -= xh * fw, d[0][3] += xh * fv;
+      s[1] += b * wu, d[1][0] += b * fw, d[1][1] += b * gw, d[1][2] -= xb * gw, d[1][3] += xb * fw;
+      s[2] += xb * wu, d[2][0] += xb * fw, d[2][1] += xb * gw, d[2][2] -= xxb * gw, d[2][3] += xxb * fw;
+      s[3] += xh * vu, d[3][0] += xh * fv, d[3][1] += xh * fw, d[3][2] -= xxh * fw, d[3][3] += xxh * fv;
       if (zero && zw_[i] != 0.0) {
         const double re = uc * zd_[i] / nu_k;
         const double cd = cdt(re), dcd = cdt.slope(re) * zd_[i] / nu_k;  // dC_D/dUc
@@ -783,7 +787,7 @@ void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<
   rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
   const std::array<T, 3> gb = {R(2, 0), R(2, 1), R(2, 2)};  // R^T e_z
   const PropulsionOut<T> prop = propulsion(nu, x[kRps], c.command);
-  const Aero<T> ae = aero(nu, prop);
+  const Aero<T> ae = aero(nu, prop, diag != nullptr);
   std::array<T, 6> rhs;
   VortexOut<T> vort;
   const bool use_vortex = vortex_on_ && vortex != nullptr;

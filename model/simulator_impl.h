@@ -394,7 +394,7 @@ class Runner {
       const PropulsionOut<T> pr = dyn_.propulsion(nu_of(st), rps, c.command);
       d.thrust = pr.thrust, d.drag = pr.drag, d.fxp = pr.fxp, d.qprop = pr.qprop;
       d.eta = pr.eta, d.eta_factor = pr.eta_factor, d.rpm = 60.0 * pr.rps;
-      const Aero<T> ae = dyn_.aero(nu_of(st), pr);
+      const Aero<T> ae = dyn_.aero(nu_of(st), pr, true);
       d.cross = ae.cross, d.lofrac = ae.lofrac, d.upfrac = ae.upfrac, d.race = ae.race;
       std::tie(d.gv, d.gh) = dyn_.race_indices(nu_of(st), ae.race);
       const PropulsionOut<T> keep = held_prop;
