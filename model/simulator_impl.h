@@ -151,6 +151,44 @@ class Runner {
                              value_of(x[kQ3]), R);
     return std::atan2(R(1, 0), R(0, 0));
   }
+  // Heading as a scalar of any type (for the event-time derivative).
+  template <typename S>
+  static S heading_t(const std::array<S, kStateSize>& x) {
+    Eigen::Matrix<S, 3, 3> R;
+    rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
+    using std::atan2;
+    return atan2(R(1, 0), R(0, 0));
+  }
+  // ψ̇ from the body rates and the attitude (for ġ at an event).
+  static double heading_rate(const State<T>& x) {
+    Eigen::Matrix<double, 3, 3> R;
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
+                             value_of(x[kQ3]), R);
+    const auto e = euler_from_rotation(R);
+    return (value_of(x[kQ]) * std::sin(e[0]) + value_of(x[kR]) * std::cos(e[0])) /
+           std::cos(e[1]);
+  }
+
+  // At a located zig-zag flip, Jets carry the event time's dependence on the coefficients: the
+  // flip time τ(p) solves g(x(τ), p) = 0, so dτ/dp = −(∂g/∂p)/ġ, and the state after the flip
+  // jumps by (f⁻ − f⁺)·dτ/dp (the classical event sensitivity). f⁻, f⁺: before and after the
+  // rudder flip. No effect with double.
+  void event_sensitivity_jump(double t, State<T>& y, const StepInputs& in, State<T>& f_minus) {
+    if constexpr (std::is_same_v<T, double>) {
+      (void)t, (void)y, (void)in, (void)f_minus;
+    } else {
+      const T psi = heading_t(y);
+      const T g = zz_dir_ * psi;  // the derivative part of d·(ψ − ψ0) − heading (ψ0, heading fixed)
+      const double gdot = zz_dir_ * heading_rate(y);
+      if (std::abs(gdot) < 1e-12) return;
+      T dtau(0.0);
+      dtau.v = -g.v / gdot;
+      State<T> f_plus;
+      f(t, y, in, f_plus);  // after the flip (the caller has flipped the rudder)
+      for (int i = 0; i < kStateSize; ++i) y[i] = y[i] + (f_minus[i] - f_plus[i]) * dtau;
+    }
+  }
+
   // Zig-zag event function: d·(ψ − ψ0) − heading, ψ − ψ0 wrapped to (−π, π].
   double zz_g(double psi) const {
     double d = psi - m_.initial.psi;
@@ -321,8 +359,21 @@ class Runner {
                   value_of(x[kZe]), e[0], e[1], e[2]});
       }
       if (flip) {
+        const StepInputs at_flip = step_inputs(v_, m_, t);
+        State<T> f_minus;
+        if constexpr (!std::is_same_v<T, double>) f(t, x, at_flip, f_minus);
+        const double dir_before = zz_dir_;
         zz_rudder_ = -zz_rudder_;
         zz_dir_ = -zz_dir_;
+        if constexpr (!std::is_same_v<T, double>) {
+          const double keep = zz_dir_;
+          zz_dir_ = dir_before;  // g is the function that vanished: the one before the flip
+          State<T> y2 = x;
+          event_sensitivity_jump(t, y2, at_flip, f_minus);
+          x = y2;
+          zz_dir_ = keep;
+        }
+        (void)dir_before;
         tr.event_times.push_back(t);
       }
       if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;

@@ -95,3 +95,15 @@ TEST(JetDerivatives, AugmentedBuoyantRiseThroughTheBlendingBand) {
 
 }  // namespace
 }  // namespace subsim
+
+namespace subsim {
+namespace {
+
+// Through located zig-zag flips: the flip times depend on the coefficients, and the Jets carry
+// that dependence (the event-sensitivity jump); without it d(ψ)/dN_δr would be wrong.
+TEST(JetDerivatives, ThroughLocatedZigzagFlips) {
+  check({"nps_auv2", "zigzag20", 30.0, {"NDR", "YDR", "NRU", "NVU", "YVU", "XUDOT"}});
+}
+
+}  // namespace
+}  // namespace subsim
