@@ -21,6 +21,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 find_package(Ceres 2.1 REQUIRED)
+find_package(SUNDIALS 6 REQUIRED)
 
 # Warnings for the project's own targets only (no global flags).
 add_library(subsim_warnings INTERFACE)

@@ -13,8 +13,10 @@
 
 #include "datasets/catalog.h"
 #include "model/atomic_file.h"
+#include "model/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
+#include "model/verify.h"
 #include "model/vehicle_io.h"
 
 namespace po = boost::program_options;
@@ -37,6 +39,7 @@ const char* kTopHelp =
     "  simulate    run a vehicle through a maneuver, write the trajectory as CSV\n"
     "  describe    mass properties and straight-line stability indices of a vehicle\n"
     "  thesis-report  run the thesis maneuvers in both models; claims, plots, mode differences\n"
+    "  verify      RK4 against CVODES: convergence order, sensitivities three ways, invariants\n"
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
 
@@ -74,10 +77,26 @@ int cmd_simulate(int argc, char** argv) {
       ("dt", po::value<double>(), "RK4 step in s (default: the maneuver's, 0.05)")
       ("output-dt", po::value<double>(), "output interval in s (default: the maneuver's)")
       ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
+      ("integrator", po::value<std::string>()->default_value("rk4"), "rk4 | cvodes")
+      ("rtol", po::value<double>()->default_value(1e-8), "cvodes relative tolerance")
+      ("atol", po::value<double>()->default_value(1e-10), "cvodes absolute tolerance")
+      ("method", po::value<std::string>()->default_value("bdf"), "cvodes method: bdf | adams")
       ("set", po::value<std::vector<std::string>>()->composing(),
        "override a scalar of either file: vehicle.KEY.PATH=VALUE or maneuver.KEY.PATH=VALUE (repeatable)")
       ("out", po::value<std::string>()->required(), "output CSV file");
   auto vm = parse("simulate", d, argc, argv, "--vehicle V --maneuver M --out FILE.csv [options]");
+  const auto integ = vm["integrator"].as<std::string>();
+  if (integ != "rk4" && integ != "cvodes")
+    throw Usage("--integrator: expected rk4 or cvodes, got `" + integ + "`");
+  const auto method = vm["method"].as<std::string>();
+  if (method != "bdf" && method != "adams")
+    throw Usage("--method: expected bdf or adams, got `" + method + "`");
+  CvodesSettings cs;
+  cs.rtol = vm["rtol"].as<double>();
+  cs.atol = vm["atol"].as<double>();
+  cs.bdf = method == "bdf";
+  if (!(cs.rtol > 0) || !(cs.atol > 0) || !std::isfinite(cs.rtol) || !std::isfinite(cs.atol))
+    throw Usage("--rtol and --atol: expected positive numbers");
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
   const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
@@ -102,7 +121,9 @@ int cmd_simulate(int argc, char** argv) {
   s.dt = positive("dt");
   s.output_dt = positive("output-dt");
   s.duration = positive("duration");
-  const Trajectory<double> tr = simulate(veh, man, s);
+  CvodesStats stats;
+  const Trajectory<double> tr = integ == "cvodes" ? simulate_cvodes(veh, man, s, cs, &stats)
+                                                  : simulate(veh, man, s);
   const std::string out = vm["out"].as<std::string>();
   write_csv(out, tr);
   const auto& last = tr.rows.back();
@@ -110,6 +131,9 @@ int cmd_simulate(int argc, char** argv) {
               man.name.c_str(), veh.name.c_str(),
               s.model == ModelKind::Augmented ? "augmented" : "revised", mode.c_str(), tr.rows.size(),
               out.c_str(), last[cT], last[cX], last[cY], last[cZ], last[cPsi], last[cU]);
+  if (integ == "cvodes")
+    std::printf("cvodes (%s, rtol %g, atol %g): %ld steps, %ld rhs evaluations, %ld restarts, %ld roots\n",
+                method.c_str(), cs.rtol, cs.atol, stats.steps, stats.rhs_evals, stats.restarts, stats.roots);
   return 0;
 }
 
@@ -208,6 +232,64 @@ int cmd_thesis_report(int argc, char** argv) {
   }
   return 0;
 }
+
+int cmd_verify(int argc, char** argv) {
+  po::options_description d("verify options");
+  d.add_options()
+      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")
+      ("maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")
+      ("model", po::value<std::string>()->default_value("revised"), "revised | augmented")
+      ("params", po::value<std::string>()->default_value("YVU,NRU,ZWU,MQU"),
+       "comma-separated coefficients for the sensitivity check (empty: skip it)")
+      ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
+      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
+      ("no-plots", "do not run gnuplot")
+      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+  auto vm = parse("verify", d, argc, argv, "--vehicle V --maneuver M --out DIR [options]");
+  const auto ov = overrides_of(vm);
+  const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
+  const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
+  VerifySettings vs;
+  const auto model = vm["model"].as<std::string>();
+  if (model != "revised" && model != "augmented")
+    throw Usage("--model: expected revised or augmented, got `" + model + "`");
+  vs.sim.model = model == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  if (vm.count("duration")) {
+    const double x = vm["duration"].as<double>();
+    if (!(x > 0) || !std::isfinite(x)) throw Usage("--duration: expected a positive number");
+    vs.sim.duration = x;
+  }
+  std::string list = vm["params"].as<std::string>();
+  for (size_t a = 0; a < list.size();) {
+    size_t b = list.find(',', a);
+    if (b == std::string::npos) b = list.size();
+    const std::string name = list.substr(a, b - a);
+    if (!name.empty()) {
+      if (!term_id(name)) throw Usage("--params: unknown coefficient `" + name + "`");
+      vs.params.push_back(name);
+    }
+    a = b + 1;
+  }
+  const std::string out = vm["out"].as<std::string>();
+  std::filesystem::create_directories(out);
+  const VerifyReport rep = run_verification(veh, man, vs);
+  write_file_atomic(out + "/report.md", rep.markdown);
+  write_file_atomic(out + "/report.json", rep.json.dump(2) + "\n");
+  write_file_atomic(out + "/convergence.dat", rep.convergence_dat);
+  write_file_atomic(out + "/work_precision.dat", rep.work_precision_dat);
+  write_file_atomic(out + "/plots.gp", rep.plots_gp);
+  std::printf("verify %s on %s: report in %s/report.md\n", man.name.c_str(), veh.name.c_str(),
+              out.c_str());
+  for (const auto& c : rep.json["rk4_convergence"])
+    if (!c["error"].is_null())
+      std::printf("  RK4 dt %-7g error %-10.3g order %s\n", c["dt"].get<double>(),
+                  c["error"].get<double>(), c["order"].is_null() ? "" : std::to_string(c["order"].get<double>()).c_str());
+  if (!vm.count("no-plots") && std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    const std::string cmd = "cd '" + out + "' && gnuplot plots.gp >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "verify: gnuplot failed; plots.gp is in %s\n", out.c_str());
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,6 +303,7 @@ int main(int argc, char** argv) {
     if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
     if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);
     if (cmd == "thesis-report") return cmd_thesis_report(argc - 1, argv + 1);
+    if (cmd == "verify") return cmd_verify(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;

@@ -1,5 +1,6 @@
 add_library(subsim_model
   atomic_file.cc
+  cvodes.cc
   dynamics.cc
   input.cc
   maneuver.cc
@@ -9,11 +10,12 @@ add_library(subsim_model
   thesis.cc
   vehicle.cc
   vehicle_io.cc
+  verify.cc
 )
 add_library(subsim::model ALIAS subsim_model)
 target_include_directories(subsim_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subsim_model
-  PUBLIC Eigen3::Eigen yaml-cpp
-  PRIVATE subsim::warnings)
+  PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE subsim::warnings SUNDIALS::cvodes Ceres::ceres)
 # sqrt without errno lets the crossflow strip loop vectorise.
 target_compile_options(subsim_model PUBLIC -fno-math-errno)

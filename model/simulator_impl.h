@@ -71,6 +71,56 @@ class Runner {
     return mode_ == Mode::Consistent ? run_consistent() : run_listing();
   }
 
+  // ---- the consistent-mode ODE, for other integrators (CVODES) ----
+  State<T> initial_state() const {
+    const auto& s0 = m_.initial;
+    State<T> x;
+    x[kU] = T(s0.u), x[kV] = T(s0.v), x[kW] = T(s0.w);
+    x[kP] = T(s0.p), x[kQ] = T(s0.q), x[kR] = T(s0.r);
+    x[kXe] = T(s0.x), x[kYe] = T(s0.y), x[kZe] = T(s0.z);
+    const auto q = quaternion_from_euler(s0.phi, s0.theta, s0.psi);
+    for (int i = 0; i < 4; ++i) x[kQ0 + i] = T(q[i]);
+    x[kRps] = T(rpm0_ / 60.0);
+    x[kDist] = T(0.0);
+    return x;
+  }
+  StepInputs inputs_at(double t) const { return step_inputs(v_, m_, t); }
+  void rhs(double t, const State<T>& x, const StepInputs& in, State<T>& dx) const {
+    f(t, x, in, dx);
+  }
+  ControlInputs<T> controls_at(const StepInputs& in, double t) const { return controls(in, T(t)); }
+  void record(double t, const State<T>& x, Trajectory<T>& tr) {
+    record_consistent(t, x, step_inputs(v_, m_, t), tr);
+  }
+  const std::vector<double>& breakpoints() const { return breaks_; }
+  double duration() const { return duration_; }
+  double output_dt() const { return out_dt_; }
+  const Dynamics<T>& dynamics() const { return dyn_; }
+  const ModelOptions& options() const { return opt_; }
+  // Zig-zag: active from its start; g = d·(ψ − ψ0) − heading, rising through 0 at a flip.
+  bool zigzag() const { return m_.zigzag.has_value(); }
+  bool zigzag_active() const { return zz_active_; }
+  void set_zigzag_active(double t) {
+    zz_active_ = m_.zigzag && t >= m_.zigzag->start - 1e-12;
+  }
+  double zigzag_g(const State<T>& x) const { return zz_g(heading_of(x)); }
+  double zigzag_direction() const { return zz_dir_; }
+  void zigzag_flip() { zz_rudder_ = -zz_rudder_, zz_dir_ = -zz_dir_; }
+  static double heading_rate_of(const State<T>& x) { return heading_rate(x); }
+  template <typename S>
+  static S heading_of_t(const std::array<S, kStateSize>& x) {
+    return heading_t(x);
+  }
+  void check_state(double t, const State<T>& x) const {
+    Eigen::Matrix<double, 3, 3> R;
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
+                             value_of(x[kQ3]), R);
+    const auto e = euler_from_rotation(R);
+    check(t, {value_of(x[kU]), value_of(x[kV]), value_of(x[kW]), value_of(x[kP]),
+              value_of(x[kQ]), value_of(x[kR]), value_of(x[kXe]), value_of(x[kYe]),
+              value_of(x[kZe]), e[0], e[1], e[2]});
+  }
+
  private:
   static ModelOptions options_for(const Vehicle& v, const Maneuver& m, Mode mode,
                                   ModelKind kind) {

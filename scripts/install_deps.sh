@@ -7,6 +7,7 @@ packages=(
   build-essential cmake ccache pkg-config
   libeigen3-dev            # Eigen 3.4
   libceres-dev             # Ceres 2.1 (Jets now; least squares for fitting)
+  libsundials-dev          # SUNDIALS 6.4 CVODES (second integrator, sensitivities)
   libboost-program-options-dev libboost-dev
   libyaml-cpp-dev          # vehicle and maneuver files
   nlohmann-json3-dev       # JSON reports

@@ -1,11 +1,12 @@
 include(GoogleTest)
+find_package(Threads REQUIRED)
 
 # One test executable per source file; each is registered with ctest test by test.
 function(subsim_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE subsim::model subsim::datasets GTest::gtest_main
-                                        Ceres::ceres subsim::warnings)
+                                        Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(${name} PRIVATE
     SUBSIM_BINARY="$<TARGET_FILE:subsim>"
     SUBSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -20,6 +21,7 @@ subsim_test(convergence_test model/convergence_test.cc)
 subsim_test(derivatives_test model/derivatives_test.cc)
 subsim_test(vortex_test model/vortex_test.cc)
 subsim_test(thesis_test model/thesis_test.cc)
+subsim_test(cvodes_test model/cvodes_test.cc)
 subsim_test(datasets_test datasets/datasets_test.cc)
 subsim_test(cli_test apps/cli_test.cc)
 add_dependencies(cli_test subsim)
@@ -28,6 +30,6 @@ if(SUBSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_simulate bench/bench_simulate.cc)
   target_link_libraries(bench_simulate PRIVATE subsim::model subsim::datasets benchmark::benchmark
-                                               Ceres::ceres subsim::warnings)
+                                               Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(bench_simulate PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
 endif()
