@@ -280,6 +280,7 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
 
   rep.plots_gp =
       "set terminal pngcairo size 900,650 noenhanced\nset logscale xy\nset grid\nset key left top\n"
+      "set fit quiet\nset fit logfile '/dev/null'\n"
       "set output 'convergence.png.tmp'\nset title 'RK4 against the CVODES reference'\n"
       "set xlabel 'dt (s)'\nset ylabel 'max position error'\n"
       "f(x) = a*x**4\na = 1e-3\nfit [*:*] f(x) 'convergence.dat' using 1:2 via a\n"

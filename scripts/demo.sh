@@ -15,6 +15,9 @@ $bin describe --vehicle uuv_representative
 echo
 $bin thesis-report --vehicle uuv_representative --out "$out/thesis"
 echo
+$bin verify --vehicle uuv_representative --maneuver zigzag10 --model augmented \
+    --params YDRE,NDRE3,KFWD,YRU --out "$out/verify_zigzag10"
+echo
 for m in turning_circle depth_change sternplane_jam; do
   $bin simulate --vehicle uuv_representative --maneuver "$m" --out "$out/uuv_representative_$m.csv"
 done
@@ -24,4 +27,4 @@ done
 if command -v gnuplot >/dev/null; then
   scripts/plot.sh "$out"
 fi
-echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md)"
+echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md)"
