@@ -343,15 +343,7 @@ class Runner {
   Trajectory<T> run_consistent() {
     Trajectory<T> tr;
     tr.mode = Mode::Consistent;
-    const auto& s0 = m_.initial;
-    State<T> x;
-    x[kU] = T(s0.u), x[kV] = T(s0.v), x[kW] = T(s0.w);
-    x[kP] = T(s0.p), x[kQ] = T(s0.q), x[kR] = T(s0.r);
-    x[kXe] = T(s0.x), x[kYe] = T(s0.y), x[kZe] = T(s0.z);
-    const auto q = quaternion_from_euler(s0.phi, s0.theta, s0.psi);
-    for (int i = 0; i < 4; ++i) x[kQ0 + i] = T(q[i]);
-    x[kRps] = T(rpm0_ / 60.0);
-    x[kDist] = T(0.0);
+    State<T> x = initial_state();
     double t = 0.0;
     zz_active_ = m_.zigzag && m_.zigzag->start <= 0.0;
     vortex_.reset();
@@ -399,15 +391,7 @@ class Runner {
       if (std::abs(t - t1) < 1e-12 * std::max(1.0, t1)) t = t1;
       x = y;
       push_vortex(x);
-      {
-        Eigen::Matrix<double, 3, 3> R;
-        rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
-                                 value_of(x[kQ3]), R);
-        const auto e = euler_from_rotation(R);
-        check(t, {value_of(x[kU]), value_of(x[kV]), value_of(x[kW]), value_of(x[kP]),
-                  value_of(x[kQ]), value_of(x[kR]), value_of(x[kXe]), value_of(x[kYe]),
-                  value_of(x[kZe]), e[0], e[1], e[2]});
-      }
+      check_state(t, x);
       if (flip) {
         const StepInputs at_flip = step_inputs(v_, m_, t);
         State<T> f_minus;
