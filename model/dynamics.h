@@ -149,7 +149,9 @@ class Dynamics {
                               const T& command) const;
   // Constant-C_D crossflow (§4.3) and, when `zero` is given, the zero-speed local-C_D(Re)
   // integral between x_t and x_b (§4.4) from the same station loop.
-  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr) const;
+  // `revised = false` skips the constant-C_D sums (their weight LOFRAC is 0).
+  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr,
+                             bool revised = true) const;
   void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
   void diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const;
   // Motor torque Q_m for the torque and power commands at shaft speed rps (rev/s).
@@ -200,7 +202,7 @@ class Dynamics {
   bool has_race_ = false;  // rihsim propulsion and race geometry present
   // Zero-speed integral weights over the stations (Simpson inside [x_t, x_b], trapezoid end
   // slivers folded in) and each station's mean diameter (b + h)/2.
-  std::vector<double> zw_, zd_;
+  std::vector<double> zw_, zd_, zre_, zwh_, zwb_, zwxb_, zwxh_;
   std::vector<double> cval_;  // value parts of coef_
   int k4s_id_, cdy_, cdz_, cdm_, cdn_;
   // Crossflow station weights, precomputed: w·h, w·b, w·x·b, w·x·h and x.

@@ -178,6 +178,13 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
       if (ib + 1 < n) sliver(xb, ib, ib + 1);
     }
   }
+  for (size_t i = 0; i < cx_.size(); ++i) {
+    zre_.push_back(zd_[i] / v.constants.nu);  // Re = U_c · D / ν
+    zwh_.push_back(zw_[i] * ch_[i]);
+    zwb_.push_back(zw_[i] * cb_[i]);
+    zwxb_.push_back(zw_[i] * cx_[i] * cb_[i]);
+    zwxh_.push_back(zw_[i] * cx_[i] * ch_[i]);
+  }
 }
 
 // §2.3: rigid-body terms moved to the right-hand side. The full set keeps y_G and the products
@@ -425,6 +432,8 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
     a.upfrac = 1.0 - lo;
     if (value_of(lo) == 1.0 && !detail::has_derivative(lo)) {
       a.cross = crossflow(nu);  // both angles below 30°: the zero-speed integral has weight 0
+    } else if (value_of(lo) == 0.0 && !detail::has_derivative(lo)) {
+      crossflow(nu, &a.cross, false);  // at or above 60°: the revised integral has weight 0
     } else {
       std::array<T, 6> zero;
       const std::array<T, 6> rev = crossflow(nu, &zero);
@@ -464,8 +473,8 @@ std::pair<T, T> Dynamics<T>::race_indices(const std::array<T, 6>& nu,
 }
 
 template <typename T>
-std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu,
-                                        std::array<T, 6>* zero) const {
+std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero,
+                                        bool revised) const {
   std::array<T, 6> out;
   for (auto& x : out) x = T(0.0);
   if (zero)
@@ -477,22 +486,29 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu,
   // Sums: [0..3] the revised integrals (Y, Z, M, N); [4..7] the zero-speed ones.
   std::array<T, 8> S;
   for (auto& x : S) x = T(0.0);
+  size_t seg = 0;  // C_D(Re) segment, hunted from station to station (Re varies smoothly)
   if constexpr (std::is_same_v<T, double>) {
     for (size_t i = 0; i < cx_.size(); ++i) {
       const double vx = v + cx_[i] * r;  // v(x) = v + x r   (AMBIG-36)
       const double wx = w - cx_[i] * q;  // w(x) = w − x q
       const double uc = std::sqrt(vx * vx + wx * wx);
       const double vu = vx * uc, wu = wx * uc;
-      S[0] += cwh_[i] * vu;
-      S[1] += cwb_[i] * wu;
-      S[2] += cwxb_[i] * wu;
-      S[3] += cwxh_[i] * vu;
+      if (revised) {
+        S[0] += cwh_[i] * vu;
+        S[1] += cwb_[i] * wu;
+        S[2] += cwxb_[i] * wu;
+        S[3] += cwxh_[i] * vu;
+      }
       if (zero && zw_[i] != 0.0) {  // local C_D at the local crossflow Reynolds number (§4.4)
-        const double cd = cdt(uc * zd_[i] / nu_k) * zw_[i];
-        S[4] += cd * ch_[i] * vu;
-        S[5] += cd * cb_[i] * wu;
-        S[6] += cd * cx_[i] * cb_[i] * wu;
-        S[7] += cd * cx_[i] * ch_[i] * vu;
+        const double re = uc * zre_[i];
+        double unused;
+        seg = cdt.segment_from(re, seg);
+        const double cd = cdt.value_in(re, seg, &unused);
+        const double cvu = cd * vu, cwu = cd * wu;
+        S[4] += zwh_[i] * cvu;
+        S[5] += zwb_[i] * cwu;
+        S[6] += zwxb_[i] * cwu;
+        S[7] += zwxh_[i] * cvu;
       }
     }
   } else {
@@ -532,7 +548,9 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu,
       s[3] += xh * vu, d[3][0] += xh * fv, d[3][1] += xh * fw, d[3][2] -= xxh * fw, d[3][3] += xxh * fv;
       if (zero && zw_[i] != 0.0) {
         const double re = uc * zd_[i] / nu_k;
-        const double cd = cdt(re), dcd = cdt.slope(re) * zd_[i] / nu_k;  // dC_D/dUc
+        double slope;
+        seg = cdt.segment_from(re, seg);
+        const double cd = cdt.value_in(re, seg, &slope), dcd = slope * zd_[i] / nu_k;  // dC_D/dUc
         // d(C_D F)/dvx = C_D fv + F dC_D/dUc · vx/Uc = C_D fv + dcd·vx², etc.
         const double zfv = cd * fv + dcd * vx * vx, zfw = cd * fw + dcd * vx * wx;
         const double zgv = cd * fw + dcd * wx * vx, zgw = cd * gw + dcd * wx * wx;
@@ -549,7 +567,7 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu,
     }
   }
   const double half_rho = 0.5 * veh_->constants.rho;
-  if (opt_.crosopt != CrossflowOption::None) {
+  if (opt_.crosopt != CrossflowOption::None && revised) {
     out[1] = -half_rho * coef_[cdy_] * S[0];
     out[2] = -half_rho * coef_[cdz_] * S[1];
     out[4] = half_rho * coef_[cdm_] * S[2];

@@ -23,6 +23,8 @@ class Table1D {
       if (!(x_[i] > x_[i - 1]))
         throw std::invalid_argument("table abscissae are not strictly increasing at row " +
                                     std::to_string(i + 1));
+    for (size_t i = 0; i + 1 < x_.size(); ++i)
+      slope_.push_back((y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]));
   }
 
   bool empty() const { return x_.empty(); }
@@ -36,11 +38,26 @@ class Table1D {
     return std::min(i, x_.size() - 2);
   }
 
+  // Segment of q found by hunting from `hint` (a segment index): the same result as
+  // segment(q), fast when successive queries are close (the stations along a hull).
+  size_t segment_from(double q, size_t hint) const {
+    size_t i = std::min(hint, x_.size() - 2);
+    while (i > 0 && q < x_[i]) --i;
+    while (i + 2 < x_.size() && q >= x_[i + 1]) ++i;
+    return i;
+  }
+  // Value and slope at q in segment i (as returned by segment or segment_from), clamped outside.
+  double value_in(double q, size_t i, double* slope) const {
+    if (q <= x_.front()) return *slope = 0.0, y_.front();
+    if (q >= x_.back()) return *slope = 0.0, y_.back();
+    *slope = slope_[i];
+    return y_[i] + (q - x_[i]) * slope_[i];
+  }
+
   // dy/dx at q: the segment's slope inside the table, 0 outside (where it is clamped).
   double slope(double q) const {
     if (q <= x_.front() || q >= x_.back()) return 0.0;
-    const size_t i = segment(q);
-    return (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+    return slope_[segment(q)];
   }
 
   template <typename T>
@@ -49,12 +66,11 @@ class Table1D {
     if (qv <= x_.front()) return T(y_.front());  // clamp low end
     if (qv >= x_.back()) return T(y_.back());    // clamp high end
     const size_t i = segment(qv);
-    const double slope = (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
-    return T(y_[i]) + (q - T(x_[i])) * slope;
+    return T(y_[i]) + (q - T(x_[i])) * slope_[i];
   }
 
  private:
-  std::vector<double> x_, y_;
+  std::vector<double> x_, y_, slope_;  // slope_[i]: of the segment [x_i, x_i+1]
 };
 
 }  // namespace subsim
