@@ -29,6 +29,7 @@ target_compile_options(subsim_warnings INTERFACE -Wall -Wextra -Wpedantic)
 add_library(subsim::warnings ALIAS subsim_warnings)
 
 add_subdirectory(model)
+add_subdirectory(fitting)
 add_subdirectory(datasets)
 add_subdirectory(apps)
 

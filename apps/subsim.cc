@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "datasets/catalog.h"
+#include "fitting/sensors.h"
 #include "model/atomic_file.h"
 #include "model/cvodes.h"
 #include "model/simulator.h"
@@ -40,6 +41,7 @@ const char* kTopHelp =
     "  describe    mass properties and straight-line stability indices of a vehicle\n"
     "  thesis-report  run the thesis maneuvers in both models; claims, plots, mode differences\n"
     "  verify      RK4 against CVODES: convergence order, sensitivities three ways, invariants\n"
+    "  synthesize  a synthetic trial: the simulator sampled by a sensor model (noise, bias, dropouts)\n"
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
 
@@ -290,6 +292,40 @@ int cmd_verify(int argc, char** argv) {
   }
   return 0;
 }
+
+int cmd_synthesize(int argc, char** argv) {
+  po::options_description d("synthesize options");
+  d.add_options()
+      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name (the truth)")
+      ("maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")
+      ("model", po::value<std::string>()->default_value("revised"), "revised | augmented")
+      ("sensors", po::value<std::string>()->default_value("ins_dvl_depth"), "sensor file or shipped name")
+      ("seed", po::value<std::uint64_t>()->default_value(1), "random seed")
+      ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
+      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
+      ("out", po::value<std::string>()->required(), "output CSV (t and the sensed channels)");
+  auto vm = parse("synthesize", d, argc, argv, "--vehicle V --maneuver M --out trial.csv [options]");
+  const auto ov = overrides_of(vm);
+  const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
+  const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
+  std::string sensors = vm["sensors"].as<std::string>();
+  if (!std::filesystem::exists(sensors)) sensors = datasets_dir() + "/sensors/" + sensors + ".yaml";
+  const SensorModel sm = load_sensors(sensors, veh);
+  SimSettings s;
+  const auto model = vm["model"].as<std::string>();
+  if (model != "revised" && model != "augmented")
+    throw Usage("--model: expected revised or augmented, got `" + model + "`");
+  s.model = model == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  if (vm.count("duration")) s.duration = vm["duration"].as<double>();
+  const Measurements m = synthesize(veh, man, s, sm, vm["seed"].as<std::uint64_t>());
+  const std::string out = vm["out"].as<std::string>();
+  write_file_atomic(out, measurements_csv(m));
+  std::printf("%s on %s sensed by %s (seed %llu): %zu sample times, %zu channels, %zu empty cells (not sampled or dropped) to %s\n",
+              man.name.c_str(), veh.name.c_str(), sm.name.c_str(),
+              static_cast<unsigned long long>(vm["seed"].as<std::uint64_t>()), m.t.size(),
+              m.channels.size(), m.missing(), out.c_str());
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -304,6 +340,7 @@ int main(int argc, char** argv) {
     if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);
     if (cmd == "thesis-report") return cmd_thesis_report(argc - 1, argv + 1);
     if (cmd == "verify") return cmd_verify(argc - 1, argv + 1);
+    if (cmd == "synthesize") return cmd_synthesize(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;

@@ -18,6 +18,9 @@ struct SimSettings {
   ModelKind model = ModelKind::Revised;
   Mode mode = Mode::Consistent;
   std::optional<double> dt, output_dt, duration;  // override the maneuver's
+  // Output at these times (ascending, in (0, duration]) instead of every output_dt; the first
+  // row is always t = 0. The integrator lands on each of them.
+  std::vector<double> output_times;
 };
 
 // Output columns, in order (docs/cli.md lists each with its unit).

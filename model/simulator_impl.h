@@ -51,7 +51,8 @@ class Runner {
         mode_(s.mode),
         dt_(s.dt.value_or(m.dt)),
         out_dt_(s.output_dt.value_or(m.output_dt)),
-        duration_(s.duration.value_or(m.duration)) {
+        duration_(s.duration.value_or(m.duration)),
+        out_times_(s.output_times) {
     if (!(dt_ > 0) || !(out_dt_ > 0) || !(duration_ > 0))
       throw std::invalid_argument("dt, output_dt and duration must be positive");
     breaks_ = m.breakpoints();
@@ -153,7 +154,11 @@ class Runner {
   double next_stop(double t) const {
     const double eps = 1e-9 * dt_;
     double nxt = (std::floor(t / dt_ + 1e-9) + 1.0) * dt_;
-    const double nout = (std::floor(t / out_dt_ + 1e-9) + 1.0) * out_dt_;
+    double nout = (std::floor(t / out_dt_ + 1e-9) + 1.0) * out_dt_;
+    if (!out_times_.empty()) {
+      auto o = std::upper_bound(out_times_.begin(), out_times_.end(), t + eps);
+      nout = o == out_times_.end() ? duration_ : *o;
+    }
     nxt = std::min(nxt, nout);
     auto it = std::upper_bound(breaks_.begin(), breaks_.end(), t + eps);
     if (it != breaks_.end()) nxt = std::min(nxt, *it);
@@ -161,6 +166,10 @@ class Runner {
   }
 
   bool is_output_time(double t) const {
+    if (!out_times_.empty()) {
+      auto o = std::lower_bound(out_times_.begin(), out_times_.end(), t - 1e-9 * std::max(1.0, t));
+      return o != out_times_.end() && std::abs(*o - t) <= 1e-9 * std::max(1.0, t);
+    }
     const double k = std::round(t / out_dt_);
     return std::abs(t - k * out_dt_) <= 1e-9 * std::max(1.0, t) || std::abs(t - duration_) < 1e-12;
   }
@@ -557,6 +566,7 @@ class Runner {
   Dynamics<T> dyn_;
   Mode mode_;
   double dt_, out_dt_, duration_;
+  std::vector<double> out_times_;
   std::vector<double> breaks_;
   double rpm0_ = 0;
   double zz_rudder_ = 0, zz_dir_ = 1;

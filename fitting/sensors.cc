@@ -1,0 +1,121 @@
+#include "fitting/sensors.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "model/input.h"
+
+namespace subsim {
+namespace {
+
+bool is_length_or_speed(Column c) {
+  return c == cX || c == cY || c == cZ || c == cU || c == cV || c == cW || c == cSpeed;
+}
+
+// Deterministic N(0, 1) from 64-bit draws (Box-Muller).
+class Normal {
+ public:
+  explicit Normal(std::uint64_t seed) : rng_(seed) {}
+  double uniform() {  // in (0, 1)
+    return (static_cast<double>(rng_() >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+  }
+  double operator()() {
+    if (have_) return have_ = false, spare_;
+    const double u1 = uniform(), u2 = uniform();
+    const double r = std::sqrt(-2.0 * std::log(u1)), a = 2.0 * 3.14159265358979323846 * u2;
+    spare_ = r * std::sin(a), have_ = true;
+    return r * std::cos(a);
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  double spare_ = 0;
+  bool have_ = false;
+};
+
+}  // namespace
+
+SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
+  YAML::Node root = load_yaml_file(path);
+  ErrorList errors;
+  SensorModel s;
+  s.file = path;
+  MapReader top(root, path, "", errors);
+  s.name = top.string("name");
+  top.string("description", std::string());
+  const std::string units = top.choice("units", {"si", "fss"});
+  const double to_vehicle = units == (vehicle.units == Units::SI ? "si" : "fss")
+                                ? 1.0
+                                : (vehicle.units == Units::SI ? 0.3048 : 1.0 / 0.3048);
+  if (auto ch = top.map("channels", true)) {
+    std::set<Column> seen;
+    for (const std::string& key : ch->keys_consuming_all()) {
+      const auto c = column_of(key);
+      if (!c || *c == cT) {
+        ch->error(key, "not a subsim output channel (docs/cli.md)");
+        continue;
+      }
+      MapReader r(ch->node(key), path, key_path("channels", key), errors);
+      ChannelSensor cs;
+      cs.channel = *c;
+      cs.rate = r.positive("rate");
+      cs.sigma = r.number("sigma", 0.0);
+      cs.bias = r.number("bias", 0.0);
+      cs.dropout = r.number("dropout", 0.0);
+      if (cs.sigma < 0) r.error("sigma", "must be >= 0");
+      if (cs.dropout < 0 || cs.dropout >= 1) r.error("dropout", "must lie in [0, 1)");
+      if (is_length_or_speed(*c)) cs.sigma *= to_vehicle, cs.bias *= to_vehicle;
+      r.finish();
+      s.channels.push_back(cs);
+    }
+  }
+  top.finish();
+  errors.throw_if_any();
+  std::sort(s.channels.begin(), s.channels.end(),
+            [](const ChannelSensor& a, const ChannelSensor& b) { return a.channel < b.channel; });
+  return s;
+}
+
+Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                        const SensorModel& sensors, std::uint64_t seed) {
+  const double T = s.duration.value_or(m.duration);
+  // Sample times of every channel (k / rate), on one time axis.
+  std::set<double> all;
+  std::vector<std::vector<double>> times(sensors.channels.size());
+  for (size_t k = 0; k < sensors.channels.size(); ++k) {
+    const double rate = sensors.channels[k].rate;
+    for (long i = 0;; ++i) {
+      const double t = std::round(i / rate * 1e9) / 1e9;
+      if (t > T + 1e-9) break;
+      times[k].push_back(t);
+      all.insert(t);
+    }
+  }
+  SimSettings ss = s;
+  ss.output_times.clear();
+  for (double t : all)
+    if (t > 0) ss.output_times.push_back(t);
+  const Trajectory<double> tr = simulate(v, m, ss);
+  Measurements out;
+  out.t.assign(all.begin(), all.end());
+  for (const auto& c : sensors.channels) out.channels.push_back(c.channel);
+  out.values.assign(sensors.channels.size(), std::vector<double>(out.t.size(), NAN));
+  Normal noise(seed);
+  for (size_t k = 0; k < sensors.channels.size(); ++k) {
+    const auto& c = sensors.channels[k];
+    size_t row = 0;
+    for (double t : times[k]) {
+      while (row < tr.rows.size() && tr.rows[row][cT] < t - 1e-9) ++row;
+      const size_t idx = static_cast<size_t>(std::lower_bound(out.t.begin(), out.t.end(), t - 1e-12) - out.t.begin());
+      const double n = noise();           // drawn for every sample, kept or not, so that a
+      const double drop = noise.uniform();  // dropout does not shift the other samples' noise
+      if (drop < c.dropout) continue;
+      out.values[k][idx] = tr.rows[row][c.channel] + c.bias + c.sigma * n;
+    }
+  }
+  return out;
+}
+
+}  // namespace subsim

@@ -1,0 +1,130 @@
+// Trial measurements: the CSV reader with its column mapping and errors, and the sensor model of
+// `subsim synthesize` (exact sampling, noise statistics, dropouts, determinism).
+#include "fitting/measurements.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "fitting/sensors.h"
+#include "test_util.h"
+
+namespace subsim {
+namespace {
+
+std::string write_tmp(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("subsim_meas_" + name);
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+TEST(Measurements, ReadsSubsimColumnsAndMissingSamples) {
+  const auto p = write_tmp("a.csv", "t,psi,u\n0,0,1.5\n0.5,,1.6\n1.0,2.0,nan\n");
+  const auto m = load_measurements(p);
+  ASSERT_EQ(m.channels.size(), 2u);
+  EXPECT_EQ(m.channels[0], cPsi);
+  EXPECT_EQ(m.t.size(), 3u);
+  EXPECT_TRUE(std::isnan(m.values[0][1]));
+  EXPECT_TRUE(std::isnan(m.values[1][2]));
+  EXPECT_EQ(m.missing(), 2u);
+}
+
+TEST(Measurements, MapsALogsNamesUnitsSignsAndTime) {
+  const auto p = write_tmp("b.csv", "time,heading_rad,depth_up\n10,0.1,-3\n11,0.2,-4\n");
+  MeasurementFormat f;
+  f.time_column = "time";
+  f.time_offset = -10.0;
+  f.mappings = {{"heading_rad", cPsi, 180.0 / 3.14159265358979323846, 0.0}, {"depth_up", cZ, -1.0, 0.0}};
+  const auto m = load_measurements(p, f);
+  EXPECT_DOUBLE_EQ(m.t[0], 0.0);
+  EXPECT_NEAR(m.values[0][1], 0.2 * 180.0 / 3.14159265358979323846, 1e-12);
+  EXPECT_DOUBLE_EQ(m.values[1][0], 3.0);
+}
+
+TEST(Measurements, BadInputNamesFileLineAndColumn) {
+  auto expect_error = [](const std::string& text, const std::string& frag) {
+    const auto p = write_tmp("bad.csv", text);
+    try {
+      load_measurements(p);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
+    }
+  };
+  expect_error("t,heading\n0,1\n", ":1: column `heading`");
+  expect_error("t,psi\n0,1\n0,2\n", ":3: time 0 does not increase");
+  expect_error("t,psi\n0,abc\n", ":2: column `psi`: expected a number, got `abc`");
+  expect_error("t,psi\n0,1,2\n", ":2: expected 2 columns");
+  expect_error("psi\n1\n", "no time column");
+}
+
+// Noise-free sensors sample the simulator exactly at their own times.
+TEST(Synthesize, NoiseFreeSamplesEqualTheSimulator) {
+  const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
+  const Maneuver m = load_maneuver(test::maneuver_path("turning_circle"), v);
+  SensorModel s;
+  s.channels = {{cPsi, 3.0, 0, 0, 0}, {cU, 0.7, 0, 0, 0}};
+  SimSettings ss;
+  ss.duration = 20;
+  const auto meas = synthesize(v, m, ss, s, 1);
+  SimSettings fine = ss;
+  fine.output_dt = 1.0 / 3.0;
+  const auto tr = simulate(v, m, fine);
+  size_t checked = 0;
+  for (size_t i = 0; i < meas.t.size(); ++i)
+    for (const auto& r : tr.rows)
+      if (std::abs(r[cT] - meas.t[i]) < 1e-9 && !std::isnan(meas.values[0][i])) {
+        // Equal up to RK4's error: the two runs stop at different times (1/3 s and 1/0.7 s).
+        EXPECT_NEAR(meas.values[0][i], r[cPsi], 1e-7);
+        ++checked;
+      }
+  EXPECT_GE(checked, 50u);
+  // u is sampled at 0.7 Hz only: elsewhere missing.
+  EXPECT_TRUE(std::isnan(meas.values[1][1]));
+}
+
+TEST(Synthesize, NoiseBiasAndDropoutsHaveTheirStatisticsAndAreReproducible) {
+  const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
+  const Maneuver m = load_maneuver(test::maneuver_path("turning_circle"), v);
+  SimSettings ss;
+  ss.duration = 100;
+  SensorModel clean, noisy;
+  clean.channels = {{cTheta, 50.0, 0, 0, 0}};
+  noisy.channels = {{cTheta, 50.0, 0.2, 0.5, 0.1}};
+  const auto a = synthesize(v, m, ss, clean, 7), b = synthesize(v, m, ss, noisy, 7);
+  double s = 0, s2 = 0;
+  size_t n = 0, dropped = 0;
+  for (size_t i = 0; i < a.t.size(); ++i) {
+    if (std::isnan(b.values[0][i])) {
+      ++dropped;
+      continue;
+    }
+    const double e = b.values[0][i] - a.values[0][i];
+    s += e, s2 += e * e, ++n;
+  }
+  const double mean = s / n, sd = std::sqrt(s2 / n - mean * mean);
+  EXPECT_NEAR(mean, 0.5, 4 * 0.2 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.2, 0.02);
+  EXPECT_NEAR(static_cast<double>(dropped) / a.t.size(), 0.1, 0.02);
+  const auto c = synthesize(v, m, ss, noisy, 7), d = synthesize(v, m, ss, noisy, 8);
+  EXPECT_EQ(measurements_csv(b), measurements_csv(c));  // the same seed: the same file
+  EXPECT_NE(measurements_csv(b), measurements_csv(d));
+}
+
+TEST(Synthesize, ShippedSensorSuiteConvertsUnits) {
+  const Vehicle fss = load_vehicle(test::vehicle_path("uuv_representative"));
+  const SensorModel s = load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", fss);
+  for (const auto& c : s.channels) {
+    if (c.channel == cZ) {
+      EXPECT_NEAR(c.sigma, 0.02 / 0.3048, 1e-12);  // m -> ft
+    }
+    if (c.channel == cTheta) {
+      EXPECT_NEAR(c.sigma, 0.05, 1e-12);  // deg unchanged
+    }
+  }
+}
+
+}  // namespace
+}  // namespace subsim
