@@ -24,6 +24,7 @@ subsim_test(thesis_test model/thesis_test.cc)
 subsim_test(cvodes_test model/cvodes_test.cc)
 subsim_test(datasets_test datasets/datasets_test.cc)
 subsim_test(measurements_test fitting/measurements_test.cc)
+subsim_test(fit_test fitting/fit_test.cc)
 subsim_test(cli_test apps/cli_test.cc)
 add_dependencies(cli_test subsim)
 
