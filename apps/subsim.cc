@@ -12,7 +12,10 @@
 #include <vector>
 
 #include "datasets/catalog.h"
+#include "fitting/fit.h"
 #include "fitting/sensors.h"
+#include <fstream>
+#include <sstream>
 #include "model/atomic_file.h"
 #include "model/cvodes.h"
 #include "model/simulator.h"
@@ -42,6 +45,7 @@ const char* kTopHelp =
     "  thesis-report  run the thesis maneuvers in both models; claims, plots, mode differences\n"
     "  verify      RK4 against CVODES: convergence order, sensitivities three ways, invariants\n"
     "  synthesize  a synthetic trial: the simulator sampled by a sensor model (noise, bias, dropouts)\n"
+    "  fit         identify coefficients from trials (Ceres, exact Jacobians through the simulator)\n"
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
 
@@ -326,6 +330,96 @@ int cmd_synthesize(int argc, char** argv) {
               m.channels.size(), m.missing(), out.c_str());
   return 0;
 }
+
+std::vector<std::string> split_list(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+int cmd_fit(int argc, char** argv) {
+  po::options_description d("fit options");
+  d.add_options()
+      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name (the starting values)")
+      ("trial", po::value<std::vector<std::string>>()->required()->composing(),
+       "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable)")
+      ("free", po::value<std::string>()->required(), "comma-separated coefficients to fit")
+      ("sigma", po::value<std::vector<std::string>>()->composing(),
+       "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1; repeatable)")
+      ("huber", po::value<double>()->default_value(0.0), "Huber loss threshold in σ (0: least squares)")
+      ("model", po::value<std::string>()->default_value("revised"), "revised | augmented")
+      ("max-iterations", po::value<int>()->default_value(100), "Ceres iterations")
+      ("duration", po::value<double>(), "fit the first S seconds of every trial (default: the maneuver's duration)")
+      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
+      ("verbose", "print Ceres's progress per iteration")
+      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+  auto vm = parse("fit", d, argc, argv, "--vehicle V --trial M=DATA.csv --free NAMES --out DIR [options]");
+  const auto ov = overrides_of(vm);
+  const std::string vpath = resolve_vehicle(vm["vehicle"].as<std::string>());
+  const Vehicle veh = load_vehicle(vpath, ov);
+  std::vector<FitTrial> trials;
+  for (const auto& spec : vm["trial"].as<std::vector<std::string>>()) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos) throw Usage("--trial: expected MANEUVER=DATA.csv, got `" + spec + "`");
+    FitTrial t;
+    t.name = spec.substr(0, eq);
+    t.maneuver = load_maneuver(resolve_maneuver(t.name), veh, ov);
+    t.data = load_measurements(spec.substr(eq + 1));
+    trials.push_back(std::move(t));
+  }
+  FitSettings s;
+  for (const auto& n : split_list(vm["free"].as<std::string>(), ',')) {
+    if (!term_id(n)) throw Usage("--free: unknown coefficient `" + n + "`");
+    FreeCoefficient c;
+    c.name = n;
+    s.free.push_back(c);
+  }
+  if (vm.count("sigma"))
+    for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {
+      const auto eq = e.find('=');
+      const auto c = eq == std::string::npos ? std::nullopt : column_of(e.substr(0, eq));
+      if (!c) throw Usage("--sigma: expected CHANNEL=VALUE with a subsim channel, got `" + e + "`");
+      const double v = std::atof(e.substr(eq + 1).c_str());
+      if (!(v > 0)) throw Usage("--sigma " + e + ": expected a positive value");
+      s.sigma[*c] = v;
+    }
+  s.huber = vm["huber"].as<double>();
+  s.max_iterations = vm["max-iterations"].as<int>();
+  s.verbose = vm.count("verbose") > 0;
+  const auto model = vm["model"].as<std::string>();
+  if (model != "revised" && model != "augmented")
+    throw Usage("--model: expected revised or augmented, got `" + model + "`");
+  s.sim.model = model == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  if (vm.count("duration")) {
+    const double x = vm["duration"].as<double>();
+    if (!(x > 0) || !std::isfinite(x)) throw Usage("--duration: expected a positive number");
+    s.sim.duration = x;
+  }
+  const FitResult r = fit_coefficients(veh, trials, s);
+  const std::string out = vm["out"].as<std::string>();
+  std::filesystem::create_directories(out);
+  write_file_atomic(out + "/report.json", fit_report_json(r, veh).dump(2) + "\n");
+  write_file_atomic(out + "/report.md", fit_report_markdown(r, veh));
+  std::ifstream in(vpath);
+  std::stringstream text;
+  text << in.rdbuf();
+  write_file_atomic(out + "/fitted_vehicle.yaml", fitted_vehicle_yaml(text.str(), r.names, r.estimate));
+  std::printf("fit: %s after %d iterations, cost %.6g -> %.6g; report in %s/report.md\n",
+              r.converged ? "converged" : "NOT converged", r.iterations, r.cost_initial, r.cost_final, out.c_str());
+  for (size_t k = 0; k < r.names.size(); ++k)
+    std::printf("  %-8s %.8g -> %.8g ± %.3g%s\n", r.names[k].c_str(), r.initial[k], r.estimate[k],
+                r.std_error[k], unidentifiable(r, k) ? "  (unidentifiable)" : "");
+  return r.converged ? 0 : 1;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -341,6 +435,7 @@ int main(int argc, char** argv) {
     if (cmd == "thesis-report") return cmd_thesis_report(argc - 1, argv + 1);
     if (cmd == "verify") return cmd_verify(argc - 1, argv + 1);
     if (cmd == "synthesize") return cmd_synthesize(argc - 1, argv + 1);
+    if (cmd == "fit") return cmd_fit(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;

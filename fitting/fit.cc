@@ -262,37 +262,61 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
                            (f.upper && std::abs(x[j] - *f.upper / a) < tol));
   }
   // Jacobian of the whitened residuals in the scaled parameters: singular values, condition.
+  Eigen::MatrixXd V;
+  Eigen::VectorXd sv;
   ceres::CRSMatrix crs;
   double cost = 0;
   if (problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &crs)) {
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r)
       for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
-    const auto sv = svd.singularValues();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+    sv = svd.singularValues();
+    V = svd.matrixV();
     for (int i = 0; i < sv.size(); ++i) res.singular_values.push_back(sv(i));
     res.condition = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
   }
-  // Covariance of the estimates (whitened residuals: unit variance), DENSE_SVD.
+  // Covariance of the estimates (whitened residuals: unit variance): ceres::Covariance with
+  // DENSE_SVD, which refuses a rank-deficient Jacobian (its return value is checked). Then the
+  // directions the data cannot see (singular values below 1e-10 of the largest) give an
+  // infinite σ to every coefficient that has a share in them, rather than the pseudo-inverse's
+  // confident 0.
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;  // pseudo-inverse: a direction the data cannot see gets a huge σ
+  co.min_reciprocal_condition_number = 1e-14;
   ceres::Covariance cov(co);
   std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
   res.std_error.assign(n, NAN);
   res.correlation.assign(n, std::vector<double>(n, NAN));
-  if (cov.Compute(blocks, &problem)) {
-    std::vector<double> C(n * n);
-    if (cov.GetCovarianceBlock(x.data(), x.data(), C.data())) {
-      res.covariance_ok = true;
-      for (size_t i = 0; i < n; ++i) {
-        const double ai = scale[i] / pscale[i];
-        res.std_error[i] = std::sqrt(std::max(C[i * n + i], 0.0)) * ai;
-        for (size_t j = 0; j < n; ++j) {
-          const double d = std::sqrt(C[i * n + i] * C[j * n + j]);
-          res.correlation[i][j] = d > 0 ? C[i * n + j] / d : NAN;
+  std::vector<double> C(n * n, NAN);
+  res.covariance_ok = cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(x.data(), x.data(), C.data());
+  if (!res.covariance_ok && sv.size() == static_cast<long>(n)) {
+    // Rank deficient: the well-determined part from the SVD, infinity along the null space.
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j) {
+        double c = 0;
+        for (long k = 0; k < sv.size(); ++k) {
+          if (sv(k) <= 1e-10 * sv(0)) {
+            if (std::abs(V(i, k)) > 1e-8 && std::abs(V(j, k)) > 1e-8) c = INFINITY;
+            continue;
+          }
+          c += V(i, k) * V(j, k) / (sv(k) * sv(k));
         }
+        C[i * n + j] = c;
       }
+    for (long k = 0; k < sv.size(); ++k) {
+      if (sv(k) > 1e-10 * sv(0)) continue;
+      long worst = 0;  // the coefficient with the largest share in this blind direction
+      V.col(k).cwiseAbs().maxCoeff(&worst);
+      res.suggested_drop.push_back(res.names[static_cast<size_t>(worst)]);
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double ai = scale[i] / pscale[i];
+    res.std_error[i] = std::sqrt(std::max(C[i * n + i], 0.0)) * ai;
+    for (size_t j = 0; j < n; ++j) {
+      const double d = std::sqrt(C[i * n + i] * C[j * n + j]);
+      res.correlation[i][j] = std::isfinite(d) && d > 0 ? C[i * n + j] / d : NAN;
     }
   }
   return res;
@@ -347,6 +371,103 @@ std::string fitted_vehicle_yaml(const std::string& text, const std::vector<std::
   std::string out;
   for (const auto& l : lines) out += l + "\n";
   return out;
+}
+
+}  // namespace subsim
+
+namespace subsim {
+
+bool unidentifiable(const FitResult& r, size_t j) {
+  return !std::isfinite(r.std_error[j]) || r.std_error[j] > std::abs(r.estimate[j]);
+}
+
+nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
+  nlohmann::ordered_json j;
+  j["vehicle"] = v.name;
+  j["converged"] = r.converged;
+  j["termination"] = r.termination;
+  j["iterations"] = r.iterations;
+  j["cost_initial"] = r.cost_initial;
+  j["cost_final"] = r.cost_final;
+  j["residuals"] = r.residuals;
+  j["skipped_samples"] = r.skipped_samples;
+  j["covariance_ok"] = r.covariance_ok;
+  auto num = [](double x) {
+    return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
+  };
+  nlohmann::ordered_json cs = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < r.names.size(); ++k)
+    cs.push_back({{"name", r.names[k]}, {"initial", r.initial[k]}, {"estimate", r.estimate[k]},
+                  {"std_error", num(r.std_error[k])},
+                  {"ci95", {num(r.estimate[k] - 1.96 * r.std_error[k]), num(r.estimate[k] + 1.96 * r.std_error[k])}},
+                  {"at_bound", static_cast<bool>(r.at_bound[k])},
+                  {"unidentifiable", unidentifiable(r, k)}});
+  j["coefficients"] = cs;
+  nlohmann::ordered_json corr = nlohmann::ordered_json::array(), high = nlohmann::ordered_json::array();
+  for (size_t a = 0; a < r.names.size(); ++a) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (size_t b = 0; b < r.names.size(); ++b) {
+      row.push_back(num(r.correlation[a][b]));
+      if (b > a && std::isfinite(r.correlation[a][b]) && std::abs(r.correlation[a][b]) > 0.9)
+        high.push_back({{"a", r.names[a]}, {"b", r.names[b]}, {"correlation", r.correlation[a][b]}});
+    }
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  j["correlated_pairs"] = high;
+  j["singular_values"] = r.singular_values;
+  j["suggested_drop"] = r.suggested_drop;
+  j["condition_number"] = num(r.condition);
+  nlohmann::ordered_json rms = nlohmann::ordered_json::array();
+  for (const auto& e : r.rms)
+    rms.push_back({{"trial", e.trial}, {"channel", column_names()[e.channel]}, {"samples", e.samples},
+                   {"rms_before", e.before}, {"rms_after", e.after}});
+  j["rms"] = rms;
+  return j;
+}
+
+std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
+  std::ostringstream o;
+  char b[256];
+  o << "# Fit of " << v.name << "\n\n"
+    << (r.converged ? "Converged" : "**Did not converge**") << " after " << r.iterations
+    << " iterations (" << r.termination << "). Cost " << r.cost_initial << " → " << r.cost_final
+    << " over " << r.residuals << " residuals (" << r.skipped_samples << " missing samples skipped).\n\n"
+    << "## Coefficients (primes)\n\n| name | initial | estimate | std error | 95 % interval | note |\n|---|---|---|---|---|---|\n";
+  for (size_t k = 0; k < r.names.size(); ++k) {
+    std::string note;
+    if (r.at_bound[k]) note += "at a bound; ";
+    if (unidentifiable(r, k)) note += "**unidentifiable** (σ > |estimate|)";
+    std::snprintf(b, sizeof b, "| %s | %.6g | %.8g | %.3g | [%.6g, %.6g] | %s |\n", r.names[k].c_str(),
+                  r.initial[k], r.estimate[k], r.std_error[k], r.estimate[k] - 1.96 * r.std_error[k],
+                  r.estimate[k] + 1.96 * r.std_error[k], note.c_str());
+    o << b;
+  }
+  if (!r.covariance_ok) o << "\nThe covariance could not be computed (ceres::Covariance failed).\n";
+  o << "\n## Identifiability\n\nSingular values of the scaled, whitened Jacobian:";
+  for (double s : r.singular_values) o << " " << s;
+  o << "; condition number " << r.condition << ".\n\nPairs with |correlation| > 0.9:";
+  bool any = false;
+  for (size_t a = 0; a < r.names.size(); ++a)
+    for (size_t c = a + 1; c < r.names.size(); ++c)
+      if (std::isfinite(r.correlation[a][c]) && std::abs(r.correlation[a][c]) > 0.9) {
+        std::snprintf(b, sizeof b, " %s–%s (%.3f)", r.names[a].c_str(), r.names[c].c_str(), r.correlation[a][c]);
+        o << b, any = true;
+      }
+  o << (any ? "" : " none") << ".\n";
+  if (!r.suggested_drop.empty()) {
+    o << "\nThe free set is not identifiable from these trials (rank-deficient Jacobian). Drop, or "
+         "fix at a prior value, one coefficient per blind direction:";
+    for (const auto& d : r.suggested_drop) o << " " << d;
+    o << ".\n";
+  }
+  o << "\n## Residuals\n\n| trial | channel | samples | RMS before | RMS after |\n|---|---|---|---|---|\n";
+  for (const auto& e : r.rms) {
+    std::snprintf(b, sizeof b, "| %s | %s | %zu | %.4g | %.4g |\n", e.trial.c_str(),
+                  column_names()[e.channel], e.samples, e.before, e.after);
+    o << b;
+  }
+  return o.str();
 }
 
 }  // namespace subsim

@@ -65,6 +65,7 @@ struct FitResult {
   std::vector<bool> at_bound;
   std::vector<double> singular_values;  // of the scaled, whitened Jacobian at the estimate
   double condition = 0;
+  std::vector<std::string> suggested_drop;  // one coefficient per direction the data cannot see
   std::vector<ChannelRms> rms;
   size_t residuals = 0, skipped_samples = 0;
 };
@@ -85,5 +86,19 @@ Vehicle with_primes(const Vehicle& v, const std::vector<int>& ids, const std::ve
 // line kept; a coefficient absent from the file is appended to its `coefficients:` section).
 std::string fitted_vehicle_yaml(const std::string& original_text, const std::vector<std::string>& names,
                                 const std::vector<double>& primes);
+
+}  // namespace subsim
+
+#include <nlohmann/json.hpp>
+
+namespace subsim {
+
+// A coefficient is reported unidentifiable when its standard error exceeds its magnitude (or is
+// not finite): the data do not determine it.
+bool unidentifiable(const FitResult& r, size_t j);
+
+// report.json (schema in docs/fitting.md) and report.md.
+nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v);
+std::string fit_report_markdown(const FitResult& r, const Vehicle& v);
 
 }  // namespace subsim

@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <memory>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "fitting/sensors.h"
@@ -108,6 +110,109 @@ TEST(Fit, GradientCheckerAcceptsTheTrialJacobian) {
       EXPECT_EQ(bad, 0) << t.name << " column " << s.free[c].name;
     }
   }
+}
+
+}  // namespace
+}  // namespace subsim
+
+namespace subsim {
+namespace {
+
+std::vector<FitTrial> noisy_trials(const Vehicle& truth, std::uint64_t seed) {
+  const SensorModel s = load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth);
+  std::vector<FitTrial> out;
+  for (const char* name : {"turning_circle", "zigzag20", "depth_change"}) {
+    FitTrial t;
+    t.name = name;
+    t.maneuver = load_maneuver(test::maneuver_path(name), truth);
+    t.maneuver.duration = 60.0;
+    t.data = synthesize(truth, t.maneuver, SimSettings{}, s, seed);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+FitSettings sensor_sigmas(const SensorModel& s) {
+  FitSettings f;
+  for (const auto& c : s.channels) f.sigma[c.channel] = c.sigma;
+  return f;
+}
+
+// NPS AUV II, 12 linear and control derivatives, three noisy 60 s trials with the shipped sensor
+// suite (seed 11), starts up to ±30 % off: every estimate within 2 of its reported σ of the truth.
+TEST(Fit, NoisyTwinEstimatesLieWithinTwoSigma) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noisy_trials(truth, 11);
+  FitSettings s = sensor_sigmas(load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth));
+  const std::map<std::string, double> start = {{"YVU", 1.3}, {"NRU", 0.7}, {"MQU", 1.3}, {"ZWU", 0.7},
+                                               {"NDR", 1.3}, {"MWU", 0.7}};
+  for (const char* n : {"YVU", "YRU", "NVU", "NRU", "ZWU", "ZQU", "MWU", "MQU", "YDR", "NDR", "ZDSS", "MDSS"}) {
+    FreeCoefficient c;
+    c.name = n;
+    const auto it = start.find(n);
+    c.initial = truth.prime_of(n) * (it == start.end() ? 1.0 : it->second);
+    s.free.push_back(c);
+  }
+  const FitResult r = fit_coefficients(truth, trials, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  ASSERT_TRUE(r.covariance_ok);
+  for (size_t j = 0; j < r.names.size(); ++j) {
+    const double t = truth.prime_of(r.names[j]);
+    EXPECT_LT(std::abs(r.estimate[j] - t), 2.0 * r.std_error[j])
+        << r.names[j] << ": " << r.estimate[j] << " ± " << r.std_error[j] << ", truth " << t;
+    EXPECT_FALSE(unidentifiable(r, j)) << r.names[j];
+  }
+  // The whitened residuals have unit variance when the noise model is right.
+  EXPECT_NEAR(2.0 * r.cost_final / r.residuals, 1.0, 0.05);
+}
+
+// A coefficient the data cannot see (the bow planes, never moved in a turning circle) gets an
+// infinite σ and is flagged, not given a confident value; so does a collinear pair (the two
+// stern planes always move together in these trials).
+TEST(Fit, BlindAndCollinearCoefficientsAreFlagged) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noisy_trials(truth, 3);
+  FitSettings s = sensor_sigmas(load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth));
+  for (const char* n : {"YVU", "ZDB", "ZDSS", "ZDSP", "NRU"}) {
+    FreeCoefficient c;
+    c.name = n;
+    s.free.push_back(c);
+  }
+  const FitResult r = fit_coefficients(truth, trials, s);
+  std::map<std::string, size_t> at;
+  for (size_t j = 0; j < r.names.size(); ++j) at[r.names[j]] = j;
+  EXPECT_FALSE(r.covariance_ok);  // ceres::Covariance refuses the rank-deficient Jacobian
+  EXPECT_TRUE(unidentifiable(r, at["ZDB"]));
+  EXPECT_TRUE(unidentifiable(r, at["ZDSS"]));
+  EXPECT_TRUE(unidentifiable(r, at["ZDSP"]));
+  EXPECT_FALSE(unidentifiable(r, at["YVU"]));
+  EXPECT_FALSE(unidentifiable(r, at["NRU"]));
+  ASSERT_EQ(r.suggested_drop.size(), 2u);  // one per blind direction
+  EXPECT_TRUE(r.suggested_drop[0] == "ZDB" || r.suggested_drop[1] == "ZDB");
+}
+
+TEST(Fit, FittedVehicleFileChangesOnlyTheFittedValues) {
+  std::ifstream in(test::vehicle_path("nps_auv2"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string before = ss.str();
+  const std::string after = fitted_vehicle_yaml(before, {"YVU", "NDR", "XUABU"}, {-0.11, -0.014, -0.002});
+  std::istringstream a(before), b(after);
+  std::string la, lb;
+  int changed = 0;
+  while (std::getline(a, la) && std::getline(b, lb))
+    if (la != lb) {
+      ++changed;
+      EXPECT_TRUE(lb.find("YVU: -0.11") != std::string::npos || lb.find("NDR: -0.014") != std::string::npos) << lb;
+    }
+  EXPECT_EQ(changed, 2);
+  EXPECT_NE(after.find("  XUABU: -0.002   # fitted"), std::string::npos);  // absent: appended
+  // And it loads, with the new values.
+  const std::string p = (std::filesystem::temp_directory_path() / "subsim_fitted_nps.yaml").string();
+  std::ofstream(p) << after;
+  const Vehicle v = load_vehicle(p);
+  EXPECT_DOUBLE_EQ(v.prime_of("YVU"), -0.11);
+  EXPECT_DOUBLE_EQ(v.prime_of("XUABU"), -0.002);
 }
 
 }  // namespace
