@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds in Release and runs the demo on the shipped data: the thesis
-# maneuvers in both models (subsim thesis-report: claims, figures, listing differences) and the
+# maneuvers in both models (subsim thesis-report: claims, figures, listing differences), the
+# integrator verification on one of them, a fit of 12 coefficients to synthetic trials, and the
 # other shipped maneuvers on the representative UUV and NPS AUV II, written to demo_out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +19,21 @@ echo
 $bin verify --vehicle uuv_representative --maneuver zigzag10 --model augmented \
     --params YDRE,NDRE3,KFWD,YRU --out "$out/verify_zigzag10"
 echo
+# A fit: three synthetic NPS AUV II trials (the shipped sensor suite), 12 derivatives from a start
+# up to 30 % off; the report gives each estimate with its σ against the known truth.
+sig="--sigma phi=0.05 --sigma theta=0.05 --sigma psi=0.1 --sigma p=0.05 --sigma q=0.05 --sigma r=0.05"
+sig="$sig --sigma u=0.01 --sigma v=0.01 --sigma w=0.01 --sigma z=0.02 --sigma x=1 --sigma y=1 --sigma rpm=1"
+trials=""
+for m in turning_circle zigzag20 depth_change; do
+  $bin synthesize --vehicle nps_auv2 --maneuver "$m" --duration 60 --seed 11 --out "$out/trial_$m.csv"
+  trials="$trials --trial $m=$out/trial_$m.csv"
+done
+$bin fit --vehicle nps_auv2 $trials --free YVU,YRU,NVU,NRU,ZWU,ZQU,MWU,MQU,YDR,NDR,ZDSS,MDSS \
+    --set vehicle.coefficients.YVU=-0.13 --set vehicle.coefficients.NRU=-0.0112 \
+    --set vehicle.coefficients.MQU=-0.0884 --set vehicle.coefficients.ZWU=-0.21 \
+    --set vehicle.coefficients.NDR=-0.0169 --set vehicle.coefficients.MWU=0.07 \
+    $sig --duration 60 --out "$out/fit_nps_auv2"
+echo
 for m in turning_circle depth_change sternplane_jam; do
   $bin simulate --vehicle uuv_representative --maneuver "$m" --out "$out/uuv_representative_$m.csv"
 done
@@ -27,4 +43,4 @@ done
 if command -v gnuplot >/dev/null; then
   scripts/plot.sh "$out"
 fi
-echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md)"
+echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md, fit: $out/fit_nps_auv2/report.md)"

@@ -5,6 +5,7 @@ set -euo pipefail
 dir=${1:?usage: scripts/plot.sh DIR}
 command -v gnuplot >/dev/null || { echo "plot.sh: gnuplot not found" >&2; exit 1; }
 for csv in "$dir"/*.csv; do
+  head -1 "$csv" | grep -q quat_norm || continue   # trajectories only (not trial measurements)
   png=${csv%.csv}.png
   gnuplot <<GP
 set datafile separator ','
