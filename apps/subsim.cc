@@ -73,6 +73,39 @@ std::vector<Override> overrides_of(const po::variables_map& vm) {
   return o;
 }
 
+ModelKind model_kind(const po::variables_map& vm) {
+  const auto m = vm["model"].as<std::string>();
+  if (m != "revised" && m != "augmented")
+    throw Usage("--model: expected revised or augmented, got `" + m + "`");
+  return m == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+}
+
+// Runs `gnuplot plots.gp` in dir when gnuplot is there; says so when it is not.
+void run_gnuplot(const std::string& dir, const char* who) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    std::fprintf(stderr, "%s: gnuplot not found; run `gnuplot plots.gp` in %s\n", who, dir.c_str());
+    return;
+  }
+  const std::string cmd = "cd '" + dir + "' && gnuplot plots.gp >/dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "%s: gnuplot failed; plots.gp is in %s\n", who, dir.c_str());
+}
+
+std::vector<std::string> split_list(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
 int cmd_simulate(int argc, char** argv) {
   po::options_description d("simulate options");
   d.add_options()
@@ -108,12 +141,7 @@ int cmd_simulate(int argc, char** argv) {
   const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
   SimSettings s;
   s.model = man.model.value_or(ModelKind::Revised);
-  if (vm.count("model")) {
-    const auto m = vm["model"].as<std::string>();
-    if (m != "revised" && m != "augmented")
-      throw Usage("--model: expected revised or augmented, got `" + m + "`");
-    s.model = m == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
-  }
+  if (vm.count("model")) s.model = model_kind(vm);
   const auto mode = vm["mode"].as<std::string>();
   if (mode != "consistent" && mode != "listing")
     throw Usage("--mode: expected consistent or listing, got `" + mode + "`");
@@ -228,14 +256,7 @@ int cmd_thesis_report(int argc, char** argv) {
   for (const auto& c : claims)
     std::printf("  %-6s %-13s %-4s %s\n", c.id.c_str(), c.maneuver.c_str(), c.holds ? "yes" : "NO",
                 c.measured.c_str());
-  if (!vm.count("no-plots")) {
-    if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-      const std::string cmd = "cd '" + out + "' && gnuplot plots.gp 2>/dev/null";
-      if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "thesis-report: gnuplot failed; plots.gp is in %s\n", out.c_str());
-    } else {
-      std::fprintf(stderr, "thesis-report: gnuplot not found; run `gnuplot plots.gp` in %s\n", out.c_str());
-    }
-  }
+  if (!vm.count("no-plots")) run_gnuplot(out, "thesis-report");
   return 0;
 }
 
@@ -256,25 +277,15 @@ int cmd_verify(int argc, char** argv) {
   const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
   const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
   VerifySettings vs;
-  const auto model = vm["model"].as<std::string>();
-  if (model != "revised" && model != "augmented")
-    throw Usage("--model: expected revised or augmented, got `" + model + "`");
-  vs.sim.model = model == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  vs.sim.model = model_kind(vm);
   if (vm.count("duration")) {
     const double x = vm["duration"].as<double>();
     if (!(x > 0) || !std::isfinite(x)) throw Usage("--duration: expected a positive number");
     vs.sim.duration = x;
   }
-  std::string list = vm["params"].as<std::string>();
-  for (size_t a = 0; a < list.size();) {
-    size_t b = list.find(',', a);
-    if (b == std::string::npos) b = list.size();
-    const std::string name = list.substr(a, b - a);
-    if (!name.empty()) {
-      if (!term_id(name)) throw Usage("--params: unknown coefficient `" + name + "`");
-      vs.params.push_back(name);
-    }
-    a = b + 1;
+  for (const auto& name : split_list(vm["params"].as<std::string>(), ',')) {
+    if (!term_id(name)) throw Usage("--params: unknown coefficient `" + name + "`");
+    vs.params.push_back(name);
   }
   const std::string out = vm["out"].as<std::string>();
   std::filesystem::create_directories(out);
@@ -290,10 +301,7 @@ int cmd_verify(int argc, char** argv) {
     if (!c["error"].is_null())
       std::printf("  RK4 dt %-7g error %-10.3g order %s\n", c["dt"].get<double>(),
                   c["error"].get<double>(), c["order"].is_null() ? "" : std::to_string(c["order"].get<double>()).c_str());
-  if (!vm.count("no-plots") && std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-    const std::string cmd = "cd '" + out + "' && gnuplot plots.gp >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "verify: gnuplot failed; plots.gp is in %s\n", out.c_str());
-  }
+  if (!vm.count("no-plots")) run_gnuplot(out, "verify");
   return 0;
 }
 
@@ -316,10 +324,7 @@ int cmd_synthesize(int argc, char** argv) {
   if (!std::filesystem::exists(sensors)) sensors = datasets_dir() + "/sensors/" + sensors + ".yaml";
   const SensorModel sm = load_sensors(sensors, veh);
   SimSettings s;
-  const auto model = vm["model"].as<std::string>();
-  if (model != "revised" && model != "augmented")
-    throw Usage("--model: expected revised or augmented, got `" + model + "`");
-  s.model = model == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  s.model = model_kind(vm);
   if (vm.count("duration")) s.duration = vm["duration"].as<double>();
   const Measurements m = synthesize(veh, man, s, sm, vm["seed"].as<std::uint64_t>());
   const std::string out = vm["out"].as<std::string>();
@@ -329,21 +334,6 @@ int cmd_synthesize(int argc, char** argv) {
               static_cast<unsigned long long>(vm["seed"].as<std::uint64_t>()), m.t.size(),
               m.channels.size(), m.missing(), out.c_str());
   return 0;
-}
-
-std::vector<std::string> split_list(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
 }
 
 int cmd_fit(int argc, char** argv) {
@@ -395,10 +385,7 @@ int cmd_fit(int argc, char** argv) {
   s.huber = vm["huber"].as<double>();
   s.max_iterations = vm["max-iterations"].as<int>();
   s.verbose = vm.count("verbose") > 0;
-  const auto model = vm["model"].as<std::string>();
-  if (model != "revised" && model != "augmented")
-    throw Usage("--model: expected revised or augmented, got `" + model + "`");
-  s.sim.model = model == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  s.sim.model = model_kind(vm);
   if (vm.count("duration")) {
     const double x = vm["duration"].as<double>();
     if (!(x > 0) || !std::isfinite(x)) throw Usage("--duration: expected a positive number");
