@@ -33,6 +33,7 @@ TrialSetup setup_trial(const FitTrial& t, const FitSettings& s) {
   TrialSetup ts;
   ts.sim = s.sim;
   ts.sim.mode = Mode::Consistent;
+  ts.sim.diagnostics = false;  // the fitted channels are states and controls
   const auto& d = t.data;
   const double T = s.sim.duration.value_or(t.maneuver.duration);
   std::vector<size_t> row_of(d.t.size(), 0);
@@ -122,6 +123,12 @@ class TrialCost : public ceres::CostFunction {
   std::vector<double> scale_;
 };
 
+// The trial's residuals as a plain function, for Ceres's numeric differentiation.
+struct TrialValues {
+  std::shared_ptr<TrialCost> cost;
+  bool operator()(double const* const* p, double* r) const { return cost->Evaluate(p, r, nullptr); }
+};
+
 // A Gaussian prior on one prime: (x_j·a − mean)/σ with prime = a·x_j.
 class PriorCost : public ceres::CostFunction {
  public:
@@ -196,8 +203,15 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     res.skipped_samples += setups.back().skipped;
     res.residuals += setups.back().samples.size();
     if (setups.back().samples.empty()) throw InputError({"fit: trial `" + t.name + "` has no samples"});
-    problem.AddResidualBlock(new TrialCost(v, t, setups.back(), ids, scale),
-                             s.huber > 0 ? new ceres::HuberLoss(s.huber) : nullptr, x.data());
+    ceres::CostFunction* cf = new TrialCost(v, t, setups.back(), ids, scale);
+    if (s.numeric_jacobian) {
+      auto* nd = new ceres::DynamicNumericDiffCostFunction<TrialValues, ceres::CENTRAL>(
+          new TrialValues{std::shared_ptr<TrialCost>(static_cast<TrialCost*>(cf))});
+      nd->AddParameterBlock(static_cast<int>(n));
+      nd->SetNumResiduals(static_cast<int>(setups.back().samples.size()));
+      cf = nd;
+    }
+    problem.AddResidualBlock(cf, s.huber > 0 ? new ceres::HuberLoss(s.huber) : nullptr, x.data());
   }
   for (size_t j = 0; j < n; ++j) {
     const auto& f = s.free[j];

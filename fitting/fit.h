@@ -44,6 +44,7 @@ struct FitSettings {
   int max_iterations = 100;
   SimSettings sim;
   bool verbose = false;
+  bool numeric_jacobian = false;  // central differences by Ceres instead of Jets (benchmarks)
 };
 
 struct ChannelRms {

@@ -21,6 +21,9 @@ struct SimSettings {
   // Output at these times (ascending, in (0, duration]) instead of every output_dt; the first
   // row is always t = 0. The integrator lands on each of them.
   std::vector<double> output_times;
+  // false: output rows hold the states and controls only; the diagnostic columns (thrust,
+  // crossflow, race, ...) are 0. Saves a right-hand side per row (fits use it).
+  bool diagnostics = true;
 };
 
 // Output columns, in order (docs/cli.md lists each with its unit).

@@ -52,7 +52,8 @@ class Runner {
         dt_(s.dt.value_or(m.dt)),
         out_dt_(s.output_dt.value_or(m.output_dt)),
         duration_(s.duration.value_or(m.duration)),
-        out_times_(s.output_times) {
+        out_times_(s.output_times),
+        diagnostics_(s.diagnostics) {
     if (!(dt_ > 0) || !(out_dt_ > 0) || !(duration_ > 0))
       throw std::invalid_argument("dt, output_dt and duration must be positive");
     breaks_ = m.breakpoints();
@@ -278,7 +279,13 @@ class Runner {
     State<T> dx;
     Diagnostics<T> d;
     const ControlInputs<T> c = controls(in, T(t));
-    dyn_.derivative(T(t), x, c, in.buoyancy, dx, &d, dyn_.vortex_on() ? &vortex_ : nullptr);
+    if (diagnostics_) {
+      dyn_.derivative(T(t), x, c, in.buoyancy, dx, &d, dyn_.vortex_on() ? &vortex_ : nullptr);
+    } else {  // states and controls only (fits): no right-hand side per output row
+      const bool set_rpm = m_.motor == MotorCommand::Rpm || v_.propulsion.kind != PropulsionKind::Rihsim;
+      d.rpm = set_rpm ? T(c.command) : T(60.0 * x[kRps]);
+      d.w_minus_b = v_.weight - in.buoyancy.b;
+    }
     Eigen::Matrix<T, 3, 3> R;
     rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
     std::array<T, 3> e = euler_from_rotation(R);
@@ -567,6 +574,7 @@ class Runner {
   Mode mode_;
   double dt_, out_dt_, duration_;
   std::vector<double> out_times_;
+  bool diagnostics_ = true;
   std::vector<double> breaks_;
   double rpm0_ = 0;
   double zz_rudder_ = 0, zz_dir_ = 1;

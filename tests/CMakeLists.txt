@@ -34,4 +34,7 @@ if(SUBSIM_BUILD_BENCHMARKS)
   target_link_libraries(bench_simulate PRIVATE subsim::model subsim::datasets benchmark::benchmark
                                                Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(bench_simulate PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
+  add_executable(bench_fit bench/bench_fit.cc)
+  target_link_libraries(bench_fit PRIVATE subsim::model subsim::fitting benchmark::benchmark subsim::warnings)
+  target_compile_definitions(bench_fit PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
 endif()
