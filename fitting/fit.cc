@@ -264,6 +264,9 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   res.converged = sum.termination_type == ceres::CONVERGENCE;
   res.termination = sum.message;
   res.iterations = static_cast<int>(sum.iterations.size()) - 1;
+  res.residual_evaluations = sum.num_residual_evaluations;
+  res.jacobian_evaluations = sum.num_jacobian_evaluations;
+  res.solve_seconds = sum.total_time_in_seconds;
   res.cost_initial = sum.initial_cost;
   res.cost_final = sum.final_cost;
   rms_now(true);
@@ -401,6 +404,8 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   j["converged"] = r.converged;
   j["termination"] = r.termination;
   j["iterations"] = r.iterations;
+  j["residual_evaluations"] = r.residual_evaluations;
+  j["jacobian_evaluations"] = r.jacobian_evaluations;
   j["cost_initial"] = r.cost_initial;
   j["cost_final"] = r.cost_final;
   j["residuals"] = r.residuals;

@@ -58,6 +58,8 @@ struct FitResult {
   bool converged = false;
   std::string termination;
   int iterations = 0;
+  int residual_evaluations = 0, jacobian_evaluations = 0;
+  double solve_seconds = 0;  // Ceres's own time (the covariance and report come after)
   double cost_initial = 0, cost_final = 0;
   std::vector<std::string> names;
   std::vector<double> initial, estimate, std_error;  // primes

@@ -62,6 +62,9 @@ void run(benchmark::State& st, bool numeric) {
   st.counters["iterations"] = r.iterations;
   st.counters["converged"] = r.converged;
   st.counters["cost"] = r.cost_final;
+  st.counters["jacobians"] = r.jacobian_evaluations;
+  st.counters["residual_evals"] = r.residual_evaluations;
+  st.counters["solve_s"] = r.solve_seconds;
 }
 
 void BM_Fit12Coefficients3TrialsJets(benchmark::State& st) { run(st, false); }
