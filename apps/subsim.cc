@@ -343,8 +343,9 @@ int cmd_fit(int argc, char** argv) {
       ("trial", po::value<std::vector<std::string>>()->required()->composing(),
        "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable)")
       ("free", po::value<std::string>()->required(), "comma-separated coefficients to fit")
+      ("sensors", po::value<std::string>(), "take each channel's σ from this sensor file or shipped name")
       ("sigma", po::value<std::vector<std::string>>()->composing(),
-       "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1; repeatable)")
+       "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1, or --sensors; repeatable)")
       ("huber", po::value<double>()->default_value(0.0), "Huber loss threshold in σ (0: least squares)")
       ("model", po::value<std::string>()->default_value("revised"), "revised | augmented")
       ("max-iterations", po::value<int>()->default_value(100), "Ceres iterations")
@@ -372,6 +373,12 @@ int cmd_fit(int argc, char** argv) {
     FreeCoefficient c;
     c.name = n;
     s.free.push_back(c);
+  }
+  if (vm.count("sensors")) {
+    std::string sf = vm["sensors"].as<std::string>();
+    if (!std::filesystem::exists(sf)) sf = datasets_dir() + "/sensors/" + sf + ".yaml";
+    for (const auto& c : load_sensors(sf, veh).channels)
+      if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
   }
   if (vm.count("sigma"))
     for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {

@@ -21,8 +21,6 @@ $bin verify --vehicle uuv_representative --maneuver zigzag10 --model augmented \
 echo
 # A fit: three synthetic NPS AUV II trials (the shipped sensor suite), 12 derivatives from a start
 # up to 30 % off; the report gives each estimate with its σ against the known truth.
-sig="--sigma phi=0.05 --sigma theta=0.05 --sigma psi=0.1 --sigma p=0.05 --sigma q=0.05 --sigma r=0.05"
-sig="$sig --sigma u=0.01 --sigma v=0.01 --sigma w=0.01 --sigma z=0.02 --sigma x=1 --sigma y=1 --sigma rpm=1"
 trials=""
 for m in turning_circle zigzag20 depth_change; do
   $bin synthesize --vehicle nps_auv2 --maneuver "$m" --duration 60 --seed 11 --out "$out/trial_$m.csv"
@@ -32,7 +30,7 @@ $bin fit --vehicle nps_auv2 $trials --free YVU,YRU,NVU,NRU,ZWU,ZQU,MWU,MQU,YDR,N
     --set vehicle.coefficients.YVU=-0.13 --set vehicle.coefficients.NRU=-0.0112 \
     --set vehicle.coefficients.MQU=-0.0884 --set vehicle.coefficients.ZWU=-0.21 \
     --set vehicle.coefficients.NDR=-0.0169 --set vehicle.coefficients.MWU=0.07 \
-    $sig --duration 60 --out "$out/fit_nps_auv2"
+    --sensors ins_dvl_depth --duration 60 --out "$out/fit_nps_auv2"
 echo
 for m in turning_circle depth_change sternplane_jam; do
   $bin simulate --vehicle uuv_representative --maneuver "$m" --out "$out/uuv_representative_$m.csv"

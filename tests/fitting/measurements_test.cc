@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "fitting/sensors.h"
 #include "test_util.h"
@@ -123,6 +124,38 @@ TEST(Synthesize, ShippedSensorSuiteConvertsUnits) {
     if (c.channel == cTheta) {
       EXPECT_NEAR(c.sigma, 0.05, 1e-12);  // deg unchanged
     }
+  }
+}
+
+}  // namespace
+}  // namespace subsim
+
+namespace subsim {
+namespace {
+
+// The shipped synthetic trials are what scripts/make_trials.sh says made them.
+TEST(ShippedTrials, AreReproducedByTheirRecordedCommands) {
+  struct T {
+    const char* vehicle;
+    const char* maneuver;
+    ModelKind model;
+    std::uint64_t seed;
+  };
+  for (const T& t : {T{"nps_auv2", "depth_change", ModelKind::Revised, 103},
+                     T{"uuv_representative", "buoyant_rise", ModelKind::Augmented, 203}}) {
+    const Vehicle v = load_vehicle(test::vehicle_path(t.vehicle));
+    const Maneuver m = load_maneuver(test::maneuver_path(t.maneuver), v);
+    const SensorModel s = load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", v);
+    SimSettings ss;
+    ss.model = t.model;
+    const std::string made = measurements_csv(synthesize(v, m, ss, s, t.seed));
+    std::ifstream in(std::string(SUBSIM_DATASETS) + "/trials/" + t.vehicle + "_" + t.maneuver + ".csv");
+    std::stringstream file;
+    file << in.rdbuf();
+    EXPECT_EQ(made, file.str()) << t.vehicle << " " << t.maneuver;
+    // And it reads back.
+    const auto back = load_measurements(std::string(SUBSIM_DATASETS) + "/trials/" + t.vehicle + "_" + t.maneuver + ".csv");
+    EXPECT_EQ(back.channels.size(), s.channels.size());
   }
 }
 
