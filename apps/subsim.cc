@@ -13,6 +13,7 @@
 
 #include "datasets/catalog.h"
 #include "fitting/fit.h"
+#include "fitting/fit_config.h"
 #include "fitting/sensors.h"
 #include <fstream>
 #include <sstream>
@@ -339,47 +340,64 @@ int cmd_synthesize(int argc, char** argv) {
 int cmd_fit(int argc, char** argv) {
   po::options_description d("fit options");
   d.add_options()
-      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name (the starting values)")
-      ("trial", po::value<std::vector<std::string>>()->required()->composing(),
-       "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable)")
-      ("free", po::value<std::string>()->required(), "comma-separated coefficients to fit")
+      ("config", po::value<std::string>(), "fit file with every option (docs/fitting.md); the options below override it")
+      ("vehicle", po::value<std::string>(), "vehicle file or shipped name (the starting values)")
+      ("trial", po::value<std::vector<std::string>>()->composing(),
+       "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable; added to the fit file's)")
+      ("free", po::value<std::string>(), "comma-separated coefficients to fit (replaces the fit file's)")
       ("sensors", po::value<std::string>(), "take each channel's σ from this sensor file or shipped name")
       ("sigma", po::value<std::vector<std::string>>()->composing(),
        "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1, or --sensors; repeatable)")
-      ("huber", po::value<double>()->default_value(0.0), "Huber loss threshold in σ (0: least squares)")
-      ("model", po::value<std::string>()->default_value("revised"), "revised | augmented")
-      ("max-iterations", po::value<int>()->default_value(100), "Ceres iterations")
+      ("huber", po::value<double>(), "Huber loss threshold in σ (default 0: least squares)")
+      ("model", po::value<std::string>(), "revised | augmented (default revised)")
+      ("max-iterations", po::value<int>(), "Ceres iterations (default 100)")
       ("duration", po::value<double>(), "fit the first S seconds of every trial (default: the maneuver's duration)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
       ("verbose", "print Ceres's progress per iteration")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
-  auto vm = parse("fit", d, argc, argv, "--vehicle V --trial M=DATA.csv --free NAMES --out DIR [options]");
+  auto vm = parse("fit", d, argc, argv, "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
+  FitConfig cfg;
+  if (vm.count("config")) cfg = load_fit_config(vm["config"].as<std::string>());
+  if (vm.count("vehicle")) cfg.vehicle = vm["vehicle"].as<std::string>();
+  if (cfg.vehicle.empty()) throw Usage("give --vehicle or a fit file with `vehicle:`");
   const auto ov = overrides_of(vm);
-  const std::string vpath = resolve_vehicle(vm["vehicle"].as<std::string>());
+  const std::string vpath = resolve_vehicle(cfg.vehicle);
   const Vehicle veh = load_vehicle(vpath, ov);
+  if (vm.count("trial"))
+    for (const auto& spec : vm["trial"].as<std::vector<std::string>>()) {
+      const auto eq = spec.find('=');
+      if (eq == std::string::npos) throw Usage("--trial: expected MANEUVER=DATA.csv, got `" + spec + "`");
+      cfg.trials.push_back({spec.substr(0, eq), spec.substr(eq + 1), {}});
+    }
+  if (cfg.trials.empty()) throw Usage("give at least one --trial or a fit file with `trials:`");
   std::vector<FitTrial> trials;
-  for (const auto& spec : vm["trial"].as<std::vector<std::string>>()) {
-    const auto eq = spec.find('=');
-    if (eq == std::string::npos) throw Usage("--trial: expected MANEUVER=DATA.csv, got `" + spec + "`");
-    FitTrial t;
-    t.name = spec.substr(0, eq);
-    t.maneuver = load_maneuver(resolve_maneuver(t.name), veh, ov);
-    t.data = load_measurements(spec.substr(eq + 1));
-    trials.push_back(std::move(t));
+  for (const auto& t : cfg.trials) {
+    FitTrial ft;
+    ft.name = std::filesystem::path(t.maneuver).stem().string();
+    ft.maneuver = load_maneuver(resolve_maneuver(t.maneuver), veh, ov);
+    ft.data = load_measurements(t.data, t.format);
+    trials.push_back(std::move(ft));
   }
   FitSettings s;
-  for (const auto& n : split_list(vm["free"].as<std::string>(), ',')) {
-    if (!term_id(n)) throw Usage("--free: unknown coefficient `" + n + "`");
-    FreeCoefficient c;
-    c.name = n;
-    s.free.push_back(c);
+  if (vm.count("free")) {
+    cfg.free.clear();
+    for (const auto& n : split_list(vm["free"].as<std::string>(), ',')) {
+      if (!term_id(n)) throw Usage("--free: unknown coefficient `" + n + "`");
+      FreeCoefficient c;
+      c.name = n;
+      cfg.free.push_back(c);
+    }
   }
-  if (vm.count("sensors")) {
-    std::string sf = vm["sensors"].as<std::string>();
+  if (cfg.free.empty()) throw Usage("give --free or a fit file with `free:`");
+  s.free = cfg.free;
+  if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
+  if (cfg.sensors) {
+    std::string sf = *cfg.sensors;
     if (!std::filesystem::exists(sf)) sf = datasets_dir() + "/sensors/" + sf + ".yaml";
     for (const auto& c : load_sensors(sf, veh).channels)
       if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
   }
+  for (const auto& [c, v] : cfg.sigma) s.sigma[c] = v;
   if (vm.count("sigma"))
     for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {
       const auto eq = e.find('=');
@@ -389,14 +407,14 @@ int cmd_fit(int argc, char** argv) {
       if (!(v > 0)) throw Usage("--sigma " + e + ": expected a positive value");
       s.sigma[*c] = v;
     }
-  s.huber = vm["huber"].as<double>();
-  s.max_iterations = vm["max-iterations"].as<int>();
+  s.huber = vm.count("huber") ? vm["huber"].as<double>() : cfg.huber.value_or(0.0);
+  s.max_iterations = vm.count("max-iterations") ? vm["max-iterations"].as<int>() : cfg.max_iterations.value_or(100);
   s.verbose = vm.count("verbose") > 0;
-  s.sim.model = model_kind(vm);
-  if (vm.count("duration")) {
-    const double x = vm["duration"].as<double>();
-    if (!(x > 0) || !std::isfinite(x)) throw Usage("--duration: expected a positive number");
-    s.sim.duration = x;
+  s.sim.model = vm.count("model") ? model_kind(vm) : cfg.model.value_or(ModelKind::Revised);
+  if (vm.count("duration")) cfg.duration = vm["duration"].as<double>();
+  if (cfg.duration) {
+    if (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)) throw Usage("--duration: expected a positive number");
+    s.sim.duration = *cfg.duration;
   }
   const FitResult r = fit_coefficients(veh, trials, s);
   const std::string out = vm["out"].as<std::string>();
@@ -414,6 +432,7 @@ int cmd_fit(int argc, char** argv) {
                 r.std_error[k], unidentifiable(r, k) ? "  (unidentifiable)" : "");
   return r.converged ? 0 : 1;
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {

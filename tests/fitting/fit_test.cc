@@ -217,3 +217,57 @@ TEST(Fit, FittedVehicleFileChangesOnlyTheFittedValues) {
 
 }  // namespace
 }  // namespace subsim
+
+#include "fitting/fit_config.h"
+
+namespace subsim {
+namespace {
+
+TEST(FitConfig, LoadsTheShippedFitFile) {
+  const FitConfig c = load_fit_config(std::string(SUBSIM_DATASETS) + "/fits/nps_auv2_lateral.yaml");
+  EXPECT_EQ(c.vehicle, "nps_auv2");
+  ASSERT_EQ(c.free.size(), 6u);
+  EXPECT_EQ(c.free[0].name, "YVU");
+  EXPECT_DOUBLE_EQ(*c.free[0].lower, -0.5);
+  EXPECT_DOUBLE_EQ(*c.free[3].prior_sigma, 0.004);
+  ASSERT_EQ(c.trials.size(), 2u);
+  EXPECT_NE(c.trials[0].data.find("trials/nps_auv2_turning_circle.csv"), std::string::npos);
+}
+
+TEST(FitConfig, BadFitFilesNameTheKey) {
+  const auto dir = std::filesystem::temp_directory_path();
+  auto expect_error = [&](const std::string& text, const std::string& frag) {
+    const auto p = (dir / "subsim_bad_fit.yaml").string();
+    std::ofstream(p) << text;
+    try {
+      load_fit_config(p);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
+    }
+  };
+  expect_error("vehicle: v\nfree: [YFOO]\ntrials: [{maneuver: m, data: d.csv}]\n", "free[0]: unknown coefficient `YFOO`");
+  expect_error("vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, colour: red}]\n", "trials[0].colour: unknown key");
+  expect_error("vehicle: v\nfree: [{name: YVU, lower: 1, upper: 0}]\ntrials: [{maneuver: m, data: d.csv}]\n", "lower must be below upper");
+  expect_error("vehicle: v\nfree: [YVU]\n", "missing required key `trials`");
+  expect_error("vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, format: {columns: {hdg: {channel: heading}}}}]\n",
+               "not a subsim output channel: `heading`");
+}
+
+// A log with its own names and units goes through the fit file's column mapping.
+TEST(FitConfig, ColumnMappingReadsAForeignLog) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto csv = (dir / "subsim_foreign_log.csv").string();
+  std::ofstream(csv) << "time_s,heading_rad\n100,0\n100.5,0.01\n";
+  const auto fit = (dir / "subsim_foreign_fit.yaml").string();
+  std::ofstream(fit) << "vehicle: nps_auv2\nfree: [NDR]\ntrials:\n  - maneuver: turning_circle\n    data: " << csv
+                     << "\n    format: {time_column: time_s, time_offset: -100, columns: {heading_rad: {channel: psi, scale: 57.29577951308232}}}\n";
+  const FitConfig c = load_fit_config(fit);
+  const Measurements m = load_measurements(c.trials[0].data, c.trials[0].format);
+  EXPECT_DOUBLE_EQ(m.t[1], 0.5);
+  EXPECT_EQ(m.channels[0], cPsi);
+  EXPECT_NEAR(m.values[0][1], 0.5729577951308232, 1e-12);
+}
+
+}  // namespace
+}  // namespace subsim
