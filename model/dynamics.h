@@ -41,6 +41,12 @@ struct BuoyancyState {
   std::array<double, 3> moment{};  // Σ r_i B_i
 };
 
+// Angle of attack, sideslip and speed of one state (spec §1.1).
+template <typename T>
+struct FlowAngles {
+  T alpha{0.0}, beta{0.0}, speed{0.0};
+};
+
 // Effective angles of attack (spec §7.1).
 template <typename T>
 struct EffectiveAngles {
@@ -128,7 +134,9 @@ class Dynamics {
                   const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag,
                   const VortexHistory<T>* vortex = nullptr) const;
   bool vortex_on() const { return vortex_on_; }
-  // Sideslip |β| (spec §1.1) as a double (blending, vortex peel-off).
+  // α, β and U by the rules of spec §1.1 and the options (blending, diagnostics, vortex).
+  FlowAngles<T> flow_angles(const std::array<T, 6>& nu) const;
+  // Sideslip |β| as a double (vortex peel-off).
   double beta_abs(const std::array<T, 6>& nu) const;
 
   // --- building blocks (shared by both modes) ---

@@ -400,19 +400,8 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
   Aero<T> a;
   if (opt_.crosopt == CrossflowOption::Blended) {
     // |α| and |β| (§1.1) as scalars, so that the fractions carry derivatives.
-    using std::asin;
-    using std::atan2;
-    const T &u = nu[0], &v = nu[1], &w = nu[2];
-    T alpha(0.0), beta(0.0);
-    const T uu = opt_.alpha_fold_astern ? abs_s(u) : u;
-    if (opt_.alpha_rule == AlphaRule::Robust) {
-      if (value_of(hypot_s(u, w)) > 0.01) alpha = atan2_s(w, uu);
-    } else if (std::abs(value_of(w)) > 1e-11 && std::abs(value_of(u)) > 0.01) {
-      alpha = atan2_s(w, uu);
-    }
-    const T U = hypot_s(u, v, w);
-    if (std::abs(value_of(v)) > 1e-21 && value_of(U) > 0.01)
-      beta = asin(clamp_s(T(-v / U), -1.0, 1.0));
+    const FlowAngles<T> fa = flow_angles(nu);
+    const T &alpha = fa.alpha, &beta = fa.beta;
     const T aa = abs_s(alpha), bb = abs_s(beta);
     const double lim = 30.0 * kDegToRad, up = 60.0 * kDegToRad, frac = up - lim;
     const double av = value_of(aa), bv = value_of(bb);
@@ -752,12 +741,29 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
   }
 }
 
+// α and β (§1.1), the one place their rules live. α (AMBIG-11): robust rule atan2(w, u) when
+// √(u²+w²) > 0.01, listing rule only when |w| > 1e-11 and |u| > 0.01; with alpha_fold_astern,
+// atan2(w, |u|). β = asin(−v/U) when |v| > 1e-21 and U > 0.01, else 0.
+template <typename T>
+FlowAngles<T> Dynamics<T>::flow_angles(const std::array<T, 6>& nu) const {
+  using std::asin;
+  const T &u = nu[0], &v = nu[1], &w = nu[2];
+  FlowAngles<T> f;
+  f.speed = hypot_s(u, v, w);
+  const T ux = opt_.alpha_fold_astern ? abs_s(u) : u;
+  if (opt_.alpha_rule == AlphaRule::Robust) {
+    if (value_of(hypot_s(u, w)) > 0.01) f.alpha = atan2_s(w, ux);
+  } else if (std::abs(value_of(w)) > 1e-11 && std::abs(value_of(u)) > 0.01) {
+    f.alpha = atan2_s(w, ux);
+  }
+  if (std::abs(value_of(v)) > 1e-21 && value_of(f.speed) > 0.01)
+    f.beta = asin(clamp_s(T(-v / f.speed), -1.0, 1.0));
+  return f;
+}
+
 template <typename T>
 double Dynamics<T>::beta_abs(const std::array<T, 6>& nu) const {
-  const double u = value_of(nu[0]), v = value_of(nu[1]), w = value_of(nu[2]);
-  const double U = std::sqrt(u * u + v * v + w * w);
-  if (std::abs(v) > 1e-21 && U > 0.01) return std::abs(std::asin(std::clamp(-v / U, -1.0, 1.0)));
-  return 0.0;
+  return std::abs(value_of(flow_angles(nu).beta));
 }
 
 template <typename T>
@@ -779,20 +785,8 @@ void Dynamics<T>::accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& a
 
 template <typename T>
 void Dynamics<T>::diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const {
-  using std::asin;
-  const T &u = nu[0], &v = nu[1], &w = nu[2];
-  d.speed = hypot_s(u, v, w);
-  // α (§1.1, AMBIG-11): robust rule atan2(w, u) when √(u²+w²) > 0.01; listing rule needs
-  // |w| > 1e-11 and |u| > 0.01.
-  d.alpha = T(0.0);
-  if (opt_.alpha_rule == AlphaRule::Robust) {
-    if (value_of(hypot_s(u, w)) > 0.01) d.alpha = atan2_s(w, u);
-  } else if (std::abs(value_of(w)) > 1e-11 && std::abs(value_of(u)) > 0.01) {
-    d.alpha = atan2_s(w, u);
-  }
-  d.beta = T(0.0);
-  if (std::abs(value_of(v)) > 1e-21 && value_of(d.speed) > 0.01)
-    d.beta = asin(clamp_s(T(-v / d.speed), -1.0, 1.0));
+  const FlowAngles<T> f = flow_angles(nu);
+  d.speed = f.speed, d.alpha = f.alpha, d.beta = f.beta;
 }
 
 template <typename T>
