@@ -321,9 +321,7 @@ int cmd_synthesize(int argc, char** argv) {
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
   const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
-  std::string sensors = vm["sensors"].as<std::string>();
-  if (!std::filesystem::exists(sensors)) sensors = datasets_dir() + "/sensors/" + sensors + ".yaml";
-  const SensorModel sm = load_sensors(sensors, veh);
+  const SensorModel sm = load_sensors(resolve_sensors(vm["sensors"].as<std::string>()), veh);
   SimSettings s;
   s.model = model_kind(vm);
   if (vm.count("duration")) s.duration = vm["duration"].as<double>();
@@ -392,9 +390,7 @@ int cmd_fit(int argc, char** argv) {
   s.free = cfg.free;
   if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
   if (cfg.sensors) {
-    std::string sf = *cfg.sensors;
-    if (!std::filesystem::exists(sf)) sf = datasets_dir() + "/sensors/" + sf + ".yaml";
-    for (const auto& c : load_sensors(sf, veh).channels)
+    for (const auto& c : load_sensors(resolve_sensors(*cfg.sensors), veh).channels)
       if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
   }
   for (const auto& [c, v] : cfg.sigma) s.sigma[c] = v;

@@ -51,5 +51,6 @@ std::vector<CatalogEntry> shipped_vehicles() { return list("vehicles"); }
 std::vector<CatalogEntry> shipped_maneuvers() { return list("maneuvers"); }
 std::string resolve_vehicle(const std::string& arg) { return resolve(arg, "vehicles"); }
 std::string resolve_maneuver(const std::string& arg) { return resolve(arg, "maneuvers"); }
+std::string resolve_sensors(const std::string& arg) { return resolve(arg, "sensors"); }
 
 }  // namespace subsim

@@ -17,9 +17,10 @@ struct CatalogEntry {
 std::vector<CatalogEntry> shipped_vehicles();
 std::vector<CatalogEntry> shipped_maneuvers();
 
-// Resolves a --vehicle/--maneuver argument: an existing path as is, else a shipped name
+// Resolves a --vehicle/--maneuver/--sensors argument: an existing path as is, else a shipped name
 // ("nps_auv2" -> datasets/vehicles/nps_auv2.yaml). Returns the argument unchanged if neither.
 std::string resolve_vehicle(const std::string& arg);
 std::string resolve_maneuver(const std::string& arg);
+std::string resolve_sensors(const std::string& arg);
 
 }  // namespace subsim
