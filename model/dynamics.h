@@ -94,8 +94,6 @@ struct Aero {
   }
 };
 
-
-
 // The pairwise products of the body velocities, formed once per evaluation and shared by the
 // rigid-body terms and the hydrodynamic monomials.
 template <typename T>
