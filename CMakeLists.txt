@@ -19,7 +19,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)  # and Boost.Random (header-only) for Sobol sequences
 find_package(Ceres 2.1 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)
 
@@ -30,6 +30,7 @@ add_library(subsim::warnings ALIAS subsim_warnings)
 
 add_subdirectory(model)
 add_subdirectory(fitting)
+add_subdirectory(sensitivity)
 add_subdirectory(datasets)
 add_subdirectory(apps)
 

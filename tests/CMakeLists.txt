@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 function(subsim_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE subsim::model subsim::fitting subsim::datasets GTest::gtest_main
+  target_link_libraries(${name} PRIVATE subsim::model subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
                                         Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(${name} PRIVATE
     SUBSIM_BINARY="$<TARGET_FILE:subsim>"
@@ -25,6 +25,7 @@ subsim_test(cvodes_test model/cvodes_test.cc)
 subsim_test(datasets_test datasets/datasets_test.cc)
 subsim_test(measurements_test fitting/measurements_test.cc)
 subsim_test(fit_test fitting/fit_test.cc)
+subsim_test(sensitivity_test sensitivity/sensitivity_test.cc)
 subsim_test(cli_test apps/cli_test.cc)
 add_dependencies(cli_test subsim)
 

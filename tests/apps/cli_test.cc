@@ -182,3 +182,43 @@ TEST_F(Cli, AFailedRunLeavesAnExistingOutputFileUntouched) {
 }
 
 }  // namespace
+
+// ---- subsim sensitivity
+
+TEST_F(Cli, SensitivityWritesItsReports) {
+  const fs::path d = dir_ / "sens";
+  const Result r = run("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method morris --trajectories 4 "
+                       "--params NRU,NDR,YVU --duration 60 --no-plots --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"report.json", "report.md", "plots.gp", "overshoot1.dat", "period.dat"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_NE(slurp(d / "report.json").find("\"schema\": \"subsim-sensitivity/1\""), std::string::npos);
+  EXPECT_NE(r.out.find("overshoot1"), std::string::npos) << r.out;
+  // A rerun gives byte-identical reports whatever the thread count.
+  const fs::path d2 = dir_ / "sens2";
+  ASSERT_EQ(run("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method morris --trajectories 4 "
+                "--params NRU,NDR,YVU --duration 60 --no-plots --threads 1 --out " + d2.string()).code, 0);
+  EXPECT_EQ(slurp(d / "report.json"), slurp(d2 / "report.json"));
+  EXPECT_EQ(slurp(d / "report.md"), slurp(d2 / "report.md"));
+}
+
+TEST_F(Cli, SensitivityUnknownMethod) {
+  expect_rejected("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method anova", {"--method", "anova"});
+}
+
+TEST_F(Cli, SensitivityUnknownMetric) {
+  expect_rejected("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --params NRU --metrics overshot",
+                  {"unknown metric `overshot`", "overshoot1"});
+}
+
+TEST_F(Cli, SensitivityZeroCoefficientNeedsBounds) {
+  expect_rejected("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --params NRU,YDRE3",
+                  {"YDRE3", "give it bounds"});
+}
+
+TEST_F(Cli, SensitivityStudyFileIsStrict) {
+  const fs::path f = dir_ / "study.yaml";
+  std::ofstream(f) << "vehicle: nps_auv2\nmaneuver: zigzag20\nmethod: morris\nparams:\n  - NRU\n"
+                      "  - {name: NDR, lower: -0.02, upper: -0.01, typo: 1}\n";
+  expect_rejected("sensitivity --config " + f.string(), {"study.yaml:6", "params[1].typo", "unknown key"});
+}

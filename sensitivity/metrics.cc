@@ -1,0 +1,177 @@
+#include "sensitivity/metrics.h"
+
+#include <algorithm>
+
+namespace subsim {
+
+namespace {
+
+struct KindName {
+  ManeuverKind kind;
+  const char* name;
+};
+constexpr KindName kKinds[] = {
+    {ManeuverKind::Turn, "turn"},           {ManeuverKind::TurnReversal, "turn_reversal"},
+    {ManeuverKind::ZigZag, "zigzag"},       {ManeuverKind::DepthChange, "depth_change"},
+    {ManeuverKind::Crashback, "crashback"}, {ManeuverKind::Rise, "rise"},
+    {ManeuverKind::Sink, "sink"},           {ManeuverKind::Generic, "generic"},
+};
+
+// First time a schedule leaves its initial value (0 if it starts away from zero, or never).
+double first_change(const Schedule& s) {
+  const auto& t = s.times();
+  const auto& y = s.values();
+  if (y.empty()) return 0;
+  for (size_t i = 1; i < y.size(); ++i)
+    if (y[i] != y[0]) return t[i - 1];
+  return 0;
+}
+
+bool has_both_signs(const Schedule& s) {
+  const auto& y = s.values();
+  return std::any_of(y.begin(), y.end(), [](double v) { return v > 0; }) &&
+         std::any_of(y.begin(), y.end(), [](double v) { return v < 0; });
+}
+
+bool nonzero(const Schedule& s) {
+  const auto& y = s.values();
+  return std::any_of(y.begin(), y.end(), [](double v) { return v != 0; });
+}
+
+}  // namespace
+
+const char* kind_name(ManeuverKind k) {
+  for (const auto& e : kKinds)
+    if (e.kind == k) return e.name;
+  return "generic";
+}
+
+std::optional<ManeuverKind> kind_of_name(const std::string& s) {
+  for (const auto& e : kKinds)
+    if (s == e.name) return e.kind;
+  return std::nullopt;
+}
+
+ManeuverKind maneuver_kind(const Maneuver& m) {
+  if (m.zigzag) return ManeuverKind::ZigZag;
+  if (!m.buoyancy_steps.empty()) {
+    double net = 0;
+    for (const auto& b : m.buoyancy_steps) net += b.delta;
+    return net > 0 ? ManeuverKind::Rise : ManeuverKind::Sink;
+  }
+  const auto& c = m.command.values();
+  if (!c.empty() && c.front() > 0 && std::any_of(c.begin(), c.end(), [](double v) { return v < 0; }))
+    return ManeuverKind::Crashback;
+  if (has_both_signs(m.rudder)) return ManeuverKind::TurnReversal;
+  if (nonzero(m.rudder)) return ManeuverKind::Turn;
+  if (nonzero(m.stern_starboard) || nonzero(m.stern_port) || nonzero(m.bow))
+    return ManeuverKind::DepthChange;
+  return ManeuverKind::Generic;
+}
+
+const std::vector<MetricInfo>& metric_table() {
+  static const std::vector<MetricInfo> t = {
+      {Metric::Advance, "advance", "L", "distance along the approach course from the rudder execute to a 90° heading change"},
+      {Metric::Transfer, "transfer", "L", "distance across the approach course at a 90° heading change"},
+      {Metric::TacticalDiameter, "tactical_diameter", "L", "distance across the approach course at a 180° heading change"},
+      {Metric::TurningDiameter, "turning_diameter", "L", "steady turning diameter 2U/|r| over the last quarter of the run"},
+      {Metric::TurnRate, "turn_rate", "deg/s", "mean |r| over the last quarter of the run"},
+      {Metric::SpeedLoss, "speed_loss", "1", "1 − U/U0, U the mean speed over the last quarter of the run"},
+      {Metric::ReversalTime, "reversal_time", "s", "from the rudder reversal until the turn rate r changes sign"},
+      {Metric::SpeedLossMax, "speed_loss_max", "1", "1 − min(U)/U0 over the run"},
+      {Metric::Overshoot1, "overshoot1", "deg", "heading change beyond the check heading after the first check"},
+      {Metric::Overshoot2, "overshoot2", "deg", "heading change beyond the check heading after the second check"},
+      {Metric::Period, "period", "s", "time from the first check to the third (one full cycle)"},
+      {Metric::FirstExecuteTime, "first_check_time", "s", "time from the start of the zig-zag to the first check"},
+      {Metric::DepthChangeMax, "depth_change_max", "L", "largest |z − z0| over the run"},
+      {Metric::DepthOvershoot, "depth_overshoot", "L", "largest |z − z0| less the final |z − z0|"},
+      {Metric::SettlingTime, "settling_time", "s", "from the first plane movement to the last time z is outside ±5 % of the largest change around its final value"},
+      {Metric::PitchMax, "pitch_max", "deg", "pitch angle of largest magnitude (signed)"},
+      {Metric::StoppingTime, "stopping_time", "s", "from the first rpm change until u = 0"},
+      {Metric::StoppingDistance, "stopping_distance", "L", "distance along the approach course from the first rpm change until u = 0"},
+      {Metric::HeadingChange, "heading_change", "deg", "heading change from the first rpm change until u = 0"},
+      {Metric::OffTrack, "off_track", "L", "|distance across the approach course| when u = 0"},
+      {Metric::AlphaMax, "alpha_max", "deg", "angle of attack of largest magnitude (signed)"},
+      {Metric::TimeToDepthChange, "time_to_depth_change", "s", "time until |z − z0| reaches one vehicle length"},
+      {Metric::PositionError, "position_error", "L", "RMS over the output rows of |(x, y, z) − nominal|"},
+      {Metric::AttitudeError, "attitude_error", "deg", "RMS over the output rows of |(φ, θ, ψ) − nominal|"},
+      {Metric::VelocityError, "velocity_error", "L/s", "RMS over the output rows of |(u, v, w) − nominal|"},
+  };
+  return t;
+}
+
+std::optional<Metric> metric_of_name(const std::string& s) {
+  for (const auto& m : metric_table())
+    if (s == m.name) return m.id;
+  return std::nullopt;
+}
+
+std::vector<Metric> default_metrics(ManeuverKind k) {
+  std::vector<Metric> m;
+  switch (k) {
+    case ManeuverKind::Turn:
+      m = {Metric::Advance, Metric::Transfer, Metric::TacticalDiameter, Metric::TurningDiameter,
+           Metric::TurnRate, Metric::SpeedLoss};
+      break;
+    case ManeuverKind::TurnReversal:
+      m = {Metric::ReversalTime, Metric::SpeedLossMax, Metric::TurnRate, Metric::PitchMax};
+      break;
+    case ManeuverKind::ZigZag:
+      m = {Metric::Overshoot1, Metric::Overshoot2, Metric::Period, Metric::FirstExecuteTime};
+      break;
+    case ManeuverKind::DepthChange:
+      m = {Metric::DepthChangeMax, Metric::DepthOvershoot, Metric::SettlingTime, Metric::PitchMax};
+      break;
+    case ManeuverKind::Crashback:
+      m = {Metric::StoppingTime, Metric::StoppingDistance, Metric::HeadingChange, Metric::OffTrack};
+      break;
+    case ManeuverKind::Rise:
+    case ManeuverKind::Sink:
+      m = {Metric::PitchMax, Metric::AlphaMax, Metric::TimeToDepthChange};
+      break;
+    case ManeuverKind::Generic: break;
+  }
+  m.push_back(Metric::PositionError);
+  m.push_back(Metric::AttitudeError);
+  m.push_back(Metric::VelocityError);
+  return m;
+}
+
+MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
+  MetricContext c;
+  c.kind = maneuver_kind(m);
+  c.length = v.length;
+  switch (c.kind) {
+    case ManeuverKind::Turn:
+    case ManeuverKind::TurnReversal: c.event_time = first_change(m.rudder); break;
+    case ManeuverKind::ZigZag: c.event_time = m.zigzag->start; break;
+    case ManeuverKind::DepthChange: {
+      double t = 1e300;
+      for (const Schedule* s : {&m.stern_starboard, &m.stern_port, &m.bow})
+        if (nonzero(*s)) t = std::min(t, first_change(*s));
+      c.event_time = t;
+      break;
+    }
+    case ManeuverKind::Crashback: c.event_time = first_change(m.command); break;
+    default: c.event_time = 0;
+  }
+  if (c.kind == ManeuverKind::TurnReversal) {
+    const auto& t = m.rudder.times();
+    const auto& y = m.rudder.values();
+    for (size_t i = 1; i < y.size(); ++i)
+      if ((y[i] > 0) != (y[i - 1] > 0) && y[i] != 0 && y[i - 1] != 0) {
+        c.reversal_time = t[i];
+        break;
+      }
+    if (c.reversal_time == 0)  // a ramp through zero: when it crosses
+      for (size_t i = 1; i < y.size(); ++i)
+        if (y[i - 1] != 0 && (y[i] == 0 || (y[i] > 0) != (y[i - 1] > 0))) {
+          c.reversal_time = y[i] == 0 ? t[i] : t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]);
+          break;
+        }
+  }
+  if (m.zigzag) c.zigzag_heading = std::abs(m.zigzag->heading) * 180 / M_PI;
+  return c;
+}
+
+}  // namespace subsim

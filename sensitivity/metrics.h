@@ -1,0 +1,355 @@
+// Maneuver metrics: the numbers engineers read off a trajectory (docs/sensitivity.md defines
+// each). Templated on the scalar so that `sensitivity --method local` differentiates them
+// exactly with ceres::Jet: crossing times and extremes are interpolated between output rows
+// (linear for crossings, a parabola through the three rows around an extreme), so a metric moves
+// smoothly with the coefficients instead of jumping from row to row.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "model/math.h"
+#include "model/simulator.h"
+
+namespace subsim {
+
+// What a maneuver is, for the default metrics. Inferred from the maneuver's inputs
+// (maneuver_kind) or named with `--kind`.
+enum class ManeuverKind { Turn, TurnReversal, ZigZag, DepthChange, Crashback, Rise, Sink, Generic };
+const char* kind_name(ManeuverKind k);
+std::optional<ManeuverKind> kind_of_name(const std::string& s);
+ManeuverKind maneuver_kind(const Maneuver& m);
+
+enum class Metric : int {
+  Advance, Transfer, TacticalDiameter, TurningDiameter, TurnRate, SpeedLoss,  // turning circle
+  ReversalTime, SpeedLossMax,                                                 // turn reversal
+  Overshoot1, Overshoot2, Period, FirstExecuteTime,                           // zig-zag
+  DepthChangeMax, DepthOvershoot, SettlingTime, PitchMax,                     // depth change
+  StoppingTime, StoppingDistance, HeadingChange, OffTrack,                    // crashback
+  AlphaMax, TimeToDepthChange,                                                // rise and sink
+  PositionError, AttitudeError, VelocityError,                                // against nominal
+  count
+};
+constexpr int kMetricCount = static_cast<int>(Metric::count);
+
+struct MetricInfo {
+  Metric id;
+  const char* name;
+  const char* unit;  // "L" lengths of the vehicle's unit, "deg", "s", "deg/s", "1"
+  const char* doc;
+};
+const std::vector<MetricInfo>& metric_table();
+std::optional<Metric> metric_of_name(const std::string& s);
+std::vector<Metric> default_metrics(ManeuverKind k);
+// The error norms need the nominal trajectory; the others are read off one trajectory.
+inline bool is_error_norm(Metric m) {
+  return m == Metric::PositionError || m == Metric::AttitudeError || m == Metric::VelocityError;
+}
+
+// What a metric needs besides the trajectory.
+struct MetricContext {
+  ManeuverKind kind = ManeuverKind::Generic;
+  double length = 1;               // vehicle length: the distance of `time_to_depth_change`
+  double event_time = 0;           // when the maneuver's input starts (rudder, planes, rpm)
+  double reversal_time = 0;        // turn reversal: when the rudder changes sign
+  double zigzag_heading = 0;       // deg, the check heading of a zig-zag
+  const Trajectory<double>* nominal = nullptr;  // for the error norms
+};
+MetricContext metric_context(const Vehicle& v, const Maneuver& m);
+
+namespace metric_detail {
+
+template <typename T>
+struct Series {
+  std::vector<double> t;
+  std::vector<T> y;
+};
+
+template <typename T>
+Series<T> series(const Trajectory<T>& tr, Column c) {
+  Series<T> s;
+  for (const auto& r : tr.rows) s.t.push_back(value_of(r[cT])), s.y.push_back(r[c]);
+  return s;
+}
+
+// Heading change from the first row, unwrapped across ±180°, in degrees.
+template <typename T>
+Series<T> heading_change(const Trajectory<T>& tr) {
+  Series<T> s;
+  T acc(0.0);
+  for (size_t i = 0; i < tr.rows.size(); ++i) {
+    if (i > 0) {
+      T d = tr.rows[i][cPsi] - tr.rows[i - 1][cPsi];
+      if (value_of(d) > 180.0) d -= T(360.0);
+      if (value_of(d) < -180.0) d += T(360.0);
+      acc += d;
+    }
+    s.t.push_back(value_of(tr.rows[i][cT]));
+    s.y.push_back(acc);
+  }
+  return s;
+}
+
+// The first crossing of `level` by y at or after t0: the row index i (the crossing lies in
+// [t_{i-1}, t_i]) and the fraction f along that interval. nullopt if there is none.
+template <typename T>
+std::optional<std::pair<size_t, T>> crossing(const Series<T>& s, double level, double t0) {
+  for (size_t i = 1; i < s.y.size(); ++i) {
+    if (s.t[i] < t0) continue;
+    const double a = value_of(s.y[i - 1]) - level, b = value_of(s.y[i]) - level;
+    if (a == 0.0 && s.t[i - 1] >= t0) return std::make_pair(i, T(0.0));
+    if ((a < 0) != (b < 0) || b == 0.0) return std::make_pair(i, (T(level) - s.y[i - 1]) / (s.y[i] - s.y[i - 1]));
+  }
+  return std::nullopt;
+}
+
+template <typename T>
+T lerp(const T& a, const T& b, const T& f) {
+  return a + (b - a) * f;
+}
+
+// Time of a crossing found by `crossing`.
+template <typename T>
+T crossing_time(const Series<T>& s, const std::pair<size_t, T>& c) {
+  return T(s.t[c.first - 1]) + (s.t[c.first] - s.t[c.first - 1]) * c.second;
+}
+
+// Column c of the trajectory at a crossing found by `crossing`.
+template <typename T>
+T at_crossing(const Trajectory<T>& tr, Column col, const std::pair<size_t, T>& c) {
+  return lerp(tr.rows[c.first - 1][col], tr.rows[c.first][col], c.second);
+}
+
+// The largest value of sign·y over rows with t in [t0, t1], refined by the parabola through the
+// rows around it (uniform output spacing). Returns sign·peak, or nullopt for an empty window.
+template <typename T>
+std::optional<T> peak(const Series<T>& s, double t0, double t1, double sign = 1.0) {
+  std::optional<size_t> best;
+  for (size_t i = 0; i < s.y.size(); ++i)
+    if (s.t[i] >= t0 && s.t[i] <= t1 && (!best || sign * value_of(s.y[i]) > sign * value_of(s.y[*best])))
+      best = i;
+  if (!best) return std::nullopt;
+  const size_t m = *best;
+  T p = T(sign) * s.y[m];
+  if (m > 0 && m + 1 < s.y.size() && s.t[m - 1] >= t0 && s.t[m + 1] <= t1) {
+    const T a = T(sign) * s.y[m - 1], c = T(sign) * s.y[m + 1];
+    const T den = a - 2.0 * p + c;
+    if (value_of(den) < 0.0) {
+      const T d = 0.5 * (a - c) / den;  // vertex offset in rows, in (-1/2, 1/2) at a peak
+      p = p - 0.25 * (a - c) * d;
+    }
+  }
+  return T(sign) * p;
+}
+
+// Mean of y over rows with t >= t0.
+template <typename T>
+std::optional<T> mean_after(const Series<T>& s, double t0) {
+  T acc(0.0);
+  int n = 0;
+  for (size_t i = 0; i < s.y.size(); ++i)
+    if (s.t[i] >= t0) acc += s.y[i], ++n;
+  if (n == 0) return std::nullopt;
+  return acc / double(n);
+}
+
+template <typename T>
+T abs_of(const T& x) {
+  return value_of(x) < 0 ? T(-x) : x;
+}
+
+// Along-track and cross-track displacement from (x0, y0) relative to heading psi0 (deg).
+template <typename T>
+std::pair<T, T> track(const T& dx, const T& dy, double psi0_deg) {
+  const double c = std::cos(psi0_deg * M_PI / 180), s = std::sin(psi0_deg * M_PI / 180);
+  return {dx * c + dy * s, -dx * s + dy * c};
+}
+
+}  // namespace metric_detail
+
+// One metric of a trajectory; NaN when the trajectory does not define it (a turn that never
+// reaches 90°, a crashback that never stops, a zig-zag with too few flips).
+template <typename T>
+T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  using namespace metric_detail;
+  using std::sqrt;
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  if (tr.rows.size() < 3) return nan;
+  const double t_end = value_of(tr.rows.back()[cT]);
+  const auto& first = tr.rows.front();
+  switch (m) {
+    case Metric::Advance:
+    case Metric::Transfer:
+    case Metric::TacticalDiameter: {
+      // From the execute point, when the heading has changed by 90° (180° for the diameter).
+      const auto h = heading_change(tr);
+      const auto ex = crossing(series(tr, cT), ctx.event_time, 0.0);
+      const size_t ie = ex ? ex->first - 1 : 0;
+      const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
+      Series<T> hs = h;
+      for (auto& y : hs.y) y = T(sgn) * y;
+      const auto c = crossing(hs, m == Metric::TacticalDiameter ? 180.0 : 90.0, ctx.event_time);
+      if (!c) return nan;
+      const T dx = at_crossing(tr, cX, *c) - tr.rows[ie][cX];
+      const T dy = at_crossing(tr, cY, *c) - tr.rows[ie][cY];
+      const double psi_e = value_of(tr.rows[ie][cPsi]);
+      const auto [along, cross] = track(dx, dy, psi_e);
+      if (m == Metric::Advance) return along / ctx.length;
+      return T(sgn) * cross / ctx.length;
+    }
+    case Metric::TurningDiameter: {  // steady: 2 U / |r| over the last quarter of the run
+      const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
+      const auto u = mean_after(series(tr, cSpeed), t0);
+      const auto r = mean_after(series(tr, cR), t0);
+      if (!u || !r || value_of(*r) == 0.0) return nan;
+      return 2.0 * *u / abs_of(T(*r * (M_PI / 180))) / ctx.length;
+    }
+    case Metric::TurnRate: {
+      const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
+      const auto r = mean_after(series(tr, cR), t0);
+      return r ? abs_of(*r) : nan;
+    }
+    case Metric::SpeedLoss: {
+      const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
+      const auto u = mean_after(series(tr, cSpeed), t0);
+      if (!u || value_of(first[cSpeed]) == 0.0) return nan;
+      return 1.0 - *u / first[cSpeed];
+    }
+    case Metric::SpeedLossMax: {
+      const auto u = peak(series(tr, cSpeed), 0.0, t_end, -1.0);
+      if (!u || value_of(first[cSpeed]) == 0.0) return nan;
+      return 1.0 - *u / first[cSpeed];
+    }
+    case Metric::ReversalTime: {  // from the rudder reversal until the turn rate changes sign
+      const auto c = crossing(series(tr, cR), 0.0, ctx.reversal_time + 1e-9);
+      if (!c) return nan;
+      return crossing_time(series(tr, cR), *c) - ctx.reversal_time;
+    }
+    case Metric::Overshoot1:
+    case Metric::Overshoot2:
+    case Metric::Period:
+    case Metric::FirstExecuteTime: {
+      // The checks: where the heading change reaches ±(check heading), alternating sides,
+      // starting with the side reached first.
+      const auto h = heading_change(tr);
+      const double H = ctx.zigzag_heading;
+      if (H <= 0) return nan;
+      std::vector<T> checks;
+      double dir = 0, first_dir = 0;
+      double t0 = ctx.event_time;
+      while (checks.size() < 3) {
+        const auto cp = crossing(h, +H, t0), cm = crossing(h, -H, t0);
+        std::optional<std::pair<size_t, T>> c;
+        if (dir == 0) {
+          dir = (cp && (!cm || cp->first <= cm->first)) ? 1.0 : -1.0;
+          first_dir = dir;
+        } else {
+          dir = -dir;
+        }
+        c = dir > 0 ? cp : cm;
+        if (!c) break;
+        checks.push_back(crossing_time(h, *c));
+        t0 = value_of(checks.back()) + 1e-9;
+      }
+      if (checks.empty()) return nan;
+      if (m == Metric::FirstExecuteTime) return checks[0] - ctx.event_time;
+      if (m == Metric::Period) return checks.size() < 3 ? nan : checks[2] - checks[0];
+      const size_t k = m == Metric::Overshoot1 ? 0 : 1;
+      if (checks.size() < k + 2) return nan;
+      const double side = k == 0 ? first_dir : -first_dir;
+      const auto p = peak(h, value_of(checks[k]), value_of(checks[k + 1]), side);
+      return p ? T(side) * *p - H : nan;
+    }
+    case Metric::DepthChangeMax:
+    case Metric::DepthOvershoot:
+    case Metric::SettlingTime: {
+      Series<T> dz = series(tr, cZ);
+      for (auto& y : dz.y) y = y - first[cZ];
+      const double sgn = value_of(dz.y.back()) < 0 ? -1.0 : 1.0;
+      const auto p = peak(dz, 0.0, t_end, sgn);
+      if (!p) return nan;
+      const T mx = T(sgn) * *p;
+      if (m == Metric::DepthChangeMax) return mx / ctx.length;
+      const T end = T(sgn) * dz.y.back();
+      if (m == Metric::DepthOvershoot) return (mx - end) / ctx.length;
+      // The last time the depth is outside a band of ±5 % of the maximum change around the end.
+      const double band = 0.05 * value_of(mx);
+      for (size_t i = dz.y.size() - 1; i > 0; --i) {
+        const double e = std::abs(value_of(dz.y[i - 1]) - value_of(dz.y.back()));
+        if (e > band) {
+          Series<T> dev;
+          dev.t = {dz.t[i - 1], dz.t[i]};
+          dev.y = {abs_of(dz.y[i - 1] - dz.y.back()), abs_of(dz.y[i] - dz.y.back())};
+          const auto c = crossing(dev, band, 0.0);
+          return c ? crossing_time(dev, *c) - ctx.event_time : T(dz.t[i]) - ctx.event_time;
+        }
+      }
+      return T(0.0);
+    }
+    case Metric::PitchMax: {
+      const auto th = series(tr, cTheta);
+      const auto hi = peak(th, 0.0, t_end, 1.0), lo = peak(th, 0.0, t_end, -1.0);
+      if (!hi || !lo) return nan;
+      return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
+    }
+    case Metric::AlphaMax: {
+      const auto a = series(tr, cAlpha);
+      const auto hi = peak(a, 0.0, t_end, 1.0), lo = peak(a, 0.0, t_end, -1.0);
+      if (!hi || !lo) return nan;
+      return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
+    }
+    case Metric::StoppingTime:
+    case Metric::StoppingDistance:
+    case Metric::HeadingChange:
+    case Metric::OffTrack: {
+      const auto us = series(tr, cU);
+      const auto c = crossing(us, 0.0, ctx.event_time);
+      if (!c) return nan;
+      const auto ex = crossing(series(tr, cT), ctx.event_time, 0.0);
+      const size_t ie = ex ? ex->first - 1 : 0;
+      if (m == Metric::StoppingTime) return crossing_time(us, *c) - ctx.event_time;
+      if (m == Metric::HeadingChange) {
+        const auto h = heading_change(tr);
+        return lerp(h.y[c->first - 1], h.y[c->first], c->second) - h.y[ie];
+      }
+      const T dx = at_crossing(tr, cX, *c) - tr.rows[ie][cX];
+      const T dy = at_crossing(tr, cY, *c) - tr.rows[ie][cY];
+      const auto [along, cross] = track(dx, dy, value_of(tr.rows[ie][cPsi]));
+      if (m == Metric::StoppingDistance) return along / ctx.length;
+      return abs_of(cross) / ctx.length;
+    }
+    case Metric::TimeToDepthChange: {  // until |z − z0| reaches one vehicle length
+      Series<T> dz = series(tr, cZ);
+      for (auto& y : dz.y) y = abs_of(T(y - first[cZ]));
+      const auto c = crossing(dz, ctx.length, 0.0);
+      return c ? crossing_time(dz, *c) : nan;
+    }
+    case Metric::PositionError:
+    case Metric::AttitudeError:
+    case Metric::VelocityError: {  // RMS over the output rows against the nominal run
+      const auto* nom = ctx.nominal;
+      if (!nom || nom->rows.size() != tr.rows.size()) return nan;
+      const Column base = m == Metric::PositionError ? cX : m == Metric::AttitudeError ? cPhi : cU;
+      T acc(0.0);
+      for (size_t i = 0; i < tr.rows.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+          T d = tr.rows[i][base + k] - nom->rows[i][base + k];
+          if (m == Metric::AttitudeError) {
+            while (value_of(d) > 180.0) d -= T(360.0);
+            while (value_of(d) < -180.0) d += T(360.0);
+          }
+          acc += d * d;
+        }
+      const double unit = m == Metric::AttitudeError ? 1.0 : ctx.length;
+      const T ms = acc / double(tr.rows.size());
+      return value_of(ms) > 0 ? T(sqrt(ms)) / unit : T(0.0);
+    }
+    case Metric::count: break;
+  }
+  return nan;
+}
+
+}  // namespace subsim
