@@ -91,7 +91,7 @@ const std::vector<MetricInfo>& metric_table() {
       {Metric::StoppingDistance, "stopping_distance", "L", "distance along the approach course from the first rpm change until u = 0"},
       {Metric::HeadingChange, "heading_change", "deg", "heading change from the first rpm change until u = 0"},
       {Metric::OffTrack, "off_track", "L", "|distance across the approach course| when u = 0"},
-      {Metric::AlphaMax, "alpha_max", "deg", "angle of attack of largest magnitude (signed)"},
+      {Metric::AlphaMax, "alpha_max", "deg", "largest |α| over the run (|α| in [0°, 180°], continuous through a tumble)"},
       {Metric::TimeToDepthChange, "time_to_depth_change", "s", "time until |z − z0| reaches one vehicle length"},
       {Metric::PositionError, "position_error", "L", "RMS over the output rows of |(x, y, z) − nominal|"},
       {Metric::AttitudeError, "attitude_error", "deg", "RMS over the output rows of |(φ, θ, ψ) − nominal|"},

@@ -295,11 +295,11 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       if (!hi || !lo) return nan;
       return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
     }
-    case Metric::AlphaMax: {
-      const auto a = series(tr, cAlpha);
-      const auto hi = peak(a, 0.0, t_end, 1.0), lo = peak(a, 0.0, t_end, -1.0);
-      if (!hi || !lo) return nan;
-      return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
+    case Metric::AlphaMax: {  // |α|: continuous where α itself wraps at ±180° (a tumble)
+      Series<T> a = series(tr, cAlpha);
+      for (auto& y : a.y) y = abs_of(y);
+      const auto hi = peak(a, 0.0, t_end, 1.0);
+      return hi ? *hi : nan;
     }
     case Metric::StoppingTime:
     case Metric::StoppingDistance:

@@ -242,7 +242,7 @@ TEST(Metrics, RiseAndPitchPeak) {
   c.length = L;
   EXPECT_NEAR(compute_metric(tr, Metric::TimeToDepthChange, c), 10.0, 0.01);  // 0.1 t² = 10
   EXPECT_NEAR(compute_metric(tr, Metric::PitchMax, c), 30.0, 1e-3);  // the peak falls between rows
-  EXPECT_NEAR(compute_metric(tr, Metric::AlphaMax, c), -30.0, 1e-3);
+  EXPECT_NEAR(compute_metric(tr, Metric::AlphaMax, c), 30.0, 1e-3);  // unsigned
 }
 
 TEST(Metrics, UndefinedIsNaN) {
