@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds in Release and runs the demo on the shipped data: the thesis
 # maneuvers in both models (subsim thesis-report: claims, figures, listing differences), the
-# integrator verification on one of them, a fit of 12 coefficients to synthetic trials, and the
+# integrator verification on one of them, a fit of 12 coefficients to synthetic trials, two
+# sensitivity studies, and the
 # other shipped maneuvers on the representative UUV and NPS AUV II, written to demo_out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +33,12 @@ $bin fit --vehicle nps_auv2 $trials --free YVU,YRU,NVU,NRU,ZWU,ZQU,MWU,MQU,YDR,N
     --set vehicle.coefficients.NDR=-0.0169 --set vehicle.coefficients.MWU=0.07 \
     --sensors ins_dvl_depth --duration 60 --out "$out/fit_nps_auv2"
 echo
+# Sensitivity: which coefficients move the NPS turning circle (one at a time, ±10 %), and the
+# Sobol indices of the augmented ±15° turn for the race-rudder and damping coefficients.
+$bin sensitivity --vehicle nps_auv2 --maneuver turning_circle --method oat --out "$out/sensitivity_turning_circle"
+$bin sensitivity --vehicle uuv_representative --maneuver turn15 --model augmented --method sobol \
+    --params YDRE3,NDRE3,YDRE,NDRE,KFWD,YRU,NRU,YVU,NVU,XVR --samples 256 --out "$out/sensitivity_turn15"
+echo
 for m in turning_circle depth_change sternplane_jam; do
   $bin simulate --vehicle uuv_representative --maneuver "$m" --out "$out/uuv_representative_$m.csv"
 done
@@ -41,4 +48,4 @@ done
 if command -v gnuplot >/dev/null; then
   scripts/plot.sh "$out"
 fi
-echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md, fit: $out/fit_nps_auv2/report.md)"
+echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md, fit: $out/fit_nps_auv2/report.md, sensitivity: $out/sensitivity_*/report.md)"

@@ -286,7 +286,6 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
     }
     files[name + ".dat"] = d.str();
   }
-  files["plots.gp"] = gp.str();
   if (r.method == SensMethod::Local) {
     std::ostringstream c;
     c << "t";
@@ -300,7 +299,23 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
       c << "\n";
     }
     files["local_series.csv"] = c.str();
+    // The time-resolved sensitivities of the channel the maneuver is about, for the five
+    // coefficients that rank highest on the first metric.
+    Column ch = cPsi;
+    if (r.kind == ManeuverKind::DepthChange || r.kind == ManeuverKind::Rise || r.kind == ManeuverKind::Sink) ch = cZ;
+    if (r.kind == ManeuverKind::Crashback) ch = cU;
+    size_t q = 0;
+    while (q + 1 < r.local_channels.size() && r.local_channels[q] != ch) ++q;
+    const auto idx = ranking(r, 0);
+    gp << "set output 'local_series.png'\nset datafile separator ','\nset key below\nset title '" << r.maneuver
+       << ": d " << column_names()[ch] << " / d ln c'\nset xlabel 't [s]'\nset ylabel 'd " << column_names()[ch]
+       << " / d ln c'\nplot ";
+    for (size_t n = 0; n < idx.size() && n < 5; ++n)
+      gp << (n ? ", " : "") << "'local_series.csv' using 1:" << 2 + idx[n] * r.local_channels.size() + q
+         << " with lines lw 2 title '" << r.params[idx[n]].name << "'";
+    gp << "\nset datafile separator whitespace\n";
   }
+  files["plots.gp"] = gp.str();
   return files;
 }
 
