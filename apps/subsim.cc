@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
+#include <glog/logging.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -357,6 +358,14 @@ int cmd_fit(int argc, char** argv) {
       ("max-iterations", po::value<int>(), "Ceres iterations (default 100)")
       ("duration", po::value<double>(), "fit the first S seconds of every trial (default: the maneuver's duration)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
+      ("tie", po::value<std::vector<std::string>>()->composing(),
+       "COEF=LEADER or COEF=FACTOR*LEADER: hold COEF at a multiple of the free LEADER (repeatable)")
+      ("bias", po::value<std::string>(), "comma-separated channels whose constant sensor bias is estimated per trial")
+      ("initial-state", po::value<std::string>(), "comma-separated initial-state offsets estimated per trial (u v w p q r phi theta psi z)")
+      ("multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the local optima")
+      ("seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")
+      ("cross-validate", "leave-one-trial-out prediction error per channel")
+      ("no-plots", "do not run gnuplot")
       ("verbose", "print Ceres's progress per iteration")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("fit", d, argc, argv, "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
@@ -418,20 +427,90 @@ int cmd_fit(int argc, char** argv) {
     if (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)) throw Usage("--duration: expected a positive number");
     s.sim.duration = *cfg.duration;
   }
+  if (vm.count("tie"))
+    for (const auto& e : vm["tie"].as<std::vector<std::string>>()) {
+      const auto eq = e.find('=');
+      if (eq == std::string::npos) throw Usage("--tie: expected COEF=LEADER or COEF=FACTOR*LEADER, got `" + e + "`");
+      Tie t;
+      t.coefficient = e.substr(0, eq);
+      std::string rhs = e.substr(eq + 1);
+      const auto star = rhs.find('*');
+      if (star != std::string::npos) {
+        char* end = nullptr;
+        t.factor = std::strtod(rhs.substr(0, star).c_str(), &end);
+        if (!end || *end != '\0' || !std::isfinite(t.factor)) throw Usage("--tie " + e + ": FACTOR is not a number");
+        rhs = rhs.substr(star + 1);
+      }
+      t.leader = rhs;
+      cfg.ties.push_back(t);
+    }
+  s.ties = cfg.ties;
+  if (vm.count("bias")) {
+    cfg.bias.clear();
+    for (const auto& n : split_list(vm["bias"].as<std::string>(), ',')) {
+      const auto c = column_of(n);
+      if (!c || *c == cT) throw Usage("--bias: `" + n + "` is not an output channel");
+      cfg.bias.push_back(*c);
+    }
+  }
+  s.bias_channels = cfg.bias;
+  if (vm.count("initial-state")) {
+    cfg.initial_state.clear();
+    for (const auto& n : split_list(vm["initial-state"].as<std::string>(), ',')) {
+      const auto o = state_offset_of(n);
+      if (!o) throw Usage("--initial-state: `" + n + "` is not one of u v w p q r phi theta psi z");
+      cfg.initial_state.push_back(*o);
+    }
+  }
+  s.initial_offsets = cfg.initial_state;
+  if (vm.count("multistart")) cfg.multistart = vm["multistart"].as<int>();
+  if (vm.count("seed")) cfg.seed = vm["seed"].as<std::uint64_t>();
+  if (vm.count("cross-validate")) cfg.cross_validate = true;
+  if (cfg.multistart && *cfg.multistart < 1) throw Usage("--multistart: expected at least 1");
+  if (cfg.cross_validate && trials.size() < 2) throw Usage("--cross-validate: needs at least 2 trials");
   const FitResult r = fit_coefficients(veh, trials, s);
+  nlohmann::ordered_json report = fit_report_json(r, veh);
+  std::string md = fit_report_markdown(r, veh);
+  if (cfg.multistart) {
+    const Multistart ms = fit_multistart(veh, trials, s, *cfg.multistart, cfg.seed.value_or(1));
+    report["multistart"] = multistart_json(ms);
+    md += multistart_markdown(ms);
+    std::printf("multistart: %zu fits, %zu distinct optima among the converged; best from start %zu (cost %.6g)\n",
+                ms.fits.size(), ms.distinct, ms.best, ms.fits[ms.best].cost_final);
+  }
+  if (cfg.cross_validate) {
+    const auto cv = cross_validate(veh, trials, s, r);
+    report["cross_validation"] = cross_validation_json(cv);
+    md += cross_validation_markdown(cv);
+  }
   const std::string out = vm["out"].as<std::string>();
   std::filesystem::create_directories(out);
-  write_file_atomic(out + "/report.json", fit_report_json(r, veh).dump(2) + "\n");
-  write_file_atomic(out + "/report.md", fit_report_markdown(r, veh));
+  std::vector<TrialCurves> curves;
+  for (const auto& t : trials) {
+    curves.push_back(trial_curves(veh, t, s, r));
+    write_file_atomic(out + "/fit_" + t.name + ".csv", trial_curves_csv(curves.back()));
+  }
+  write_file_atomic(out + "/plots.gp", fit_plots_gp(curves));
+  write_file_atomic(out + "/report.json", report.dump(2) + "\n");
+  write_file_atomic(out + "/report.md", md);
   std::ifstream in(vpath);
   std::stringstream text;
   text << in.rdbuf();
-  write_file_atomic(out + "/fitted_vehicle.yaml", fitted_vehicle_yaml(text.str(), r.names, r.estimate));
+  std::vector<std::string> names = r.names;
+  std::vector<double> values = r.estimate;
+  names.insert(names.end(), r.tied_names.begin(), r.tied_names.end());
+  values.insert(values.end(), r.tied_values.begin(), r.tied_values.end());
+  write_file_atomic(out + "/fitted_vehicle.yaml", fitted_vehicle_yaml(text.str(), names, values));
+  if (!vm.count("no-plots")) run_gnuplot(out, "fit");
   std::printf("fit: %s after %d iterations, cost %.6g -> %.6g; report in %s/report.md\n",
               r.converged ? "converged" : "NOT converged", r.iterations, r.cost_initial, r.cost_final, out.c_str());
   for (size_t k = 0; k < r.names.size(); ++k)
     std::printf("  %-8s %.8g -> %.8g ± %.3g%s\n", r.names[k].c_str(), r.initial[k], r.estimate[k],
                 r.std_error[k], unidentifiable(r, k) ? "  (unidentifiable)" : "");
+  for (size_t k = 0; k < r.tied_names.size(); ++k)
+    std::printf("  %-8s %.8g (tied)\n", r.tied_names[k].c_str(), r.tied_values[k]);
+  for (const auto& p : r.trial_parameters)
+    std::printf("  %s:%s %.6g ± %.3g\n", p.trial.c_str(), p.name.c_str(), p.estimate, p.std_error);
   return r.converged ? 0 : 1;
 }
 
@@ -531,6 +610,10 @@ int main(int argc, char** argv) {
     return argc < 2 ? kExitBadInput : 0;
   }
   const std::string cmd = argv[1];
+  // Ceres logs a rejected step (a trial point where the simulation diverges) as a warning; the
+  // fit reports such steps itself, so only errors go to stderr.
+  FLAGS_minloglevel = google::GLOG_ERROR;
+  google::InitGoogleLogging(argv[0]);
   try {
     if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
     if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);

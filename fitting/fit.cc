@@ -60,32 +60,100 @@ TrialSetup setup_trial(const FitTrial& t, const FitSettings& s) {
   return ts;
 }
 
+// A coefficient set from a free one: dimensional value = x_j · ratio.
+struct Follower {
+  int id;
+  size_t leader;
+  double ratio;
+};
+
+// What a trial's cost needs to know of the free set: the ids, the x → dimensional scales, the
+// tied coefficients; and the trial's own parameters (biases, initial-state offsets).
+struct FreeSet {
+  std::vector<int> ids;
+  std::vector<double> scale;
+  std::vector<Follower> followers;
+};
+
+double offset_unit(StateOffset s) {  // output unit → the maneuver's internal unit
+  switch (s) {
+    case StateOffset::P: case StateOffset::Q: case StateOffset::R:
+    case StateOffset::Phi: case StateOffset::Theta: case StateOffset::Psi: return M_PI / 180;
+    default: return 1.0;
+  }
+}
+
+double& state_of(InitialState& st, StateOffset s) {
+  switch (s) {
+    case StateOffset::U: return st.u;
+    case StateOffset::V: return st.v;
+    case StateOffset::W: return st.w;
+    case StateOffset::P: return st.p;
+    case StateOffset::Q: return st.q;
+    case StateOffset::R: return st.r;
+    case StateOffset::Phi: return st.phi;
+    case StateOffset::Theta: return st.theta;
+    case StateOffset::Psi: return st.psi;
+    case StateOffset::Z: return st.z;
+  }
+  return st.u;
+}
+
 class TrialCost : public ceres::CostFunction {
  public:
-  TrialCost(const Vehicle& v, const FitTrial& t, TrialSetup ts, std::vector<int> ids,
-            std::vector<double> scale)
-      : v_(v), t_(t), ts_(std::move(ts)), ids_(std::move(ids)), scale_(std::move(scale)) {
+  // extras: the trial's parameter block (biases first, then initial offsets); bias_of[r] is the
+  // index in it of sample r's bias, or -1.
+  TrialCost(const Vehicle& v, const FitTrial& t, TrialSetup ts, FreeSet fs, std::vector<int> bias_of,
+            std::vector<StateOffset> offsets, size_t n_bias)
+      : v_(v), t_(t), ts_(std::move(ts)), fs_(std::move(fs)), bias_of_(std::move(bias_of)),
+        offsets_(std::move(offsets)), n_bias_(n_bias) {
     set_num_residuals(static_cast<int>(ts_.samples.size()));
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(ids_.size()));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(fs_.ids.size()));
+    if (extras() > 0) mutable_parameter_block_sizes()->push_back(static_cast<int>(extras()));
   }
+  size_t extras() const { return n_bias_ + offsets_.size(); }
 
   bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
-    const size_t n = ids_.size();
+    const size_t n = fs_.ids.size();
+    const double* e = extras() > 0 ? p[1] : nullptr;
     try {
+      const Maneuver m = maneuver_at(e);
       if (!jacobians || !jacobians[0]) {
-        std::vector<double> c = v_.dimensional;
-        for (size_t j = 0; j < n; ++j) c[ids_[j]] = p[0][j] * scale_[j];
-        const auto tr = simulate<double>(v_, t_.maneuver, ts_.sim, c);
-        return fill(tr, residuals, nullptr, 0);
-      }
-      for (size_t j0 = 0; j0 < n; j0 += kChunk) {
-        std::vector<J4> c = coefficients_as<J4>(v_);
-        for (size_t j = 0; j < n; ++j) {
-          c[ids_[j]] = J4(p[0][j] * scale_[j]);
-          if (j >= j0 && j < j0 + kChunk) c[ids_[j]].v[j - j0] = scale_[j];  // d c / d x_j
+        if (!residuals_at(p[0], e, m, residuals)) return false;
+      } else {
+        for (size_t j0 = 0; j0 < n; j0 += kChunk) {
+          std::vector<J4> c = coefficients_as<J4>(v_);
+          for (size_t j = 0; j < n; ++j) {
+            c[fs_.ids[j]] = J4(p[0][j] * fs_.scale[j]);
+            if (j >= j0 && j < j0 + kChunk) c[fs_.ids[j]].v[j - j0] = fs_.scale[j];  // d c / d x_j
+          }
+          for (const auto& f : fs_.followers) {
+            c[f.id] = J4(p[0][f.leader] * f.ratio);
+            if (f.leader >= j0 && f.leader < j0 + kChunk) c[f.id].v[f.leader - j0] = f.ratio;
+          }
+          const auto tr = simulate<J4>(v_, m, ts_.sim, c);
+          if (!fill(tr, e, j0 == 0 ? residuals : nullptr, jacobians[0], j0)) return false;
         }
-        const auto tr = simulate<J4>(v_, t_.maneuver, ts_.sim, c);
-        if (!fill(tr, j0 == 0 ? residuals : nullptr, jacobians[0], j0)) return false;
+      }
+      if (jacobians && extras() > 0 && jacobians[1]) {
+        double* J = jacobians[1];
+        const size_t ne = extras(), nr = ts_.samples.size();
+        for (size_t r = 0; r < nr; ++r)
+          for (size_t k = 0; k < ne; ++k) J[r * ne + k] = 0.0;
+        for (size_t r = 0; r < nr; ++r)
+          if (bias_of_[r] >= 0) J[r * ne + bias_of_[r]] = 1.0 / ts_.samples[r].sigma;
+        // Initial-state offsets: central differences (the state is not a Jet in the simulator).
+        std::vector<double> ep(e, e + ne), rp(nr), rm(nr);
+        for (size_t k = 0; k < offsets_.size(); ++k) {
+          const size_t i = n_bias_ + k;
+          const double h = offset_step(offsets_[k]);
+          ep[i] = e[i] + h;
+          if (!residuals_at(p[0], ep.data(), maneuver_at(ep.data()), rp.data())) return false;
+          ep[i] = e[i] - h;
+          if (!residuals_at(p[0], ep.data(), maneuver_at(ep.data()), rm.data())) return false;
+          ep[i] = e[i];
+          for (size_t r = 0; r < nr; ++r) J[r * ne + i] = (rp[r] - rm[r]) / (2 * h);
+        }
       }
       return true;
     } catch (const DivergenceError&) {
@@ -93,15 +161,42 @@ class TrialCost : public ceres::CostFunction {
     }
   }
 
-  // Residuals (sim − meas)/σ at the samples, and the Jacobian columns j0 .. j0+3.
+  // The trial's maneuver with the initial-state offsets applied.
+  Maneuver maneuver_at(const double* e) const {
+    Maneuver m = t_.maneuver;
+    for (size_t k = 0; k < offsets_.size(); ++k) apply_state_offset(m.initial, offsets_[k], e[n_bias_ + k]);
+    return m;
+  }
+
+  static double offset_step(StateOffset s) {  // in output units
+    switch (s) {
+      case StateOffset::U: case StateOffset::V: case StateOffset::W: return 1e-5;
+      case StateOffset::Z: return 1e-4;
+      default: return 1e-4;  // deg, deg/s
+    }
+  }
+
+  const std::vector<double> dimensional_at(const double* x) const {
+    std::vector<double> c = v_.dimensional;
+    for (size_t j = 0; j < fs_.ids.size(); ++j) c[fs_.ids[j]] = x[j] * fs_.scale[j];
+    for (const auto& f : fs_.followers) c[f.id] = x[f.leader] * f.ratio;
+    return c;
+  }
+
+  bool residuals_at(const double* x, const double* e, const Maneuver& m, double* residuals) const {
+    const auto tr = simulate<double>(v_, m, ts_.sim, dimensional_at(x));
+    return fill(tr, e, residuals, nullptr, 0);
+  }
+
+  // Residuals (sim + bias − meas)/σ at the samples, and the Jacobian columns j0 .. j0+3.
   template <typename T>
-  bool fill(const Trajectory<T>& tr, double* residuals, double* jac, size_t j0) const {
-    const size_t n = ids_.size();
+  bool fill(const Trajectory<T>& tr, const double* e, double* residuals, double* jac, size_t j0) const {
+    const size_t n = fs_.ids.size();
     for (size_t r = 0; r < ts_.samples.size(); ++r) {
       const auto& s = ts_.samples[r];
       if (s.row >= tr.rows.size()) return false;
       const T& y = tr.rows[s.row][s.channel];
-      const double val = value_of(y);
+      const double val = value_of(y) + (bias_of_[r] >= 0 ? e[bias_of_[r]] : 0.0);
       if (!std::isfinite(val)) return false;
       if (residuals) residuals[r] = (val - s.measured) / s.sigma;
       if constexpr (!std::is_same_v<T, double>) {
@@ -119,8 +214,10 @@ class TrialCost : public ceres::CostFunction {
   const Vehicle& v_;
   const FitTrial& t_;
   TrialSetup ts_;
-  std::vector<int> ids_;
-  std::vector<double> scale_;
+  FreeSet fs_;
+  std::vector<int> bias_of_;
+  std::vector<StateOffset> offsets_;
+  size_t n_bias_;
 };
 
 // The trial's residuals as a plain function, for Ceres's numeric differentiation.
@@ -153,18 +250,106 @@ class PriorCost : public ceres::CostFunction {
 
 }  // namespace
 
+namespace {
+
+// The free set: ids, x scales (x_j = c_j / scale_j, so ±1 at a nonzero start) and the ties.
+FreeSet free_set(const Vehicle& v, const FitSettings& s, const std::vector<double>& start_primes) {
+  FreeSet fs;
+  ErrorList errs;
+  for (size_t j = 0; j < s.free.size(); ++j) {
+    const auto id = term_id(s.free[j].name);
+    if (!id) {
+      errs.add("fit: unknown coefficient `" + s.free[j].name + "`");
+      continue;
+    }
+    for (int prev : fs.ids)
+      if (prev == *id) errs.add("fit: coefficient `" + s.free[j].name + "` is free twice");
+    fs.ids.push_back(*id);
+    const double c0 = start_primes[j] * prime_scale(v, *id);
+    // Scale by the initial magnitude (or, for a zero start, by 1e-3 of the prime unit).
+    fs.scale.push_back(std::abs(c0) > 0 ? std::abs(c0) : 1e-3 * prime_scale(v, *id));
+  }
+  for (const auto& t : s.ties) {
+    const auto id = term_id(t.coefficient), lid = term_id(t.leader);
+    if (!id || !lid) {
+      errs.add("fit: tie `" + t.coefficient + " = " + t.leader + "`: unknown coefficient");
+      continue;
+    }
+    size_t leader = fs.ids.size();
+    for (size_t j = 0; j < fs.ids.size(); ++j)
+      if (fs.ids[j] == *lid) leader = j;
+    if (leader == fs.ids.size()) errs.add("fit: tie `" + t.coefficient + "`: its leader `" + t.leader + "` is not free");
+    for (int f : fs.ids)
+      if (f == *id) errs.add("fit: tie `" + t.coefficient + "`: a tied coefficient cannot also be free");
+    for (const auto& f : fs.followers)
+      if (f.id == *id) errs.add("fit: `" + t.coefficient + "` is tied twice");
+    if (!std::isfinite(t.factor)) errs.add("fit: tie `" + t.coefficient + "`: factor must be finite");
+    if (leader == fs.ids.size()) continue;
+    // follower dim = factor · leader prime · ps(F) = x_L · scale_L · factor · ps(F) / ps(L)
+    fs.followers.push_back({*id, leader, fs.scale[leader] * t.factor * prime_scale(v, *id) / prime_scale(v, *lid)});
+  }
+  errs.throw_if_any();
+  return fs;
+}
+
+// The trial's own parameters: a bias per requested channel the trial has, then the offsets.
+struct TrialExtras {
+  std::vector<int> bias_of;  // per sample
+  std::vector<std::string> names;
+  size_t n_bias = 0;
+};
+TrialExtras trial_extras(const TrialSetup& ts, const FitSettings& s) {
+  TrialExtras x;
+  x.bias_of.assign(ts.samples.size(), -1);
+  for (Column c : s.bias_channels) {
+    bool has = false;
+    for (size_t r = 0; r < ts.samples.size(); ++r)
+      if (ts.samples[r].channel == c) x.bias_of[r] = static_cast<int>(x.n_bias), has = true;
+    if (has) x.names.push_back(std::string("bias_") + column_names()[c]), ++x.n_bias;
+  }
+  for (StateOffset o : s.initial_offsets) x.names.push_back(std::string("initial_") + state_offset_name(o));
+  return x;
+}
+
+}  // namespace
+
+void apply_state_offset(InitialState& st, StateOffset s, double offset) {
+  state_of(st, s) += offset * offset_unit(s);
+}
+
+std::optional<StateOffset> state_offset_of(const std::string& name) {
+  for (StateOffset o : {StateOffset::U, StateOffset::V, StateOffset::W, StateOffset::P, StateOffset::Q, StateOffset::R,
+                        StateOffset::Phi, StateOffset::Theta, StateOffset::Psi, StateOffset::Z})
+    if (name == state_offset_name(o)) return o;
+  return std::nullopt;
+}
+
+const char* state_offset_name(StateOffset s) {
+  switch (s) {
+    case StateOffset::U: return "u";
+    case StateOffset::V: return "v";
+    case StateOffset::W: return "w";
+    case StateOffset::P: return "p";
+    case StateOffset::Q: return "q";
+    case StateOffset::R: return "r";
+    case StateOffset::Phi: return "phi";
+    case StateOffset::Theta: return "theta";
+    case StateOffset::Psi: return "psi";
+    case StateOffset::Z: return "z";
+  }
+  return "u";
+}
+
 ceres::CostFunction* trial_cost_function(const Vehicle& v, const FitTrial& t, const FitSettings& s,
                                          std::vector<double>* x0) {
-  std::vector<int> ids;
-  std::vector<double> scale;
+  std::vector<double> start;
+  for (const auto& f : s.free) start.push_back(v.prime[term_id_or_die(f.name)]);
+  FreeSet fs = free_set(v, s, start);
   x0->clear();
-  for (const auto& f : s.free) {
-    ids.push_back(term_id_or_die(f.name));
-    const double c0 = v.dimensional[ids.back()];
-    scale.push_back(std::abs(c0) > 0 ? std::abs(c0) : 1e-3 * prime_scale(v, ids.back()));
-    x0->push_back(c0 / scale.back());
-  }
-  return new TrialCost(v, t, setup_trial(t, s), ids, scale);
+  for (size_t j = 0; j < fs.ids.size(); ++j) x0->push_back(v.dimensional[fs.ids[j]] / fs.scale[j]);
+  TrialSetup ts = setup_trial(t, s);
+  TrialExtras ex = trial_extras(ts, s);
+  return new TrialCost(v, t, std::move(ts), std::move(fs), ex.bias_of, s.initial_offsets, ex.n_bias);
 }
 
 Vehicle with_primes(const Vehicle& v, const std::vector<int>& ids, const std::vector<double>& primes) {
@@ -179,39 +364,49 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   if (s.free.empty()) throw InputError({"fit: no free coefficients"});
   if (trials.empty()) throw InputError({"fit: no trials"});
   const size_t n = s.free.size();
-  std::vector<int> ids;
-  std::vector<double> scale(n), x(n), pscale(n);
   FitResult res;
+  std::vector<double> start(n), pscale(n), x(n);
   for (size_t j = 0; j < n; ++j) {
-    const auto& f = s.free[j];
-    const auto id = term_id(f.name);
-    if (!id) throw InputError({"fit: unknown coefficient `" + f.name + "`"});
-    ids.push_back(*id);
+    const auto id = term_id(s.free[j].name);
+    if (!id) throw InputError({"fit: unknown coefficient `" + s.free[j].name + "`"});
+    start[j] = s.free[j].initial.value_or(v.prime[*id]);
     pscale[j] = prime_scale(v, *id);
-    const double p0 = f.initial.value_or(v.prime[*id]);
-    const double c0 = p0 * pscale[j];
-    // Scale by the initial magnitude (or, for a zero start, by 1e-3 of the prime unit).
-    scale[j] = std::abs(c0) > 0 ? std::abs(c0) : 1e-3 * pscale[j];
-    x[j] = c0 / scale[j];
-    res.names.push_back(f.name);
-    res.initial.push_back(p0);
+    res.names.push_back(s.free[j].name);
+    res.initial.push_back(start[j]);
   }
+  const FreeSet fs = free_set(v, s, start);
+  const auto& scale = fs.scale;
+  for (size_t j = 0; j < n; ++j) x[j] = start[j] * pscale[j] / scale[j];
   ceres::Problem problem;
   std::vector<TrialSetup> setups;
+  std::vector<TrialExtras> extras;
+  // One parameter block per trial with biases or offsets; deque-like storage (never moved).
+  std::vector<std::unique_ptr<std::vector<double>>> eblocks;
+  std::vector<TrialCost*> costs;
   for (const auto& t : trials) {
     setups.push_back(setup_trial(t, s));
     res.skipped_samples += setups.back().skipped;
     res.residuals += setups.back().samples.size();
     if (setups.back().samples.empty()) throw InputError({"fit: trial `" + t.name + "` has no samples"});
-    ceres::CostFunction* cf = new TrialCost(v, t, setups.back(), ids, scale);
+    extras.push_back(trial_extras(setups.back(), s));
+    const auto& ex = extras.back();
+    auto* tc = new TrialCost(v, t, setups.back(), fs, ex.bias_of, s.initial_offsets, ex.n_bias);
+    costs.push_back(tc);
+    eblocks.push_back(std::make_unique<std::vector<double>>(tc->extras(), 0.0));
+    ceres::CostFunction* cf = tc;
     if (s.numeric_jacobian) {
       auto* nd = new ceres::DynamicNumericDiffCostFunction<TrialValues, ceres::CENTRAL>(
-          new TrialValues{std::shared_ptr<TrialCost>(static_cast<TrialCost*>(cf))});
+          new TrialValues{std::shared_ptr<TrialCost>(tc)});
       nd->AddParameterBlock(static_cast<int>(n));
+      if (tc->extras() > 0) nd->AddParameterBlock(static_cast<int>(tc->extras()));
       nd->SetNumResiduals(static_cast<int>(setups.back().samples.size()));
       cf = nd;
     }
-    problem.AddResidualBlock(cf, s.huber > 0 ? new ceres::HuberLoss(s.huber) : nullptr, x.data());
+    ceres::LossFunction* loss = s.huber > 0 ? new ceres::HuberLoss(s.huber) : nullptr;
+    if (tc->extras() > 0)
+      problem.AddResidualBlock(cf, loss, x.data(), eblocks.back()->data());
+    else
+      problem.AddResidualBlock(cf, loss, x.data());
   }
   for (size_t j = 0; j < n; ++j) {
     const auto& f = s.free[j];
@@ -221,32 +416,28 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     if (f.lower) problem.SetParameterLowerBound(x.data(), static_cast<int>(j), *f.lower / a);
     if (f.upper) problem.SetParameterUpperBound(x.data(), static_cast<int>(j), *f.upper / a);
   }
-  // RMS before.
+  // RMS per trial and channel (biases included), before and after.
   auto rms_now = [&](bool after) {
-    const std::vector<double> primes = [&] {
-      std::vector<double> p(n);
-      for (size_t j = 0; j < n; ++j) p[j] = x[j] * scale[j] / pscale[j];
-      return p;
-    }();
-    const Vehicle fv = with_primes(v, ids, primes);
     for (size_t k = 0; k < trials.size(); ++k) {
-      Trajectory<double> tr;
+      std::vector<double> r(setups[k].samples.size());
       try {
-        tr = simulate(fv, trials[k].maneuver, setups[k].sim);
+        const double* e = eblocks[k]->data();
+        if (!costs[k]->residuals_at(x.data(), e, costs[k]->maneuver_at(e), r.data())) continue;
       } catch (const DivergenceError&) {
         continue;
       }
       std::map<Column, std::pair<double, size_t>> acc;
-      for (const auto& smp : setups[k].samples) {
-        const double e = tr.rows[smp.row][smp.channel] - smp.measured;
-        acc[smp.channel].first += e * e, acc[smp.channel].second++;
+      for (size_t i = 0; i < r.size(); ++i) {
+        const auto& smp = setups[k].samples[i];
+        const double err = r[i] * smp.sigma;
+        acc[smp.channel].first += err * err, acc[smp.channel].second++;
       }
       for (const auto& [c, a] : acc) {
-        const double r = std::sqrt(a.first / a.second);
+        const double rr = std::sqrt(a.first / a.second);
         bool found = false;
         for (auto& e : res.rms)
-          if (e.trial == trials[k].name && e.channel == c) (after ? e.after : e.before) = r, found = true;
-        if (!found) res.rms.push_back({trials[k].name, c, a.second, after ? 0.0 : r, after ? r : 0.0});
+          if (e.trial == trials[k].name && e.channel == c) (after ? e.after : e.before) = rr, found = true;
+        if (!found) res.rms.push_back({trials[k].name, c, a.second, after ? 0.0 : rr, after ? rr : 0.0});
       }
     }
   };
@@ -278,12 +469,32 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     res.at_bound.push_back((f.lower && std::abs(x[j] - *f.lower / a) < tol) ||
                            (f.upper && std::abs(x[j] - *f.upper / a) < tol));
   }
-  // Jacobian of the whitened residuals in the scaled parameters: singular values, condition.
+  for (size_t i = 0; i < s.ties.size(); ++i) {
+    const auto& f = fs.followers[i];
+    res.tied_names.push_back(s.ties[i].coefficient);
+    res.tied_values.push_back(x[f.leader] * f.ratio / prime_scale(v, f.id));
+  }
+  // Every parameter in column order: the coefficients, then each trial's own.
+  std::vector<double*> blocks = {x.data()};
+  std::vector<std::string> all_names = res.names;
+  std::vector<size_t> block_start = {0};
+  size_t N = n;
+  for (size_t k = 0; k < trials.size(); ++k) {
+    if (eblocks[k]->empty()) continue;
+    blocks.push_back(eblocks[k]->data());
+    block_start.push_back(N);
+    N += eblocks[k]->size();
+    for (const auto& nm : extras[k].names) all_names.push_back(trials[k].name + ":" + nm);
+  }
+  // Jacobian of the whitened residuals in the scaled parameters: singular values, condition,
+  // collinearity of the free coefficients.
   Eigen::MatrixXd V;
   Eigen::VectorXd sv;
   ceres::CRSMatrix crs;
   double cost = 0;
-  if (problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, &crs)) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
+  if (problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r)
       for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
@@ -292,25 +503,30 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     V = svd.matrixV();
     for (int i = 0; i < sv.size(); ++i) res.singular_values.push_back(sv(i));
     res.condition = sv(sv.size() - 1) > 0 ? sv(0) / sv(sv.size() - 1) : INFINITY;
+    Eigen::MatrixXd S = J.leftCols(static_cast<long>(n));
+    for (long c = 0; c < S.cols(); ++c) {
+      const double nc = S.col(c).norm();
+      if (nc > 0) S.col(c) /= nc;
+    }
+    const Eigen::VectorXd ss = Eigen::JacobiSVD<Eigen::MatrixXd>(S).singularValues();
+    res.collinearity = ss(ss.size() - 1) > 0 ? 1.0 / ss(ss.size() - 1) : INFINITY;
   }
   // Covariance of the estimates (whitened residuals: unit variance): ceres::Covariance with
   // DENSE_SVD, which refuses a rank-deficient Jacobian (its return value is checked). Then the
   // directions the data cannot see (singular values below 1e-10 of the largest) give an
-  // infinite σ to every coefficient that has a share in them, rather than the pseudo-inverse's
+  // infinite σ to every parameter that has a share in them, rather than the pseudo-inverse's
   // confident 0.
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.min_reciprocal_condition_number = 1e-14;
   ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{x.data(), x.data()}};
-  res.std_error.assign(n, NAN);
-  res.correlation.assign(n, std::vector<double>(n, NAN));
-  std::vector<double> C(n * n, NAN);
-  res.covariance_ok = cov.Compute(blocks, &problem) && cov.GetCovarianceBlock(x.data(), x.data(), C.data());
-  if (!res.covariance_ok && sv.size() == static_cast<long>(n)) {
+  std::vector<const double*> cblocks(blocks.begin(), blocks.end());
+  std::vector<double> C(N * N, NAN);
+  res.covariance_ok = cov.Compute(cblocks, &problem) && cov.GetCovarianceMatrix(cblocks, C.data());
+  if (!res.covariance_ok && sv.size() == static_cast<long>(N)) {
     // Rank deficient: the well-determined part from the SVD, infinity along the null space.
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = 0; j < n; ++j) {
+    for (size_t i = 0; i < N; ++i)
+      for (size_t j = 0; j < N; ++j) {
         double c = 0;
         for (long k = 0; k < sv.size(); ++k) {
           if (sv(k) <= 1e-10 * sv(0)) {
@@ -319,22 +535,33 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
           }
           c += V(i, k) * V(j, k) / (sv(k) * sv(k));
         }
-        C[i * n + j] = c;
+        C[i * N + j] = c;
       }
     for (long k = 0; k < sv.size(); ++k) {
       if (sv(k) > 1e-10 * sv(0)) continue;
-      long worst = 0;  // the coefficient with the largest share in this blind direction
+      long worst = 0;  // the parameter with the largest share in this blind direction
       V.col(k).cwiseAbs().maxCoeff(&worst);
-      res.suggested_drop.push_back(res.names[static_cast<size_t>(worst)]);
+      res.suggested_drop.push_back(all_names[static_cast<size_t>(worst)]);
     }
   }
+  res.std_error.assign(n, NAN);
+  res.correlation.assign(n, std::vector<double>(n, NAN));
   for (size_t i = 0; i < n; ++i) {
     const double ai = scale[i] / pscale[i];
-    res.std_error[i] = std::sqrt(std::max(C[i * n + i], 0.0)) * ai;
+    res.std_error[i] = std::sqrt(std::max(C[i * N + i], 0.0)) * ai;
     for (size_t j = 0; j < n; ++j) {
-      const double d = std::sqrt(C[i * n + i] * C[j * n + j]);
-      res.correlation[i][j] = std::isfinite(d) && d > 0 ? C[i * n + j] / d : NAN;
+      const double d = std::sqrt(C[i * N + i] * C[j * N + j]);
+      res.correlation[i][j] = std::isfinite(d) && d > 0 ? C[i * N + j] / d : NAN;
     }
+  }
+  for (size_t k = 0, b = 1; k < trials.size(); ++k) {
+    if (eblocks[k]->empty()) continue;
+    for (size_t i = 0; i < eblocks[k]->size(); ++i) {
+      const size_t col = block_start[b] + i;
+      res.trial_parameters.push_back({trials[k].name, extras[k].names[i], (*eblocks[k])[i],
+                                      std::sqrt(std::max(C[col * N + col], 0.0))});
+    }
+    ++b;
   }
   return res;
 }
@@ -422,6 +649,13 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
                   {"at_bound", static_cast<bool>(r.at_bound[k])},
                   {"unidentifiable", unidentifiable(r, k)}});
   j["coefficients"] = cs;
+  nlohmann::ordered_json ties = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < r.tied_names.size(); ++k) ties.push_back({{"name", r.tied_names[k]}, {"value", r.tied_values[k]}});
+  j["tied"] = ties;
+  nlohmann::ordered_json tp = nlohmann::ordered_json::array();
+  for (const auto& p : r.trial_parameters)
+    tp.push_back({{"trial", p.trial}, {"name", p.name}, {"estimate", p.estimate}, {"std_error", num(p.std_error)}});
+  j["trial_parameters"] = tp;
   nlohmann::ordered_json corr = nlohmann::ordered_json::array(), high = nlohmann::ordered_json::array();
   for (size_t a = 0; a < r.names.size(); ++a) {
     nlohmann::ordered_json row = nlohmann::ordered_json::array();
@@ -437,6 +671,7 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   j["singular_values"] = r.singular_values;
   j["suggested_drop"] = r.suggested_drop;
   j["condition_number"] = num(r.condition);
+  j["collinearity_index"] = num(r.collinearity);
   nlohmann::ordered_json rms = nlohmann::ordered_json::array();
   for (const auto& e : r.rms)
     rms.push_back({{"trial", e.trial}, {"channel", column_names()[e.channel]}, {"samples", e.samples},
@@ -462,10 +697,25 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
                   r.estimate[k] + 1.96 * r.std_error[k], note.c_str());
     o << b;
   }
+  for (size_t k = 0; k < r.tied_names.size(); ++k) {
+    std::snprintf(b, sizeof b, "%s%s = %.8g", k ? ", " : "\nTied (set from the free coefficients, not fitted themselves): ",
+                  r.tied_names[k].c_str(), r.tied_values[k]);
+    o << b << (k + 1 == r.tied_names.size() ? ".\n" : "");
+  }
+  if (!r.trial_parameters.empty()) {
+    o << "\n## Per-trial parameters\n\nSensor biases (measured = true + bias) and initial-state offsets from the "
+         "maneuver's, in output units.\n\n| trial | parameter | estimate | std error |\n|---|---|---|---|\n";
+    for (const auto& p : r.trial_parameters) {
+      std::snprintf(b, sizeof b, "| %s | %s | %.6g | %.3g |\n", p.trial.c_str(), p.name.c_str(), p.estimate, p.std_error);
+      o << b;
+    }
+  }
   if (!r.covariance_ok) o << "\nThe covariance could not be computed (ceres::Covariance failed).\n";
   o << "\n## Identifiability\n\nSingular values of the scaled, whitened Jacobian:";
   for (double s : r.singular_values) o << " " << s;
-  o << "; condition number " << r.condition << ".\n\nPairs with |correlation| > 0.9:";
+  o << "; condition number " << r.condition << ". Collinearity index of the free coefficients "
+    << r.collinearity << (r.collinearity > 15 ? " (above 15: poorly identifiable together)" : " (below 15: acceptable)")
+    << ".\n\nPairs with |correlation| > 0.9:";
   bool any = false;
   for (size_t a = 0; a < r.names.size(); ++a)
     for (size_t c = a + 1; c < r.names.size(); ++c)

@@ -8,6 +8,7 @@
 // trial coefficients is a failed evaluation (Ceres shortens the step), never a NaN cost.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -31,6 +32,20 @@ struct FreeCoefficient {
   std::optional<double> prior_mean, prior_sigma;  // primes
 };
 
+// A coefficient held at a multiple of a free one (e.g. ZWU = YVU on an axisymmetric hull):
+// prime(coefficient) = factor · prime(leader). The leader must be free, the coefficient not.
+struct Tie {
+  std::string coefficient, leader;
+  double factor = 1.0;
+};
+
+// The initial-state offsets a fit can estimate per trial, in output units (docs/cli.md).
+enum class StateOffset { U, V, W, P, Q, R, Phi, Theta, Psi, Z };
+std::optional<StateOffset> state_offset_of(const std::string& name);
+const char* state_offset_name(StateOffset s);
+// Adds an offset given in output units (deg, deg/s, speed and length units) to a state.
+void apply_state_offset(InitialState& st, StateOffset s, double offset);
+
 struct FitTrial {
   std::string name;
   Maneuver maneuver;
@@ -45,6 +60,19 @@ struct FitSettings {
   SimSettings sim;
   bool verbose = false;
   bool numeric_jacobian = false;  // central differences by Ceres instead of Jets (benchmarks)
+  std::vector<Tie> ties;
+  // Per trial: a constant sensor bias on each of these channels (measured = true + bias), and
+  // offsets of these initial-state components from the maneuver's, estimated with the
+  // coefficients. Their Jacobian columns: exact for the biases, central differences for the
+  // initial state.
+  std::vector<Column> bias_channels;
+  std::vector<StateOffset> initial_offsets;
+};
+
+// A per-trial parameter: a bias (`bias_psi`) or an initial-state offset (`initial_u`).
+struct TrialParameter {
+  std::string trial, name;
+  double estimate = 0, std_error = 0;
 };
 
 struct ChannelRms {
@@ -71,11 +99,60 @@ struct FitResult {
   std::vector<std::string> suggested_drop;  // one coefficient per direction the data cannot see
   std::vector<ChannelRms> rms;
   size_t residuals = 0, skipped_samples = 0;
+  std::vector<std::string> tied_names;  // the tied coefficients and their fitted primes
+  std::vector<double> tied_values;
+  std::vector<TrialParameter> trial_parameters;
+  // Collinearity index of the free set (Brun et al. 2001): 1 / the smallest singular value of
+  // the Jacobian with unit-length columns; above about 10–15 the set is poorly identifiable.
+  double collinearity = 0;
 };
 
 // Throws InputError for an unknown coefficient, a channel the trial lacks, or an empty fit.
 FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials,
                            const FitSettings& s);
+
+// The vehicle with a fit's estimates (and tied values) in place, or with the fit's starting
+// values (the ties applied to them).
+Vehicle fitted_vehicle(const Vehicle& v, const FitSettings& s, const FitResult& r);
+Vehicle starting_vehicle(const Vehicle& v, const FitSettings& s);
+
+// Measured, initial and fitted values of every channel of a trial at its sample times (the
+// fitted curve with the trial's estimated biases and initial-state offsets).
+struct TrialCurves {
+  std::string trial;
+  std::vector<double> t;
+  std::vector<Column> channels;
+  std::vector<std::vector<double>> measured, initial, fitted;  // [channel][sample]
+};
+TrialCurves trial_curves(const Vehicle& v, const FitTrial& t, const FitSettings& s, const FitResult& r);
+std::string trial_curves_csv(const TrialCurves& c);
+// gnuplot script: one PNG per trial (`fit_<trial>.png`), a panel per channel.
+std::string fit_plots_gp(const std::vector<TrialCurves>& c);
+
+// Multistart: the fit from its own start and from `starts` points of a Latin hypercube (seeded)
+// inside each free coefficient's bounds (±50 % of its start where it has none).
+struct Multistart {
+  std::vector<std::vector<double>> starts;  // primes
+  std::vector<FitResult> fits;
+  size_t best = 0;                   // lowest final cost among the converged
+  std::vector<size_t> optimum;       // per fit: the index of its distinct optimum (by cost)
+  size_t distinct = 0;               // distinct local optima among the converged fits
+};
+Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
+                          int starts, std::uint64_t seed);
+
+// Leave-one-trial-out: for each trial, fit on the others (same settings and start) and predict
+// it. RMS per channel of the prediction, beside the all-trials fit's RMS for that trial.
+struct CrossValidation {
+  std::string trial;
+  Column channel;
+  size_t samples = 0;
+  double rms_fit = 0;        // the trial in the all-trials fit
+  double rms_predicted = 0;  // the trial predicted by the fit to the other trials
+  bool converged = false;    // the fit to the other trials
+};
+std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<FitTrial>& trials,
+                                            const FitSettings& s, const FitResult& all);
 
 // The residual block of one trial as the fit builds it (for the gradient checker), and the
 // scaled parameters x of the vehicle's current values (x_j = c_j/|c_j|, so ±1).
@@ -103,5 +180,10 @@ bool unidentifiable(const FitResult& r, size_t j);
 // report.json (schema in docs/fitting.md) and report.md.
 nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v);
 std::string fit_report_markdown(const FitResult& r, const Vehicle& v);
+// Sections for the multistart and cross-validation, added to the report when they were run.
+nlohmann::ordered_json multistart_json(const Multistart& m);
+std::string multistart_markdown(const Multistart& m);
+nlohmann::ordered_json cross_validation_json(const std::vector<CrossValidation>& cv);
+std::string cross_validation_markdown(const std::vector<CrossValidation>& cv);
 
 }  // namespace subsim

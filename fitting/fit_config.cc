@@ -114,6 +114,49 @@ FitConfig load_fit_config(const std::string& path) {
       }
     }
   }
+  if (top.has("ties")) {
+    YAML::Node ts = top.node("ties");
+    if (!ts.IsSequence()) top.error("ties", "expected a list of {coefficient, to, factor}");
+    for (size_t i = 0; ts.IsSequence() && i < ts.size(); ++i) {
+      MapReader m(ts[i], path, "ties[" + std::to_string(i) + "]", errors);
+      Tie t;
+      t.coefficient = m.string("coefficient");
+      t.leader = m.string("to");
+      t.factor = m.number("factor", 1.0);
+      for (const std::string* n : {&t.coefficient, &t.leader})
+        if (!term_id(*n)) errors.add(path + ":" + std::to_string(line_of(ts[i])) + ": ties[" + std::to_string(i) +
+                                     "]: unknown coefficient `" + *n + "`");
+      m.finish();
+      c.ties.push_back(t);
+    }
+  }
+  auto name_list = [&](const char* key, auto&& each) {
+    if (!top.has(key)) return;
+    YAML::Node l = top.node(key);
+    if (!l.IsSequence()) {
+      top.error(key, "expected a list");
+      return;
+    }
+    for (size_t i = 0; i < l.size(); ++i) {
+      const std::string n = l[i].IsScalar() ? l[i].Scalar() : "";
+      if (!each(n))
+        errors.add(path + ":" + std::to_string(line_of(l[i])) + ": " + key + "[" + std::to_string(i) + "]: `" + n +
+                   "` is not " + (std::string(key) == "bias" ? "an output channel" : "one of u v w p q r phi theta psi z"));
+    }
+  };
+  name_list("bias", [&](const std::string& n) {
+    const auto col = column_of(n);
+    if (col && *col != cT) c.bias.push_back(*col);
+    return col && *col != cT;
+  });
+  name_list("initial_state", [&](const std::string& n) {
+    const auto o = state_offset_of(n);
+    if (o) c.initial_state.push_back(*o);
+    return o.has_value();
+  });
+  if (top.has("multistart")) c.multistart = top.integer("multistart");
+  if (top.has("seed")) c.seed = static_cast<std::uint64_t>(top.integer("seed"));
+  c.cross_validate = top.boolean("cross_validate", false);
   top.finish();
   errors.throw_if_any();
   return c;

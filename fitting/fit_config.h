@@ -29,6 +29,12 @@ struct FitConfig {
   std::map<Column, double> sigma;
   std::vector<FreeCoefficient> free;
   std::vector<FitTrialSpec> trials;
+  std::vector<Tie> ties;
+  std::vector<Column> bias;
+  std::vector<StateOffset> initial_state;
+  std::optional<int> multistart;
+  std::optional<std::uint64_t> seed;
+  bool cross_validate = false;
 };
 
 // Throws InputError listing every problem found.

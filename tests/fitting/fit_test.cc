@@ -14,7 +14,9 @@
 #include <map>
 #include <sstream>
 
+#include "fitting/measurements.h"
 #include "fitting/sensors.h"
+#include "model/input.h"
 #include "test_util.h"
 
 namespace subsim {
@@ -191,6 +193,150 @@ TEST(Fit, BlindAndCollinearCoefficientsAreFlagged) {
   EXPECT_TRUE(r.suggested_drop[0] == "ZDB" || r.suggested_drop[1] == "ZDB");
 }
 
+// The trial's own parameter block (a heading bias and initial u and r offsets): its Jacobian
+// (exact for the bias, central differences for the initial state) against Ceres's checker.
+TEST(Fit, GradientCheckerAcceptsTheTrialParameterBlock) {
+  const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noise_free_trials(v, 15.0);
+  FitSettings s;
+  FreeCoefficient c;
+  c.name = "NRU";
+  s.free.push_back(c);
+  s.bias_channels = {cPsi};
+  s.initial_offsets = {StateOffset::U, StateOffset::R};
+  std::vector<double> x;
+  std::unique_ptr<ceres::CostFunction> cost(trial_cost_function(v, trials[1], s, &x));
+  ASSERT_EQ(cost->parameter_block_sizes().size(), 2u);
+  std::vector<double> e = {0.3, 0.02, 0.1};  // bias_psi (deg), initial u (ft/s), initial r (deg/s)
+  ceres::NumericDiffOptions nd;
+  nd.ridders_relative_initial_step_size = 1e-4;
+  ceres::GradientChecker checker(cost.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), nd);
+  ceres::GradientChecker::ProbeResults pr;
+  const double* params[] = {x.data(), e.data()};
+  checker.Probe(params, 1e-5, &pr);
+  const auto& A = pr.jacobians[1];
+  const auto& N = pr.numeric_jacobians[1];
+  ASSERT_EQ(A.cols(), 3);
+  for (int k = 0; k < 3; ++k) {
+    const double colmax = N.col(k).cwiseAbs().maxCoeff();
+    ASSERT_GT(colmax, 0.0) << k;
+    const double err = (A.col(k) - N.col(k)).cwiseAbs().maxCoeff();
+    std::printf("trial block column %d: max |analytic − numeric| = %.3g of max %.3g\n", k, err, colmax);
+    EXPECT_LT(err, 1e-5 * colmax) << k;
+  }
+}
+
+// The augmented model on the shipped uuv_representative trials (turn15, crashback, buoyant
+// rise; the shipped sensor suite): the race-rudder cubic terms Ydre3 and Ndre3, the zero-speed
+// coefficient M_HW|W| and the race factor k forward and reversed, from starts 30 % off. Every
+// estimate lands within 2 of its reported σ.
+TEST(Fit, AugmentedTwinOnTheShippedTrials) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("uuv_representative"));
+  std::vector<FitTrial> trials;
+  for (const char* name : {"turn15", "crashback", "buoyant_rise"}) {
+    FitTrial t;
+    t.name = name;
+    t.maneuver = load_maneuver(test::maneuver_path(name), truth);
+    t.data = load_measurements(std::string(SUBSIM_DATASETS) + "/trials/uuv_representative_" + name + ".csv");
+    trials.push_back(std::move(t));
+  }
+  FitSettings s = sensor_sigmas(load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth));
+  s.sim.model = ModelKind::Augmented;
+  const std::map<std::string, double> start = {{"YDRE3", 1.3}, {"NDRE3", 0.7}, {"MHWABW", 1.3}, {"KFWD", 0.7}, {"KREV", 1.3}};
+  for (const auto& [n, f] : start) {
+    FreeCoefficient c;
+    c.name = n;
+    c.initial = truth.prime_of(n) * f;
+    s.free.push_back(c);
+  }
+  const FitResult r = fit_coefficients(truth, trials, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  ASSERT_TRUE(r.covariance_ok);
+  for (size_t j = 0; j < r.names.size(); ++j) {
+    const double t = truth.prime_of(r.names[j]);
+    std::printf("%-7s %.10g ± %.3g (truth %.10g, %.2f σ)\n", r.names[j].c_str(), r.estimate[j], r.std_error[j], t,
+                std::abs(r.estimate[j] - t) / r.std_error[j]);
+    EXPECT_LT(std::abs(r.estimate[j] - t), 2.0 * r.std_error[j]) << r.names[j];
+    EXPECT_FALSE(unidentifiable(r, j)) << r.names[j];
+  }
+}
+
+// A tie holds one coefficient at a multiple of a free one: fitting YVU alone with ZWU = 2.5 YVU
+// recovers a truth built that way, and the tied value follows.
+TEST(Fit, TiedCoefficientFollowsItsLeader) {
+  Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  truth = with_primes(truth, {term_id_or_die("ZWU")}, {2.5 * truth.prime_of("YVU")});
+  const auto trials = noise_free_trials(truth, 40.0);
+  FitSettings s;
+  FreeCoefficient c;
+  c.name = "YVU";
+  c.initial = 1.3 * truth.prime_of("YVU");
+  s.free.push_back(c);
+  s.ties.push_back({"ZWU", "YVU", 2.5});
+  const FitResult r = fit_coefficients(truth, trials, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.estimate[0], truth.prime_of("YVU"), 1e-6 * std::abs(truth.prime_of("YVU")));
+  ASSERT_EQ(r.tied_names.size(), 1u);
+  EXPECT_EQ(r.tied_names[0], "ZWU");
+  EXPECT_NEAR(r.tied_values[0], truth.prime_of("ZWU"), 1e-6 * std::abs(truth.prime_of("ZWU")));
+  // Without the tie, the same start leaves ZWU at its (wrong) file value and YVU absorbs the error.
+  s.ties.clear();
+  Vehicle start = truth;
+  start = with_primes(start, {term_id_or_die("ZWU")}, {-0.3});
+  const FitResult u = fit_coefficients(start, trials, s);
+  EXPECT_GT(std::abs(u.estimate[0] - truth.prime_of("YVU")), 1e-4);
+  // A tie to a coefficient that is not free is an input error.
+  s.ties.push_back({"ZWU", "MQU", 1.0});
+  EXPECT_THROW(fit_coefficients(truth, trials, s), InputError);
+}
+
+// Per-trial sensor biases and initial-state offsets are estimated with the coefficients: trials
+// whose heading and depth sensors are biased and whose runs start off the maneuver's initial
+// speed and yaw rate give back those biases and offsets, and the right coefficients.
+TEST(Fit, BiasesAndInitialStateAreEstimatedPerTrial) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  SensorModel sm;
+  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) sm.channels.push_back({c, 2.0, 0, 0, 0});
+  const double bias_psi[2] = {0.8, -0.5}, bias_z[2] = {0.3, 0.1};  // deg, ft
+  const double du[2] = {0.05, -0.04}, dr[2] = {0.4, -0.3};           // ft/s, deg/s
+  std::vector<FitTrial> trials;
+  const char* names[2] = {"turning_circle", "zigzag20"};
+  for (int k = 0; k < 2; ++k) {
+    FitTrial t;
+    t.name = names[k];
+    t.maneuver = load_maneuver(test::maneuver_path(names[k]), truth);
+    t.maneuver.duration = 40.0;
+    Maneuver actual = t.maneuver;
+    actual.initial.u += du[k];
+    actual.initial.r += dr[k] * M_PI / 180;
+    SensorModel b = sm;
+    for (auto& ch : b.channels) ch.bias = ch.channel == cPsi ? bias_psi[k] : ch.channel == cZ ? bias_z[k] : 0.0;
+    t.data = synthesize(truth, actual, SimSettings{}, b, 1);
+    trials.push_back(std::move(t));
+  }
+  FitSettings s;
+  for (const char* n : {"YVU", "NRU", "NDR"}) {
+    FreeCoefficient c;
+    c.name = n;
+    c.initial = 1.2 * truth.prime_of(n);
+    s.free.push_back(c);
+  }
+  s.bias_channels = {cPsi, cZ};
+  s.initial_offsets = {StateOffset::U, StateOffset::R};
+  const FitResult r = fit_coefficients(truth, trials, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  for (size_t j = 0; j < r.names.size(); ++j)
+    EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]), 1e-5 * std::abs(truth.prime_of(r.names[j]))) << r.names[j];
+  ASSERT_EQ(r.trial_parameters.size(), 8u);
+  for (const auto& p : r.trial_parameters) {
+    const int k = p.trial == names[0] ? 0 : 1;
+    const double want = p.name == "bias_psi" ? bias_psi[k] : p.name == "bias_z" ? bias_z[k]
+                      : p.name == "initial_u" ? du[k] : dr[k];
+    EXPECT_NEAR(p.estimate, want, 1e-5 * std::max(1.0, std::abs(want))) << p.trial << " " << p.name;
+    EXPECT_TRUE(std::isfinite(p.std_error));
+  }
+}
+
 TEST(Fit, FittedVehicleFileChangesOnlyTheFittedValues) {
   std::ifstream in(test::vehicle_path("nps_auv2"));
   std::stringstream ss;
@@ -252,6 +398,96 @@ TEST(FitConfig, BadFitFilesNameTheKey) {
   expect_error("vehicle: v\nfree: [YVU]\n", "missing required key `trials`");
   expect_error("vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, format: {columns: {hdg: {channel: heading}}}}]\n",
                "not a subsim output channel: `heading`");
+  const std::string ok = "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv}]\n";
+  expect_error(ok + "initial_state: [u, yaw]\n", "initial_state[1]: `yaw` is not one of u v w p q r phi theta psi z");
+  expect_error(ok + "bias:\n  - psi\n  - heading\n", ":6: bias[1]: `heading` is not an output channel");
+  expect_error(ok + "ties: [{coefficient: ZWU, to: YVU, scale: 2}]\n", "ties[0].scale: unknown key");
+}
+
+TEST(FitConfig, ReadsTiesBiasesInitialStateAndStudies) {
+  const auto p = (std::filesystem::temp_directory_path() / "subsim_fit_extras.yaml").string();
+  std::ofstream(p) << "vehicle: nps_auv2\nfree: [YVU]\ntrials: [{maneuver: zigzag20, data: d.csv}]\n"
+                      "ties: [{coefficient: ZWU, to: YVU, factor: 3}]\nbias: [psi, z]\ninitial_state: [u, r]\n"
+                      "multistart: 6\nseed: 4\ncross_validate: true\n";
+  const FitConfig c = load_fit_config(p);
+  ASSERT_EQ(c.ties.size(), 1u);
+  EXPECT_EQ(c.ties[0].coefficient, "ZWU");
+  EXPECT_EQ(c.ties[0].leader, "YVU");
+  EXPECT_EQ(c.ties[0].factor, 3.0);
+  EXPECT_EQ(c.bias, (std::vector<Column>{cPsi, cZ}));
+  EXPECT_EQ(c.initial_state, (std::vector<StateOffset>{StateOffset::U, StateOffset::R}));
+  EXPECT_EQ(c.multistart.value_or(0), 6);
+  EXPECT_EQ(c.seed.value_or(0), 4u);
+  EXPECT_TRUE(c.cross_validate);
+}
+
+// Multistart: the starts form a Latin hypercube inside the bounds (one point per stratum of
+// every coefficient), and on noise-free data every start reaches the same optimum: the truth.
+TEST(Fit, MultistartCoversTheBoxAndFindsOneOptimum) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noise_free_trials(truth, 30.0);
+  FitSettings s;
+  for (const char* n : {"YVU", "NRU", "NDR"}) {
+    FreeCoefficient c;
+    c.name = n;
+    const double t = truth.prime_of(n);
+    c.lower = std::min(0.6 * t, 1.4 * t), c.upper = std::max(0.6 * t, 1.4 * t);
+    s.free.push_back(c);
+  }
+  const int M = 5;
+  const Multistart ms = fit_multistart(truth, trials, s, M, 7);
+  ASSERT_EQ(ms.starts.size(), static_cast<size_t>(M + 1));
+  for (size_t j = 0; j < s.free.size(); ++j) {
+    std::vector<int> per_stratum(M, 0);
+    for (int i = 1; i <= M; ++i) {
+      const double u = (ms.starts[i][j] - *s.free[j].lower) / (*s.free[j].upper - *s.free[j].lower);
+      ASSERT_GE(u, 0.0);
+      ASSERT_LT(u, 1.0);
+      ++per_stratum[static_cast<int>(u * M)];
+    }
+    for (int k = 0; k < M; ++k) EXPECT_EQ(per_stratum[k], 1) << s.free[j].name << " stratum " << k;
+  }
+  EXPECT_EQ(ms.distinct, 1u);
+  for (const auto& f : ms.fits) {
+    ASSERT_TRUE(f.converged);
+    for (size_t j = 0; j < f.names.size(); ++j)
+      EXPECT_NEAR(f.estimate[j], truth.prime_of(f.names[j]), 1e-6 * std::abs(truth.prime_of(f.names[j])));
+  }
+}
+
+// Leave-one-trial-out on noise-free trials: the fit to the other trials predicts the left-out
+// one as well as the fit to all of them (RMS at the integrator's noise), every channel listed.
+TEST(Fit, CrossValidationPredictsTheLeftOutTrial) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noise_free_trials(truth, 30.0);
+  FitSettings s;
+  for (const char* n : {"YVU", "NRU"}) {
+    FreeCoefficient c;
+    c.name = n;
+    c.initial = 1.2 * truth.prime_of(n);
+    s.free.push_back(c);
+  }
+  const FitResult all = fit_coefficients(truth, trials, s);
+  const auto cv = cross_validate(truth, trials, s, all);
+  size_t channels = 0;
+  for (const auto& t : trials) channels += t.data.channels.size();
+  ASSERT_EQ(cv.size(), channels);
+  for (const auto& c : cv) {
+    EXPECT_TRUE(c.converged);
+    EXPECT_LT(c.rms_predicted, 1e-5) << c.trial << " " << column_names()[c.channel];
+  }
+  // With a wrong coefficient held fixed, the depth change (the only trial that moves the stern
+  // planes) is predicted worse than it is fitted.
+  Vehicle wrong = with_primes(truth, {term_id_or_die("MDSS")}, {1.5 * truth.prime_of("MDSS")});
+  FitSettings w;
+  FreeCoefficient c;
+  c.name = "MQU";
+  w.free.push_back(c);
+  const FitResult wall = fit_coefficients(wrong, trials, w);
+  bool worse = false;
+  for (const auto& e : cross_validate(wrong, trials, w, wall))
+    if (e.trial == "depth_change" && e.channel == cTheta) worse = e.rms_predicted > 1.5 * e.rms_fit;
+  EXPECT_TRUE(worse);
 }
 
 // A log with its own names and units goes through the fit file's column mapping.

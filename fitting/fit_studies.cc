@@ -1,0 +1,309 @@
+// Around a fit: the fitted and starting vehicles, measured/initial/fitted curves and their plots,
+// multistart from a Latin hypercube, and leave-one-trial-out cross-validation.
+#include <algorithm>
+#include <boost/random/mersenne_twister.hpp>
+#include <boost/random/uniform_01.hpp>
+#include <boost/random/uniform_int_distribution.hpp>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "fitting/fit.h"
+#include "model/input.h"
+
+namespace subsim {
+namespace {
+
+// The primes of the free and tied coefficients for the given free values.
+Vehicle vehicle_with(const Vehicle& v, const FitSettings& s, const std::vector<double>& free_primes) {
+  std::vector<int> ids;
+  std::vector<double> primes = free_primes;
+  for (const auto& f : s.free) ids.push_back(term_id_or_die(f.name));
+  for (const auto& t : s.ties) {
+    const int lid = term_id_or_die(t.leader);
+    for (size_t j = 0; j < ids.size() && j < free_primes.size(); ++j)
+      if (ids[j] == lid) {
+        ids.push_back(term_id_or_die(t.coefficient));
+        primes.push_back(t.factor * free_primes[j]);
+        break;
+      }
+  }
+  ids.resize(primes.size());
+  return with_primes(v, ids, primes);
+}
+
+std::string g(double x, int d = 6) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", d, x);
+  return b;
+}
+
+// Simulated channels at the trial's sample times, with the trial's biases and offsets.
+std::vector<std::vector<double>> simulated(const Vehicle& fv, const FitTrial& t, const FitSettings& s,
+                                           const std::vector<TrialParameter>& own) {
+  SimSettings sim = s.sim;
+  sim.mode = Mode::Consistent;
+  sim.diagnostics = false;
+  const double T = s.sim.duration.value_or(t.maneuver.duration);
+  std::vector<size_t> row(t.data.t.size(), 0);
+  for (size_t i = 0; i < t.data.t.size(); ++i)
+    if (t.data.t[i] > 1e-12 && t.data.t[i] <= T + 1e-9) sim.output_times.push_back(t.data.t[i]), row[i] = sim.output_times.size();
+  Maneuver m = t.maneuver;
+  std::map<Column, double> bias;
+  for (const auto& p : own) {
+    if (p.trial != t.name) continue;
+    if (p.name.rfind("bias_", 0) == 0) {
+      if (const auto c = column_of(p.name.substr(5))) bias[*c] = p.estimate;
+    } else if (p.name.rfind("initial_", 0) == 0) {
+      if (const auto o = state_offset_of(p.name.substr(8))) apply_state_offset(m.initial, *o, p.estimate);
+    }
+  }
+  std::vector<std::vector<double>> out(t.data.channels.size(), std::vector<double>(t.data.t.size(), NAN));
+  Trajectory<double> tr;
+  try {
+    tr = simulate(fv, m, sim);
+  } catch (const DivergenceError&) {
+    return out;  // NaN curves: the run left the model's range
+  }
+  for (size_t k = 0; k < t.data.channels.size(); ++k) {
+    const Column c = t.data.channels[k];
+    const double b = bias.count(c) ? bias[c] : 0.0;
+    for (size_t i = 0; i < t.data.t.size(); ++i)
+      if (t.data.t[i] <= T + 1e-9 && row[i] < tr.rows.size()) out[k][i] = tr.rows[row[i]][c] + b;
+  }
+  return out;
+}
+
+}  // namespace
+
+Vehicle fitted_vehicle(const Vehicle& v, const FitSettings& s, const FitResult& r) {
+  return vehicle_with(v, s, r.estimate);
+}
+
+Vehicle starting_vehicle(const Vehicle& v, const FitSettings& s) {
+  std::vector<double> p;
+  for (const auto& f : s.free) p.push_back(f.initial.value_or(v.prime[term_id_or_die(f.name)]));
+  return vehicle_with(v, s, p);
+}
+
+TrialCurves trial_curves(const Vehicle& v, const FitTrial& t, const FitSettings& s, const FitResult& r) {
+  TrialCurves c;
+  c.trial = t.name;
+  c.t = t.data.t;
+  c.channels = t.data.channels;
+  c.measured = t.data.values;
+  c.initial = simulated(starting_vehicle(v, s), t, s, {});
+  c.fitted = simulated(fitted_vehicle(v, s, r), t, s, r.trial_parameters);
+  return c;
+}
+
+std::string trial_curves_csv(const TrialCurves& c) {
+  std::ostringstream o;
+  o << "t";
+  for (Column ch : c.channels) {
+    const std::string n = column_names()[ch];
+    o << "," << n << "_measured," << n << "_initial," << n << "_fitted";
+  }
+  o << "\n";
+  auto cell = [](double x) { return std::isfinite(x) ? g(x, 10) : std::string(); };
+  for (size_t i = 0; i < c.t.size(); ++i) {
+    o << g(c.t[i], 10);
+    for (size_t k = 0; k < c.channels.size(); ++k)
+      o << "," << cell(c.measured[k][i]) << "," << cell(c.initial[k][i]) << "," << cell(c.fitted[k][i]);
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string fit_plots_gp(const std::vector<TrialCurves>& cs) {
+  std::ostringstream o;
+  o << "# gnuplot script: measured, initial and fitted channels of every trial\n"
+       "set datafile separator ','\nset datafile missing ''\nset key below\nset grid\n";
+  for (const auto& c : cs) {
+    const size_t n = c.channels.size();
+    const size_t cols = n > 4 ? 3 : 2, rows = (n + cols - 1) / cols;
+    o << "set terminal pngcairo size " << 420 * cols << "," << 300 * rows << " noenhanced\n"
+      << "set output 'fit_" << c.trial << ".png'\nset multiplot layout " << rows << "," << cols << " title '"
+      << c.trial << ": measured (points), initial (thin), fitted (thick)'\n";
+    for (size_t k = 0; k < n; ++k) {
+      const size_t base = 2 + 3 * k;
+      o << "set title '" << column_names()[c.channels[k]] << "'\nplot 'fit_" << c.trial << ".csv' using 1:" << base
+        << " with points pt 7 ps 0.3 title 'measured', '' using 1:" << base + 1
+        << " with lines lw 1 title 'initial', '' using 1:" << base + 2 << " with lines lw 2.5 title 'fitted'\n";
+      if (k == 0) o << "unset key\n";  // one legend per figure
+    }
+    o << "unset multiplot\nset key below\n";
+  }
+  return o.str();
+}
+
+Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
+                          int starts, std::uint64_t seed) {
+  if (starts < 1) throw InputError({"fit: --multistart needs at least 1 start"});
+  const size_t n = s.free.size();
+  std::vector<double> lo(n), hi(n), p0(n);
+  for (size_t j = 0; j < n; ++j) {
+    const auto& f = s.free[j];
+    const auto id = term_id(f.name);
+    if (!id) throw InputError({"fit: unknown coefficient `" + f.name + "`"});
+    p0[j] = f.initial.value_or(v.prime[*id]);
+    const double half = 0.5 * std::abs(p0[j]);
+    if ((!f.lower || !f.upper) && half == 0)
+      throw InputError({"fit: multistart: `" + f.name + "` starts at 0 and has no bounds; give it lower and upper"});
+    lo[j] = f.lower.value_or(p0[j] - half);
+    hi[j] = f.upper.value_or(p0[j] + half);
+  }
+  // The Latin hypercube: each coefficient's range cut into `starts` strata, one point per
+  // stratum, the strata shuffled independently per coefficient (Boost's portable generators).
+  boost::random::mt19937 rng(static_cast<uint32_t>(seed));
+  boost::random::uniform_01<double> u01;
+  std::vector<std::vector<double>> unit(starts, std::vector<double>(n));
+  for (size_t j = 0; j < n; ++j) {
+    std::vector<int> perm(starts);
+    for (int i = 0; i < starts; ++i) perm[i] = i;
+    for (int i = starts - 1; i > 0; --i) {
+      boost::random::uniform_int_distribution<int> pick(0, i);
+      std::swap(perm[i], perm[pick(rng)]);
+    }
+    for (int i = 0; i < starts; ++i) unit[i][j] = (perm[i] + u01(rng)) / starts;
+  }
+  Multistart ms;
+  ms.starts.push_back(p0);
+  for (int i = 0; i < starts; ++i) {
+    std::vector<double> p(n);
+    for (size_t j = 0; j < n; ++j) p[j] = lo[j] + unit[i][j] * (hi[j] - lo[j]);
+    ms.starts.push_back(p);
+  }
+  for (const auto& st : ms.starts) {
+    FitSettings si = s;
+    si.verbose = false;
+    for (size_t j = 0; j < n; ++j) si.free[j].initial = st[j];
+    ms.fits.push_back(fit_coefficients(v, trials, si));
+  }
+  // Distinct optima: converged fits whose final costs agree to 1e-6 relative and whose
+  // estimates agree within 1e-3 of their standard error (or 1e-6 relative) share an optimum.
+  bool any = false;
+  for (size_t i = 0; i < ms.fits.size(); ++i)
+    if (ms.fits[i].converged && (!any || ms.fits[i].cost_final < ms.fits[ms.best].cost_final)) ms.best = i, any = true;
+  std::vector<size_t> reps;
+  ms.optimum.assign(ms.fits.size(), static_cast<size_t>(-1));
+  for (size_t i = 0; i < ms.fits.size(); ++i) {
+    const auto& a = ms.fits[i];
+    if (!a.converged) continue;
+    for (size_t r = 0; r < reps.size() && ms.optimum[i] == static_cast<size_t>(-1); ++r) {
+      const auto& b = ms.fits[reps[r]];
+      bool same = std::abs(a.cost_final - b.cost_final) <= 1e-6 * std::max(1.0, std::abs(b.cost_final));
+      for (size_t j = 0; j < n && same; ++j) {
+        const double tol = std::max(1e-3 * (std::isfinite(b.std_error[j]) ? b.std_error[j] : 0.0),
+                                    1e-6 * std::abs(b.estimate[j]));
+        same = std::abs(a.estimate[j] - b.estimate[j]) <= tol;
+      }
+      if (same) ms.optimum[i] = r;
+    }
+    if (ms.optimum[i] == static_cast<size_t>(-1)) ms.optimum[i] = reps.size(), reps.push_back(i);
+  }
+  ms.distinct = reps.size();
+  return ms;
+}
+
+std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<FitTrial>& trials,
+                                            const FitSettings& s, const FitResult& all) {
+  if (trials.size() < 2) throw InputError({"fit: --cross-validate needs at least 2 trials"});
+  std::vector<CrossValidation> out;
+  for (size_t k = 0; k < trials.size(); ++k) {
+    std::vector<FitTrial> rest;
+    for (size_t i = 0; i < trials.size(); ++i)
+      if (i != k) rest.push_back(trials[i]);
+    FitSettings si = s;
+    si.verbose = false;
+    const FitResult r = fit_coefficients(v, rest, si);
+    // The held-out trial's own biases and offsets are unknown to the other trials' fit: none.
+    const auto pred = simulated(fitted_vehicle(v, s, r), trials[k], s, {});
+    const double T = s.sim.duration.value_or(trials[k].maneuver.duration);
+    for (size_t c = 0; c < trials[k].data.channels.size(); ++c) {
+      CrossValidation cv;
+      cv.trial = trials[k].name;
+      cv.channel = trials[k].data.channels[c];
+      cv.converged = r.converged;
+      double acc = 0;
+      for (size_t i = 0; i < trials[k].data.t.size(); ++i) {
+        const double m = trials[k].data.values[c][i];
+        if (std::isnan(m) || trials[k].data.t[i] > T + 1e-9) continue;
+        const double e = pred[c][i] - m;
+        acc += e * e, ++cv.samples;
+      }
+      cv.rms_predicted = cv.samples ? std::sqrt(acc / cv.samples) : NAN;
+      cv.rms_fit = NAN;
+      for (const auto& e : all.rms)
+        if (e.trial == cv.trial && e.channel == cv.channel) cv.rms_fit = e.after;
+      out.push_back(cv);
+    }
+  }
+  return out;
+}
+
+nlohmann::ordered_json multistart_json(const Multistart& m) {
+  nlohmann::ordered_json j;
+  j["starts"] = m.fits.size();
+  j["best"] = m.best;
+  j["distinct_optima"] = m.distinct;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < m.fits.size(); ++i) {
+    const auto& f = m.fits[i];
+    nlohmann::ordered_json e;
+    e["start"] = m.starts[i];
+    e["converged"] = f.converged;
+    e["cost_final"] = f.cost_final;
+    e["iterations"] = f.iterations;
+    e["estimate"] = f.estimate;
+    e["optimum"] = f.converged ? nlohmann::ordered_json(m.optimum[i]) : nlohmann::ordered_json();
+    runs.push_back(e);
+  }
+  j["runs"] = runs;
+  return j;
+}
+
+std::string multistart_markdown(const Multistart& m) {
+  std::ostringstream o;
+  const auto& names = m.fits.front().names;
+  o << "\n## Multistart\n\n" << m.fits.size() << " starts (the given start, then a Latin hypercube inside the "
+    << "bounds); " << m.distinct << " distinct local optim" << (m.distinct == 1 ? "um" : "a")
+    << " among the converged fits. The report above is the fit from the given start; the best is start "
+    << m.best << ".\n\n| start | converged | final cost | optimum |";
+  for (const auto& n : names) o << " " << n << " |";
+  o << "\n|---|---|---|---|";
+  for (size_t k = 0; k < names.size(); ++k) o << "---|";
+  o << "\n";
+  for (size_t i = 0; i < m.fits.size(); ++i) {
+    const auto& f = m.fits[i];
+    o << "| " << i << " | " << (f.converged ? "yes" : "no") << " | " << g(f.cost_final, 8) << " | "
+      << (f.converged ? std::to_string(m.optimum[i]) : "—") << " |";
+    for (double e : f.estimate) o << " " << g(e, 7) << " |";
+    o << "\n";
+  }
+  return o.str();
+}
+
+nlohmann::ordered_json cross_validation_json(const std::vector<CrossValidation>& cv) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& c : cv)
+    a.push_back({{"left_out", c.trial}, {"channel", column_names()[c.channel]}, {"samples", c.samples},
+                 {"rms_in_fit", std::isfinite(c.rms_fit) ? nlohmann::ordered_json(c.rms_fit) : nlohmann::ordered_json()},
+                 {"rms_predicted", std::isfinite(c.rms_predicted) ? nlohmann::ordered_json(c.rms_predicted) : nlohmann::ordered_json()},
+                 {"fit_converged", c.converged}});
+  return a;
+}
+
+std::string cross_validation_markdown(const std::vector<CrossValidation>& cv) {
+  std::ostringstream o;
+  o << "\n## Cross-validation (leave one trial out)\n\nEach trial predicted by a fit to the other trials, "
+       "against its RMS in the fit to all of them. A predicted RMS far above the in-fit RMS means "
+       "the coefficients fit that trial but do not carry to it.\n\n| left out | channel | samples | RMS in fit | RMS predicted | ratio |\n|---|---|---|---|---|---|\n";
+  for (const auto& c : cv)
+    o << "| " << c.trial << (c.converged ? "" : " (fit did not converge)") << " | " << column_names()[c.channel] << " | "
+      << c.samples << " | " << g(c.rms_fit, 4) << " | " << g(c.rms_predicted, 4) << " | "
+      << g(c.rms_predicted / c.rms_fit, 3) << " |\n";
+  return o.str();
+}
+
+}  // namespace subsim
