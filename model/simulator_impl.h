@@ -69,6 +69,11 @@ class Runner {
     speed_limit_ = 100.0 * std::max(1.0, v.length);
   }
 
+  size_t expected_rows() const {
+    if (!out_times_.empty()) return out_times_.size() + 1;
+    return static_cast<size_t>(std::ceil(duration_ / out_dt_ - 1e-9)) + 2;
+  }
+
   Trajectory<T> run() {
     return mode_ == Mode::Consistent ? run_consistent() : run_listing();
   }
@@ -358,6 +363,7 @@ class Runner {
 
   Trajectory<T> run_consistent() {
     Trajectory<T> tr;
+    tr.rows.reserve(expected_rows());  // a row of Jets is ~2 kB: no regrowth of large buffers
     tr.mode = Mode::Consistent;
     State<T> x = initial_state();
     double t = 0.0;
@@ -435,6 +441,7 @@ class Runner {
   // ---------------- listing mode: the program as printed (§9.1, §9.2) ----------------
   Trajectory<T> run_listing() {
     Trajectory<T> tr;
+    tr.rows.reserve(expected_rows());  // a row of Jets is ~2 kB: no regrowth of large buffers
     tr.mode = Mode::Listing;
     const auto& s0 = m_.initial;
     // E = (u, v, w, p, q, r), P = (x, y, z, φ, θ, ψ).
