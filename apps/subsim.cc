@@ -614,6 +614,7 @@ int main(int argc, char** argv) {
   // fit reports such steps itself, so only errors go to stderr.
   FLAGS_minloglevel = google::GLOG_ERROR;
   google::InitGoogleLogging(argv[0]);
+  remove_temporaries_on_interrupt();  // Ctrl-C during a write leaves no temporary file
   try {
     if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
     if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);

@@ -10,4 +10,13 @@ namespace subsim {
 // Throws std::runtime_error naming the path on any I/O failure (the temporary is removed).
 void write_file_atomic(const std::string& path, const std::string& content);
 
+// Installs SIGINT and SIGTERM handlers that remove the temporary file of a write in progress and
+// then end the process as the signal would have (so an interrupted run leaves no temporary).
+void remove_temporaries_on_interrupt();
+
+namespace testing_hooks {
+// Called by write_file_atomic after half of the content is written (tests interrupt there).
+extern void (*after_partial_write)();
+}  // namespace testing_hooks
+
 }  // namespace subsim

@@ -3,6 +3,9 @@
 // output file behind, nor touch an existing one).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "model/atomic_file.h"
 #include "test_util.h"
 
 namespace fs = std::filesystem;
@@ -221,4 +225,72 @@ TEST_F(Cli, SensitivityStudyFileIsStrict) {
   std::ofstream(f) << "vehicle: nps_auv2\nmaneuver: zigzag20\nmethod: morris\nparams:\n  - NRU\n"
                       "  - {name: NDR, lower: -0.02, upper: -0.01, typo: 1}\n";
   expect_rejected("sensitivity --config " + f.string(), {"study.yaml:6", "params[1].typo", "unknown key"});
+}
+
+// ---- interrupted runs: the old file or none, never a truncated one, and no temporary left
+
+namespace {
+
+bool has_temporaries(const fs::path& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_F(Cli, InterruptDuringAWriteKeepsTheOldFileAndNoTemporary) {
+  const fs::path target = dir_ / "report.json";
+  std::ofstream(target) << "old content\n";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // the child: SIGINT arrives when half of the new content is on disk
+    subsim::remove_temporaries_on_interrupt();
+    subsim::testing_hooks::after_partial_write = [] { std::raise(SIGINT); };
+    subsim::write_file_atomic(target.string(), std::string(1 << 20, 'x'));
+    _exit(0);  // not reached
+  }
+  int st = 0;
+  ASSERT_EQ(waitpid(pid, &st, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(st)) << "the child was not ended by the signal";
+  EXPECT_EQ(WTERMSIG(st), SIGINT);
+  EXPECT_EQ(slurp(target), "old content\n");
+  EXPECT_FALSE(has_temporaries(dir_));
+}
+
+TEST_F(Cli, InterruptingALongRunLeavesTheOldReports) {
+  const fs::path d = dir_ / "sens";
+  fs::create_directories(d);
+  std::ofstream(d / "report.json") << "{\"old\": true}\n";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = d.string();
+    execl(SUBSIM_BINARY, SUBSIM_BINARY, "sensitivity", "--vehicle", "uuv_representative", "--maneuver", "turn15",
+          "--method", "sobol", "--samples", "4096", "--no-plots", "--out", out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  usleep(1500 * 1000);  // well inside the ~40 s of runs
+  kill(pid, SIGINT);
+  int st = 0;
+  ASSERT_EQ(waitpid(pid, &st, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(st)) << "exit status " << (WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+  EXPECT_EQ(WTERMSIG(st), SIGINT);
+  EXPECT_EQ(slurp(d / "report.json"), "{\"old\": true}\n");
+  EXPECT_FALSE(fs::exists(d / "report.md"));
+  EXPECT_FALSE(has_temporaries(d));
+}
+
+// The same inputs give the same bytes: a rerun of simulate and of fit.
+TEST_F(Cli, RerunsGiveIdenticalFiles) {
+  const fs::path a = dir_ / "a.csv", b = dir_ / "b.csv";
+  ASSERT_EQ(run("simulate --vehicle uuv_representative --maneuver crashback --model augmented --out " + a.string()).code, 0);
+  ASSERT_EQ(run("simulate --vehicle uuv_representative --maneuver crashback --model augmented --out " + b.string()).code, 0);
+  EXPECT_EQ(slurp(a), slurp(b));
+  const std::string fit = "fit --vehicle nps_auv2 --trial zigzag20=" + std::string(SUBSIM_DATASETS) +
+                          "/trials/nps_auv2_zigzag20.csv --free YVU,NRU,NDR --sensors ins_dvl_depth --duration 40 --no-plots --out ";
+  ASSERT_EQ(run(fit + (dir_ / "f1").string()).code, 0);
+  ASSERT_EQ(run(fit + (dir_ / "f2").string()).code, 0);
+  for (const char* f : {"report.json", "report.md", "fitted_vehicle.yaml", "fit_zigzag20.csv"})
+    EXPECT_EQ(slurp(dir_ / "f1" / f), slurp(dir_ / "f2" / f)) << f;
 }

@@ -1,0 +1,12 @@
+// libFuzzer target: the fit file loader.
+#include "fitting/fit_config.h"
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string& p = subsim::fuzz::write_input(data, size, ".yaml");
+  subsim::fuzz::expect_clean([&] {
+    const subsim::FitConfig c = subsim::load_fit_config(p);
+    subsim::fuzz::check(!c.free.empty() && !c.trials.empty(), "free and trials present");
+  });
+  return 0;
+}
