@@ -21,7 +21,11 @@ std::string join(const std::vector<std::string>& v) {
 YAML::Node merge(const YAML::Node& base, YAML::Node over) {
   if (!base.IsMap() || !over.IsMap()) return over;
   for (auto it = base.begin(); it != base.end(); ++it) {
-    const std::string key = it->first.as<std::string>();
+    if (!it->first.IsScalar()) {  // not a name: kept as it is, for the reader to report
+      over[it->first] = it->second;
+      continue;
+    }
+    const std::string key = it->first.Scalar();
     if (!over[key]) {
       over[key] = it->second;
     } else if (it->second.IsMap() && over[key].IsMap()) {
@@ -188,7 +192,15 @@ MapReader::MapReader(YAML::Node node, std::string file, std::string path, ErrorL
     ok_ = false;
     return;
   }
-  for (auto it = node_.begin(); it != node_.end(); ++it) used_[it->first.as<std::string>()] = false;
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    if (!it->first.IsScalar()) {  // `{a: 1}: x` or `[a]: x`: YAML allows it, no subsim file does
+      const int line = line_of(it->first);
+      errors_->add(file_ + (line ? ":" + std::to_string(line) : "") + ": " + (path_.empty() ? "(top level)" : path_) +
+                   ": a key must be a plain name, not a list or a mapping");
+      continue;
+    }
+    used_[it->first.Scalar()] = false;
+  }
 }
 
 std::string MapReader::where(const std::string& key) const {
@@ -375,7 +387,8 @@ std::vector<std::string> MapReader::keys_consuming_all() {
   std::vector<std::string> keys;
   if (!ok_) return keys;
   for (auto it = node_.begin(); it != node_.end(); ++it) {
-    keys.push_back(it->first.as<std::string>());
+    if (!it->first.IsScalar()) continue;  // reported by the constructor
+    keys.push_back(it->first.Scalar());
     used_[keys.back()] = true;
   }
   return keys;

@@ -14,6 +14,7 @@ packages=(
   libgtest-dev googletest  # tests
   libbenchmark-dev         # benchmarks
   gnuplot-nox              # plots
+  clang libclang-rt-14-dev # sanitizer build and libFuzzer targets (scripts/sanitize.sh, fuzz.sh)
 )
 
 missing=()

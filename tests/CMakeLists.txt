@@ -26,6 +26,7 @@ subsim_test(datasets_test datasets/datasets_test.cc)
 subsim_test(measurements_test fitting/measurements_test.cc)
 subsim_test(fit_test fitting/fit_test.cc)
 subsim_test(sensitivity_test sensitivity/sensitivity_test.cc)
+subsim_test(fuzz_regressions_test fuzz/regressions_test.cc)
 subsim_test(cli_test apps/cli_test.cc)
 add_dependencies(cli_test subsim)
 

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer (clang), in
+# build-san/; the same build holds the libFuzzer targets (scripts/fuzz.sh). Any sanitizer report
+# fails the test that triggered it.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSUBSIM_FUZZ=ON -DSUBSIM_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-san -j"$jobs"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+cd build-san && ctest -j"$jobs" --output-on-failure "$@"
