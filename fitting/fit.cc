@@ -4,6 +4,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <atomic>
 #include <memory>
 #include <sstream>
 
@@ -114,6 +115,14 @@ class TrialCost : public ceres::CostFunction {
   size_t extras() const { return n_bias_ + offsets_.size(); }
 
   bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    const bool ok = evaluate(p, residuals, jacobians);
+    if (!ok) ++*failures_;
+    return ok;
+  }
+  // Evaluations at which the simulation diverged or gave a non-finite value.
+  std::shared_ptr<std::atomic<int>> failures_ = std::make_shared<std::atomic<int>>(0);
+
+  bool evaluate(double const* const* p, double* residuals, double** jacobians) const {
     const size_t n = fs_.ids.size();
     const double* e = extras() > 0 ? p[1] : nullptr;
     try {
@@ -441,6 +450,18 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
       }
     }
   };
+  // A start at which a trial diverges is bad input (Ceres could not take a first step from it).
+  for (size_t k = 0; k < trials.size(); ++k) {
+    std::vector<double> r(setups[k].samples.size());
+    const double* e = eblocks[k]->data();
+    try {
+      if (!costs[k]->residuals_at(x.data(), e, costs[k]->maneuver_at(e), r.data()))
+        throw StartDivergesError({"fit: trial `" + trials[k].name + "` gives non-finite values at the starting coefficients"});
+    } catch (const DivergenceError& d) {
+      throw StartDivergesError({"fit: trial `" + trials[k].name + "` diverges at the starting coefficients (" + d.what() +
+                        "); start closer to a stable vehicle"});
+    }
+  }
   rms_now(false);
   ceres::Solver::Options o;
   o.linear_solver_type = ceres::DENSE_QR;
@@ -460,6 +481,7 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   res.solve_seconds = sum.total_time_in_seconds;
   res.cost_initial = sum.initial_cost;
   res.cost_final = sum.final_cost;
+  for (const auto* c : costs) res.failed_evaluations += *c->failures_;
   rms_now(true);
   for (size_t j = 0; j < n; ++j) {
     const double a = scale[j] / pscale[j];
@@ -494,7 +516,8 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   double cost = 0;
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
-  if (problem.Evaluate(eo, &cost, nullptr, nullptr, &crs)) {
+  const bool jacobian_ok = problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  if (jacobian_ok) {
     Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
     for (int r = 0; r < crs.num_rows; ++r)
       for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
@@ -522,7 +545,8 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   ceres::Covariance cov(co);
   std::vector<const double*> cblocks(blocks.begin(), blocks.end());
   std::vector<double> C(N * N, NAN);
-  res.covariance_ok = cov.Compute(cblocks, &problem) && cov.GetCovarianceMatrix(cblocks, C.data());
+  // (ceres::Covariance must not be asked when the Jacobian cannot be evaluated: it crashes.)
+  res.covariance_ok = jacobian_ok && cov.Compute(cblocks, &problem) && cov.GetCovarianceMatrix(cblocks, C.data());
   if (!res.covariance_ok && sv.size() == static_cast<long>(N)) {
     // Rank deficient: the well-determined part from the SVD, infinity along the null space.
     for (size_t i = 0; i < N; ++i)
@@ -637,6 +661,7 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   j["cost_final"] = r.cost_final;
   j["residuals"] = r.residuals;
   j["skipped_samples"] = r.skipped_samples;
+  j["failed_evaluations"] = r.failed_evaluations;
   j["covariance_ok"] = r.covariance_ok;
   auto num = [](double x) {
     return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
@@ -687,6 +712,10 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
     << (r.converged ? "Converged" : "**Did not converge**") << " after " << r.iterations
     << " iterations (" << r.termination << "). Cost " << r.cost_initial << " → " << r.cost_final
     << " over " << r.residuals << " residuals (" << r.skipped_samples << " missing samples skipped).\n\n"
+    << (r.failed_evaluations ? std::to_string(r.failed_evaluations) +
+                                   " evaluations failed (the simulation diverged at those trial coefficients; "
+                                   "Ceres was told so and shortened its step).\n\n"
+                             : std::string())
     << "## Coefficients (primes)\n\n| name | initial | estimate | std error | 95 % interval | note |\n|---|---|---|---|---|---|\n";
   for (size_t k = 0; k < r.names.size(); ++k) {
     std::string note;

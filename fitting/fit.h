@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "fitting/measurements.h"
+#include "model/input.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
 
@@ -99,6 +100,7 @@ struct FitResult {
   std::vector<std::string> suggested_drop;  // one coefficient per direction the data cannot see
   std::vector<ChannelRms> rms;
   size_t residuals = 0, skipped_samples = 0;
+  int failed_evaluations = 0;  // trial points where the simulation diverged (Ceres was told)
   std::vector<std::string> tied_names;  // the tied coefficients and their fitted primes
   std::vector<double> tied_values;
   std::vector<TrialParameter> trial_parameters;
@@ -107,7 +109,14 @@ struct FitResult {
   double collinearity = 0;
 };
 
-// Throws InputError for an unknown coefficient, a channel the trial lacks, or an empty fit.
+// A trial that diverges at the starting coefficients (Ceres could not take a first step).
+class StartDivergesError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// Throws InputError for an unknown coefficient, a channel the trial lacks, or an empty fit;
+// StartDivergesError when a trial diverges at the start.
 FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials,
                            const FitSettings& s);
 

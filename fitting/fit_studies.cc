@@ -178,7 +178,18 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
     FitSettings si = s;
     si.verbose = false;
     for (size_t j = 0; j < n; ++j) si.free[j].initial = st[j];
-    ms.fits.push_back(fit_coefficients(v, trials, si));
+    try {
+      ms.fits.push_back(fit_coefficients(v, trials, si));
+    } catch (const StartDivergesError& e) {  // a start in an unstable corner: a failed start
+      FitResult f;
+      f.termination = e.what();
+      f.cost_final = NAN;
+      for (size_t j = 0; j < n; ++j) f.names.push_back(s.free[j].name);
+      f.initial = st;
+      f.estimate.assign(n, NAN);
+      f.std_error.assign(n, NAN);
+      ms.fits.push_back(f);
+    }
   }
   // Distinct optima: converged fits whose final costs agree to 1e-6 relative and whose
   // estimates agree within 1e-3 of their standard error (or 1e-6 relative) share an optimum.
@@ -256,6 +267,7 @@ nlohmann::ordered_json multistart_json(const Multistart& m) {
     e["cost_final"] = f.cost_final;
     e["iterations"] = f.iterations;
     e["estimate"] = f.estimate;
+    if (!f.converged) e["termination"] = f.termination;
     e["optimum"] = f.converged ? nlohmann::ordered_json(m.optimum[i]) : nlohmann::ordered_json();
     runs.push_back(e);
   }

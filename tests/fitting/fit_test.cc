@@ -455,6 +455,41 @@ TEST(Fit, MultistartCoversTheBoxAndFindsOneOptimum) {
   }
 }
 
+// A start at which a trial diverges is a clear error naming the trial (not a crash inside
+// ceres::Covariance, which is what an unevaluable Jacobian gave before); in a multistart such
+// starts are reported as failed and the others still find the truth.
+TEST(Fit, DivergingStartsAreReportedNotCrashes) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noise_free_trials(truth, 60.0);
+  FitSettings s;
+  FreeCoefficient c;
+  c.name = "MQU";
+  c.initial = 2.0;  // pitch damping turned into a strong pitch drive: the depth change diverges
+  s.free.push_back(c);
+  try {
+    fit_coefficients(truth, trials, s);
+    FAIL() << "no error";
+  } catch (const StartDivergesError& e) {
+    EXPECT_NE(std::string(e.what()).find("diverges at the starting coefficients"), std::string::npos) << e.what();
+  }
+  s.free[0].initial.reset();
+  s.free[0].lower = -0.1, s.free[0].upper = 2.0;
+  const Multistart ms = fit_multistart(truth, trials, s, 6, 3);
+  size_t failed = 0, found = 0;
+  for (const auto& f : ms.fits) {
+    if (!f.converged && std::isnan(f.estimate[0])) {
+      ++failed;
+      EXPECT_NE(f.termination.find("diverges"), std::string::npos);
+    } else if (f.converged && std::abs(f.estimate[0] - truth.prime_of("MQU")) < 1e-6 * std::abs(truth.prime_of("MQU"))) {
+      ++found;
+    }
+  }
+  std::printf("multistart: %zu of %zu starts diverged, %zu found the truth\n", failed, ms.fits.size(), found);
+  EXPECT_GT(failed, 0u);
+  EXPECT_GT(found, 0u);
+  EXPECT_TRUE(ms.fits[ms.best].converged);
+}
+
 // Leave-one-trial-out on noise-free trials: the fit to the other trials predicts the left-out
 // one as well as the fit to all of them (RMS at the integrator's noise), every channel listed.
 TEST(Fit, CrossValidationPredictsTheLeftOutTrial) {
