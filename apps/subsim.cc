@@ -362,6 +362,7 @@ int cmd_fit(int argc, char** argv) {
        "COEF=LEADER or COEF=FACTOR*LEADER: hold COEF at a multiple of the free LEADER (repeatable)")
       ("bias", po::value<std::string>(), "comma-separated channels whose constant sensor bias is estimated per trial")
       ("initial-state", po::value<std::string>(), "comma-separated initial-state offsets estimated per trial (u v w p q r phi theta psi z)")
+      ("inputs", po::value<std::string>(), "logged channels that drive the simulation: dr,dss,dsp,db,rpm or none (default: the control-surface angles the trials have)")
       ("multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the local optima")
       ("seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")
       ("cross-validate", "leave-one-trial-out prediction error per channel")
@@ -463,6 +464,17 @@ int cmd_fit(int argc, char** argv) {
     }
   }
   s.initial_offsets = cfg.initial_state;
+  if (vm.count("inputs")) {
+    cfg.inputs.emplace();
+    if (vm["inputs"].as<std::string>() != "none")
+      for (const auto& n : split_list(vm["inputs"].as<std::string>(), ',')) {
+        const auto c = column_of(n);
+        if (!c || !(*c == cDr || *c == cDss || *c == cDsp || *c == cDb || *c == cRpm))
+          throw Usage("--inputs: `" + n + "` is not one of dr dss dsp db rpm");
+        cfg.inputs->push_back(*c);
+      }
+  }
+  s.inputs = cfg.inputs;
   if (vm.count("multistart")) cfg.multistart = vm["multistart"].as<int>();
   if (vm.count("seed")) cfg.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("cross-validate")) cfg.cross_validate = true;

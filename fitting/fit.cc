@@ -4,6 +4,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <algorithm>
 #include <atomic>
 #include <memory>
 #include <sstream>
@@ -11,6 +12,45 @@
 #include "model/input.h"
 
 namespace subsim {
+
+std::vector<Column> input_channels(const FitTrial& t, const FitSettings& s) {
+  const std::vector<Column> all = s.inputs ? *s.inputs : std::vector<Column>{cDr, cDss, cDsp, cDb};
+  std::vector<Column> out;
+  for (Column c : all)
+    if (std::find(t.data.channels.begin(), t.data.channels.end(), c) != t.data.channels.end()) out.push_back(c);
+  return out;
+}
+
+Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
+  Maneuver m = t.maneuver;
+  const auto& d = t.data;
+  for (Column c : input_channels(t, s)) {
+    const size_t k = static_cast<size_t>(std::find(d.channels.begin(), d.channels.end(), c) - d.channels.begin());
+    std::vector<double> ts, ys;
+    const double unit = c == cRpm ? 1.0 : M_PI / 180;  // control angles are logged in degrees
+    for (size_t i = 0; i < d.t.size(); ++i)
+      if (!std::isnan(d.values[k][i])) ts.push_back(d.t[i]), ys.push_back(d.values[k][i] * unit);
+    if (ts.empty())
+      throw InputError({"fit: trial `" + t.name + "`: input column `" + column_names()[c] + "` has no samples"});
+    Schedule sch(ts, ys);
+    switch (c) {
+      case cDr: m.rudder = sch, m.zigzag.reset(); break;  // the logged rudder replaces the automatic zig-zag
+      case cDss: m.stern_starboard = sch; break;
+      case cDsp: m.stern_port = sch; break;
+      case cDb: m.bow = sch; break;
+      case cRpm:
+        m.motor = MotorCommand::Rpm;
+        m.command = sch;
+        m.rpm_ratio = false;
+        m.initial.rpm = ys.front();
+        break;
+      default:
+        throw InputError({std::string("fit: `") + column_names()[c] + "` cannot drive a simulation (inputs: dr dss dsp db rpm)"});
+    }
+  }
+  return m;
+}
+
 namespace {
 
 constexpr int kChunk = 4;  // Jet width: the Jacobian is formed 4 coefficients per simulation
@@ -23,15 +63,18 @@ struct Sample {
   double sigma;
 };
 
-// Simulation settings and the samples of one trial.
+// Simulation settings, the maneuver (driven by the measured inputs) and the samples of one trial.
 struct TrialSetup {
   SimSettings sim;
+  Maneuver maneuver;
   std::vector<Sample> samples;
   size_t skipped = 0;
 };
 
 TrialSetup setup_trial(const FitTrial& t, const FitSettings& s) {
   TrialSetup ts;
+  ts.maneuver = driven_maneuver(t, s);
+  const auto inputs = input_channels(t, s);
   ts.sim = s.sim;
   ts.sim.mode = Mode::Consistent;
   ts.sim.diagnostics = false;  // the fitted channels are states and controls
@@ -47,6 +90,7 @@ TrialSetup setup_trial(const FitTrial& t, const FitSettings& s) {
   }
   for (size_t k = 0; k < d.channels.size(); ++k) {
     const Column c = d.channels[k];
+    if (std::find(inputs.begin(), inputs.end(), c) != inputs.end()) continue;  // drives, not fitted
     const auto it = s.sigma.find(c);
     const double sig = it == s.sigma.end() ? 1.0 : it->second;
     for (size_t i = 0; i < d.t.size(); ++i) {
@@ -172,7 +216,7 @@ class TrialCost : public ceres::CostFunction {
 
   // The trial's maneuver with the initial-state offsets applied.
   Maneuver maneuver_at(const double* e) const {
-    Maneuver m = t_.maneuver;
+    Maneuver m = ts_.maneuver;
     for (size_t k = 0; k < offsets_.size(); ++k) apply_state_offset(m.initial, offsets_[k], e[n_bias_ + k]);
     return m;
   }

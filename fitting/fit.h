@@ -68,7 +68,16 @@ struct FitSettings {
   // initial state.
   std::vector<Column> bias_channels;
   std::vector<StateOffset> initial_offsets;
+  // Logged channels that drive the simulation instead of the maneuver's tables (and are not
+  // fitted): dr dss dsp db rpm. Default (nullopt): the control-surface angles present.
+  std::optional<std::vector<Column>> inputs;
 };
+
+// The input channels of a trial that drive its simulation, and its maneuver with their logged
+// values as schedules (a logged rudder replaces an automatic zig-zag; a logged rpm becomes the
+// rpm command). Throws InputError for a channel that cannot drive.
+std::vector<Column> input_channels(const FitTrial& t, const FitSettings& s);
+Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s);
 
 // A per-trial parameter: a bias (`bias_psi`) or an initial-state offset (`initial_u`).
 struct TrialParameter {

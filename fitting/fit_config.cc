@@ -141,7 +141,9 @@ FitConfig load_fit_config(const std::string& path) {
       const std::string n = l[i].IsScalar() ? l[i].Scalar() : "";
       if (!each(n))
         errors.add(path + ":" + std::to_string(line_of(l[i])) + ": " + key + "[" + std::to_string(i) + "]: `" + n +
-                   "` is not " + (std::string(key) == "bias" ? "an output channel" : "one of u v w p q r phi theta psi z"));
+                   "` is not " + (std::string(key) == "bias"     ? "an output channel"
+                                  : std::string(key) == "inputs" ? "one of dr dss dsp db rpm"
+                                                                 : "one of u v w p q r phi theta psi z"));
     }
   };
   name_list("bias", [&](const std::string& n) {
@@ -153,6 +155,13 @@ FitConfig load_fit_config(const std::string& path) {
     const auto o = state_offset_of(n);
     if (o) c.initial_state.push_back(*o);
     return o.has_value();
+  });
+  if (top.has("inputs")) c.inputs.emplace();
+  name_list("inputs", [&](const std::string& n) {
+    const auto col = column_of(n);
+    const bool ok = col && (*col == cDr || *col == cDss || *col == cDsp || *col == cDb || *col == cRpm);
+    if (ok) c.inputs->push_back(*col);
+    return ok;
   });
   if (top.has("multistart")) c.multistart = top.integer("multistart");
   if (top.has("seed")) c.seed = static_cast<std::uint64_t>(top.integer("seed"));

@@ -35,6 +35,7 @@ struct FitConfig {
   std::optional<int> multistart;
   std::optional<std::uint64_t> seed;
   bool cross_validate = false;
+  std::optional<std::vector<Column>> inputs;
 };
 
 // Throws InputError listing every problem found.

@@ -48,7 +48,7 @@ std::vector<std::vector<double>> simulated(const Vehicle& fv, const FitTrial& t,
   std::vector<size_t> row(t.data.t.size(), 0);
   for (size_t i = 0; i < t.data.t.size(); ++i)
     if (t.data.t[i] > 1e-12 && t.data.t[i] <= T + 1e-9) sim.output_times.push_back(t.data.t[i]), row[i] = sim.output_times.size();
-  Maneuver m = t.maneuver;
+  Maneuver m = driven_maneuver(t, s);
   std::map<Column, double> bias;
   for (const auto& p : own) {
     if (p.trial != t.name) continue;
@@ -231,7 +231,9 @@ std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<
     // The held-out trial's own biases and offsets are unknown to the other trials' fit: none.
     const auto pred = simulated(fitted_vehicle(v, s, r), trials[k], s, {});
     const double T = s.sim.duration.value_or(trials[k].maneuver.duration);
+    const auto inputs = input_channels(trials[k], s);
     for (size_t c = 0; c < trials[k].data.channels.size(); ++c) {
+      if (std::find(inputs.begin(), inputs.end(), trials[k].data.channels[c]) != inputs.end()) continue;
       CrossValidation cv;
       cv.trial = trials[k].name;
       cv.channel = trials[k].data.channels[c];

@@ -402,13 +402,14 @@ TEST(FitConfig, BadFitFilesNameTheKey) {
   expect_error(ok + "initial_state: [u, yaw]\n", "initial_state[1]: `yaw` is not one of u v w p q r phi theta psi z");
   expect_error(ok + "bias:\n  - psi\n  - heading\n", ":6: bias[1]: `heading` is not an output channel");
   expect_error(ok + "ties: [{coefficient: ZWU, to: YVU, scale: 2}]\n", "ties[0].scale: unknown key");
+  expect_error(ok + "inputs: [dr, psi]\n", "inputs[1]: `psi` is not one of dr dss dsp db rpm");
 }
 
 TEST(FitConfig, ReadsTiesBiasesInitialStateAndStudies) {
   const auto p = (std::filesystem::temp_directory_path() / "subsim_fit_extras.yaml").string();
   std::ofstream(p) << "vehicle: nps_auv2\nfree: [YVU]\ntrials: [{maneuver: zigzag20, data: d.csv}]\n"
                       "ties: [{coefficient: ZWU, to: YVU, factor: 3}]\nbias: [psi, z]\ninitial_state: [u, r]\n"
-                      "multistart: 6\nseed: 4\ncross_validate: true\n";
+                      "multistart: 6\nseed: 4\ncross_validate: true\ninputs: [dr, rpm]\n";
   const FitConfig c = load_fit_config(p);
   ASSERT_EQ(c.ties.size(), 1u);
   EXPECT_EQ(c.ties[0].coefficient, "ZWU");
@@ -419,6 +420,8 @@ TEST(FitConfig, ReadsTiesBiasesInitialStateAndStudies) {
   EXPECT_EQ(c.multistart.value_or(0), 6);
   EXPECT_EQ(c.seed.value_or(0), 4u);
   EXPECT_TRUE(c.cross_validate);
+  ASSERT_TRUE(c.inputs.has_value());
+  EXPECT_EQ(*c.inputs, (std::vector<Column>{cDr, cRpm}));
 }
 
 // Multistart: the starts form a Latin hypercube inside the bounds (one point per stratum of
@@ -488,6 +491,46 @@ TEST(Fit, DivergingStartsAreReportedNotCrashes) {
   EXPECT_GT(failed, 0u);
   EXPECT_GT(found, 0u);
   EXPECT_TRUE(ms.fits[ms.best].converged);
+}
+
+// Logged control angles drive the simulation: a zig-zag whose rudder was logged (20 Hz) is
+// fitted with a maneuver that has no rudder at all, the log's rudder replacing it. The fit
+// recovers the coefficients; without the logged rudder (inputs: none) the same fit cannot.
+TEST(Fit, LoggedRudderDrivesTheSimulation) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  SensorModel sm;
+  for (Column c : {cPsi, cR, cV, cPhi, cP, cDr}) sm.channels.push_back({c, 20.0, 0, 0, 0});
+  FitTrial t;
+  t.name = "zigzag20";
+  const Maneuver zz = load_maneuver(test::maneuver_path("zigzag20"), truth);
+  t.data = synthesize(truth, [&] { Maneuver m = zz; m.duration = 60; return m; }(), SimSettings{}, sm, 1);
+  t.maneuver = zz;
+  t.maneuver.duration = 60;
+  t.maneuver.zigzag.reset();  // the maneuver file's own rudder: none
+  t.maneuver.rudder = Schedule(0.0);
+  FitSettings s;
+  for (const char* n : {"YVU", "NRU", "NDR"}) {
+    FreeCoefficient c;
+    c.name = n;
+    c.initial = 1.2 * truth.prime_of(n);
+    s.free.push_back(c);
+  }
+  ASSERT_EQ(input_channels(t, s), std::vector<Column>{cDr});
+  const FitResult r = fit_coefficients(truth, {t}, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  for (size_t j = 0; j < r.names.size(); ++j) {
+    const double tr = truth.prime_of(r.names[j]);
+    std::printf("%s %.8g (truth %.8g)\n", r.names[j].c_str(), r.estimate[j], tr);
+    // The flips are steps; the 20 Hz log turns each into a 0.05 s ramp: a small model error.
+    EXPECT_NEAR(r.estimate[j], tr, 5e-3 * std::abs(tr)) << r.names[j];
+  }
+  for (const auto& e : r.rms) EXPECT_NE(e.channel, cDr);  // an input is not a fitted channel
+  s.inputs = std::vector<Column>{};
+  const FitResult u = fit_coefficients(truth, {t}, s);
+  bool off = false;
+  for (size_t j = 0; j < u.names.size(); ++j)
+    off = off || std::abs(u.estimate[j] - truth.prime_of(u.names[j])) > 0.1 * std::abs(truth.prime_of(u.names[j]));
+  EXPECT_TRUE(off) << "without the logged rudder the fit should not find the truth";
 }
 
 // Leave-one-trial-out on noise-free trials: the fit to the other trials predicts the left-out
