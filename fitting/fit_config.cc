@@ -1,30 +1,16 @@
 #include "fitting/fit_config.h"
 
-#include <filesystem>
-
 #include "model/input.h"
 
 namespace subsim {
-namespace {
-
-// A path relative to the fit file, unless absolute or a bare shipped name (no '/' and no '.').
-std::string relative_to(const std::string& file, const std::string& p) {
-  namespace fs = std::filesystem;
-  if (p.empty() || fs::path(p).is_absolute()) return p;
-  if (p.find('/') == std::string::npos && p.find('.') == std::string::npos) return p;  // shipped name
-  return (fs::path(file).parent_path() / p).string();
-}
-
-}  // namespace
-
 FitConfig load_fit_config(const std::string& path) {
   YAML::Node root = load_yaml_file(path);
   ErrorList errors;
   FitConfig c;
   c.file = path;
   MapReader top(root, path, "", errors);
-  c.vehicle = relative_to(path, top.string("vehicle"));
-  if (top.has("sensors")) c.sensors = relative_to(path, top.string("sensors"));
+  c.vehicle = path_relative_to(path, top.string("vehicle"));
+  if (top.has("sensors")) c.sensors = path_relative_to(path, top.string("sensors"));
   if (top.has("model"))
     c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented
                                                                           : ModelKind::Revised;
@@ -87,8 +73,8 @@ FitConfig load_fit_config(const std::string& path) {
       for (size_t i = 0; i < tr.size(); ++i) {
         MapReader m(tr[i], path, "trials[" + std::to_string(i) + "]", errors);
         FitTrialSpec t;
-        t.maneuver = relative_to(path, m.string("maneuver"));
-        t.data = relative_to(path, m.string("data"));
+        t.maneuver = path_relative_to(path, m.string("maneuver"));
+        t.data = path_relative_to(path, m.string("data"));
         if (auto f = m.map("format")) {
           t.format.time_column = f->string("time_column", std::string("t"));
           t.format.time_offset = f->number("time_offset", 0.0);

@@ -400,4 +400,11 @@ void MapReader::finish() {
     if (!used) error(k, "unknown key");
 }
 
+std::string path_relative_to(const std::string& file, const std::string& p) {
+  namespace fs = std::filesystem;
+  if (p.empty() || fs::path(p).is_absolute()) return p;
+  if (p.find('/') == std::string::npos && p.find('.') == std::string::npos) return p;  // shipped name
+  return (fs::path(file).parent_path() / p).string();
+}
+
 }  // namespace subsim

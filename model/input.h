@@ -108,6 +108,10 @@ class MapReader {
 std::optional<double> read_finite(const YAML::Node& n, const std::string& where, ErrorList& errs);
 
 std::string key_path(const std::string& parent, const std::string& key);
+
+// A path named in a file (a fit or study file), relative to that file: unchanged when absolute
+// or a bare shipped name (no '/' and no '.'), else resolved against the file's folder.
+std::string path_relative_to(const std::string& file, const std::string& p);
 int line_of(const YAML::Node& n);  // 1-based, 0 if unknown
 
 }  // namespace subsim

@@ -1,22 +1,8 @@
 #include "sensitivity/config.h"
 
-#include <filesystem>
-
 #include "model/input.h"
 
 namespace subsim {
-namespace {
-
-// A path relative to the file, unless absolute or a bare shipped name (no '/' and no '.').
-std::string relative_to(const std::string& file, const std::string& p) {
-  namespace fs = std::filesystem;
-  if (p.empty() || fs::path(p).is_absolute()) return p;
-  if (p.find('/') == std::string::npos && p.find('.') == std::string::npos) return p;
-  return (fs::path(file).parent_path() / p).string();
-}
-
-}  // namespace
-
 SensConfig load_sensitivity_config(const std::string& path) {
   YAML::Node root = load_yaml_file(path);
   ErrorList errors;
@@ -24,8 +10,8 @@ SensConfig load_sensitivity_config(const std::string& path) {
   c.file = path;
   auto& s = c.settings;
   MapReader top(root, path, "", errors);
-  if (top.has("vehicle")) c.vehicle = relative_to(path, top.string("vehicle"));
-  if (top.has("maneuver")) c.maneuver = relative_to(path, top.string("maneuver"));
+  if (top.has("vehicle")) c.vehicle = path_relative_to(path, top.string("vehicle"));
+  if (top.has("maneuver")) c.maneuver = path_relative_to(path, top.string("maneuver"));
   if (top.has("model"))
     c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented
                                                                           : ModelKind::Revised;

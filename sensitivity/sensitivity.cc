@@ -227,6 +227,19 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   };
   Progress progress(s.progress, method_name(s.method));
   auto report = [&](size_t d, size_t n) { progress(d, n); };
+  // Runs a design (points in the unit cube), records its failures, and returns the outputs
+  // metric by metric ([metric][point]).
+  auto run_design = [&](const std::vector<std::vector<double>>& points) {
+    const Evaluations ev = evaluate_all(at_primes_unit, points, K, s.threads, report);
+    std::vector<std::vector<double>> primes;
+    for (const auto& x : points) primes.push_back(primes_of_unit(r.params, x));
+    r.runs = points.size();
+    record_failures(r, ev, primes);
+    std::vector<std::vector<double>> y(K, std::vector<double>(points.size()));
+    for (size_t i = 0; i < points.size(); ++i)
+      for (size_t k = 0; k < K; ++k) y[k][i] = ev.y[i][k];
+    return y;
+  };
 
   switch (s.method) {
     case SensMethod::Oat: {
@@ -302,32 +315,16 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
     }
     case SensMethod::Morris: {
       const MorrisDesign d = morris_design(static_cast<int>(P), s.trajectories, s.levels, s.seed);
-      const Evaluations ev = evaluate_all(at_primes_unit, d.points, K, s.threads, report);
-      std::vector<std::vector<double>> primes;
-      for (const auto& x : d.points) primes.push_back(primes_of_unit(r.params, x));
-      r.runs = d.points.size();
+      const auto y = run_design(d.points);
       r.trajectories = s.trajectories, r.levels = s.levels;
-      record_failures(r, ev, primes);
-      for (size_t k = 0; k < K; ++k) {
-        std::vector<double> y;
-        for (const auto& row : ev.y) y.push_back(row[k]);
-        r.morris.push_back(morris_indices(d, y, s.bootstrap, s.seed + 1 + k));
-      }
+      for (size_t k = 0; k < K; ++k) r.morris.push_back(morris_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
       break;
     }
     case SensMethod::Sobol: {
       const SaltelliDesign d = saltelli_design(static_cast<int>(P), s.samples);
-      const Evaluations ev = evaluate_all(at_primes_unit, d.points, K, s.threads, report);
-      std::vector<std::vector<double>> primes;
-      for (const auto& x : d.points) primes.push_back(primes_of_unit(r.params, x));
-      r.runs = d.points.size();
+      const auto y = run_design(d.points);
       r.samples = s.samples;
-      record_failures(r, ev, primes);
-      for (size_t k = 0; k < K; ++k) {
-        std::vector<double> y;
-        for (const auto& row : ev.y) y.push_back(row[k]);
-        r.sobol.push_back(sobol_indices(d, y, s.bootstrap, s.seed + 1 + k));
-      }
+      for (size_t k = 0; k < K; ++k) r.sobol.push_back(sobol_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
       break;
     }
   }

@@ -39,18 +39,23 @@ std::vector<FitTrial> noise_free_trials(const Vehicle& truth, double duration) {
   return out;
 }
 
-TEST(Fit, NoiseFreeTwinRecoversTheTruthFromPlusMinus30Percent) {
-  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
-  const auto trials = noise_free_trials(truth, 40.0);
-  FitSettings s;
-  const std::vector<std::pair<std::string, double>> start = {
-      {"YVU", 1.3}, {"NRU", 0.7}, {"ZWU", 1.3}, {"MQU", 0.7}, {"NDR", 1.3}, {"MWU", 0.7}};
+// Free coefficients started at factor × the truth.
+std::vector<FreeCoefficient> free_scaled(const Vehicle& truth, const std::vector<std::pair<std::string, double>>& start) {
+  std::vector<FreeCoefficient> out;
   for (const auto& [n, f] : start) {
     FreeCoefficient c;
     c.name = n;
     c.initial = truth.prime_of(n) * f;
-    s.free.push_back(c);
+    out.push_back(c);
   }
+  return out;
+}
+
+TEST(Fit, NoiseFreeTwinRecoversTheTruthFromPlusMinus30Percent) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  const auto trials = noise_free_trials(truth, 40.0);
+  FitSettings s;
+  s.free = free_scaled(truth, {{"YVU", 1.3}, {"NRU", 0.7}, {"ZWU", 1.3}, {"MQU", 0.7}, {"NDR", 1.3}, {"MWU", 0.7}});
   const FitResult r = fit_coefficients(truth, trials, s);
   EXPECT_TRUE(r.converged) << r.termination;
   for (size_t j = 0; j < r.names.size(); ++j) {
@@ -242,13 +247,7 @@ TEST(Fit, AugmentedTwinOnTheShippedTrials) {
   }
   FitSettings s = sensor_sigmas(load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth));
   s.sim.model = ModelKind::Augmented;
-  const std::map<std::string, double> start = {{"YDRE3", 1.3}, {"NDRE3", 0.7}, {"MHWABW", 1.3}, {"KFWD", 0.7}, {"KREV", 1.3}};
-  for (const auto& [n, f] : start) {
-    FreeCoefficient c;
-    c.name = n;
-    c.initial = truth.prime_of(n) * f;
-    s.free.push_back(c);
-  }
+  s.free = free_scaled(truth, {{"KFWD", 0.7}, {"KREV", 1.3}, {"MHWABW", 1.3}, {"NDRE3", 0.7}, {"YDRE3", 1.3}});
   const FitResult r = fit_coefficients(truth, trials, s);
   ASSERT_TRUE(r.converged) << r.termination;
   ASSERT_TRUE(r.covariance_ok);
