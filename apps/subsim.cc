@@ -363,6 +363,7 @@ int cmd_fit(int argc, char** argv) {
       ("bias", po::value<std::string>(), "comma-separated channels whose constant sensor bias is estimated per trial")
       ("initial-state", po::value<std::string>(), "comma-separated initial-state offsets estimated per trial (u v w p q r phi theta psi z)")
       ("inputs", po::value<std::string>(), "logged channels that drive the simulation: dr,dss,dsp,db,rpm or none (default: the control-surface angles the trials have)")
+      ("segment", po::value<double>(), "multiple shooting: segments of S seconds, each from its own estimated start state")
       ("multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the local optima")
       ("seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")
       ("cross-validate", "leave-one-trial-out prediction error per channel")
@@ -475,6 +476,11 @@ int cmd_fit(int argc, char** argv) {
       }
   }
   s.inputs = cfg.inputs;
+  if (vm.count("segment")) cfg.segment = vm["segment"].as<double>();
+  if (cfg.segment) {
+    if (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)) throw Usage("--segment: expected a positive number of seconds");
+    s.segment = *cfg.segment;
+  }
   if (vm.count("multistart")) cfg.multistart = vm["multistart"].as<int>();
   if (vm.count("seed")) cfg.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("cross-validate")) cfg.cross_validate = true;

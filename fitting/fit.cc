@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <memory>
 #include <sstream>
@@ -273,6 +274,178 @@ class TrialCost : public ceres::CostFunction {
   size_t n_bias_;
 };
 
+// ---- Multiple shooting: a trial cut into segments, each simulated from its own start state.
+
+constexpr int kSegState = 13;  // u v w p q r x y z phi theta psi rpm, in output units
+const Column kSegColumns[kSegState] = {cU, cV, cW, cP, cQ, cR, cX, cY, cZ, cPhi, cTheta, cPsi, cRpm};
+
+InitialState segment_state(const double* st) {
+  const double d = M_PI / 180;
+  InitialState s;
+  s.u = st[0], s.v = st[1], s.w = st[2];
+  s.p = st[3] * d, s.q = st[4] * d, s.r = st[5] * d;
+  s.x = st[6], s.y = st[7], s.z = st[8];
+  s.phi = st[9] * d, s.theta = st[10] * d, s.psi = st[11] * d;
+  s.rpm = st[12];
+  return s;
+}
+
+double wrapped(double d, int i) {  // φ and ψ differences to ±180°
+  if (i == 9 || i == 11) d = std::remainder(d, 360.0);
+  return d;
+}
+
+// The maneuver from t0 on: schedules and steps shifted, `len` seconds long.
+Maneuver shifted(const Maneuver& m, double t0, double len) {
+  Maneuver o = m;
+  auto shift = [&](Schedule& sch) {
+    if (sch.empty()) return;
+    std::vector<double> t = sch.times();
+    for (auto& x : t) x -= t0;
+    sch = Schedule(t, sch.values());
+  };
+  for (Schedule* sch : {&o.rudder, &o.stern_starboard, &o.stern_port, &o.bow, &o.command}) shift(*sch);
+  for (auto& b : o.buoyancy_steps) b.t = std::max(0.0, b.t - t0);
+  o.duration = len;
+  return o;
+}
+
+class SegmentCost : public ceres::CostFunction {
+ public:
+  // blocks: coefficients; the start state (unless the first segment); the next segment's start
+  // (unless the last). Residuals: the samples, then kSegState continuity defects (not the last).
+  SegmentCost(const Vehicle& v, Maneuver m, SimSettings sim, std::vector<Sample> samples, FreeSet fs,
+              bool has_start, bool has_next, std::array<double, kSegState> sigma_c)
+      : v_(v), m_(std::move(m)), sim_(std::move(sim)), samples_(std::move(samples)), fs_(std::move(fs)),
+        has_start_(has_start), has_next_(has_next), sigma_c_(sigma_c) {
+    set_num_residuals(static_cast<int>(samples_.size() + (has_next_ ? kSegState : 0)));
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(fs_.ids.size()));
+    if (has_start_) mutable_parameter_block_sizes()->push_back(kSegState);
+    if (has_next_) mutable_parameter_block_sizes()->push_back(kSegState);
+  }
+  std::shared_ptr<std::atomic<int>> failures_ = std::make_shared<std::atomic<int>>(0);
+
+  bool Evaluate(double const* const* p, double* residuals, double** jacobians) const override {
+    try {
+      const bool ok = evaluate(p, residuals, jacobians);
+      if (!ok) ++*failures_;
+      return ok;
+    } catch (const DivergenceError&) {
+      ++*failures_;
+      return false;
+    }
+  }
+
+  // The segment's end state (output units) for the given coefficients and start.
+  bool end_state(const double* x, const double* start, std::array<double, kSegState>& out) const {
+    const auto tr = simulate<double>(v_, maneuver(start), sim_, dimensional(x));
+    for (int i = 0; i < kSegState; ++i) out[i] = tr.rows.back()[kSegColumns[i]];
+    return std::isfinite(out[0]);
+  }
+
+ private:
+  Maneuver maneuver(const double* start) const {
+    Maneuver m = m_;
+    if (has_start_) m.initial = segment_state(start);
+    return m;
+  }
+  std::vector<double> dimensional(const double* x) const {
+    std::vector<double> c = v_.dimensional;
+    for (size_t j = 0; j < fs_.ids.size(); ++j) c[fs_.ids[j]] = x[j] * fs_.scale[j];
+    for (const auto& f : fs_.followers) c[f.id] = x[f.leader] * f.ratio;
+    return c;
+  }
+  const double* next(double const* const* p) const { return has_next_ ? p[has_start_ ? 2 : 1] : nullptr; }
+
+  // Residuals of a double run (no Jacobian).
+  bool values(const double* x, const double* start, const double* nxt, double* r) const {
+    const auto tr = simulate<double>(v_, maneuver(start), sim_, dimensional(x));
+    return fill(tr, nxt, r, nullptr, 0);
+  }
+
+  template <typename T>
+  bool fill(const Trajectory<T>& tr, const double* nxt, double* r, double* jac, size_t j0) const {
+    const size_t n = fs_.ids.size();
+    auto put = [&](size_t row, const T& y, double target, double sigma, int wrap) {
+      const double val = value_of(y);
+      if (!std::isfinite(val)) return false;
+      if (r) r[row] = (wrap >= 0 ? wrapped(val - target, wrap) : val - target) / sigma;
+      if constexpr (!std::is_same_v<T, double>) {
+        for (size_t j = j0; j < n && j < j0 + kChunk; ++j) {
+          const double d = y.v[j - j0] / sigma;
+          if (!std::isfinite(d)) return false;
+          jac[row * n + j] = d;
+        }
+      }
+      return true;
+    };
+    for (size_t k = 0; k < samples_.size(); ++k) {
+      const auto& smp = samples_[k];
+      if (smp.row >= tr.rows.size() || !put(k, tr.rows[smp.row][smp.channel], smp.measured, smp.sigma, -1)) return false;
+    }
+    if (has_next_)
+      for (int i = 0; i < kSegState; ++i)
+        if (!put(samples_.size() + i, tr.rows.back()[kSegColumns[i]], nxt[i], sigma_c_[i], i)) return false;
+    return true;
+  }
+
+  bool evaluate(double const* const* p, double* residuals, double** jacobians) const {
+    const size_t n = fs_.ids.size(), nr = static_cast<size_t>(num_residuals());
+    const double* start = has_start_ ? p[1] : nullptr;
+    const double* nxt = next(p);
+    if (!jacobians || !jacobians[0]) {
+      if (!values(p[0], start, nxt, residuals)) return false;
+    } else {
+      for (size_t j0 = 0; j0 < n; j0 += kChunk) {
+        std::vector<J4> c = coefficients_as<J4>(v_);
+        for (size_t j = 0; j < n; ++j) {
+          c[fs_.ids[j]] = J4(p[0][j] * fs_.scale[j]);
+          if (j >= j0 && j < j0 + kChunk) c[fs_.ids[j]].v[j - j0] = fs_.scale[j];
+        }
+        for (const auto& f : fs_.followers) {
+          c[f.id] = J4(p[0][f.leader] * f.ratio);
+          if (f.leader >= j0 && f.leader < j0 + kChunk) c[f.id].v[f.leader - j0] = f.ratio;
+        }
+        const auto tr = simulate<J4>(v_, maneuver(start), sim_, c);
+        if (!fill(tr, nxt, j0 == 0 ? residuals : nullptr, jacobians[0], j0)) return false;
+      }
+    }
+    if (!jacobians) return true;
+    size_t b = 1;
+    if (has_start_) {
+      if (double* J = jacobians[b]) {  // d residuals / d start: central differences
+        std::array<double, kSegState> st;
+        std::copy(start, start + kSegState, st.begin());
+        std::vector<double> rp(nr), rm(nr);
+        for (int i = 0; i < kSegState; ++i) {
+          const double h = i == 12 ? 1e-3 : (i >= 6 && i <= 8) ? 1e-4 : 1e-5;
+          st[i] = start[i] + h;
+          if (!values(p[0], st.data(), nxt, rp.data())) return false;
+          st[i] = start[i] - h;
+          if (!values(p[0], st.data(), nxt, rm.data())) return false;
+          st[i] = start[i];
+          for (size_t r = 0; r < nr; ++r) J[r * kSegState + i] = (rp[r] - rm[r]) / (2 * h);
+        }
+      }
+      ++b;
+    }
+    if (has_next_ && jacobians[b]) {  // d defect / d next start = −1/σ
+      double* J = jacobians[b];
+      std::fill(J, J + nr * kSegState, 0.0);
+      for (int i = 0; i < kSegState; ++i) J[(samples_.size() + i) * kSegState + i] = -1.0 / sigma_c_[i];
+    }
+    return true;
+  }
+
+  const Vehicle& v_;
+  Maneuver m_;
+  SimSettings sim_;
+  std::vector<Sample> samples_;
+  FreeSet fs_;
+  bool has_start_, has_next_;
+  std::array<double, kSegState> sigma_c_;
+};
+
 // The trial's residuals as a plain function, for Ceres's numeric differentiation.
 struct TrialValues {
   std::shared_ptr<TrialCost> cost;
@@ -436,6 +609,16 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   // One parameter block per trial with biases or offsets; deque-like storage (never moved).
   std::vector<std::unique_ptr<std::vector<double>>> eblocks;
   std::vector<TrialCost*> costs;
+  const bool shooting = s.segment > 0;
+  if (shooting && (!s.bias_channels.empty() || !s.initial_offsets.empty()))
+    throw InputError({"fit: multiple shooting estimates every segment's start state; it does not combine with "
+                      "--bias or --initial-state"});
+  if (shooting && s.numeric_jacobian) throw InputError({"fit: multiple shooting needs the Jet Jacobians"});
+  std::vector<std::unique_ptr<TrialCost>> unowned;            // with multiple shooting: for the RMS only
+  std::vector<std::unique_ptr<std::vector<double>>> sblocks;  // segment start states
+  std::vector<std::string> sblock_names;
+  std::vector<SegmentCost*> segments;
+  std::vector<std::pair<ceres::ResidualBlockId, size_t>> defect_blocks;  // (block, samples before the defects)
   for (const auto& t : trials) {
     setups.push_back(setup_trial(t, s));
     res.skipped_samples += setups.back().skipped;
@@ -446,6 +629,88 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     auto* tc = new TrialCost(v, t, setups.back(), fs, ex.bias_of, s.initial_offsets, ex.n_bias);
     costs.push_back(tc);
     eblocks.push_back(std::make_unique<std::vector<double>>(tc->extras(), 0.0));
+    if (shooting) {
+      unowned.emplace_back(tc);
+      const TrialSetup& ts = setups.back();
+      const Maneuver& man = ts.maneuver;
+      if (man.zigzag)
+        throw InputError({"fit: trial `" + t.name + "`: multiple shooting cannot restart an automatic zig-zag "
+                          "mid-run; log the rudder (dr) so that it drives the trial"});
+      const double T = s.sim.duration.value_or(man.duration);
+      std::vector<double> bounds = {0.0};
+      while (bounds.back() + 1.5 * s.segment < T) bounds.push_back(bounds.back() + s.segment);
+      bounds.push_back(T);
+      const size_t S = bounds.size() - 1;
+      auto time_of = [&](const Sample& smp) { return smp.row == 0 ? 0.0 : ts.sim.output_times[smp.row - 1]; };
+      std::array<double, kSegState> sigma_c;
+      for (int i = 0; i < kSegState; ++i) {
+        const auto it = s.sigma.find(kSegColumns[i]);
+        sigma_c[i] = 0.01 * (it == s.sigma.end() ? 1.0 : it->second);
+      }
+      const size_t first_block = sblocks.size();
+      for (size_t j = 1; j < S; ++j) {
+        sblocks.push_back(std::make_unique<std::vector<double>>(kSegState, 0.0));
+        for (int i = 0; i < kSegState; ++i)
+          sblock_names.push_back(t.name + ":segment" + std::to_string(j) + "_" + column_names()[kSegColumns[i]]);
+      }
+      for (size_t j = 0; j < S; ++j) {
+        const double a = bounds[j], b = bounds[j + 1];
+        SimSettings sim = ts.sim;
+        sim.duration.reset();
+        sim.output_times.clear();
+        std::vector<Sample> mine;
+        for (const auto& smp : ts.samples) {
+          const double tt = time_of(smp);
+          if ((tt > a + 1e-9 && tt <= b + 1e-9) || (j == 0 && tt <= 1e-12)) mine.push_back(smp);
+        }
+        for (const auto& smp : mine)
+          if (time_of(smp) > a + 1e-9) sim.output_times.push_back(time_of(smp) - a);
+        sim.output_times.push_back(b - a);
+        std::sort(sim.output_times.begin(), sim.output_times.end());
+        sim.output_times.erase(std::unique(sim.output_times.begin(), sim.output_times.end(),
+                                           [](double p, double q) { return std::abs(p - q) < 1e-9; }),
+                               sim.output_times.end());
+        for (auto& smp : mine) {
+          const double tt = time_of(smp) - a;
+          smp.row = tt <= 1e-9 ? 0
+                               : 1 + static_cast<size_t>(std::lower_bound(sim.output_times.begin(), sim.output_times.end(),
+                                                                          tt - 1e-9) - sim.output_times.begin());
+        }
+        auto* sc = new SegmentCost(v, shifted(man, a, b - a), sim, mine, fs, j > 0, j + 1 < S, sigma_c);
+        segments.push_back(sc);
+        ceres::LossFunction* loss = s.huber > 0 ? new ceres::HuberLoss(s.huber) : nullptr;
+        std::vector<double*> pb = {x.data()};
+        if (j > 0) pb.push_back(sblocks[first_block + j - 1]->data());
+        if (j + 1 < S) pb.push_back(sblocks[first_block + j]->data());
+        // The next segment's start: each measured state component from its sample nearest the
+        // boundary; the others from where this segment ends with the starting coefficients
+        // (or, if that diverges, from this segment's start).
+        if (j + 1 < S) {
+          std::array<double, kSegState> end{};
+          bool ok = false;
+          try {
+            ok = sc->end_state(x.data(), j > 0 ? sblocks[first_block + j - 1]->data() : nullptr, end);
+          } catch (const DivergenceError&) {
+          }
+          auto& nb = *sblocks[first_block + j];
+          const InitialState& i0 = man.initial;
+          const std::array<double, kSegState> at_start = {
+              i0.u, i0.v, i0.w, i0.p * 180 / M_PI, i0.q * 180 / M_PI, i0.r * 180 / M_PI, i0.x, i0.y, i0.z,
+              i0.phi * 180 / M_PI, i0.theta * 180 / M_PI, i0.psi * 180 / M_PI, i0.rpm.value_or(0.0)};
+          for (int i = 0; i < kSegState; ++i) {
+            nb[i] = ok ? end[i] : (j > 0 ? (*sblocks[first_block + j - 1])[i] : at_start[i]);
+            double best = 0.5 * s.segment;
+            for (const auto& smp : ts.samples)
+              if (smp.channel == kSegColumns[i] && std::abs(time_of(smp) - b) < best)
+                best = std::abs(time_of(smp) - b), nb[i] = smp.measured;
+          }
+        }
+        const auto id = problem.AddResidualBlock(sc, loss, pb);
+        if (j + 1 < S) defect_blocks.push_back({id, mine.size()});
+      }
+      res.shooting_segments += S;
+      continue;
+    }
     ceres::CostFunction* cf = tc;
     if (s.numeric_jacobian) {
       auto* nd = new ceres::DynamicNumericDiffCostFunction<TrialValues, ceres::CENTRAL>(
@@ -495,7 +760,8 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     }
   };
   // A start at which a trial diverges is bad input (Ceres could not take a first step from it).
-  for (size_t k = 0; k < trials.size(); ++k) {
+  // (Multiple shooting exists for such trials: there each segment starts from its own state.)
+  for (size_t k = 0; k < trials.size() && !shooting; ++k) {
     std::vector<double> r(setups[k].samples.size());
     const double* e = eblocks[k]->data();
     try {
@@ -526,6 +792,15 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
   res.cost_initial = sum.initial_cost;
   res.cost_final = sum.final_cost;
   for (const auto* c : costs) res.failed_evaluations += *c->failures_;
+  for (const auto* c : segments) res.failed_evaluations += *c->failures_;
+  for (const auto& [id, ns] : defect_blocks) {
+    std::vector<double> r(ns + kSegState);
+    double c = 0;
+    if (problem.EvaluateResidualBlock(id, false, &c, r.data(), nullptr))
+      for (int i = 0; i < kSegState; ++i) res.max_defect = std::max(res.max_defect, std::abs(r[ns + i]));
+    else
+      res.max_defect = INFINITY;
+  }
   rms_now(true);
   for (size_t j = 0; j < n; ++j) {
     const double a = scale[j] / pscale[j];
@@ -552,6 +827,11 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     N += eblocks[k]->size();
     for (const auto& nm : extras[k].names) all_names.push_back(trials[k].name + ":" + nm);
   }
+  for (const auto& b : sblocks) {  // segment start states (multiple shooting)
+    blocks.push_back(b->data());
+    N += b->size();
+  }
+  all_names.insert(all_names.end(), sblock_names.begin(), sblock_names.end());
   // Jacobian of the whitened residuals in the scaled parameters: singular values, condition,
   // collinearity of the free coefficients.
   Eigen::MatrixXd V;
@@ -710,6 +990,7 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   auto num = [](double x) {
     return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json();
   };
+  if (r.shooting_segments) j["shooting"] = {{"segments", r.shooting_segments}, {"max_defect_sigma", num(r.max_defect)}};
   nlohmann::ordered_json cs = nlohmann::ordered_json::array();
   for (size_t k = 0; k < r.names.size(); ++k)
     cs.push_back({{"name", r.names[k]}, {"initial", r.initial[k]}, {"estimate", r.estimate[k]},
@@ -756,6 +1037,10 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
     << (r.converged ? "Converged" : "**Did not converge**") << " after " << r.iterations
     << " iterations (" << r.termination << "). Cost " << r.cost_initial << " → " << r.cost_final
     << " over " << r.residuals << " residuals (" << r.skipped_samples << " missing samples skipped).\n\n"
+    << (r.shooting_segments ? "Multiple shooting: " + std::to_string(r.shooting_segments) +
+                                  " segments; the largest continuity defect at the end is " + std::to_string(r.max_defect) +
+                                  " of its σ (1/100 of the channel's σ). The RMS below are of one simulation of each whole trial.\n\n"
+                            : std::string())
     << (r.failed_evaluations ? std::to_string(r.failed_evaluations) +
                                    " evaluations failed (the simulation diverged at those trial coefficients; "
                                    "Ceres was told so and shortened its step).\n\n"

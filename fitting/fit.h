@@ -71,6 +71,10 @@ struct FitSettings {
   // Logged channels that drive the simulation instead of the maneuver's tables (and are not
   // fitted): dr dss dsp db rpm. Default (nullopt): the control-surface angles present.
   std::optional<std::vector<Column>> inputs;
+  // Multiple shooting: segments of this many seconds, each simulated from its own estimated start
+  // state (u v w p q r x y z phi theta psi rpm) with continuity residuals to the next (weighted
+  // by 1/100 of the channel's σ). 0: single shooting.
+  double segment = 0;
 };
 
 // The input channels of a trial that drive its simulation, and its maneuver with their logged
@@ -110,6 +114,8 @@ struct FitResult {
   std::vector<ChannelRms> rms;
   size_t residuals = 0, skipped_samples = 0;
   int failed_evaluations = 0;  // trial points where the simulation diverged (Ceres was told)
+  size_t shooting_segments = 0;  // with multiple shooting: segments over all trials
+  double max_defect = 0;         // largest continuity defect at the end, in its σ (1/100 of the channel's)
   std::vector<std::string> tied_names;  // the tied coefficients and their fitted primes
   std::vector<double> tied_values;
   std::vector<TrialParameter> trial_parameters;

@@ -149,6 +149,7 @@ FitConfig load_fit_config(const std::string& path) {
     if (ok) c.inputs->push_back(*col);
     return ok;
   });
+  if (top.has("segment")) c.segment = top.positive("segment");
   if (top.has("multistart")) c.multistart = top.integer("multistart");
   if (top.has("seed")) c.seed = static_cast<std::uint64_t>(top.integer("seed"));
   c.cross_validate = top.boolean("cross_validate", false);

@@ -36,6 +36,7 @@ struct FitConfig {
   std::optional<std::uint64_t> seed;
   bool cross_validate = false;
   std::optional<std::vector<Column>> inputs;
+  std::optional<double> segment;
 };
 
 // Throws InputError listing every problem found.

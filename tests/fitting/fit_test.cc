@@ -532,6 +532,38 @@ TEST(Fit, LoggedRudderDrivesTheSimulation) {
   EXPECT_TRUE(off) << "without the logged rudder the fit should not find the truth";
 }
 
+// Multiple shooting: the noise-free twin is recovered with every trial cut into 10 s segments
+// (continuity closed at the end), and a start from which one simulation of the whole depth
+// change diverges (single shooting refuses it) is fitted segment by segment.
+TEST(Fit, MultipleShootingRecoversTheTruth) {
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  auto trials = noise_free_trials(truth, 40.0);
+  trials.erase(trials.begin() + 1);  // the zig-zag: its automatic event cannot restart mid-run
+  FitSettings s;
+  s.free = free_scaled(truth, {{"YVU", 1.3}, {"NRU", 0.7}, {"MQU", 1.3}, {"ZWU", 0.7}});
+  s.segment = 10;
+  const FitResult r = fit_coefficients(truth, trials, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_EQ(r.shooting_segments, 8u);
+  EXPECT_LT(r.max_defect, 1e-3);
+  for (size_t j = 0; j < r.names.size(); ++j)
+    EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]), 1e-6 * std::abs(truth.prime_of(r.names[j]))) << r.names[j];
+
+  const std::vector<FitTrial> dc = {trials[1]};  // the depth change, 40 s
+  FitSettings u;
+  FreeCoefficient c;
+  c.name = "MQU";
+  c.initial = 0.05;  // destabilising: the whole run diverges at t ≈ 13.5 s
+  u.free.push_back(c);
+  EXPECT_THROW(fit_coefficients(truth, dc, u), StartDivergesError);
+  u.segment = 5;
+  const FitResult m = fit_coefficients(truth, dc, u);
+  std::printf("MQU from 0.05 by multiple shooting: %.8g (truth %.8g), %d iterations, defect %.2g σ\n", m.estimate[0],
+              truth.prime_of("MQU"), m.iterations, m.max_defect);
+  ASSERT_TRUE(m.converged) << m.termination;
+  EXPECT_NEAR(m.estimate[0], truth.prime_of("MQU"), 1e-6 * std::abs(truth.prime_of("MQU")));
+}
+
 // Leave-one-trial-out on noise-free trials: the fit to the other trials predicts the left-out
 // one as well as the fit to all of them (RMS at the integrator's noise), every channel listed.
 TEST(Fit, CrossValidationPredictsTheLeftOutTrial) {
