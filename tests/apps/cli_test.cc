@@ -294,3 +294,23 @@ TEST_F(Cli, RerunsGiveIdenticalFiles) {
   for (const char* f : {"report.json", "report.md", "fitted_vehicle.yaml", "fit_zigzag20.csv"})
     EXPECT_EQ(slurp(dir_ / "f1" / f), slurp(dir_ / "f2" / f)) << f;
 }
+
+TEST_F(Cli, FitByMultipleShootingReportsItsSegments) {
+  const fs::path d = dir_ / "ms";
+  const Result r = run("fit --vehicle nps_auv2 --trial depth_change=" + std::string(SUBSIM_DATASETS) +
+                       "/trials/nps_auv2_depth_change.csv --free MQU,ZWU --sensors ins_dvl_depth --duration 40 "
+                       "--segment 10 --no-plots --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string j = slurp(d / "report.json");
+  EXPECT_NE(j.find("\"shooting\""), std::string::npos);
+  EXPECT_NE(j.find("\"segments\": 4"), std::string::npos) << j.substr(0, 400);
+}
+
+TEST_F(Cli, TheShippedStudyFileRuns) {
+  const fs::path d = dir_ / "study";
+  const Result r = run("sensitivity --config " + std::string(SUBSIM_DATASETS) +
+                       "/studies/turn15_race.yaml --samples 16 --bootstrap 20 --no-plots --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("reversal_time"), std::string::npos) << r.out;
+  EXPECT_NE(slurp(d / "report.json").find("\"method\": \"sobol\""), std::string::npos);
+}
