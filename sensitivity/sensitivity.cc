@@ -106,17 +106,19 @@ std::vector<double> primes_of_unit(const std::vector<SensParameter>& ps, const s
   return p;
 }
 
-void record_failures(SensResult& r, const Evaluations& ev, const std::vector<std::vector<double>>& primes) {
+// The failed runs with their parameter values (`primes_of(i)`: the primes of run i).
+template <typename F>
+void record_failures(SensResult& r, const Evaluations& ev, F&& primes_of) {
   for (size_t i = 0; i < ev.failure.size(); ++i) {
     bool nan_metric = false;
     for (double y : ev.y[i]) nan_metric = nan_metric || !std::isfinite(y);
     if (!ev.failure[i].empty())
-      r.failures.push_back({i, primes[i], ev.failure[i]});
+      r.failures.push_back({i, primes_of(i), ev.failure[i]});
     else if (nan_metric) {
       std::string which;
       for (size_t k = 0; k < ev.y[i].size(); ++k)
         if (!std::isfinite(ev.y[i][k])) which += std::string(which.empty() ? "" : ", ") + metric_table()[static_cast<int>(r.metrics[k])].name;
-      r.failures.push_back({i, primes[i], "metric not defined on this run: " + which});
+      r.failures.push_back({i, primes_of(i), "metric not defined on this run: " + which});
     }
   }
 }
@@ -231,10 +233,8 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   // metric by metric ([metric][point]).
   auto run_design = [&](const std::vector<std::vector<double>>& points) {
     const Evaluations ev = evaluate_all(at_primes_unit, points, K, s.threads, report);
-    std::vector<std::vector<double>> primes;
-    for (const auto& x : points) primes.push_back(primes_of_unit(r.params, x));
     r.runs = points.size();
-    record_failures(r, ev, primes);
+    record_failures(r, ev, [&](size_t i) { return primes_of_unit(r.params, points[i]); });
     std::vector<std::vector<double>> y(K, std::vector<double>(points.size()));
     for (size_t i = 0; i < points.size(); ++i)
       for (size_t k = 0; k < K; ++k) y[k][i] = ev.y[i][k];
@@ -257,7 +257,7 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
         }
       const Evaluations ev = evaluate_all(at_primes_unit, pts, K, s.threads, report);
       r.runs = pts.size();
-      record_failures(r, ev, primes);
+      record_failures(r, ev, [&](size_t i) { return primes[i]; });
       r.oat.assign(K, std::vector<OatEffect>(P));
       for (size_t k = 0; k < K; ++k)
         for (size_t j = 0; j < P; ++j) {
