@@ -202,7 +202,7 @@ class Dynamics {
   int xdre2_, xdsse2_, xdspe2_, ydre_, ydre3_, ydre3r_, ndre_, ndre3_, ndre3r_, kdre_, kdre3_;
   int zdsse_, zdspe_, zdsse3_, zdspe3_, zdsse3r_, zdspe3r_, mdsse_, mdspe_, mdsse3_, mdspe3_;
   int mdsse3r_, mdspe3r_, kdsse_, kdspe_, kdsse3_, kdspe3_, kdsse3r_, kdspe3r_, kpabp_;
-  int kfwd_, krev_;
+  int kfwd_, krev_, delim_, delimr_;
   double sigma_r_ = 1, sigma_s_ = 1;
   RaceConstants race_c_;
   bool has_race_ = false;  // rihsim propulsion and race geometry present

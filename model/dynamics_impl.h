@@ -98,7 +98,7 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
   mdsse3r_ = id("MDSSE3R"), mdspe3r_ = id("MDSPE3R");
   kdsse_ = id("KDSSE"), kdspe_ = id("KDSPE"), kdsse3_ = id("KDSSE3"), kdspe3_ = id("KDSPE3");
   kdsse3r_ = id("KDSSE3R"), kdspe3r_ = id("KDSPE3R"), kpabp_ = id("KPABP");
-  kfwd_ = id("KFWD"), krev_ = id("KREV");
+  kfwd_ = id("KFWD"), krev_ = id("KREV"), delim_ = id("DELIM"), delimr_ = id("DELIMR");
   // σ = sign of the linear race coefficient (AMBIG-17): +1 for thesis-convention data.
   sigma_r_ = opt_.fin_sign_auto && cval_[ydre_] < 0 ? -1.0 : 1.0;
   sigma_s_ = opt_.fin_sign_auto && cval_[zdsse_] < 0 ? -1.0 : 1.0;
@@ -363,9 +363,10 @@ void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>
   const T vs = v + xs * r, ws = w - xs * q;
   const bool pr = opt_.eff_angle_principal;
   EffectiveAngles<T> e;
-  e.dre = effective_angle(c.dr, vs, rc.cr, sigma_r_, pr);
-  e.dsse = effective_angle(c.dss, ws, rc.cs, sigma_s_, pr);
-  e.dspe = effective_angle(c.dsp, ws, rc.cs, sigma_s_, pr);
+  const T &la = coef_[delim_], &lr = coef_[delimr_];
+  e.dre = effective_angle(c.dr, vs, rc.cr, sigma_r_, pr, la, lr);
+  e.dsse = effective_angle(c.dss, ws, rc.cs, sigma_s_, pr, la, lr);
+  e.dspe = effective_angle(c.dsp, ws, rc.cs, sigma_s_, pr, la, lr);
   if (eff_out) *eff_out = e;
   if (!opt_.race_model) return;  // REVISED: logged, not applied (§3.5)
   const T cr2 = rc.cr * rc.cr, cs2 = rc.cs * rc.cs;

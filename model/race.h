@@ -64,17 +64,21 @@ RaceOut<T> race_velocities(const RaceConstants& rc, const T& k_forward, const T&
   return o;
 }
 
-// §7.1–7.2: effective angle δ_e = δ − σ·atan2(crossflow, c) (|c| > 0.1), limited to 0.70 rad with
-// the race ahead (c > 0) and 0.43 rad reversed. `principal` uses atan(crossflow/c) (AMBIG-14).
+// §7.1–7.2: effective angle δ_e = δ − σ·atan2(crossflow, c) (|c| > 0.1), limited to ±lim_ahead
+// (0.70 rad, the coefficient DELIM) with the race ahead (c > 0) and ±lim_reversed (0.43 rad,
+// DELIMR) reversed. `principal` uses atan(crossflow/c) (AMBIG-14).
 template <typename T>
-T effective_angle(const T& delta, const T& crossflow, const T& c, double sigma, bool principal) {
+T effective_angle(const T& delta, const T& crossflow, const T& c, double sigma, bool principal,
+                  const T& lim_ahead, const T& lim_reversed) {
   using std::atan;
   using std::atan2;
   T e = delta;
   if (std::abs(value_of(c)) > 0.1)
     e = delta - sigma * (principal ? T(atan(crossflow / c)) : T(atan2(crossflow, c)));
-  const double lim = value_of(c) > 0.0 ? 0.70 : 0.43;
-  return clamp_s(e, -lim, lim);
+  const T& lim = value_of(c) > 0.0 ? lim_ahead : lim_reversed;
+  if (value_of(e) > value_of(lim)) return lim;
+  if (value_of(e) < -value_of(lim)) return T(-lim);
+  return e;
 }
 
 }  // namespace subsim

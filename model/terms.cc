@@ -214,6 +214,8 @@ const std::vector<TermInfo> kTable = {
   // ---- race factor k (§6.2): from race.k_forward/k_reversed or the Savart table ----
   {"KFWD", E::X, M::special, 0, G::RaceFactor, false, A::none, "race factor k, race ahead"},
   {"KREV", E::X, M::special, 0, G::RaceFactor, false, A::none, "race factor k, race reversed"},
+  {"DELIM", E::X, M::special, 0, G::RaceFactor, false, A::none, "effective-angle limit with the race ahead, rad (0.70, spec §7.3)"},
+  {"DELIMR", E::X, M::special, 0, G::RaceFactor, false, A::none, "effective-angle limit with the race reversed, rad (0.43, spec §7.3)"},
 };
 // clang-format on
 

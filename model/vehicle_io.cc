@@ -360,6 +360,12 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
     v.prime[term_id_or_die("KFWD")] = kf;
     v.prime[term_id_or_die("KREV")] = kr;
   }
+  // The effective-angle limits (spec §7.3), held as coefficients so that they can be ranked
+  // and fitted: 0.70 rad with the race ahead, 0.43 rad reversed, unless the file gives them.
+  for (const auto& [name, value] : {std::pair<const char*, double>{"DELIM", 0.70}, {"DELIMR", 0.43}}) {
+    const int id = term_id_or_die(name);
+    if (!v.given[id]) v.prime[id] = value;
+  }
   convert_primes(v);
   if (v.cd_of_re.empty()) v.cd_of_re = default_cd_of_re();
   v.sail.cl = 0.5 * v.constants.rho * v.length * v.sail.cl_bar;

@@ -300,6 +300,30 @@ TEST_F(Study, LocalEqualsCentralDifferences) {
     }
 }
 
+// The same in the augmented crashback, where the reversed race holds the rudder at its
+// effective-angle limit (DELIMR, 0.43 rad): the limit and the race factors are differentiated
+// through the clamp.
+TEST(StudyAugmented, LocalEqualsCentralDifferencesThroughTheAngleLimit) {
+  const Vehicle v = load_vehicle(resolve_vehicle("uuv_representative"));
+  const Maneuver m = load_maneuver(resolve_maneuver("crashback"), v);
+  SensSettings s;
+  s.sim.model = ModelKind::Augmented;
+  s.method = SensMethod::Local;
+  s.params = {"DELIMR", "KREV", "KFWD", "NDRE"};
+  s.metrics = {"stopping_time", "heading_change", "off_track"};
+  const SensResult loc = run_sensitivity(v, m, s);
+  s.method = SensMethod::Oat;
+  s.percent = 1e-4;
+  const SensResult fd = run_sensitivity(v, m, s);
+  for (size_t k = 0; k < s.metrics.size(); ++k)
+    for (size_t p = 0; p < s.params.size(); ++p) {
+      const double d = (fd.oat[k][p].plus - fd.oat[k][p].minus) / 2e-6;
+      EXPECT_NEAR(loc.local[k][p], d, 2e-5 * (std::abs(loc.nominal[k]) + 1e-3) + 1e-4 * std::abs(d))
+          << s.metrics[k] << " / " << s.params[p];
+    }
+  EXPECT_NE(loc.local[1][0], 0.0);  // the limit acts in this maneuver
+}
+
 TEST_F(Study, RankingKnownByConstruction) {
   // A depth change moves both stern planes together and never the rudder or the bow planes, so:
   // the rudder and bow-plane force derivatives multiply a zero angle and change nothing; the
