@@ -368,7 +368,8 @@ int cmd_fit(int argc, char** argv) {
       ("seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")
       ("cross-validate", "leave-one-trial-out prediction error per channel")
       ("no-plots", "do not run gnuplot")
-      ("verbose", "print Ceres's progress per iteration")
+      ("verbose", "print Ceres's own table per iteration (stdout)")
+      ("progress", "one line per iteration on stderr even when it is not a terminal")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("fit", d, argc, argv, "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
   FitConfig cfg;
@@ -423,6 +424,7 @@ int cmd_fit(int argc, char** argv) {
   s.huber = vm.count("huber") ? vm["huber"].as<double>() : cfg.huber.value_or(0.0);
   s.max_iterations = vm.count("max-iterations") ? vm["max-iterations"].as<int>() : cfg.max_iterations.value_or(100);
   s.verbose = vm.count("verbose") > 0;
+  s.progress = vm.count("progress") > 0 || isatty(fileno(stderr));
   s.sim.model = vm.count("model") ? model_kind(vm) : cfg.model.value_or(ModelKind::Revised);
   if (vm.count("duration")) cfg.duration = vm["duration"].as<double>();
   if (cfg.duration) {

@@ -4,6 +4,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -773,7 +774,20 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     }
   }
   rms_now(false);
+  // One line per iteration on stderr: cost, step, trust region, time.
+  struct Progress : ceres::IterationCallback {
+    ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+      std::fprintf(stderr, "fit: iteration %3d  cost %-12.6g  Δcost %-11.3g  |step| %-10.3g  radius %-9.3g  %s  %.2f s\n",
+                   it.iteration, it.cost, it.cost_change, it.step_norm, it.trust_region_radius,
+                   it.step_is_successful ? "accepted" : "rejected", it.cumulative_time_in_seconds);
+      return ceres::SOLVER_CONTINUE;
+    }
+  } progress;
   ceres::Solver::Options o;
+  if (s.progress && !s.verbose) {
+    o.callbacks.push_back(&progress);
+    o.update_state_every_iteration = false;
+  }
   o.linear_solver_type = ceres::DENSE_QR;
   o.max_num_iterations = s.max_iterations;
   o.function_tolerance = 1e-14;

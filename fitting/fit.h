@@ -59,7 +59,8 @@ struct FitSettings {
   double huber = 0;                // > 0: Huber loss with this threshold (in σ)
   int max_iterations = 100;
   SimSettings sim;
-  bool verbose = false;
+  bool verbose = false;   // Ceres's own per-iteration table on stdout
+  bool progress = false;  // one line per iteration on stderr (cost, step, time)
   bool numeric_jacobian = false;  // central differences by Ceres instead of Jets (benchmarks)
   std::vector<Tie> ties;
   // Per trial: a constant sensor bias on each of these channels (measured = true + bias), and

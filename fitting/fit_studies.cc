@@ -177,6 +177,7 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
   for (const auto& st : ms.starts) {
     FitSettings si = s;
     si.verbose = false;
+    si.progress = false;
     for (size_t j = 0; j < n; ++j) si.free[j].initial = st[j];
     try {
       ms.fits.push_back(fit_coefficients(v, trials, si));
@@ -227,6 +228,7 @@ std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<
       if (i != k) rest.push_back(trials[i]);
     FitSettings si = s;
     si.verbose = false;
+    si.progress = false;
     const FitResult r = fit_coefficients(v, rest, si);
     // The held-out trial's own biases and offsets are unknown to the other trials' fit: none.
     const auto pred = simulated(fitted_vehicle(v, s, r), trials[k], s, {});
