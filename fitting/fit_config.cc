@@ -1,5 +1,7 @@
 #include "fitting/fit_config.h"
 
+#include <algorithm>
+
 #include "model/input.h"
 
 namespace subsim {
@@ -151,7 +153,13 @@ FitConfig load_fit_config(const std::string& path) {
   });
   if (top.has("segment")) c.segment = top.positive("segment");
   if (top.has("multistart")) c.multistart = top.integer("multistart");
-  if (top.has("seed")) c.seed = static_cast<std::uint64_t>(top.integer("seed"));
+  if (top.has("seed")) {
+    const int seed = top.integer("seed");
+    if (seed < 0) top.error("seed", "expected a seed >= 0");
+    c.seed = static_cast<std::uint64_t>(std::max(seed, 0));
+  }
+  if (c.multistart && *c.multistart < 1) top.error("multistart", "expected at least 1 start");
+  if (c.max_iterations && *c.max_iterations < 0) top.error("max_iterations", "expected a count >= 0");
   c.cross_validate = top.boolean("cross_validate", false);
   top.finish();
   errors.throw_if_any();

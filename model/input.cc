@@ -263,6 +263,10 @@ int MapReader::integer(const std::string& key, std::optional<int> fallback) {
     error(key, "expected an integer");
     return 0;
   }
+  if (std::abs(*v) > 2147483647.0) {  // beyond int: converting it would be undefined
+    error(key, "expected an integer of at most 2147483647 in magnitude");
+    return 0;
+  }
   return static_cast<int>(*v);
 }
 

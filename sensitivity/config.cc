@@ -1,5 +1,7 @@
 #include "sensitivity/config.h"
 
+#include <algorithm>
+
 #include "model/input.h"
 
 namespace subsim {
@@ -34,7 +36,11 @@ SensConfig load_sensitivity_config(const std::string& path) {
     s.samples = static_cast<size_t>(std::max(n, 8));
   }
   if (top.has("bootstrap")) s.bootstrap = top.integer("bootstrap");
-  if (top.has("seed")) s.seed = static_cast<uint64_t>(top.integer("seed"));
+  if (top.has("seed")) {
+    const int seed = top.integer("seed");
+    if (seed < 0) top.error("seed", "expected a seed >= 0");
+    s.seed = static_cast<uint64_t>(std::max(seed, 0));
+  }
   if (top.has("threads")) s.threads = top.integer("threads");
   if (top.has("metrics")) {
     YAML::Node ms = top.node("metrics");
@@ -78,6 +84,10 @@ SensConfig load_sensitivity_config(const std::string& path) {
       }
     }
   }
+  if (s.threads < 0) top.error("threads", "expected 0 (every core) or a positive count");
+  if (s.bootstrap < 0) top.error("bootstrap", "expected a count >= 0");
+  if (s.trajectories < 2) top.error("trajectories", "expected at least 2");
+  if (s.levels < 2 || s.levels % 2) top.error("levels", "expected an even number >= 2");
   top.finish();
   errors.throw_if_any();
   return c;
