@@ -120,6 +120,27 @@ struct FreeSet {
   std::vector<int> ids;
   std::vector<double> scale;
   std::vector<Follower> followers;
+
+  // The vehicle's dimensional coefficients with the free (and tied) ones set from x.
+  std::vector<double> dimensional(const Vehicle& v, const double* x) const {
+    std::vector<double> c = v.dimensional;
+    for (size_t j = 0; j < ids.size(); ++j) c[ids[j]] = x[j] * scale[j];
+    for (const auto& f : followers) c[f.id] = x[f.leader] * f.ratio;
+    return c;
+  }
+  // The same as Jets carrying d c / d x_j for j in [j0, j0 + kChunk).
+  std::vector<J4> jets(const Vehicle& v, const double* x, size_t j0) const {
+    std::vector<J4> c = coefficients_as<J4>(v);
+    for (size_t j = 0; j < ids.size(); ++j) {
+      c[ids[j]] = J4(x[j] * scale[j]);
+      if (j >= j0 && j < j0 + kChunk) c[ids[j]].v[j - j0] = scale[j];
+    }
+    for (const auto& f : followers) {
+      c[f.id] = J4(x[f.leader] * f.ratio);
+      if (f.leader >= j0 && f.leader < j0 + kChunk) c[f.id].v[f.leader - j0] = f.ratio;
+    }
+    return c;
+  }
 };
 
 double offset_unit(StateOffset s) {  // output unit → the maneuver's internal unit
@@ -177,16 +198,7 @@ class TrialCost : public ceres::CostFunction {
         if (!residuals_at(p[0], e, m, residuals)) return false;
       } else {
         for (size_t j0 = 0; j0 < n; j0 += kChunk) {
-          std::vector<J4> c = coefficients_as<J4>(v_);
-          for (size_t j = 0; j < n; ++j) {
-            c[fs_.ids[j]] = J4(p[0][j] * fs_.scale[j]);
-            if (j >= j0 && j < j0 + kChunk) c[fs_.ids[j]].v[j - j0] = fs_.scale[j];  // d c / d x_j
-          }
-          for (const auto& f : fs_.followers) {
-            c[f.id] = J4(p[0][f.leader] * f.ratio);
-            if (f.leader >= j0 && f.leader < j0 + kChunk) c[f.id].v[f.leader - j0] = f.ratio;
-          }
-          const auto tr = simulate<J4>(v_, m, ts_.sim, c);
+          const auto tr = simulate<J4>(v_, m, ts_.sim, fs_.jets(v_, p[0], j0));
           if (!fill(tr, e, j0 == 0 ? residuals : nullptr, jacobians[0], j0)) return false;
         }
       }
@@ -231,15 +243,8 @@ class TrialCost : public ceres::CostFunction {
     }
   }
 
-  const std::vector<double> dimensional_at(const double* x) const {
-    std::vector<double> c = v_.dimensional;
-    for (size_t j = 0; j < fs_.ids.size(); ++j) c[fs_.ids[j]] = x[j] * fs_.scale[j];
-    for (const auto& f : fs_.followers) c[f.id] = x[f.leader] * f.ratio;
-    return c;
-  }
-
   bool residuals_at(const double* x, const double* e, const Maneuver& m, double* residuals) const {
-    const auto tr = simulate<double>(v_, m, ts_.sim, dimensional_at(x));
+    const auto tr = simulate<double>(v_, m, ts_.sim, fs_.dimensional(v_, x));
     return fill(tr, e, residuals, nullptr, 0);
   }
 
@@ -339,7 +344,7 @@ class SegmentCost : public ceres::CostFunction {
 
   // The segment's end state (output units) for the given coefficients and start.
   bool end_state(const double* x, const double* start, std::array<double, kSegState>& out) const {
-    const auto tr = simulate<double>(v_, maneuver(start), sim_, dimensional(x));
+    const auto tr = simulate<double>(v_, maneuver(start), sim_, fs_.dimensional(v_, x));
     for (int i = 0; i < kSegState; ++i) out[i] = tr.rows.back()[kSegColumns[i]];
     return std::isfinite(out[0]);
   }
@@ -350,17 +355,11 @@ class SegmentCost : public ceres::CostFunction {
     if (has_start_) m.initial = segment_state(start);
     return m;
   }
-  std::vector<double> dimensional(const double* x) const {
-    std::vector<double> c = v_.dimensional;
-    for (size_t j = 0; j < fs_.ids.size(); ++j) c[fs_.ids[j]] = x[j] * fs_.scale[j];
-    for (const auto& f : fs_.followers) c[f.id] = x[f.leader] * f.ratio;
-    return c;
-  }
   const double* next(double const* const* p) const { return has_next_ ? p[has_start_ ? 2 : 1] : nullptr; }
 
   // Residuals of a double run (no Jacobian).
   bool values(const double* x, const double* start, const double* nxt, double* r) const {
-    const auto tr = simulate<double>(v_, maneuver(start), sim_, dimensional(x));
+    const auto tr = simulate<double>(v_, maneuver(start), sim_, fs_.dimensional(v_, x));
     return fill(tr, nxt, r, nullptr, 0);
   }
 
@@ -398,16 +397,7 @@ class SegmentCost : public ceres::CostFunction {
       if (!values(p[0], start, nxt, residuals)) return false;
     } else {
       for (size_t j0 = 0; j0 < n; j0 += kChunk) {
-        std::vector<J4> c = coefficients_as<J4>(v_);
-        for (size_t j = 0; j < n; ++j) {
-          c[fs_.ids[j]] = J4(p[0][j] * fs_.scale[j]);
-          if (j >= j0 && j < j0 + kChunk) c[fs_.ids[j]].v[j - j0] = fs_.scale[j];
-        }
-        for (const auto& f : fs_.followers) {
-          c[f.id] = J4(p[0][f.leader] * f.ratio);
-          if (f.leader >= j0 && f.leader < j0 + kChunk) c[f.id].v[f.leader - j0] = f.ratio;
-        }
-        const auto tr = simulate<J4>(v_, maneuver(start), sim_, c);
+        const auto tr = simulate<J4>(v_, maneuver(start), sim_, fs_.jets(v_, p[0], j0));
         if (!fill(tr, nxt, j0 == 0 ? residuals : nullptr, jacobians[0], j0)) return false;
       }
     }

@@ -271,6 +271,22 @@ TEST(Metrics, KindsOfTheShippedManeuvers) {
 
 // ---- the study through the simulator
 
+// `local` (Jets) against central differences in ln c from two one-at-a-time runs at ±1e-4 %.
+SensResult expect_local_equals_central_differences(const Vehicle& v, const Maneuver& m, SensSettings s) {
+  s.method = SensMethod::Local;
+  const SensResult loc = run_sensitivity(v, m, s);
+  s.method = SensMethod::Oat;
+  s.percent = 1e-4;
+  const SensResult fd = run_sensitivity(v, m, s);
+  for (size_t k = 0; k < s.metrics.size(); ++k)
+    for (size_t p = 0; p < s.params.size(); ++p) {
+      const double d = (fd.oat[k][p].plus - fd.oat[k][p].minus) / 2e-6;
+      EXPECT_NEAR(loc.local[k][p], d, 2e-5 * (std::abs(loc.nominal[k]) + 1e-3) + 1e-4 * std::abs(d))
+          << s.metrics[k] << " / " << s.params[p];
+    }
+  return loc;
+}
+
 struct Study : ::testing::Test {
   Vehicle nps = load_vehicle(resolve_vehicle("nps_auv2"));
   Maneuver maneuver(const char* name, double duration = 0) {
@@ -283,21 +299,9 @@ struct Study : ::testing::Test {
 TEST_F(Study, LocalEqualsCentralDifferences) {
   const Maneuver m = maneuver("turning_circle", 80);
   SensSettings s;
-  s.method = SensMethod::Local;
   s.params = {"YVU", "YRU", "NVU", "NRU", "NDR", "CDN"};
   s.metrics = {"advance", "transfer", "tactical_diameter", "turn_rate", "speed_loss"};
-  const SensResult loc = run_sensitivity(nps, m, s);
-  // Central differences in ln c by two one-at-a-time runs at ±1e-4 %.
-  s.method = SensMethod::Oat;
-  s.percent = 1e-4;
-  const SensResult fd = run_sensitivity(nps, m, s);
-  for (size_t k = 0; k < s.metrics.size(); ++k)
-    for (size_t p = 0; p < s.params.size(); ++p) {
-      const double d = (fd.oat[k][p].plus - fd.oat[k][p].minus) / (2e-6);
-      const double scale = std::abs(loc.nominal[k]) + 1e-3;
-      EXPECT_NEAR(loc.local[k][p], d, 2e-5 * scale + 1e-4 * std::abs(d))
-          << s.metrics[k] << " / " << s.params[p];
-    }
+  expect_local_equals_central_differences(nps, m, s);
 }
 
 // The same in the augmented crashback, where the reversed race holds the rudder at its
@@ -308,19 +312,9 @@ TEST(StudyAugmented, LocalEqualsCentralDifferencesThroughTheAngleLimit) {
   const Maneuver m = load_maneuver(resolve_maneuver("crashback"), v);
   SensSettings s;
   s.sim.model = ModelKind::Augmented;
-  s.method = SensMethod::Local;
   s.params = {"DELIMR", "KREV", "KFWD", "NDRE"};
   s.metrics = {"stopping_time", "heading_change", "off_track"};
-  const SensResult loc = run_sensitivity(v, m, s);
-  s.method = SensMethod::Oat;
-  s.percent = 1e-4;
-  const SensResult fd = run_sensitivity(v, m, s);
-  for (size_t k = 0; k < s.metrics.size(); ++k)
-    for (size_t p = 0; p < s.params.size(); ++p) {
-      const double d = (fd.oat[k][p].plus - fd.oat[k][p].minus) / 2e-6;
-      EXPECT_NEAR(loc.local[k][p], d, 2e-5 * (std::abs(loc.nominal[k]) + 1e-3) + 1e-4 * std::abs(d))
-          << s.metrics[k] << " / " << s.params[p];
-    }
+  const SensResult loc = expect_local_equals_central_differences(v, m, s);
   EXPECT_NE(loc.local[1][0], 0.0);  // the limit acts in this maneuver
 }
 
