@@ -726,13 +726,23 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
     if (f.upper) problem.SetParameterUpperBound(x.data(), static_cast<int>(j), *f.upper / a);
   }
   // RMS per trial and channel (biases included), before and after.
+  // Before the fit, a trial that diverges at the start is bad input (Ceres could not take a
+  // first step from it), unless multiple shooting starts each segment from its own state.
   auto rms_now = [&](bool after) {
+    const bool refuse = !after && !shooting;
     for (size_t k = 0; k < trials.size(); ++k) {
       std::vector<double> r(setups[k].samples.size());
       try {
         const double* e = eblocks[k]->data();
-        if (!costs[k]->residuals_at(x.data(), e, costs[k]->maneuver_at(e), r.data())) continue;
-      } catch (const DivergenceError&) {
+        if (!costs[k]->residuals_at(x.data(), e, costs[k]->maneuver_at(e), r.data())) {
+          if (refuse)
+            throw StartDivergesError({"fit: trial `" + trials[k].name + "` gives non-finite values at the starting coefficients"});
+          continue;
+        }
+      } catch (const DivergenceError& d) {
+        if (refuse)
+          throw StartDivergesError({"fit: trial `" + trials[k].name + "` diverges at the starting coefficients (" +
+                                    d.what() + "); start closer to a stable vehicle"});
         continue;
       }
       std::map<Column, std::pair<double, size_t>> acc;
@@ -750,19 +760,6 @@ FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials
       }
     }
   };
-  // A start at which a trial diverges is bad input (Ceres could not take a first step from it).
-  // (Multiple shooting exists for such trials: there each segment starts from its own state.)
-  for (size_t k = 0; k < trials.size() && !shooting; ++k) {
-    std::vector<double> r(setups[k].samples.size());
-    const double* e = eblocks[k]->data();
-    try {
-      if (!costs[k]->residuals_at(x.data(), e, costs[k]->maneuver_at(e), r.data()))
-        throw StartDivergesError({"fit: trial `" + trials[k].name + "` gives non-finite values at the starting coefficients"});
-    } catch (const DivergenceError& d) {
-      throw StartDivergesError({"fit: trial `" + trials[k].name + "` diverges at the starting coefficients (" + d.what() +
-                        "); start closer to a stable vehicle"});
-    }
-  }
   rms_now(false);
   // One line per iteration on stderr: cost, step, trust region, time.
   struct Progress : ceres::IterationCallback {
