@@ -1,6 +1,7 @@
 // subsim: the command line. Parses options, loads, calls one library function per stage,
-// reports, and maps errors to a message and an exit code (0 ok, 1 internal error, 2 bad input
-// or a diverged run). See docs/cli.md.
+// reports, and maps errors to a message and an exit code (0 ok, 1 internal error, 2 bad input,
+// 3 a diverged run, 4 a fit that did not converge, 5 a misfit under fit --strict). See docs/cli.md.
+
 #include <unistd.h>
 
 #include <boost/program_options.hpp>
@@ -35,7 +36,23 @@ using namespace subsim;
 
 namespace {
 
-constexpr int kExitBadInput = 2;
+// Exit codes (docs/cli.md has the table).
+constexpr int kExitBadInput = 2;      // files, keys, options, output paths
+constexpr int kExitDiverged = 3;      // the simulation left the model's range
+constexpr int kExitNotConverged = 4;  // fit: Ceres did not converge
+constexpr int kExitMisfit = 5;        // fit --strict: the goodness of fit is a misfit
+
+// The output folder: created if missing and checked writable before any work is done.
+void ensure_output_dir(const std::string& dir, const char* who) {
+  if (dir.empty()) throw InputError({std::string(who) + ": --out: expected a folder name, got an empty string"});
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError({std::string(who) + ": --out " + dir + ": cannot create the folder (" +
+                      (ec ? ec.message() : std::string("a file of that name exists")) + ")"});
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw InputError({std::string(who) + ": --out " + dir + ": the folder is not writable"});
+}
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -349,24 +366,33 @@ int cmd_fit(int argc, char** argv) {
       ("vehicle", po::value<std::string>(), "vehicle file or shipped name (the starting values)")
       ("trial", po::value<std::vector<std::string>>()->composing(),
        "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable; added to the fit file's)")
+      ("map", po::value<std::vector<std::string>>()->composing(),
+       "CHANNEL[:UNIT]=EXPR: a channel (or t) of the --trial logs from their columns, e.g. psi=heading_deg, "
+       "z:ft=depth_ft, dr=0.5*upper+0.5*lower, t=time-1000 (repeatable)")
+      ("time-zero", po::value<std::string>(), "first: shift each --trial log's time so that its first row is t = 0")
+      ("clip", "leave out samples outside the simulated span instead of refusing them")
       ("free", po::value<std::string>(), "comma-separated coefficients to fit (replaces the fit file's)")
-      ("sensors", po::value<std::string>(), "take each channel's σ from this sensor file or shipped name")
+      ("sensors", po::value<std::string>(), "take each channel's σ and sensor position from this sensor file or shipped name")
       ("sigma", po::value<std::vector<std::string>>()->composing(),
        "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1, or --sensors; repeatable)")
-      ("huber", po::value<double>(), "Huber loss threshold in σ (default 0: least squares)")
+      ("loss", po::value<std::string>(), "robust loss per sample: none | huber | cauchy | soft_l1 (threshold: --loss-scale)")
+      ("loss-scale", po::value<double>(), "the robust loss's threshold in σ (default 1.5)")
+      ("huber", po::value<double>(), "Huber loss per sample with this threshold in σ (= --loss huber --loss-scale H)")
       ("model", po::value<std::string>(), "revised | augmented (default revised)")
       ("max-iterations", po::value<int>(), "Ceres iterations (default 100)")
-      ("duration", po::value<double>(), "fit the first S seconds of every trial (default: the maneuver's duration)")
-      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
+      ("duration", po::value<double>(), "fit the first S seconds of every trial (default: each log's span)")
+      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE (added to the fit file's)")
       ("tie", po::value<std::vector<std::string>>()->composing(),
        "COEF=LEADER or COEF=FACTOR*LEADER: hold COEF at a multiple of the free LEADER (repeatable)")
       ("bias", po::value<std::string>(), "comma-separated channels whose constant sensor bias is estimated per trial")
+      ("current", po::value<std::string>(), "water current estimated per trial: north,east or north,east,down")
       ("initial-state", po::value<std::string>(), "comma-separated initial-state offsets estimated per trial (u v w p q r phi theta psi z)")
       ("inputs", po::value<std::string>(), "logged channels that drive the simulation: dr,dss,dsp,db,rpm or none (default: the control-surface angles the trials have)")
       ("segment", po::value<double>(), "multiple shooting: segments of S seconds, each from its own estimated start state")
-      ("multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the local optima")
+      ("multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the best")
       ("seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")
       ("cross-validate", "leave-one-trial-out prediction error per channel")
+      ("strict", "exit with code 5 when the goodness of fit is a misfit (code 4 when the fit did not converge)")
       ("no-plots", "do not run gnuplot")
       ("verbose", "print Ceres's own table per iteration (stdout)")
       ("progress", "one line per iteration on stderr even when it is not a terminal")
@@ -376,21 +402,35 @@ int cmd_fit(int argc, char** argv) {
   if (vm.count("config")) cfg = load_fit_config(vm["config"].as<std::string>());
   if (vm.count("vehicle")) cfg.vehicle = vm["vehicle"].as<std::string>();
   if (cfg.vehicle.empty()) throw Usage("give --vehicle or a fit file with `vehicle:`");
-  const auto ov = overrides_of(vm);
+  if (vm.count("set"))
+    for (const auto& e : vm["set"].as<std::vector<std::string>>()) cfg.set.push_back(e);
+  std::vector<Override> ov;
+  for (const auto& e : cfg.set) ov.push_back(parse_override(e));
   const std::string vpath = resolve_vehicle(cfg.vehicle);
   const Vehicle veh = load_vehicle(vpath, ov);
+  MeasurementFormat cli_format;
+  if (vm.count("map"))
+    for (const auto& e : vm["map"].as<std::vector<std::string>>()) cli_format.mappings.push_back(parse_mapping(e, "--map"));
+  if (vm.count("time-zero")) {
+    if (vm["time-zero"].as<std::string>() != "first") throw Usage("--time-zero: expected `first`");
+    cli_format.time_zero_first = true;
+  }
   if (vm.count("trial"))
     for (const auto& spec : vm["trial"].as<std::vector<std::string>>()) {
       const auto eq = spec.find('=');
       if (eq == std::string::npos) throw Usage("--trial: expected MANEUVER=DATA.csv, got `" + spec + "`");
-      cfg.trials.push_back({spec.substr(0, eq), spec.substr(eq + 1), {}});
+      cfg.trials.push_back({spec.substr(0, eq), spec.substr(eq + 1), cli_format, {}});
     }
   if (cfg.trials.empty()) throw Usage("give at least one --trial or a fit file with `trials:`");
   std::vector<FitTrial> trials;
-  for (const auto& t : cfg.trials) {
+  for (auto& t : cfg.trials) {
     FitTrial ft;
     ft.name = std::filesystem::path(t.maneuver).stem().string();
+    for (const auto& other : trials)
+      if (other.name == ft.name) ft.name += "_" + std::to_string(trials.size() + 1);  // the same maneuver twice
     ft.maneuver = load_maneuver(resolve_maneuver(t.maneuver), veh, ov);
+    apply_initial(ft.maneuver, t.initial);
+    t.format.units = veh.units;
     ft.data = load_measurements(t.data, t.format);
     trials.push_back(std::move(ft));
   }
@@ -408,21 +448,33 @@ int cmd_fit(int argc, char** argv) {
   s.free = cfg.free;
   if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
   if (cfg.sensors) {
-    for (const auto& c : load_sensors(resolve_sensors(*cfg.sensors), veh).channels)
+    for (const auto& c : load_sensors(resolve_sensors(*cfg.sensors), veh).channels) {
       if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
+      if (c.position) s.sensor_position[c.channel] = *c.position;
+    }
   }
+  for (const auto& [c, p] : cfg.sensor_positions) s.sensor_position[c] = p;
   for (const auto& [c, v] : cfg.sigma) s.sigma[c] = v;
   if (vm.count("sigma"))
     for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {
       const auto eq = e.find('=');
       const auto c = eq == std::string::npos ? std::nullopt : column_of(e.substr(0, eq));
       if (!c) throw Usage("--sigma: expected CHANNEL=VALUE with a subsim channel, got `" + e + "`");
-      const double v = std::atof(e.substr(eq + 1).c_str());
-      if (!(v > 0)) throw Usage("--sigma " + e + ": expected a positive value");
+      char* end = nullptr;
+      const std::string num = e.substr(eq + 1);
+      const double v = std::strtod(num.c_str(), &end);
+      if (num.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) throw Usage("--sigma " + e + ": expected a positive value");
       s.sigma[*c] = v;
     }
-  s.huber = vm.count("huber") ? vm["huber"].as<double>() : cfg.huber.value_or(0.0);
+  if (vm.count("huber") && vm.count("loss")) throw Usage("give either --huber or --loss");
+  if (vm.count("huber")) cfg.loss = parse_loss("huber", vm["huber"].as<double>(), "--huber");
+  if (vm.count("loss"))
+    cfg.loss = parse_loss(vm["loss"].as<std::string>(), vm.count("loss-scale") ? vm["loss-scale"].as<double>() : 1.5, "--loss");
+  else if (vm.count("loss-scale"))
+    throw Usage("--loss-scale needs --loss");
+  if (cfg.loss) s.loss = *cfg.loss;
   s.max_iterations = vm.count("max-iterations") ? vm["max-iterations"].as<int>() : cfg.max_iterations.value_or(100);
+  if (s.max_iterations < 0) throw Usage("--max-iterations: expected a count >= 0");
   s.verbose = vm.count("verbose") > 0;
   s.progress = vm.count("progress") > 0 || isatty(fileno(stderr));
   s.sim.model = vm.count("model") ? model_kind(vm) : cfg.model.value_or(ModelKind::Revised);
@@ -432,52 +484,18 @@ int cmd_fit(int argc, char** argv) {
     s.sim.duration = *cfg.duration;
   }
   if (vm.count("tie"))
-    for (const auto& e : vm["tie"].as<std::vector<std::string>>()) {
-      const auto eq = e.find('=');
-      if (eq == std::string::npos) throw Usage("--tie: expected COEF=LEADER or COEF=FACTOR*LEADER, got `" + e + "`");
-      Tie t;
-      t.coefficient = e.substr(0, eq);
-      std::string rhs = e.substr(eq + 1);
-      const auto star = rhs.find('*');
-      if (star != std::string::npos) {
-        char* end = nullptr;
-        t.factor = std::strtod(rhs.substr(0, star).c_str(), &end);
-        if (!end || *end != '\0' || !std::isfinite(t.factor)) throw Usage("--tie " + e + ": FACTOR is not a number");
-        rhs = rhs.substr(star + 1);
-      }
-      t.leader = rhs;
-      cfg.ties.push_back(t);
-    }
+    for (const auto& e : vm["tie"].as<std::vector<std::string>>()) cfg.ties.push_back(parse_tie(e, "--tie"));
   s.ties = cfg.ties;
-  if (vm.count("bias")) {
-    cfg.bias.clear();
-    for (const auto& n : split_list(vm["bias"].as<std::string>(), ',')) {
-      const auto c = column_of(n);
-      if (!c || *c == cT) throw Usage("--bias: `" + n + "` is not an output channel");
-      cfg.bias.push_back(*c);
-    }
-  }
+  if (vm.count("bias")) cfg.bias = parse_channel_list(vm["bias"].as<std::string>(), "--bias");
   s.bias_channels = cfg.bias;
-  if (vm.count("initial-state")) {
-    cfg.initial_state.clear();
-    for (const auto& n : split_list(vm["initial-state"].as<std::string>(), ',')) {
-      const auto o = state_offset_of(n);
-      if (!o) throw Usage("--initial-state: `" + n + "` is not one of u v w p q r phi theta psi z");
-      cfg.initial_state.push_back(*o);
-    }
-  }
+  if (vm.count("current")) cfg.current = parse_current(vm["current"].as<std::string>(), "--current");
+  s.current = cfg.current;
+  if (vm.count("initial-state")) cfg.initial_state = parse_initial_state(vm["initial-state"].as<std::string>(), "--initial-state");
   s.initial_offsets = cfg.initial_state;
-  if (vm.count("inputs")) {
-    cfg.inputs.emplace();
-    if (vm["inputs"].as<std::string>() != "none")
-      for (const auto& n : split_list(vm["inputs"].as<std::string>(), ',')) {
-        const auto c = column_of(n);
-        if (!c || !(*c == cDr || *c == cDss || *c == cDsp || *c == cDb || *c == cRpm))
-          throw Usage("--inputs: `" + n + "` is not one of dr dss dsp db rpm");
-        cfg.inputs->push_back(*c);
-      }
-  }
+  if (vm.count("inputs")) cfg.inputs = parse_inputs(vm["inputs"].as<std::string>(), "--inputs");
   s.inputs = cfg.inputs;
+  if (vm.count("clip")) cfg.clip = true;
+  s.clip = cfg.clip;
   if (vm.count("segment")) cfg.segment = vm["segment"].as<double>();
   if (cfg.segment) {
     if (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)) throw Usage("--segment: expected a positive number of seconds");
@@ -488,23 +506,33 @@ int cmd_fit(int argc, char** argv) {
   if (vm.count("cross-validate")) cfg.cross_validate = true;
   if (cfg.multistart && *cfg.multistart < 1) throw Usage("--multistart: expected at least 1");
   if (cfg.cross_validate && trials.size() < 2) throw Usage("--cross-validate: needs at least 2 trials");
-  const FitResult r = fit_coefficients(veh, trials, s);
+  // The output folder must be writable before any work (a fit can take minutes).
+  const std::string out = vm["out"].as<std::string>();
+  ensure_output_dir(out, "fit");
+  FitResult r;
+  std::optional<Multistart> ms;
+  if (cfg.multistart) {
+    ms = fit_multistart(veh, trials, s, *cfg.multistart, cfg.seed.value_or(1));
+    if (!std::isfinite(ms->fits[ms->best].cost_final))
+      throw StartDivergesError({"fit: every start diverged; the first: " + ms->fits.front().termination});
+    r = ms->fits[ms->best];
+    for (size_t j = 0; j < s.free.size(); ++j) s.free[j].initial = ms->starts[ms->best][j];  // the best start's curves
+  } else {
+    r = fit_coefficients(veh, trials, s);
+  }
   nlohmann::ordered_json report = fit_report_json(r, veh);
   std::string md = fit_report_markdown(r, veh);
-  if (cfg.multistart) {
-    const Multistart ms = fit_multistart(veh, trials, s, *cfg.multistart, cfg.seed.value_or(1));
-    report["multistart"] = multistart_json(ms);
-    md += multistart_markdown(ms);
-    std::printf("multistart: %zu fits, %zu distinct optima among the converged; best from start %zu (cost %.6g)\n",
-                ms.fits.size(), ms.distinct, ms.best, ms.fits[ms.best].cost_final);
+  if (ms) {
+    report["multistart"] = multistart_json(*ms);
+    md += multistart_markdown(*ms);
+    std::printf("multistart: %zu fits, %zu distinct optima among the converged; reporting the best, start %zu (cost %.6g)\n",
+                ms->fits.size(), ms->distinct, ms->best, r.cost_final);
   }
   if (cfg.cross_validate) {
     const auto cv = cross_validate(veh, trials, s, r);
     report["cross_validation"] = cross_validation_json(cv);
     md += cross_validation_markdown(cv);
   }
-  const std::string out = vm["out"].as<std::string>();
-  std::filesystem::create_directories(out);
   std::vector<TrialCurves> curves;
   for (const auto& t : trials) {
     curves.push_back(trial_curves(veh, t, s, r));
@@ -513,25 +541,32 @@ int cmd_fit(int argc, char** argv) {
   write_file_atomic(out + "/plots.gp", fit_plots_gp(curves));
   write_file_atomic(out + "/report.json", report.dump(2) + "\n");
   write_file_atomic(out + "/report.md", md);
-  std::ifstream in(vpath);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::vector<std::string> names = r.names;
-  std::vector<double> values = r.estimate;
-  names.insert(names.end(), r.tied_names.begin(), r.tied_names.end());
-  values.insert(values.end(), r.tied_values.begin(), r.tied_values.end());
-  write_file_atomic(out + "/fitted_vehicle.yaml", fitted_vehicle_yaml(text.str(), names, values));
+  std::vector<std::string> header = {"Fitted vehicle: " + vpath + " with the estimates of the report.json beside this file.",
+                                     r.goodness.misfit ? "The fit is a MISFIT (report.md): use these values with care."
+                                                       : "Goodness of fit: consistent (report.md)."};
+  for (const auto& e : cfg.set) header.push_back("--set " + e + " applied.");
+  write_file_atomic(out + "/fitted_vehicle.yaml", fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header));
   if (!vm.count("no-plots")) run_gnuplot(out, "fit");
   std::printf("fit: %s after %d iterations, cost %.6g -> %.6g; report in %s/report.md\n",
               r.converged ? "converged" : "NOT converged", r.iterations, r.cost_initial, r.cost_final, out.c_str());
-  for (size_t k = 0; k < r.names.size(); ++k)
-    std::printf("  %-8s %.8g -> %.8g ± %.3g%s\n", r.names[k].c_str(), r.initial[k], r.estimate[k],
-                r.std_error[k], unidentifiable(r, k) ? "  (unidentifiable)" : "");
+  std::printf("%s\n", verdict_line(r).c_str());
+  for (const auto& why : r.goodness.reasons) std::printf("  %s\n", why.c_str());
+  for (const auto& t : r.trials)
+    for (const auto& f : t.initial_from_log) std::printf("  %s: start %s\n", t.trial.c_str(), f.c_str());
+  for (size_t k = 0; k < r.names.size(); ++k) {
+    std::printf("  %-8s %.8g -> %.8g ± %.3g", r.names[k].c_str(), r.initial[k], r.estimate[k], r.std_error[k]);
+    if (r.goodness.misfit) std::printf(" (inflated ± %.3g)", r.std_error[k] * r.goodness.inflation);
+    std::printf("%s\n", unidentifiable(r, k) ? "  (not determined)" : "");
+  }
+  for (const auto& c : r.combinations)
+    std::printf("  %s is determined: %.6g ± %.3g\n", combination_text(c).c_str(), c.value, c.std_error);
   for (size_t k = 0; k < r.tied_names.size(); ++k)
     std::printf("  %-8s %.8g (tied)\n", r.tied_names[k].c_str(), r.tied_values[k]);
   for (const auto& p : r.trial_parameters)
     std::printf("  %s:%s %.6g ± %.3g\n", p.trial.c_str(), p.name.c_str(), p.estimate, p.std_error);
-  return r.converged ? 0 : 1;
+  if (!r.converged) return kExitNotConverged;
+  if (r.goodness.misfit && vm.count("strict")) return kExitMisfit;
+  return 0;
 }
 
 int cmd_sensitivity(int argc, char** argv) {
@@ -652,7 +687,7 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   } catch (const DivergenceError& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
+    return kExitDiverged;
   } catch (const Usage& e) {
     std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
     return kExitBadInput;

@@ -8,6 +8,7 @@
 // trial coefficients is a failed evaluation (Ceres shortens the step), never a NaN cost.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -53,10 +54,31 @@ struct FitTrial {
   Measurements data;
 };
 
+// A robust loss on each whitened residual r = (simulated − measured)/σ, applied per sample:
+// the residual becomes sign(r)·√ρ(r²) (and its Jacobian row is scaled by the chain rule), so
+// that a trial still integrates once per evaluation. `scale` is the threshold a, in σ.
+//   huber:   ρ(s) = s for s ≤ a², 2a√s − a² beyond;
+//   cauchy:  ρ(s) = a² ln(1 + s/a²);
+//   soft_l1: ρ(s) = 2a² (√(1 + s/a²) − 1).
+enum class LossKind { None, Huber, Cauchy, SoftL1 };
+struct RobustLoss {
+  LossKind kind = LossKind::None;
+  double scale = 1.0;
+  // ρ(r²), and r̃ = sign(r)√ρ(r²) with dr̃/dr.
+  double rho(double r) const;
+  void apply(double r, double& rt, double& drt) const;
+};
+const char* loss_name(LossKind k);
+// "huber", "cauchy", "soft_l1", "none" (nullopt otherwise).
+std::optional<LossKind> loss_of(const std::string& name);
+
+// Earth-axis components of a water current that a fit can estimate per trial.
+enum class CurrentAxis { North, East, Down };
+
 struct FitSettings {
   std::vector<FreeCoefficient> free;
   std::map<Column, double> sigma;  // per channel, output units; default 1
-  double huber = 0;                // > 0: Huber loss with this threshold (in σ)
+  RobustLoss loss;                 // per sample; default least squares
   int max_iterations = 100;
   SimSettings sim;
   bool verbose = false;   // Ceres's own per-iteration table on stdout
@@ -76,6 +98,15 @@ struct FitSettings {
   // state (u v w p q r x y z phi theta psi rpm) with continuity residuals to the next (weighted
   // by 1/100 of the channel's σ). 0: single shooting.
   double segment = 0;
+  // Per trial: a constant water current along these earth axes (speed units; on top of the
+  // maneuver's own `current`), estimated with the coefficients. Its Jacobian is exact: with a
+  // constant current the motion through the water is unchanged and the track moves by c·t.
+  std::vector<CurrentAxis> current;
+  // Sensor positions in body axes (length units; from the sensor file): x y z are then
+  // predicted at the sensor (position + R·r) and u v w as the sensor's velocity (ν + ω × r).
+  std::map<Column, std::array<double, 3>> sensor_position;
+  // Samples outside [0, duration] are an error unless clipped (then counted in the report).
+  bool clip = false;
 };
 
 // The input channels of a trial that drive its simulation, and its maneuver with their logged
@@ -97,6 +128,46 @@ struct ChannelRms {
   double before = 0, after = 0;
 };
 
+// What a fit made of one trial's log: its span, the samples counted, where the start came from.
+struct TrialSummary {
+  std::string trial;
+  double log_first = 0, log_last = 0;  // the log's first and last sample times, s
+  double duration = 0;                 // the simulated span [0, duration], s
+  size_t samples = 0;                  // residuals (fitted channels, non-missing, in span)
+  size_t missing = 0;                  // missing samples of fitted channels in span
+  size_t clipped = 0;                  // samples of fitted channels outside the span (--clip, --duration)
+  std::vector<std::string> initial_from_log;  // e.g. "psi = 137.2 deg (log, t = 0)"
+};
+
+// A combination of coefficients that the data determine although its members are blind
+// alone: Σ factor_k · prime_k = value ± std_error.
+struct Combination {
+  std::vector<std::string> names;
+  std::vector<double> factors;
+  double value = 0, std_error = 0;
+};
+
+// Per trial and fitted channel: RMS of the (robust) whitened residuals, i.e. RMS/σ, and the
+// lag-1 autocorrelation of the residual series.
+struct ChannelFit {
+  std::string trial;
+  Column channel;
+  size_t samples = 0;
+  double rms_sigma = 0, autocorrelation = 0;
+};
+
+// Goodness of fit: cost_per_residual = Σ ρ(r²)/N over the data residuals (r whitened, ρ the
+// robust loss or the identity; about 1 when the model and σ describe the data). The verdict
+// is "misfit" when cost_per_residual > 2, or a channel's RMS/σ > 3, or its residual lag-1
+// autocorrelation > 0.8; the σ are then also given inflated by √cost_per_residual.
+struct GoodnessOfFit {
+  double cost_per_residual = 0;
+  std::vector<ChannelFit> channels;
+  bool misfit = false;
+  std::vector<std::string> reasons;  // why it is a misfit, one line each
+  double inflation = 1.0;            // √cost_per_residual on a misfit, else 1
+};
+
 struct FitResult {
   bool converged = false;
   std::string termination;
@@ -106,14 +177,21 @@ struct FitResult {
   double cost_initial = 0, cost_final = 0;
   std::vector<std::string> names;
   std::vector<double> initial, estimate, std_error;  // primes
+  // The covariance from the SVD of the whitened, scaled Jacobian at the estimate. Directions
+  // whose singular value is below 1e-7 of the largest (Ceres's own DENSE_SVD limit, a
+  // reciprocal condition number of 1e-14 in JᵀJ) are blind: every parameter with a share in
+  // one gets σ = ∞. covariance_ok: no blind direction.
   bool covariance_ok = false;
+  size_t blind_directions = 0;
   std::vector<std::vector<double>> correlation;
   std::vector<bool> at_bound;
   std::vector<double> singular_values;  // of the scaled, whitened Jacobian at the estimate
   double condition = 0;
   std::vector<std::string> suggested_drop;  // one coefficient per direction the data cannot see
+  std::vector<Combination> combinations;    // what the data do determine of the blind members
   std::vector<ChannelRms> rms;
-  size_t residuals = 0, skipped_samples = 0;
+  size_t residuals = 0, skipped_samples = 0, clipped_samples = 0;
+  std::vector<TrialSummary> trials;
   int failed_evaluations = 0;  // trial points where the simulation diverged (Ceres was told)
   size_t shooting_segments = 0;  // with multiple shooting: segments over all trials
   double max_defect = 0;         // largest continuity defect at the end, in its σ (1/100 of the channel's)
@@ -123,6 +201,8 @@ struct FitResult {
   // Collinearity index of the free set (Brun et al. 2001): 1 / the smallest singular value of
   // the Jacobian with unit-length columns; above about 10–15 the set is poorly identifiable.
   double collinearity = 0;
+  std::string loss;  // "least squares" or the robust loss and its scale
+  GoodnessOfFit goodness;
 };
 
 // A trial that diverges at the starting coefficients (Ceres could not take a first step).
@@ -187,10 +267,25 @@ ceres::CostFunction* trial_cost_function(const Vehicle& v, const FitTrial& t, co
 // The vehicle with the fitted primes (dimensional values recomputed).
 Vehicle with_primes(const Vehicle& v, const std::vector<int>& ids, const std::vector<double>& primes);
 
-// The vehicle file's text with the given coefficients' values replaced (comments and every other
-// line kept; a coefficient absent from the file is appended to its `coefficients:` section).
-std::string fitted_vehicle_yaml(const std::string& original_text, const std::vector<std::string>& names,
-                                const std::vector<double>& primes);
+// One value for the fitted vehicle file: written (with a comment) or only commented.
+struct FittedValue {
+  std::string name;  // coefficient
+  double prime = 0;
+  bool write = true;
+  std::string comment;
+};
+// The values a fit writes: each determined coefficient and each tied one; a coefficient not
+// determined keeps the vehicle's value, with a comment that says so.
+std::vector<FittedValue> fitted_values(const FitResult& r, const FitSettings& s);
+
+// The fitted vehicle file: the vehicle file (its `extends` chain merged) with the `--set`
+// overrides applied and the values in place, the race factor under race.k_forward and
+// race.k_reversed (both written when either is), every other coefficient under coefficients.
+// Numbers are written to 17 digits, so that the file loads to the same doubles. `header`
+// lines become comments at the top. Throws InputError if the vehicle file cannot be read.
+std::string fitted_vehicle_yaml(const std::string& vehicle_path, const std::vector<Override>& overrides,
+                                const Vehicle& v, const std::vector<FittedValue>& values,
+                                const std::vector<std::string>& header);
 
 }  // namespace subsim
 
@@ -198,9 +293,13 @@ std::string fitted_vehicle_yaml(const std::string& original_text, const std::vec
 
 namespace subsim {
 
-// A coefficient is reported unidentifiable when its standard error exceeds its magnitude (or is
-// not finite): the data do not determine it.
+// A coefficient is "not determined" when its standard error is at least half its magnitude,
+// or not finite (a blind direction): it is reported so, and never written as fitted.
 bool unidentifiable(const FitResult& r, size_t j);
+// "ZDSS + ZDSP", "YVU − 2.5·ZWU"
+std::string combination_text(const Combination& c);
+// The one-line verdict on the goodness of fit (consistent, or MISFIT and why the σ are inflated).
+std::string verdict_line(const FitResult& r);
 
 // report.json (schema in docs/fitting.md) and report.md.
 nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v);

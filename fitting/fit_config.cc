@@ -1,10 +1,124 @@
 #include "fitting/fit_config.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 
 #include "model/input.h"
+#include "model/math.h"
 
 namespace subsim {
+namespace {
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : s) {
+    if (c == ',') out.push_back(cur), cur.clear();
+    else if (c != ' ') cur += c;
+  }
+  out.push_back(cur);
+  out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
+  return out;
+}
+
+const char* const kInitialKeys[] = {"u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"};
+
+}  // namespace
+
+Tie parse_tie(const std::string& e, const std::string& what) {
+  const auto eq = e.find('=');
+  if (eq == std::string::npos) throw InputError({what + ": expected COEF=LEADER or COEF=FACTOR*LEADER, got `" + e + "`"});
+  Tie t;
+  t.coefficient = e.substr(0, eq);
+  std::string rhs = e.substr(eq + 1);
+  const auto star = rhs.find('*');
+  if (star != std::string::npos) {
+    char* end = nullptr;
+    const std::string f = rhs.substr(0, star);
+    t.factor = std::strtod(f.c_str(), &end);
+    if (f.empty() || *end != '\0' || !std::isfinite(t.factor)) throw InputError({what + " " + e + ": FACTOR is not a number"});
+    rhs = rhs.substr(star + 1);
+  }
+  t.leader = rhs;
+  for (const std::string* n : {&t.coefficient, &t.leader})
+    if (!term_id(*n)) throw InputError({what + " " + e + ": unknown coefficient `" + *n + "`"});
+  return t;
+}
+
+std::vector<Column> parse_channel_list(const std::string& list, const std::string& what) {
+  std::vector<Column> out;
+  for (const auto& n : split_commas(list)) {
+    const auto c = column_of(n);
+    if (!c || *c == cT) throw InputError({what + ": `" + n + "` is not an output channel (docs/cli.md)"});
+    out.push_back(*c);
+  }
+  return out;
+}
+
+std::vector<Column> parse_inputs(const std::string& list, const std::string& what) {
+  std::vector<Column> out;
+  if (list == "none") return out;
+  for (const auto& n : split_commas(list)) {
+    const auto c = column_of(n);
+    if (!c || !(*c == cDr || *c == cDss || *c == cDsp || *c == cDb || *c == cRpm))
+      throw InputError({what + ": `" + n + "` is not one of dr dss dsp db rpm (or none)"});
+    out.push_back(*c);
+  }
+  return out;
+}
+
+std::vector<StateOffset> parse_initial_state(const std::string& list, const std::string& what) {
+  std::vector<StateOffset> out;
+  for (const auto& n : split_commas(list)) {
+    const auto o = state_offset_of(n);
+    if (!o) throw InputError({what + ": `" + n + "` is not one of u v w p q r phi theta psi z"});
+    out.push_back(*o);
+  }
+  return out;
+}
+
+std::vector<CurrentAxis> parse_current(const std::string& list, const std::string& what) {
+  std::vector<CurrentAxis> out;
+  for (const auto& n : split_commas(list)) {
+    const CurrentAxis a = n == "north" ? CurrentAxis::North : n == "east" ? CurrentAxis::East : CurrentAxis::Down;
+    if (n != "north" && n != "east" && n != "down") throw InputError({what + ": `" + n + "` is not one of north east down"});
+    if (std::find(out.begin(), out.end(), a) != out.end()) throw InputError({what + ": `" + n + "` given twice"});
+    out.push_back(a);
+  }
+  if (out.empty()) throw InputError({what + ": expected north,east (and optionally down)"});
+  return out;
+}
+
+RobustLoss parse_loss(const std::string& name, double scale, const std::string& what) {
+  const auto k = loss_of(name);
+  if (!k) throw InputError({what + ": `" + name + "` is not one of none huber cauchy soft_l1"});
+  if (*k != LossKind::None && !(scale > 0 && std::isfinite(scale)))
+    throw InputError({what + ": the threshold must be a positive number of σ, got " + std::to_string(scale)});
+  return {*k, scale};
+}
+
+void apply_initial(Maneuver& m, const std::map<std::string, double>& initial) {
+  for (const auto& [k, v] : initial) {
+    auto& s = m.initial;
+    const double d = kDegToRad;
+    if (k == "u") s.u = v;
+    else if (k == "v") s.v = v;
+    else if (k == "w") s.w = v;
+    else if (k == "p") s.p = v * d;
+    else if (k == "q") s.q = v * d;
+    else if (k == "r") s.r = v * d;
+    else if (k == "x") s.x = v;
+    else if (k == "y") s.y = v;
+    else if (k == "z") s.z = v;
+    else if (k == "phi") s.phi = v * d;
+    else if (k == "theta") s.theta = v * d;
+    else if (k == "psi") s.psi = v * d;
+    else if (k == "rpm") s.rpm = v;
+    if (std::find(m.initial_keys.begin(), m.initial_keys.end(), k) == m.initial_keys.end()) m.initial_keys.push_back(k);
+  }
+}
+
 FitConfig load_fit_config(const std::string& path) {
   YAML::Node root = load_yaml_file(path);
   ErrorList errors;
@@ -12,12 +126,40 @@ FitConfig load_fit_config(const std::string& path) {
   c.file = path;
   MapReader top(root, path, "", errors);
   c.vehicle = path_relative_to(path, top.string("vehicle"));
+  if (top.has("set")) {
+    YAML::Node l = top.node("set");
+    if (!l.IsSequence()) top.error("set", "expected a list of overrides like `vehicle.coefficients.NDR=-0.02`");
+    for (size_t i = 0; l.IsSequence() && i < l.size(); ++i) {
+      if (!l[i].IsScalar()) {
+        errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) + "]: expected DOC.KEY.PATH=VALUE");
+        continue;
+      }
+      try {
+        parse_override(l[i].Scalar());
+        c.set.push_back(l[i].Scalar());
+      } catch (const InputError& e) {
+        for (const auto& m : e.messages()) errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) + "]: " + m);
+      }
+    }
+  }
   if (top.has("sensors")) c.sensors = path_relative_to(path, top.string("sensors"));
   if (top.has("model"))
-    c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented
-                                                                          : ModelKind::Revised;
+    c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
   c.duration = top.optional_number("duration");
-  c.huber = top.optional_number("huber");
+  if (c.duration && !(*c.duration > 0)) top.error("duration", "expected a positive number of seconds");
+  if (top.has("huber")) {
+    const double h = top.number("huber");
+    if (!(h > 0)) top.error("huber", "expected a positive threshold in σ");
+    c.loss = RobustLoss{LossKind::Huber, h};
+  }
+  if (auto l = top.map("loss")) {
+    const std::string kind = l->choice("kind", {"none", "huber", "cauchy", "soft_l1"});
+    const double scale = l->number("scale", 1.0);
+    if (!(scale > 0)) l->error("scale", "expected a positive threshold in σ");
+    if (c.loss) l->error("kind", "give either huber or loss");
+    c.loss = RobustLoss{*loss_of(kind), scale};
+    l->finish();
+  }
   if (top.has("max_iterations")) c.max_iterations = top.integer("max_iterations");
   if (auto sg = top.map("sigma")) {
     for (const std::string& k : sg->keys_consuming_all()) {
@@ -29,6 +171,17 @@ FitConfig load_fit_config(const std::string& path) {
       const auto v = read_finite(sg->node(k), sg->where(k), errors);
       if (v && !(*v > 0)) sg->error(k, "σ must be positive");
       if (v) c.sigma[*col] = *v;
+    }
+  }
+  if (auto sp = top.map("sensor_positions")) {
+    for (const std::string& k : sp->keys_consuming_all()) {
+      const auto col = column_of(k);
+      if (!col || !(*col == cX || *col == cY || *col == cZ || *col == cU || *col == cV || *col == cW)) {
+        sp->error(k, "a sensor position applies to x y z and u v w only");
+        continue;
+      }
+      const auto v = sp->vector(k, 3);
+      c.sensor_positions[*col] = {v[0], v[1], v[2]};
     }
   }
   if (!top.has("free")) {
@@ -57,8 +210,7 @@ FitConfig load_fit_config(const std::string& path) {
           m.finish();
         }
         if (!term_id(f.name))
-          errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where +
-                     ": unknown coefficient `" + f.name + "`");
+          errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": unknown coefficient `" + f.name + "`");
         if (f.lower && f.upper && !(*f.lower < *f.upper))
           errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": lower must be below upper");
         c.free.push_back(f);
@@ -77,22 +229,50 @@ FitConfig load_fit_config(const std::string& path) {
         FitTrialSpec t;
         t.maneuver = path_relative_to(path, m.string("maneuver"));
         t.data = path_relative_to(path, m.string("data"));
+        if (auto in = m.map("initial")) {
+          for (const std::string& k : in->keys_consuming_all()) {
+            if (std::find(std::begin(kInitialKeys), std::end(kInitialKeys), k) == std::end(kInitialKeys)) {
+              in->error(k, "not an initial-state key (u v w p q r x y z phi theta psi rpm)");
+              continue;
+            }
+            if (const auto v = read_finite(in->node(k), in->where(k), errors)) t.initial[k] = *v;
+          }
+        }
         if (auto f = m.map("format")) {
           t.format.time_column = f->string("time_column", std::string("t"));
           t.format.time_offset = f->number("time_offset", 0.0);
+          if (f->has("time_zero")) t.format.time_zero_first = f->choice("time_zero", {"first", "log"}) == "first";
           if (auto cols = f->map("columns")) {
-            for (const std::string& src : cols->keys_consuming_all()) {
-              MapReader cm(cols->node(src), path, key_path(cols->path(), src), errors);
-              ColumnMapping map;
-              map.source = src;
-              const std::string ch = cm.string("channel");
-              const auto col = column_of(ch);
-              if (!col || *col == cT) cm.error("channel", "not a subsim output channel: `" + ch + "`");
-              else map.channel = *col;
-              map.scale = cm.number("scale", 1.0);
-              map.offset = cm.number("offset", 0.0);
-              cm.finish();
-              t.format.mappings.push_back(map);
+            for (const std::string& key : cols->keys_consuming_all()) {
+              YAML::Node val = cols->node(key);
+              const std::string where = cols->where(key);
+              try {
+                if (val.IsScalar()) {  // CHANNEL: EXPR
+                  t.format.mappings.push_back(parse_mapping(key + "=" + val.Scalar(), where));
+                  continue;
+                }
+                MapReader cm(val, path, key_path(cols->path(), key), errors);
+                if (cm.has("channel")) {  // SOURCE: {channel, scale, offset}
+                  const std::string ch = cm.string("channel");
+                  const auto col = column_of(ch);
+                  ColumnMapping map;
+                  map.text = ch + "=" + key;
+                  if (!col) cm.error("channel", "not a subsim output channel: `" + ch + "`");
+                  else map.channel = *col;
+                  map.terms = {{cm.number("scale", 1.0), key}};
+                  map.offset = cm.number("offset", 0.0);
+                  if (cm.has("unit")) map.unit = cm.string("unit");
+                  cm.finish();
+                  t.format.mappings.push_back(map);
+                } else {  // CHANNEL: {expr, unit}
+                  const std::string expr = cm.string("expr");
+                  const std::string unit = cm.has("unit") ? ":" + cm.string("unit") : std::string();
+                  cm.finish();
+                  t.format.mappings.push_back(parse_mapping(key + unit + "=" + expr, where));
+                }
+              } catch (const InputError& e) {
+                for (const auto& msg : e.messages()) errors.add(msg);
+              }
             }
           }
           f->finish();
@@ -112,44 +292,43 @@ FitConfig load_fit_config(const std::string& path) {
       t.leader = m.string("to");
       t.factor = m.number("factor", 1.0);
       for (const std::string* n : {&t.coefficient, &t.leader})
-        if (!term_id(*n)) errors.add(path + ":" + std::to_string(line_of(ts[i])) + ": ties[" + std::to_string(i) +
-                                     "]: unknown coefficient `" + *n + "`");
+        if (!term_id(*n))
+          errors.add(path + ":" + std::to_string(line_of(ts[i])) + ": ties[" + std::to_string(i) + "]: unknown coefficient `" + *n + "`");
       m.finish();
       c.ties.push_back(t);
     }
   }
-  auto name_list = [&](const char* key, auto&& each) {
-    if (!top.has(key)) return;
+  // A list key read with a list parser: each entry, with its line in the message.
+  auto name_list = [&](const char* key, auto&& parse) {
+    if (!top.has(key)) return false;
     YAML::Node l = top.node(key);
     if (!l.IsSequence()) {
       top.error(key, "expected a list");
-      return;
+      return true;
     }
     for (size_t i = 0; i < l.size(); ++i) {
-      const std::string n = l[i].IsScalar() ? l[i].Scalar() : "";
-      if (!each(n))
-        errors.add(path + ":" + std::to_string(line_of(l[i])) + ": " + key + "[" + std::to_string(i) + "]: `" + n +
-                   "` is not " + (std::string(key) == "bias"     ? "an output channel"
-                                  : std::string(key) == "inputs" ? "one of dr dss dsp db rpm"
-                                                                 : "one of u v w p q r phi theta psi z"));
+      const std::string where = path + ":" + std::to_string(line_of(l[i])) + ": " + key + "[" + std::to_string(i) + "]";
+      try {
+        parse(l[i].IsScalar() ? l[i].Scalar() : std::string("?"), where);
+      } catch (const InputError& e) {
+        for (const auto& m : e.messages()) errors.add(m);
+      }
     }
+    return true;
   };
-  name_list("bias", [&](const std::string& n) {
-    const auto col = column_of(n);
-    if (col && *col != cT) c.bias.push_back(*col);
-    return col && *col != cT;
+  name_list("bias", [&](const std::string& n, const std::string& w) {
+    for (Column col : parse_channel_list(n, w)) c.bias.push_back(col);
   });
-  name_list("initial_state", [&](const std::string& n) {
-    const auto o = state_offset_of(n);
-    if (o) c.initial_state.push_back(*o);
-    return o.has_value();
+  name_list("initial_state", [&](const std::string& n, const std::string& w) {
+    for (StateOffset o : parse_initial_state(n, w)) c.initial_state.push_back(o);
+  });
+  name_list("current", [&](const std::string& n, const std::string& w) {
+    for (CurrentAxis a : parse_current(n, w)) c.current.push_back(a);
   });
   if (top.has("inputs")) c.inputs.emplace();
-  name_list("inputs", [&](const std::string& n) {
-    const auto col = column_of(n);
-    const bool ok = col && (*col == cDr || *col == cDss || *col == cDsp || *col == cDb || *col == cRpm);
-    if (ok) c.inputs->push_back(*col);
-    return ok;
+  name_list("inputs", [&](const std::string& n, const std::string& w) {
+    if (n == "none") return;
+    for (Column col : parse_inputs(n, w)) c.inputs->push_back(col);
   });
   if (top.has("segment")) c.segment = top.positive("segment");
   if (top.has("multistart")) c.multistart = top.integer("multistart");
@@ -161,6 +340,7 @@ FitConfig load_fit_config(const std::string& path) {
   if (c.multistart && *c.multistart < 1) top.error("multistart", "expected at least 1 start");
   if (c.max_iterations && *c.max_iterations < 0) top.error("max_iterations", "expected a count >= 0");
   c.cross_validate = top.boolean("cross_validate", false);
+  c.clip = top.boolean("clip", false);
   top.finish();
   errors.throw_if_any();
   return c;

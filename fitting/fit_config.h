@@ -1,8 +1,11 @@
 // A fit file (`subsim fit --config fit.yaml`): every option of a fit, so that it can be rerun
 // exactly. Paths are relative to the fit file; vehicle, maneuver and sensor names may be shipped
-// names. Loaded strictly (unknown keys are errors, with file, line and key path).
+// names. Loaded strictly (unknown keys are errors, with file, line and key path). The parsers
+// of the list options (`--tie`, `--bias`, `--inputs`, `--current`, `--map`, ...) are here too,
+// shared by the fit file and the command line.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,30 +19,45 @@ struct FitTrialSpec {
   std::string maneuver;  // path or shipped name
   std::string data;      // measurement CSV path
   MeasurementFormat format;
+  std::map<std::string, double> initial;  // initial-state values over the maneuver's (its file's units)
 };
 
 struct FitConfig {
   std::string file;
   std::string vehicle;
-  std::optional<std::string> sensors;  // σ source
+  std::vector<std::string> set;        // overrides, as `--set` takes them
+  std::optional<std::string> sensors;  // σ and sensor positions
   std::optional<ModelKind> model;
   std::optional<double> duration;
-  std::optional<double> huber;
+  std::optional<RobustLoss> loss;
   std::optional<int> max_iterations;
   std::map<Column, double> sigma;
+  std::map<Column, std::array<double, 3>> sensor_positions;
   std::vector<FreeCoefficient> free;
   std::vector<FitTrialSpec> trials;
   std::vector<Tie> ties;
   std::vector<Column> bias;
   std::vector<StateOffset> initial_state;
+  std::vector<CurrentAxis> current;
   std::optional<int> multistart;
   std::optional<std::uint64_t> seed;
   bool cross_validate = false;
+  bool clip = false;
   std::optional<std::vector<Column>> inputs;
   std::optional<double> segment;
 };
 
 // Throws InputError listing every problem found.
 FitConfig load_fit_config(const std::string& path);
+
+// List options, each throwing InputError that names `what` (the option or key) and the entry:
+Tie parse_tie(const std::string& text, const std::string& what);  // COEF=LEADER, COEF=FACTOR*LEADER
+std::vector<Column> parse_channel_list(const std::string& list, const std::string& what);  // bias
+std::vector<Column> parse_inputs(const std::string& list, const std::string& what);  // dr,dss,dsp,db,rpm or none
+std::vector<StateOffset> parse_initial_state(const std::string& list, const std::string& what);
+std::vector<CurrentAxis> parse_current(const std::string& list, const std::string& what);  // north,east[,down]
+RobustLoss parse_loss(const std::string& name, double scale, const std::string& what);
+// The initial-state keys a fit file's trial may give (the maneuver file's names and units).
+void apply_initial(Maneuver& m, const std::map<std::string, double>& initial);
 
 }  // namespace subsim

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fitting/fit.h"
+#include "fitting/fit_internal.h"
 #include "model/input.h"
 
 namespace subsim {
@@ -38,22 +39,21 @@ std::string g(double x, int d = 6) {
   return b;
 }
 
-// Simulated channels at the trial's sample times, with the trial's biases and offsets.
+// Simulated channels at the trial's sample times, as its sensors read them, with the trial's
+// biases, currents and initial-state offsets; the same set-up (span, rows, start) as the fit.
+// φ and ψ are put on the branch of the measured sample where there is one.
 std::vector<std::vector<double>> simulated(const Vehicle& fv, const FitTrial& t, const FitSettings& s,
                                            const std::vector<TrialParameter>& own) {
-  SimSettings sim = s.sim;
-  sim.mode = Mode::Consistent;
-  sim.diagnostics = false;
-  const double T = s.sim.duration.value_or(t.maneuver.duration);
-  std::vector<size_t> row(t.data.t.size(), 0);
-  for (size_t i = 0; i < t.data.t.size(); ++i)
-    if (t.data.t[i] > 1e-12 && t.data.t[i] <= T + 1e-9) sim.output_times.push_back(t.data.t[i]), row[i] = sim.output_times.size();
-  Maneuver m = driven_maneuver(t, s);
-  std::map<Column, double> bias;
+  const fit_detail::TrialSetup ts = fit_detail::setup_trial(t, s);
+  Maneuver m = ts.maneuver;
+  std::map<Column, double> bias, current;
   for (const auto& p : own) {
     if (p.trial != t.name) continue;
     if (p.name.rfind("bias_", 0) == 0) {
       if (const auto c = column_of(p.name.substr(5))) bias[*c] = p.estimate;
+    } else if (p.name.rfind("current_", 0) == 0) {
+      const std::string a = p.name.substr(8);
+      current[a == "north" ? cX : a == "east" ? cY : cZ] = p.estimate;
     } else if (p.name.rfind("initial_", 0) == 0) {
       if (const auto o = state_offset_of(p.name.substr(8))) apply_state_offset(m.initial, *o, p.estimate);
     }
@@ -61,15 +61,23 @@ std::vector<std::vector<double>> simulated(const Vehicle& fv, const FitTrial& t,
   std::vector<std::vector<double>> out(t.data.channels.size(), std::vector<double>(t.data.t.size(), NAN));
   Trajectory<double> tr;
   try {
-    tr = simulate(fv, m, sim);
+    tr = simulate(fv, m, ts.sim);
   } catch (const DivergenceError&) {
     return out;  // NaN curves: the run left the model's range
   }
   for (size_t k = 0; k < t.data.channels.size(); ++k) {
     const Column c = t.data.channels[k];
-    const double b = bias.count(c) ? bias[c] : 0.0;
-    for (size_t i = 0; i < t.data.t.size(); ++i)
-      if (t.data.t[i] <= T + 1e-9 && row[i] < tr.rows.size()) out[k][i] = tr.rows[row[i]][c] + b;
+    const auto pos = s.sensor_position.find(c);
+    const double b = bias.count(c) ? bias[c] : 0.0, cur = current.count(c) ? current[c] : 0.0;
+    for (size_t i = 0; i < t.data.t.size(); ++i) {
+      const size_t row = ts.row_of[i];
+      if (row == fit_detail::kNoRow || row >= tr.rows.size()) continue;
+      double y = observed_at_sensor(tr.rows[row], c, pos == s.sensor_position.end() ? nullptr : &pos->second) + b +
+                 cur * t.data.t[i];
+      const double meas = t.data.values[k][i];
+      if (fit_detail::is_wrapped(c) && !std::isnan(meas)) y = meas + fit_detail::wrap_difference(y - meas, c);
+      out[k][i] = y;
+    }
   }
   return out;
 }
@@ -194,9 +202,15 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
   }
   // Distinct optima: converged fits whose final costs agree to 1e-6 relative and whose
   // estimates agree within 1e-3 of their standard error (or 1e-6 relative) share an optimum.
+  // The best: the lowest final cost among the converged fits, or, when none converged, among
+  // those that ran at all.
   bool any = false;
   for (size_t i = 0; i < ms.fits.size(); ++i)
     if (ms.fits[i].converged && (!any || ms.fits[i].cost_final < ms.fits[ms.best].cost_final)) ms.best = i, any = true;
+  for (size_t i = 0; i < ms.fits.size() && !any; ++i)
+    if (std::isfinite(ms.fits[i].cost_final) && (!std::isfinite(ms.fits[ms.best].cost_final) ||
+                                                 ms.fits[i].cost_final < ms.fits[ms.best].cost_final))
+      ms.best = i;
   std::vector<size_t> reps;
   ms.optimum.assign(ms.fits.size(), static_cast<size_t>(-1));
   for (size_t i = 0; i < ms.fits.size(); ++i) {
@@ -232,7 +246,6 @@ std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<
     const FitResult r = fit_coefficients(v, rest, si);
     // The held-out trial's own biases and offsets are unknown to the other trials' fit: none.
     const auto pred = simulated(fitted_vehicle(v, s, r), trials[k], s, {});
-    const double T = s.sim.duration.value_or(trials[k].maneuver.duration);
     const auto inputs = input_channels(trials[k], s);
     for (size_t c = 0; c < trials[k].data.channels.size(); ++c) {
       if (std::find(inputs.begin(), inputs.end(), trials[k].data.channels[c]) != inputs.end()) continue;
@@ -243,8 +256,8 @@ std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<
       double acc = 0;
       for (size_t i = 0; i < trials[k].data.t.size(); ++i) {
         const double m = trials[k].data.values[c][i];
-        if (std::isnan(m) || trials[k].data.t[i] > T + 1e-9) continue;
-        const double e = pred[c][i] - m;
+        if (std::isnan(m) || std::isnan(pred[c][i])) continue;
+        const double e = fit_detail::wrap_difference(pred[c][i] - m, cv.channel);
         acc += e * e, ++cv.samples;
       }
       cv.rms_predicted = cv.samples ? std::sqrt(acc / cv.samples) : NAN;
@@ -284,7 +297,7 @@ std::string multistart_markdown(const Multistart& m) {
   const auto& names = m.fits.front().names;
   o << "\n## Multistart\n\n" << m.fits.size() << " starts (the given start, then a Latin hypercube inside the "
     << "bounds); " << m.distinct << " distinct local optim" << (m.distinct == 1 ? "um" : "a")
-    << " among the converged fits. The report above is the fit from the given start; the best is start "
+    << " among the converged fits. The report above (estimates, fitted vehicle, plots) is the best start's, start "
     << m.best << ".\n\n| start | converged | final cost | optimum |";
   for (const auto& n : names) o << " " << n << " |";
   o << "\n|---|---|---|---|";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "model/input.h"
@@ -12,26 +13,180 @@
 namespace subsim {
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
+// One CSV line into fields: commas separate, double quotes enclose a field that may hold commas
+// ("" inside quotes is one quote), spaces around a field are trimmed. `ok` is false for an
+// unterminated quote.
+std::vector<std::string> split(const std::string& line, bool& ok) {
   std::vector<std::string> out;
   std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
+  bool quoted = false, was_quoted = false;
+  ok = true;
+  auto push = [&] {
+    if (!was_quoted) {  // trim spaces around an unquoted field
+      const size_t a = cur.find_first_not_of(" \t"), b = cur.find_last_not_of(" \t");
+      cur = a == std::string::npos ? std::string() : cur.substr(a, b - a + 1);
+    }
+    out.push_back(cur);
+    cur.clear();
+    was_quoted = false;
+  };
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
+      else if (c == '"') quoted = false;
+      else cur += c;
+    } else if (c == '"' && cur.find_first_not_of(" \t") == std::string::npos) {
+      quoted = true, was_quoted = true, cur.clear();
+    } else if (c == ',') {
+      push();
     } else if (c != '\r') {
-      cur += c;
+      if (!(was_quoted && (c == ' ' || c == '\t'))) cur += c;
     }
   }
-  out.push_back(cur);
-  for (auto& s : out) {  // trim spaces
-    const size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-    s = a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-  }
+  if (quoted) ok = false;
+  push();
   return out;
 }
 
+enum class Dim { Time, Length, Speed, Angle, Rate, Shaft, None };
+
+Dim dimension_of(Column c) {
+  switch (c) {
+    case cT: return Dim::Time;
+    case cX: case cY: case cZ: return Dim::Length;
+    case cU: case cV: case cW: case cSpeed: return Dim::Speed;
+    case cPhi: case cTheta: case cPsi: case cDr: case cDss: case cDsp: case cDb: case cAlpha: case cBeta:
+    case cDre: case cDsse: case cDspe: return Dim::Angle;
+    case cP: case cQ: case cR: return Dim::Rate;
+    case cRpm: return Dim::Shaft;
+    default: return Dim::None;
+  }
+}
+
+struct UnitDef {
+  const char* name;
+  Dim dim;
+  double si;  // value of one unit in SI (angles in degrees, shaft speed in rpm)
+};
+constexpr double kRadDeg = 180.0 / 3.14159265358979323846;
+const UnitDef kUnits[] = {
+    {"s", Dim::Time, 1.0},          {"ms", Dim::Time, 1e-3},        {"min", Dim::Time, 60.0},
+    {"h", Dim::Time, 3600.0},       {"m", Dim::Length, 1.0},        {"ft", Dim::Length, 0.3048},
+    {"cm", Dim::Length, 0.01},      {"mm", Dim::Length, 1e-3},      {"km", Dim::Length, 1000.0},
+    {"m/s", Dim::Speed, 1.0},       {"ft/s", Dim::Speed, 0.3048},   {"kn", Dim::Speed, 1852.0 / 3600.0},
+    {"cm/s", Dim::Speed, 0.01},     {"km/h", Dim::Speed, 1.0 / 3.6}, {"deg", Dim::Angle, 1.0},
+    {"rad", Dim::Angle, kRadDeg},   {"deg/s", Dim::Rate, 1.0},      {"rad/s", Dim::Rate, kRadDeg},
+    {"rpm", Dim::Shaft, 1.0},       {"rps", Dim::Shaft, 60.0},      {"Hz", Dim::Shaft, 60.0},
+};
+
+const char* dim_name(Dim d) {
+  switch (d) {
+    case Dim::Time: return "time (s ms min h)";
+    case Dim::Length: return "length (m ft cm mm km)";
+    case Dim::Speed: return "speed (m/s ft/s kn cm/s km/h)";
+    case Dim::Angle: return "angle (deg rad)";
+    case Dim::Rate: return "angular rate (deg/s rad/s)";
+    case Dim::Shaft: return "shaft speed (rpm rps Hz)";
+    default: return "no convertible unit";
+  }
+}
+
+bool parse_number(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  v = std::strtod(s.c_str(), &end);
+  return *end == '\0' && std::isfinite(v) && errno != ERANGE;
+}
+
 }  // namespace
+
+double unit_factor(const std::string& unit, Column channel, Units vehicle_units, const std::string& where) {
+  const Dim d = dimension_of(channel);
+  const UnitDef* u = nullptr;
+  for (const auto& k : kUnits)
+    if (unit == k.name) u = &k;
+  if (!u)
+    throw InputError({where + ": unknown unit `" + unit + "` (docs/files.md lists the units: s ms min h, m ft cm mm km, "
+                      "m/s ft/s kn cm/s km/h, deg rad, deg/s rad/s, rpm rps Hz)"});
+  if (u->dim != d)
+    throw InputError({where + ": unit `" + unit + "` is not a unit of `" + column_names()[channel] + "`, which takes " +
+                      dim_name(d)});
+  double target = 1.0;  // the output unit's value in SI
+  if (d == Dim::Length || d == Dim::Speed) target = vehicle_units == Units::SI ? 1.0 : 0.3048;
+  return u->si / target;
+}
+
+ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
+  ColumnMapping m;
+  m.text = text;
+  const size_t eq = text.find('=');
+  auto bad = [&](const std::string& why) {
+    return InputError({where + ": mapping `" + text + "`: " + why +
+                       " (expected CHANNEL=EXPR or CHANNEL:UNIT=EXPR, EXPR like `heading`, `0.3048*depth_ft`, "
+                       "`0.5*a+0.5*b` or `time-1000`)"});
+  };
+  if (eq == std::string::npos) throw bad("no `=`");
+  std::string lhs = text.substr(0, eq), rhs = text.substr(eq + 1);
+  auto trim = [](std::string s) {
+    const size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  lhs = trim(lhs);
+  if (const size_t colon = lhs.find(':'); colon != std::string::npos) {
+    m.unit = trim(lhs.substr(colon + 1));
+    lhs = trim(lhs.substr(0, colon));
+    if (m.unit.empty()) throw bad("empty unit after `:`");
+  }
+  const auto c = column_of(lhs);
+  if (!c) throw bad("`" + lhs + "` is not a subsim channel (docs/cli.md) or t");
+  m.channel = *c;
+  // Terms: split at + and - that are not part of a number's exponent or a name.
+  std::vector<std::pair<int, std::string>> parts;  // sign, text
+  std::string cur;
+  int sign = 1;
+  auto mantissa = [&](const std::string& s) {  // "1.5e": a number waiting for its exponent's sign
+    const std::string t = trim(s);
+    if (t.size() < 2 || (t.back() != 'e' && t.back() != 'E')) return false;
+    return t.find_first_not_of("0123456789.") == t.size() - 1;
+  };
+  for (size_t i = 0; i < rhs.size(); ++i) {
+    const char ch = rhs[i];
+    if ((ch == '+' || ch == '-') && !mantissa(cur)) {
+      if (!trim(cur).empty()) {
+        parts.push_back({sign, trim(cur)});
+      } else if (!parts.empty()) {
+        throw bad("two operators in a row");
+      }
+      sign = ch == '-' ? -1 : 1;
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  if (trim(cur).empty()) throw bad("the expression ends without a term");
+  parts.push_back({sign, trim(cur)});
+  for (const auto& [sg, p] : parts) {
+    double num = 0;
+    const size_t star = p.find('*');
+    if (star == std::string::npos) {
+      if (parse_number(p, num)) {
+        m.offset += sg * num;
+        continue;
+      }
+      if (p.find_first_of(" */") != std::string::npos) throw bad("cannot read the term `" + p + "`");
+      m.terms.push_back({static_cast<double>(sg), p});
+      continue;
+    }
+    const std::string f = trim(p.substr(0, star)), col = trim(p.substr(star + 1));
+    if (!parse_number(f, num)) throw bad("`" + f + "` is not a number");
+    if (col.empty() || col.find_first_of(" */") != std::string::npos) throw bad("cannot read the column of `" + p + "`");
+    m.terms.push_back({sg * num, col});
+  }
+  if (m.terms.empty()) throw bad("no column in the expression");
+  return m;
+}
 
 size_t Measurements::missing() const {
   size_t n = 0;
@@ -48,81 +203,143 @@ std::optional<Column> column_of(const std::string& name) {
 }
 
 Measurements load_measurements(const std::string& path, const MeasurementFormat& fmt) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path + ": cannot open file"});
   std::string line;
   if (!std::getline(in, line)) throw InputError({path + ":1: empty file, expected a header line"});
-  const auto header = split(line);
-  int tcol = -1;
-  std::vector<std::pair<int, ColumnMapping>> used;  // source index, mapping
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);  // UTF-8 byte order mark
+  bool ok = true;
+  const auto header = split(line, ok);
   ErrorList errors;
+  if (!ok) errors.add(path + ":1: unterminated quote in the header");
+  std::map<std::string, size_t> index;
   for (size_t j = 0; j < header.size(); ++j) {
-    const std::string& h = header[j];
-    if (h == fmt.time_column) {
-      tcol = static_cast<int>(j);
-      continue;
-    }
-    bool mapped = false;
-    for (const auto& m : fmt.mappings)
-      if (m.source == h) used.push_back({static_cast<int>(j), m}), mapped = true;
-    if (mapped) continue;
-    if (!fmt.mappings.empty()) continue;  // with a mapping, other columns are ignored
-    const auto c = column_of(h);
-    if (!c || *c == cT) {
-      errors.add(path + ":1: column `" + h + "`: not a subsim output channel (docs/cli.md) and "
-                 "no mapping given for it");
-      continue;
-    }
-    ColumnMapping m;
-    m.source = h, m.channel = *c;
-    used.push_back({static_cast<int>(j), m});
+    if (header[j].empty()) errors.add(path + ":1: column " + std::to_string(j + 1) + " has no name");
+    const auto [it, fresh] = index.emplace(header[j], j);
+    if (!fresh)
+      errors.add(path + ":1: column `" + header[j] + "` appears twice (columns " + std::to_string(it->second + 1) +
+                 " and " + std::to_string(j + 1) + "); a log must name each column once");
   }
-  if (tcol < 0) errors.add(path + ":1: no time column `" + fmt.time_column + "`");
+  // The time and the channels, each as a linear combination of source columns.
+  struct Resolved {
+    Column channel;
+    std::vector<std::pair<double, size_t>> terms;
+    double offset = 0, factor = 1;
+    std::string name;
+  };
+  std::optional<Resolved> time;
+  std::vector<Resolved> used;
+  auto resolve = [&](const ColumnMapping& m) -> std::optional<Resolved> {
+    Resolved r;
+    r.channel = m.channel;
+    r.offset = m.offset;
+    r.name = m.text.empty() ? column_names()[m.channel] : m.text;
+    bool good = true;
+    for (const auto& [f, src] : m.terms) {
+      const auto it = index.find(src);
+      if (it == index.end()) {
+        errors.add(path + ":1: mapping `" + r.name + "`: column `" + src + "` is not in the header");
+        good = false;
+        continue;
+      }
+      r.terms.push_back({f, it->second});
+    }
+    if (!m.unit.empty()) {
+      try {
+        r.factor = unit_factor(m.unit, m.channel, fmt.units, path + ": mapping `" + r.name + "`");
+      } catch (const InputError& e) {
+        for (const auto& msg : e.messages()) errors.add(msg);
+        good = false;
+      }
+    }
+    if (!good) return std::nullopt;
+    return r;
+  };
+  std::map<Column, std::string> mapped;
   for (const auto& m : fmt.mappings) {
-    bool found = false;
-    for (const auto& h : header) found |= h == m.source;
-    if (!found) errors.add(path + ":1: mapped column `" + m.source + "` is not in the header");
+    if (const auto prev = mapped.find(m.channel); prev != mapped.end()) {
+      errors.add(path + ": channel `" + column_names()[m.channel] + "` is mapped twice (`" + prev->second + "` and `" +
+                 m.text + "`)");
+      continue;
+    }
+    mapped[m.channel] = m.text;
+    auto r = resolve(m);
+    if (!r) continue;
+    if (m.channel == cT) time = *r;
+    else used.push_back(*r);
+  }
+  if (!time) {
+    const auto it = index.find(fmt.time_column);
+    if (it == index.end()) {
+      errors.add(path + ":1: no time column `" + fmt.time_column + "` (map one with t=COLUMN)");
+    } else {
+      time = Resolved{cT, {{1.0, it->second}}, 0.0, 1.0, fmt.time_column};
+    }
+  }
+  if (fmt.mappings.empty() || (fmt.mappings.size() == 1 && fmt.mappings[0].channel == cT)) {
+    for (size_t j = 0; j < header.size(); ++j) {
+      const std::string& h = header[j];
+      if (time && time->terms.size() == 1 && time->terms[0].second == j) continue;
+      const auto c = column_of(h);
+      if (!c || *c == cT) {
+        errors.add(path + ":1: column `" + h + "`: not a subsim output channel (docs/cli.md) and no mapping given for it");
+        continue;
+      }
+      used.push_back(Resolved{*c, {{1.0, j}}, 0.0, 1.0, h});
+    }
   }
   errors.throw_if_any();
   Measurements out;
-  for (const auto& u : used) out.channels.push_back(u.second.channel);
+  for (const auto& u : used) out.channels.push_back(u.channel);
   out.values.assign(used.size(), {});
   int lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = split(line);
+    const auto cells = split(line, ok);
     const std::string where = path + ":" + std::to_string(lineno);
-    if (cells.size() != header.size()) {
-      errors.add(where + ": expected " + std::to_string(header.size()) + " columns, got " +
-                 std::to_string(cells.size()));
+    if (!ok) {
+      errors.add(where + ": unterminated quote");
       continue;
     }
-    auto number = [&](const std::string& s, const std::string& col, bool allow_missing) -> double {
-      if (allow_missing && (s.empty() || s == "nan" || s == "NaN" || s == "NAN")) return NAN;
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0' || !std::isfinite(v) || errno == ERANGE) {
-        errors.add(where + ": column `" + col + "`: expected a number, got `" + s + "`");
-        return NAN;
+    if (cells.size() != header.size()) {
+      errors.add(where + ": expected " + std::to_string(header.size()) + " columns, got " + std::to_string(cells.size()));
+      continue;
+    }
+    std::vector<double> raw(cells.size(), NAN);
+    std::vector<bool> read(cells.size(), false);
+    auto cell = [&](size_t j, bool allow_missing) -> double {
+      if (read[j]) return raw[j];
+      read[j] = true;
+      const std::string& s = cells[j];
+      if (allow_missing && (s.empty() || s == "nan" || s == "NaN" || s == "NAN")) return raw[j] = NAN;
+      double v = 0;
+      if (!parse_number(s, v)) {
+        errors.add(where + ": column `" + header[j] + "`: expected a number, got `" + s + "`");
+        return raw[j] = NAN;
       }
-      return v;
+      return raw[j] = v;
     };
-    const double t = number(cells[tcol], fmt.time_column, false) + fmt.time_offset;
+    auto value = [&](const Resolved& r, bool allow_missing) {
+      double sum = r.offset;
+      for (const auto& [f, j] : r.terms) sum += f * cell(j, allow_missing);
+      return sum * r.factor;
+    };
+    const double t = value(*time, false) + fmt.time_offset;
+    if (std::isnan(t)) continue;
     if (!out.t.empty() && !(t > out.t.back())) {
-      errors.add(where + ": time " + cells[tcol] + " does not increase");
+      errors.add(where + ": time " + cells[time->terms[0].second] + " does not increase");
       continue;
     }
     out.t.push_back(t);
-    for (size_t k = 0; k < used.size(); ++k) {
-      const auto& m = used[k].second;
-      const double raw = number(cells[used[k].first], m.source, true);
-      out.values[k].push_back(std::isnan(raw) ? NAN : m.scale * raw + m.offset);
-    }
+    for (size_t k = 0; k < used.size(); ++k) out.values[k].push_back(value(used[k], true));
   }
   errors.throw_if_any();
   if (out.t.empty()) throw InputError({path + ": no data rows"});
+  if (fmt.time_zero_first) {
+    const double t0 = out.t.front();
+    for (auto& t : out.t) t -= t0;
+  }
   return out;
 }
 

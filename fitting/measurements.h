@@ -1,15 +1,18 @@
 // Trial measurements: a time column and any subset of the simulator's output channels, at their
 // own sample times, with missing samples (NaN or empty). Read from logs that do not use subsim's
-// names or units through a column mapping; written by `subsim synthesize`.
+// names or units through column mappings (`psi=heading_deg`, `z:ft=depth_ft`,
+// `dr=0.5*upper+0.5*lower`, `t=time-1000`); written by `subsim synthesize`.
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/simulator.h"
+#include "model/vehicle.h"
 
 namespace subsim {
 
@@ -20,23 +23,43 @@ struct Measurements {
   size_t missing() const;                // number of NaN samples
 };
 
-// How one column of a log becomes a subsim channel: value = sign·scale·(raw) + offset.
+// How columns of a log become one subsim channel (or the time, channel cT):
+//   value = Σ factor_k · column_k + offset, in `unit` (converted to the channel's output unit).
+// A sample is missing when any column of its sum is.
 struct ColumnMapping {
-  std::string source;   // the log's column name
-  Column channel = cT;  // the subsim channel
-  double scale = 1.0;   // e.g. 57.29578 for a log in radians into degrees
+  Column channel = cT;
+  std::vector<std::pair<double, std::string>> terms;  // (factor, the log's column name)
   double offset = 0.0;
+  std::string unit;  // the unit of the sum ("" : already the channel's output unit)
+  std::string text;  // as written, for messages
 };
+
+// Parses `CHANNEL=EXPR` or `CHANNEL:UNIT=EXPR`, EXPR a sum of terms `[FACTOR*]COLUMN` or
+// numbers joined by + and -: "psi=heading_deg", "z:ft=depth_ft", "z=0.3048*depth_ft",
+// "dr=0.5*upper_rudder+0.5*lower_rudder", "t=time-1000", "theta:rad=-pitch".
+// Throws InputError (the message starts with `where`).
+ColumnMapping parse_mapping(const std::string& text, const std::string& where);
+
+// The factor that converts a value in `unit` into the channel's output unit for a vehicle of
+// the given units (docs/files.md lists the units). Throws InputError for a unit of another
+// dimension or an unknown one.
+double unit_factor(const std::string& unit, Column channel, Units vehicle_units, const std::string& where);
 
 struct MeasurementFormat {
   std::string time_column = "t";
-  double time_offset = 0.0;             // added to the log's time
-  std::vector<ColumnMapping> mappings;  // empty: columns named as subsim's are taken as they are
+  double time_offset = 0.0;    // added to the log's time
+  bool time_zero_first = false;  // shift the time so that the first row is t = 0
+  // Empty: the columns named as subsim's channels are taken as they are. Otherwise only the
+  // mapped channels are taken, and the other columns are ignored.
+  std::vector<ColumnMapping> mappings;
+  Units units = Units::FootSlugSecond;  // the vehicle's: the target of `unit` conversions
 };
 
-// Reads a CSV (header line, comma separated). Throws InputError naming the file, the line and
-// the column for: an unknown column name (without a mapping), a non-number, a time that does not
-// increase, a row of the wrong width. "nan", "NaN" and empty cells are missing samples.
+// Reads a CSV (header line, comma separated, fields optionally in double quotes, a UTF-8 byte
+// order mark and CRLF line ends accepted). Throws InputError naming the file, the line and
+// the column for: an unknown column name (without a mapping), a duplicate column, a non-number,
+// a time that does not increase, a row of the wrong width. "nan", "NaN" and empty cells are
+// missing samples.
 Measurements load_measurements(const std::string& path, const MeasurementFormat& fmt = {});
 
 // CSV text of measurements (missing samples as empty cells).

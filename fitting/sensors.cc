@@ -67,6 +67,12 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
       if (cs.sigma < 0) r.error("sigma", "must be >= 0");
       if (cs.dropout < 0 || cs.dropout >= 1) r.error("dropout", "must lie in [0, 1)");
       if (is_length_or_speed(*c)) cs.sigma *= to_vehicle, cs.bias *= to_vehicle;
+      if (r.has("position")) {
+        const auto pos = r.vector("position", 3);
+        if (pos.size() == 3) cs.position = std::array<double, 3>{pos[0] * to_vehicle, pos[1] * to_vehicle, pos[2] * to_vehicle};
+        if (!(*c == cX || *c == cY || *c == cZ || *c == cU || *c == cV || *c == cW))
+          r.error("position", "a sensor position applies to x y z and u v w only");
+      }
       r.finish();
       s.channels.push_back(cs);
     }
@@ -112,7 +118,8 @@ Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& 
       const double n = noise();           // drawn for every sample, kept or not, so that a
       const double drop = noise.uniform();  // dropout does not shift the other samples' noise
       if (drop < c.dropout) continue;
-      out.values[k][idx] = tr.rows[row][c.channel] + c.bias + c.sigma * n;
+      out.values[k][idx] = observed_at_sensor(tr.rows[row], c.channel, c.position ? &*c.position : nullptr) + c.bias +
+                           c.sigma * n;
     }
   }
   return out;

@@ -83,6 +83,8 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
 
   if (auto in = top.map("initial", true)) {
     auto& s = m.initial;
+    for (const char* k : {"u", "u_kt", "u_lengths_per_s", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"})
+      if (in->has(k)) m.initial_keys.push_back(k);
     s.u = in->number("u", 0.0);
     // Forward speed in knots or in vehicle lengths per second, for maneuvers shared by vehicles
     // of either unit system and of any size.
@@ -201,6 +203,11 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
         e.finish();
       }
     }
+  }
+
+  if (auto c = top.map("current")) {
+    m.current = {c->number("north", 0.0), c->number("east", 0.0), c->number("down", 0.0)};
+    c->finish();
   }
 
   if (top.has("options")) {

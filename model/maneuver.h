@@ -45,6 +45,10 @@ struct Maneuver {
   std::string name, file, description;
   double duration = 0, dt = 0.05, output_dt = 0.5;
   InitialState initial;
+  std::vector<std::string> initial_keys;  // the keys the file gave under `initial:`
+  // A constant water current in earth axes (north, east, down), in speed units. The state's
+  // u v w are velocities through the water, which the hydrodynamics use; x y z are over ground.
+  std::array<double, 3> current{};
   Schedule rudder, stern_starboard, stern_port, bow;  // rad
   MotorCommand motor = MotorCommand::Rpm;
   Schedule command;  // torque, power, rpm or speed, per `motor`; empty: hold the initial rpm

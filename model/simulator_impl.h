@@ -136,6 +136,7 @@ class Runner {
     const bool aug = kind == ModelKind::Augmented;
     if (!o.crosopt_set) o.crosopt = aug ? CrossflowOption::Blended : CrossflowOption::Revised;
     if (!o.race_set) o.race_model = aug;
+    if (!o.blend_set) o.blend_max = mode == Mode::Consistent;  // AMBIG-10: continuous unless the listing
     if (mode == Mode::Listing) {  // the program as printed (§13)
       o.alpha_rule = AlphaRule::Listing;
       o.eta_rule = EtaRule::Listing;
@@ -185,6 +186,7 @@ class Runner {
          Diagnostics<T>* d = nullptr) const {
     dyn_.derivative(T(t), x, controls(in, T(t)), in.buoyancy, dx, d,
                     dyn_.vortex_on() ? &vortex_ : nullptr);
+    for (int i = 0; i < 3; ++i) dx[kXe + i] += m_.current[i];  // over ground = through the water + current
   }
 
   void push_vortex(const State<T>& x) {
@@ -487,7 +489,7 @@ class Runner {
       Eigen::Matrix<T, 3, 3> R;
       rotation_from_euler(st[9], st[10], st[11], R);
       for (int i = 0; i < 6; ++i) ds[i] = acc[i];
-      for (int i = 0; i < 3; ++i) ds[6 + i] = R(i, 0) * nu[0] + R(i, 1) * nu[1] + R(i, 2) * nu[2];
+      for (int i = 0; i < 3; ++i) ds[6 + i] = R(i, 0) * nu[0] + R(i, 1) * nu[1] + R(i, 2) * nu[2] + m_.current[i];
       const T &p = nu[3], &q = nu[4], &r = nu[5];
       const T tt = tan(th), ct = cos(th), sp = sin(phi), cp = cos(phi);
       ds[9] = p + sp * tt * q + cp * tt * r;

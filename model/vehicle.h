@@ -36,7 +36,11 @@ struct ModelOptions {
   bool crosopt_set = false;
   bool race_model = false;          // §3.5: race EOM on, η and linear δ terms off
   bool race_set = false;
-  bool blend_max = false;           // AMBIG-10: blend on max(|α|, |β|) instead of β precedence
+  // AMBIG-10: blend on max(|α|, |β|) (continuous in the state and the coefficients) or with the
+  // listing's β precedence; unless a file sets it, max in the consistent mode, the listing's rule
+  // in the listing mode.
+  bool blend_max = false;
+  bool blend_set = false;
   bool alpha_fold_astern = false;   // AMBIG-11: α' = atan(w/|u|)
   bool eff_angle_principal = false; // AMBIG-14: principal arctan instead of atan2
   bool fin_sign_auto = true;        // AMBIG-17: σ from the coefficient signs

@@ -286,7 +286,10 @@ void read_model_options(MapReader& r, ModelOptions& o) {
     o.race_model = r.choice("race_model", {"on", "off"}) == "on";
     o.race_set = true;
   }
-  if (r.has("blend_angle")) o.blend_max = r.choice("blend_angle", {"listing", "max"}) == "max";
+  if (r.has("blend_angle")) {
+    o.blend_max = r.choice("blend_angle", {"listing", "max"}) == "max";
+    o.blend_set = true;
+  }
   o.alpha_fold_astern = r.boolean("alpha_fold_astern", o.alpha_fold_astern);
   if (r.has("eff_angle"))
     o.eff_angle_principal = r.choice("eff_angle", {"atan2", "principal"}) == "principal";

@@ -1,6 +1,6 @@
 // End-to-end tests of the `subsim` command line: the good path, and one test per bad-input case
-// (each must exit with code 2, name the file and key path or the time and state, and leave no
-// output file behind, nor touch an existing one).
+// (each must exit with code 2, or 3 for a run that diverges, name the file and key path or the
+// time and state, and leave no output file behind, nor touch an existing one).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -52,9 +52,9 @@ class Cli : public ::testing::Test {
   fs::path out() { return dir_ / "out.csv"; }
 
   // A bad input: exit 2, every expected fragment in stderr, no output file.
-  void expect_rejected(const std::string& args, std::initializer_list<std::string> fragments) {
+  void expect_rejected(const std::string& args, std::initializer_list<std::string> fragments, int code = 2) {
     const Result r = run(args + " --out " + out().string());
-    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.code, code) << r.err;
     for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
     EXPECT_FALSE(fs::exists(out())) << "an output file was left behind";
     for (const auto& e : fs::directory_iterator(dir_))
@@ -155,7 +155,7 @@ TEST_F(Cli, UnknownEvent) {
 
 TEST_F(Cli, RunThatDivergesNamesTheTimeAndState) {
   expect_rejected("simulate --vehicle nps_auv2 --maneuver heavy_sink",
-                  {"diverged at t = 11.", "u=", "theta_deg="});
+                  {"diverged at t = 11.", "u=", "theta_deg="}, 3);  // exit 3: the simulation diverged
 }
 
 TEST_F(Cli, UnknownSetPath) {

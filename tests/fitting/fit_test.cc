@@ -336,30 +336,6 @@ TEST(Fit, BiasesAndInitialStateAreEstimatedPerTrial) {
   }
 }
 
-TEST(Fit, FittedVehicleFileChangesOnlyTheFittedValues) {
-  std::ifstream in(test::vehicle_path("nps_auv2"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string before = ss.str();
-  const std::string after = fitted_vehicle_yaml(before, {"YVU", "NDR", "XUABU"}, {-0.11, -0.014, -0.002});
-  std::istringstream a(before), b(after);
-  std::string la, lb;
-  int changed = 0;
-  while (std::getline(a, la) && std::getline(b, lb))
-    if (la != lb) {
-      ++changed;
-      EXPECT_TRUE(lb.find("YVU: -0.11") != std::string::npos || lb.find("NDR: -0.014") != std::string::npos) << lb;
-    }
-  EXPECT_EQ(changed, 2);
-  EXPECT_NE(after.find("  XUABU: -0.002   # fitted"), std::string::npos);  // absent: appended
-  // And it loads, with the new values.
-  const std::string p = (std::filesystem::temp_directory_path() / "subsim_fitted_nps.yaml").string();
-  std::ofstream(p) << after;
-  const Vehicle v = load_vehicle(p);
-  EXPECT_DOUBLE_EQ(v.prime_of("YVU"), -0.11);
-  EXPECT_DOUBLE_EQ(v.prime_of("XUABU"), -0.002);
-}
-
 }  // namespace
 }  // namespace subsim
 

@@ -37,7 +37,7 @@ TEST(Measurements, MapsALogsNamesUnitsSignsAndTime) {
   MeasurementFormat f;
   f.time_column = "time";
   f.time_offset = -10.0;
-  f.mappings = {{"heading_rad", cPsi, 180.0 / 3.14159265358979323846, 0.0}, {"depth_up", cZ, -1.0, 0.0}};
+  f.mappings = {parse_mapping("psi:rad=heading_rad", "test"), parse_mapping("z=-depth_up", "test")};
   const auto m = load_measurements(p, f);
   EXPECT_DOUBLE_EQ(m.t[0], 0.0);
   EXPECT_NEAR(m.values[0][1], 0.2 * 180.0 / 3.14159265358979323846, 1e-12);

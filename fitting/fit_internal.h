@@ -1,0 +1,144 @@
+// The pieces of a fit that its parts share (not installed API): a trial's samples and their
+// mapping to output rows, the free set, the per-sample prediction and residual, the residual
+// blocks. One place for each: trial_setup.cc, costs.cc, identifiability.cc, fit.cc.
+#pragma once
+
+#include <ceres/jet.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fitting/fit.h"
+#include "fitting/sensors.h"
+
+namespace ceres {
+class CostFunction;
+}
+
+namespace subsim::fit_detail {
+
+constexpr int kChunk = 4;  // Jet width: the Jacobian is formed 4 coefficients per simulation
+using J4 = ceres::Jet<double, kChunk>;
+
+// One measured value of a fitted channel.
+struct Sample {
+  size_t row;       // output row of the simulation (0: t = 0)
+  Column channel;
+  double measured;
+  double sigma;
+  double t;         // s
+  const std::array<double, 3>* position = nullptr;  // sensor position, or at the origin
+};
+
+// φ and ψ residuals are wrapped to ±180° (logs give angles in [0, 360) or unwrapped).
+inline bool is_wrapped(Column c) { return c == cPhi || c == cPsi; }
+inline double wrap_difference(double d, Column c) { return is_wrapped(c) ? std::remainder(d, 360.0) : d; }
+
+// Simulation settings, the maneuver (driven by the measured inputs, its start from the log
+// where the maneuver does not give it) and the samples of one trial.
+struct TrialSetup {
+  SimSettings sim;
+  Maneuver maneuver;
+  std::vector<Sample> samples;
+  std::vector<size_t> row_of;  // per data time: its output row, or npos when outside the span
+  TrialSummary summary;
+};
+constexpr size_t kNoRow = static_cast<size_t>(-1);
+
+// Throws InputError naming the trial for samples outside the span (unless s.clip), an input
+// channel without samples, a trial without samples.
+TrialSetup setup_trial(const FitTrial& t, const FitSettings& s);
+
+// The value a channel's sensor reads, from an output row (angles in degrees, rates in deg/s).
+template <typename T>
+T observed(const std::array<T, kColumnCount>& row, Column c, const std::array<double, 3>* pos) {
+  return observed_at_sensor(row, c, pos);
+}
+
+// A coefficient set from a free one: dimensional value = x_j · ratio.
+struct Follower {
+  int id;
+  size_t leader;
+  double ratio;
+};
+
+// The free set: ids, the x → dimensional scales (x_j = c_j / scale_j, so ±1 at a nonzero
+// start), the tied coefficients.
+struct FreeSet {
+  std::vector<int> ids;
+  std::vector<double> scale;
+  std::vector<Follower> followers;
+
+  // The vehicle's dimensional coefficients with the free (and tied) ones set from x.
+  std::vector<double> dimensional(const Vehicle& v, const double* x) const;
+  // The same as Jets carrying d c / d x_j for j in [j0, j0 + kChunk).
+  std::vector<J4> jets(const Vehicle& v, const double* x, size_t j0) const;
+};
+FreeSet free_set(const Vehicle& v, const FitSettings& s, const std::vector<double>& start_primes);
+
+// The trial's own parameters, in one block: biases, then currents, then initial offsets.
+struct TrialExtras {
+  std::vector<int> bias_of;     // per sample: the index of its bias, or -1
+  std::vector<int> current_of;  // per sample: the index of its current component, or -1
+  std::vector<std::string> names;
+  size_t n_bias = 0, n_current = 0;
+  size_t size(const FitSettings& s) const { return n_bias + n_current + s.initial_offsets.size(); }
+};
+TrialExtras trial_extras(const TrialSetup& ts, const FitSettings& s);
+
+// A sample's whitened residual (prediction − measured)/σ, from the simulated value y (with
+// the trial's linear parameters e applied: bias + current·t), wrapped for angles.
+inline double sample_residual(const Sample& smp, double y, double linear) {
+  return wrap_difference(y + linear - smp.measured, smp.channel) / smp.sigma;
+}
+
+class TrialCost;
+// The residual block of one trial; `extras` parameters follow the coefficients.
+TrialCost* make_trial_cost(const Vehicle& v, const FitTrial& t, const TrialSetup& ts, const FreeSet& fs,
+                           const TrialExtras& ex, const FitSettings& s);
+// Residuals of a trial at x (coefficients) and e (its own parameters): robust (what Ceres
+// sees) and plain whitened. False when the simulation diverges or is not finite. May throw
+// DivergenceError.
+bool trial_residuals(const TrialCost& c, const double* x, const double* e, double* robust, double* plain);
+size_t trial_extra_count(const TrialCost& c);
+int trial_failures(const TrialCost& c);
+ceres::CostFunction* as_cost_function(TrialCost* c);
+// Central differences by Ceres on the same residuals (benchmarks).
+ceres::CostFunction* numeric_trial_cost(TrialCost* c, size_t n, size_t residuals);
+
+// Multiple shooting.
+constexpr int kSegState = 13;  // u v w p q r x y z phi theta psi rpm, in output units
+extern const Column kSegColumns[kSegState];
+class SegmentCost;
+SegmentCost* make_segment_cost(const Vehicle& v, Maneuver m, SimSettings sim, std::vector<Sample> samples,
+                               FreeSet fs, bool has_start, bool has_next, std::array<double, kSegState> sigma_c,
+                               RobustLoss loss);
+bool segment_end_state(const SegmentCost& c, const double* x, const double* start, std::array<double, kSegState>& out);
+int segment_failures(const SegmentCost& c);
+ceres::CostFunction* as_cost_function(SegmentCost* c);
+Maneuver shifted(const Maneuver& m, double t0, double len);
+
+// A Gaussian prior on one prime: (x_j·a − mean)/σ with prime = a·x_j.
+ceres::CostFunction* prior_cost(size_t n, size_t j, double a, double mean, double sigma);
+
+// Identifiability and covariance from the whitened, scaled Jacobian J (rows: residuals,
+// columns: every parameter, the n coefficients first). Fills singular values, condition,
+// collinearity, blind directions, suggested drops, combinations; returns the covariance
+// (N × N, row major; ∞ where a parameter has a share in a blind direction).
+std::vector<double> covariance_from_jacobian(const Eigen::MatrixXd& J, size_t n, const std::vector<std::string>& names,
+                                             const std::vector<double>& prime_per_x, FitResult& res);
+// The goodness of fit from the data residuals at the estimate.
+struct ResidualSeries {
+  std::string trial;
+  Column channel;
+  std::vector<double> r;  // robust whitened residuals, in time order
+};
+GoodnessOfFit goodness_of_fit(const std::vector<ResidualSeries>& series, const RobustLoss& loss);
+
+}  // namespace subsim::fit_detail
