@@ -8,7 +8,6 @@
 
 #include "fitting/fit.h"
 #include "model/input.h"
-#include "model/terms.h"
 
 namespace subsim {
 namespace {
@@ -90,8 +89,7 @@ std::string fitted_vehicle_yaml(const std::string& vehicle_path, const std::vect
   std::map<std::string, std::string> comments;
   bool race_factor = false;
   for (const auto& f : values) {
-    const auto id = term_id(f.name);
-    const bool race = id && term_table()[*id].group == Group::RaceFactor;
+    const bool race = f.name == "KFWD" || f.name == "KREV";  // the loader takes these under race:
     const std::string path = race ? std::string("race.") + (f.name == "KFWD" ? "k_forward" : "k_reversed")
                                   : "coefficients." + f.name;
     comments[path] = f.comment;

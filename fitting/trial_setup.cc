@@ -67,9 +67,11 @@ const std::array<double, 3>* position_of(const FitSettings& s, Column c) {
   return it == s.sensor_position.end() ? nullptr : &it->second;
 }
 
-// The heading and position at t = 0 from the log's first samples (within the first second),
-// where the maneuver does not give them and the log disagrees with the maneuver's value by
-// more than 3σ of the channel (a log agreeing within its noise keeps the exact start).
+// The heading and position at t = 0 from the log's first sample of each (within its first 2 s,
+// carried back to t = 0 along the maneuver's initial velocity and yaw rate), where the maneuver
+// does not give them and the log disagrees with the maneuver's value by more than 3σ of the
+// channel (a log that agrees within its noise keeps the exact start). ψ comes first, so that
+// x and y are carried back along the log's heading.
 void start_from_log(const FitTrial& t, const FitSettings& s, Maneuver& m, TrialSummary& sum) {
   const auto& d = t.data;
   struct Item {
@@ -85,14 +87,22 @@ void start_from_log(const FitTrial& t, const FitSettings& s, Maneuver& m, TrialS
     const auto ch = std::find(d.channels.begin(), d.channels.end(), it.c);
     if (ch == d.channels.end()) continue;
     const auto& vals = d.values[static_cast<size_t>(ch - d.channels.begin())];
-    for (size_t i = 0; i < d.t.size() && d.t[i] <= 1.0; ++i) {
+    for (size_t i = 0; i < d.t.size() && d.t[i] <= 2.0; ++i) {
       if (std::isnan(vals[i]) || d.t[i] < -1e-9) continue;
+      // The rate of the channel at the start: the earth velocity of R(φ, θ, ψ)·(u, v, w) plus
+      // the current, or the yaw rate.
+      const double cf = std::cos(st.phi), sf = std::sin(st.phi), ct = std::cos(st.theta), sth = std::sin(st.theta);
+      const double cp = std::cos(st.psi), sp = std::sin(st.psi);
+      double rate = 0;
+      if (it.c == cPsi) rate = (sf / ct * st.q + cf / ct * st.r) / it.unit;
+      if (it.c == cX) rate = cp * ct * st.u + (cp * sth * sf - sp * cf) * st.v + (cp * sth * cf + sp * sf) * st.w + m.current[0];
+      if (it.c == cY) rate = sp * ct * st.u + (sp * sth * sf + cp * cf) * st.v + (sp * sth * cf - cp * sf) * st.w + m.current[1];
+      if (it.c == cZ) rate = -sth * st.u + ct * sf * st.v + ct * cf * st.w + m.current[2];
       // The sensor reads the origin's value plus its offset R·r at the maneuver's attitude.
       std::array<double, kColumnCount> row{};
       row[cPhi] = st.phi * 180 / M_PI, row[cTheta] = st.theta * 180 / M_PI, row[cPsi] = st.psi * 180 / M_PI;
-      row[it.c] = 0;
       const double lever = it.c == cPsi ? 0.0 : observed_at_sensor(row, it.c, position_of(s, it.c));
-      const double logged = vals[i] - lever;
+      const double logged = vals[i] - lever - rate * std::max(d.t[i], 0.0);
       const double now = *it.state / it.unit;
       const double diff = wrap_difference(logged - now, it.c);
       if (std::abs(diff) > 3 * sigma_of(s, it.c)) {

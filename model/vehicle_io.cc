@@ -251,7 +251,7 @@ void read_coefficients(MapReader& top, Vehicle& v) {
   if (!c) return;
   for (const std::string& key : c->keys_consuming_all()) {
     auto id = term_id(key);
-    if (id && term_table()[*id].group == Group::RaceFactor) {
+    if (id && (key == "KFWD" || key == "KREV")) {
       c->error(key, "give the race factor as race.k_forward and race.k_reversed");
       continue;
     }
