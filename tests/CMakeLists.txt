@@ -30,6 +30,8 @@ subsim_test(sensitivity_test sensitivity/sensitivity_test.cc)
 subsim_test(fuzz_regressions_test fuzz/regressions_test.cc)
 subsim_test(cli_test apps/cli_test.cc)
 add_dependencies(cli_test subsim)
+subsim_test(fit_cli_test apps/fit_cli_test.cc)
+add_dependencies(fit_cli_test subsim)
 
 if(SUBSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

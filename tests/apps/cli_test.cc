@@ -15,54 +15,12 @@
 
 #include "model/atomic_file.h"
 #include "test_util.h"
+#include "apps/cli_fixture.h"
 
+using namespace subsim_cli;
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class Cli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("subsim_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  Result run(const std::string& args) {
-    const fs::path o = dir_ / "stdout.txt", e = dir_ / "stderr.txt";
-    const std::string cmd = std::string(SUBSIM_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string();
-    const int st = std::system(cmd.c_str());
-    return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
-  }
-  std::string data(const std::string& n) { return subsim::test::data_path(n); }
-  fs::path out() { return dir_ / "out.csv"; }
-
-  // A bad input: exit 2, every expected fragment in stderr, no output file.
-  void expect_rejected(const std::string& args, std::initializer_list<std::string> fragments, int code = 2) {
-    const Result r = run(args + " --out " + out().string());
-    EXPECT_EQ(r.code, code) << r.err;
-    for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
-    EXPECT_FALSE(fs::exists(out())) << "an output file was left behind";
-    for (const auto& e : fs::directory_iterator(dir_))
-      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
-  }
-
-  fs::path dir_;
-};
 
 TEST_F(Cli, SimulateWritesTheDocumentedHeader) {
   const Result r = run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 10 --out " + out().string());

@@ -1,0 +1,221 @@
+// `subsim fit` on logs as a vehicle writes them, end to end: a foreign log (other names and
+// units, wrapped heading, its own clock, spikes, missing rows, a current, the rudder as two
+// fins) fitted through --map, --huber and --current; the multistart's best start reported; bad
+// fit options refused before any work; --strict; a fit file with `set:` that reruns exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "apps/cli_fixture.h"
+#include "fitting/measurements.h"
+#include "fitting/sensors.h"
+#include "model/vehicle_io.h"
+
+using namespace subsim_cli;
+
+namespace {
+
+std::string shipped(const std::string& rel) { return std::string(SUBSIM_DATASETS) + "/" + rel; }
+
+nlohmann::json json_of(const fs::path& p) { return nlohmann::json::parse(slurp(p)); }
+
+// An NPS AUV II zig-zag in a 0.15 m/s current (north-east), sampled by the shipped sensor suite
+// plus a 20 Hz rudder, then rewritten as a vehicle's own log would be.
+class FitCli : public Cli {
+ protected:
+  fs::path foreign_log(std::uint64_t seed) {
+    const fs::path man = dir_ / "zigzag_in_current.yaml", sens = dir_ / "with_rudder.yaml", raw = dir_ / "raw.csv";
+    // A zig-zag as a steering gear flies it: ±20° held 10 s, each reversal at 10°/s (a logged
+    // rudder of finite rate is what the log's samples can describe).
+    std::ofstream(man) << "name: zigzag_in_current\nduration: 80\ndt: 0.05\noutput_dt: 0.25\n"
+                       << "initial: {u_lengths_per_s: 0.3, z: 30.0, rpm: steady}\n"
+                       << "controls:\n  rudder: [[0, 0], [2, 0], [4, 20], [12, 20], [16, -20], [24, -20], [28, 20],"
+                       << " [36, 20], [40, -20], [48, -20], [52, 20], [60, 20], [64, -20], [72, -20], [76, 20]]\n"
+                       << "current: {north: 0.1061, east: 0.1061}\n";
+    std::ofstream(sens) << "extends: " << shipped("sensors/ins_dvl_depth.yaml") << "\nchannels:\n  dr: {rate: 20, sigma: 0}\n";
+    const Result r = run("synthesize --vehicle nps_auv2 --maneuver " + man.string() + " --sensors " + sens.string() +
+                         " --seed " + std::to_string(seed) + " --out " + raw.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    const subsim::Measurements m = subsim::load_measurements(raw.string());
+    const subsim::Vehicle v = subsim::load_vehicle(subsim::test::vehicle_path("nps_auv2"));
+    std::map<subsim::Column, double> sigma;  // output units
+    for (const auto& c : subsim::load_sensors(shipped("sensors/ins_dvl_depth.yaml"), v).channels) sigma[c.channel] = c.sigma;
+    // Each channel: the log's column name, its value from the subsim value.
+    struct Out {
+      const char* name;
+      subsim::Column c;
+      double (*f)(double);
+    };
+    const std::vector<Out> cols = {
+        {"heading_deg", subsim::cPsi, [](double x) { return std::fmod(std::fmod(x, 360.0) + 360.0, 360.0); }},
+        {"depth_ft", subsim::cZ, [](double x) { return x / 0.3048; }},
+        {"speed_kn", subsim::cU, [](double x) { return x / (1852.0 / 3600.0); }},
+        {"sway_mps", subsim::cV, [](double x) { return x; }},
+        {"heave_mps", subsim::cW, [](double x) { return x; }},
+        {"roll_rad", subsim::cPhi, [](double x) { return x * M_PI / 180; }},
+        {"pitch_deg", subsim::cTheta, [](double x) { return x; }},
+        {"roll_rate_dps", subsim::cP, [](double x) { return x; }},
+        {"pitch_rate_dps", subsim::cQ, [](double x) { return x; }},
+        {"yaw_rate_rad_s", subsim::cR, [](double x) { return x * M_PI / 180; }},
+        {"north_m", subsim::cX, [](double x) { return x; }},
+        {"east_m", subsim::cY, [](double x) { return x; }},
+        {"shaft_rpm", subsim::cRpm, [](double x) { return x; }},
+    };
+    auto idx = [&](subsim::Column c) {
+      return static_cast<size_t>(std::find(m.channels.begin(), m.channels.end(), c) - m.channels.begin());
+    };
+    const fs::path log = dir_ / "vehicle_log.csv";
+    std::ofstream o(log, std::ios::binary);
+    o << "\xEF\xBB\xBF" << "\"time_s\"";  // a byte order mark and a quoted header field
+    for (const auto& c : cols) o << "," << c.name;
+    o << ",upper_rudder_deg,lower_rudder_deg\r\n";  // CRLF line ends
+    size_t cell = 0, row = 0;
+    char b[64];
+    for (size_t i = 0; i < m.t.size(); ++i) {
+      if (++row % 50 == 17) continue;  // 2 % of the rows missing
+      std::snprintf(b, sizeof b, "%.6f", 1000.0 + m.t[i]);
+      o << b;
+      for (const auto& c : cols) {
+        double x = m.values[idx(c.c)][i];
+        o << ",";
+        if (std::isnan(x)) continue;
+        if (++cell % 100 == 0) x += 20 * sigma[c.c];  // 1 % spikes of 20σ, in subsim units
+        std::snprintf(b, sizeof b, "%.9g", c.f(x));
+        o << b;
+      }
+      const double dr = m.values[idx(subsim::cDr)][i];
+      if (std::isnan(dr)) {
+        o << ",,";
+      } else {
+        std::snprintf(b, sizeof b, ",%.9g,%.9g", dr + 1.5, dr - 1.5);  // two fins, trimmed apart
+        o << b;
+      }
+      o << "\r\n";
+    }
+    return log;
+  }
+
+  static std::string maps() {
+    return " --map t=time_s-1000 --map psi=heading_deg --map z:ft=depth_ft --map u:kn=speed_kn --map v=sway_mps"
+           " --map w=heave_mps --map phi:rad=roll_rad --map theta=pitch_deg --map p=roll_rate_dps"
+           " --map q=pitch_rate_dps --map r:rad/s=yaw_rate_rad_s --map x=north_m --map y=east_m --map rpm=shaft_rpm"
+           " --map dr=0.5*upper_rudder_deg+0.5*lower_rudder_deg";
+  }
+};
+
+// The acceptance test: every free coefficient within 2σ of the truth, verdict consistent, the
+// current found; and the same log fitted by least squares without the current is a misfit.
+TEST_F(FitCli, AForeignLogIsFittedThroughMapHuberAndCurrent) {
+  const fs::path log = foreign_log(7);
+  const fs::path d = dir_ / "fit";
+  const std::string fit = "fit --vehicle nps_auv2 --trial zigzag20=" + log.string() + maps() +
+                          " --free YVU,NRU,NDR --sensors ins_dvl_depth --no-plots";
+  const Result r = run(fit + " --huber 1.5 --current north,east --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const auto j = json_of(d / "report.json");
+  EXPECT_EQ(j["goodness_of_fit"]["verdict"], "consistent") << r.out;
+  const subsim::Vehicle truth = subsim::load_vehicle(subsim::test::vehicle_path("nps_auv2"));
+  for (const auto& c : j["coefficients"]) {
+    const double t = truth.prime_of(c["name"].get<std::string>()), e = c["estimate"], s = c["std_error"];
+    std::printf("%s %.6g ± %.2g (truth %.6g, %.2fσ)\n", c["name"].get<std::string>().c_str(), e, s, t, std::abs(e - t) / s);
+    EXPECT_LT(std::abs(e - t), 2 * s) << c["name"];
+  }
+  for (const auto& p : j["trial_parameters"]) {
+    const double e = p["estimate"], s = p["std_error"];
+    std::printf("%s %.5f ± %.5f (truth 0.1061)\n", p["name"].get<std::string>().c_str(), e, s);
+    EXPECT_LT(std::abs(e - 0.1061), 3 * s) << p["name"];
+  }
+  EXPECT_EQ(j["trials"][0]["log_first"], 0.0);
+  EXPECT_EQ(j["trials"][0]["clipped"], 0);
+  // Without the robust loss and the current: a misfit, said on stdout.
+  const Result plain = run(fit + " --out " + (dir_ / "plain").string());
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_NE(plain.out.find("MISFIT"), std::string::npos) << plain.out;
+  EXPECT_EQ(json_of(dir_ / "plain" / "report.json")["goodness_of_fit"]["verdict"], "misfit");
+  // --strict makes a misfit an exit code of its own.
+  EXPECT_EQ(run(fit + " --strict --out " + (dir_ / "strict").string()).code, 5);
+}
+
+// A log on its own clock: refused with the counts and the spans, unless shifted or clipped.
+TEST_F(FitCli, SamplesOutsideTheSpanAreRefusedWithTheirCount) {
+  const fs::path log = foreign_log(8);
+  std::string m = maps();
+  m.replace(m.find(" --map t=time_s-1000"), 20, " --map t=time_s-1010");
+  const Result r = run("fit --vehicle nps_auv2 --trial zigzag20=" + log.string() + m +
+                       " --free NDR --sensors ins_dvl_depth --no-plots --out " + (dir_ / "f").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("samples lie outside the simulated span"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the log spans -10 to"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "f" / "report.json"));
+  const Result c = run("fit --vehicle nps_auv2 --trial zigzag20=" + log.string() + m +
+                       " --free NDR --sensors ins_dvl_depth --clip --no-plots --out " + (dir_ / "c").string());
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_GT(json_of(dir_ / "c" / "report.json")["clipped_samples"].get<int>(), 1000);
+}
+
+// Multistart: the report, stdout and the fitted vehicle are the best start's. Start 0 begins far
+// off and is stopped after 3 iterations like every start; the hypercube's starts lie nearer.
+TEST_F(FitCli, MultistartReportsTheBestStart) {
+  const fs::path cfg = dir_ / "fit.yaml", d = dir_ / "ms";
+  std::ofstream(cfg) << "vehicle: nps_auv2\nsensors: ins_dvl_depth\nmax_iterations: 3\nduration: 40\n"
+                     << "free:\n  - {name: YVU, initial: -0.3, lower: -0.35, upper: -0.05}\n"
+                     << "  - {name: NRU, initial: -0.05, lower: -0.06, upper: -0.005}\n"
+                     << "trials:\n  - {maneuver: zigzag20, data: " << shipped("trials/nps_auv2_zigzag20.csv") << "}\n";
+  const Result r = run("fit --config " + cfg.string() + " --multistart 6 --seed 3 --no-plots --out " + d.string());
+  ASSERT_TRUE(r.code == 0 || r.code == 4) << r.err;
+  const auto j = json_of(d / "report.json");
+  const size_t best = j["multistart"]["best"];
+  ASSERT_NE(best, 0u) << "the test needs a best start other than start 0";
+  const auto& runs = j["multistart"]["runs"];
+  for (const auto& run : runs) EXPECT_GE(run["cost_final"].get<double>(), runs[best]["cost_final"].get<double>());
+  EXPECT_EQ(j["cost_final"], runs[best]["cost_final"]);
+  for (size_t k = 0; k < 2; ++k) EXPECT_EQ(j["coefficients"][k]["estimate"], runs[best]["estimate"][k]);
+  EXPECT_NE(j["coefficients"][0]["estimate"], runs[0]["estimate"][0]);
+  EXPECT_NE(r.out.find("reporting the best, start " + std::to_string(best)), std::string::npos) << r.out;
+  const subsim::Vehicle fv = subsim::load_vehicle((d / "fitted_vehicle.yaml").string());
+  EXPECT_EQ(fv.prime_of("YVU"), runs[best]["estimate"][0].get<double>());
+}
+
+// Bad fit options are refused before any work, with exit 2 and no report.
+TEST_F(FitCli, BadFitOptionsAreRefusedBeforeAnyWork) {
+  const std::string base = "fit --vehicle nps_auv2 --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv") +
+                           " --free NDR --no-plots --out " + (dir_ / "f").string();
+  for (const char* bad : {" --huber -1", " --huber 0", " --max-iterations -5", " --loss tukey", " --loss-scale 2",
+                          " --current west", " --sigma psi=-1", " --time-zero last", " --map psi"}) {
+    const Result r = run(base + bad);
+    EXPECT_EQ(r.code, 2) << bad << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "f" / "report.json")) << bad;
+  }
+  // A duplicate column of a log is an error naming both, not a channel counted twice.
+  const fs::path dup = dir_ / "dup.csv";
+  std::ofstream(dup) << "t,psi,r,psi\n0,0,0,0\n0.5,1,1,1\n";
+  const Result r = run("fit --vehicle nps_auv2 --trial zigzag20=" + dup.string() + " --free NDR --no-plots --out " +
+                       (dir_ / "d").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("column `psi` appears twice (columns 2 and 4)"), std::string::npos) << r.err;
+}
+
+// A fit file holds the --set overrides, so that it reruns the fit exactly; the fitted vehicle
+// carries them.
+TEST_F(FitCli, AFitFileWithSetRerunsTheSameFit) {
+  const fs::path cfg = dir_ / "fit.yaml";
+  std::ofstream(cfg) << "vehicle: nps_auv2\nsensors: ins_dvl_depth\nduration: 30\nset: [vehicle.coefficients.YRU=0.031]\n"
+                     << "free: [NRU, NDR]\ntrials:\n  - {maneuver: zigzag20, data: " << shipped("trials/nps_auv2_zigzag20.csv")
+                     << "}\n";
+  const Result a = run("fit --config " + cfg.string() + " --no-plots --out " + (dir_ / "a").string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  const Result b = run("fit --vehicle nps_auv2 --sensors ins_dvl_depth --duration 30 --set vehicle.coefficients.YRU=0.031"
+                       " --free NRU,NDR --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv") +
+                       " --no-plots --out " + (dir_ / "b").string());
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(slurp(dir_ / "a" / "report.json"), slurp(dir_ / "b" / "report.json"));
+  const subsim::Vehicle fv = subsim::load_vehicle((dir_ / "a" / "fitted_vehicle.yaml").string());
+  EXPECT_EQ(fv.prime_of("YRU"), 0.031);
+}
+
+}  // namespace
