@@ -142,47 +142,72 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
   const auto c = column_of(lhs);
   if (!c) throw bad("`" + lhs + "` is not a subsim channel (docs/cli.md) or t");
   m.channel = *c;
-  // Terms: split at + and - that are not part of a number's exponent or a name.
-  std::vector<std::pair<int, std::string>> parts;  // sign, text
-  std::string cur;
+  // Terms: split at + and - outside quotes that are not a number's exponent sign; a term is
+  // [FACTOR*]COLUMN or a number. A column name in "double quotes" or `backticks` may hold any
+  // character (spaces, + - *); unquoted, it may hold spaces but no operator.
+  struct Part {
+    int sign;
+    std::string text;
+    bool quoted_column;  // the column part was quoted
+    std::string column;
+  };
+  std::vector<Part> parts;
+  std::string cur, quoted;
+  bool has_quote = false;
   int sign = 1;
-  auto mantissa = [&](const std::string& s) {  // "1.5e": a number waiting for its exponent's sign
-    const std::string t = trim(s);
+  auto mantissa = [&](const std::string& str) {  // "1.5e": a number waiting for its exponent's sign
+    const std::string t = trim(str);
     if (t.size() < 2 || (t.back() != 'e' && t.back() != 'E')) return false;
     return t.find_first_not_of("0123456789.") == t.size() - 1;
   };
+  auto push = [&] {
+    if (trim(cur).empty() && !has_quote) throw bad(parts.empty() ? "the expression has no term" : "two operators in a row");
+    parts.push_back({sign, trim(cur), has_quote, quoted});
+    cur.clear(), quoted.clear(), has_quote = false;
+  };
   for (size_t i = 0; i < rhs.size(); ++i) {
     const char ch = rhs[i];
-    if ((ch == '+' || ch == '-') && !mantissa(cur)) {
-      if (!trim(cur).empty()) {
-        parts.push_back({sign, trim(cur)});
-      } else if (!parts.empty()) {
-        throw bad("two operators in a row");
+    if (ch == '"' || ch == '`') {
+      const size_t end = rhs.find(ch, i + 1);
+      if (end == std::string::npos) throw bad("unterminated quote");
+      if (has_quote) throw bad("two quoted names in one term");
+      quoted = rhs.substr(i + 1, end - i - 1), has_quote = true;
+      cur += '\x01';  // the quoted name's place
+      i = end;
+    } else if ((ch == '+' || ch == '-') && !mantissa(cur)) {
+      if (trim(cur).empty() && !has_quote && parts.empty()) {  // a leading sign
+        sign = ch == '-' ? -sign : sign;
+        continue;
       }
+      push();
       sign = ch == '-' ? -1 : 1;
-      cur.clear();
     } else {
       cur += ch;
     }
   }
-  if (trim(cur).empty()) throw bad("the expression ends without a term");
-  parts.push_back({sign, trim(cur)});
-  for (const auto& [sg, p] : parts) {
+  push();
+  for (const auto& part : parts) {
+    const int sg = part.sign;
+    const std::string& p = part.text;
     double num = 0;
     const size_t star = p.find('*');
+    auto column = [&](std::string c) {
+      c = trim(c);
+      if (c == "\x01") return part.column;
+      if (c.empty() || c.find_first_of("*/\x01") != std::string::npos) throw bad("cannot read the column of `" + p + "`");
+      return c;
+    };
     if (star == std::string::npos) {
-      if (parse_number(p, num)) {
+      if (!part.quoted_column && parse_number(p, num)) {
         m.offset += sg * num;
         continue;
       }
-      if (p.find_first_of(" */") != std::string::npos) throw bad("cannot read the term `" + p + "`");
-      m.terms.push_back({static_cast<double>(sg), p});
+      m.terms.push_back({static_cast<double>(sg), column(p)});
       continue;
     }
-    const std::string f = trim(p.substr(0, star)), col = trim(p.substr(star + 1));
+    const std::string f = trim(p.substr(0, star));
     if (!parse_number(f, num)) throw bad("`" + f + "` is not a number");
-    if (col.empty() || col.find_first_of(" */") != std::string::npos) throw bad("cannot read the column of `" + p + "`");
-    m.terms.push_back({sg * num, col});
+    m.terms.push_back({sg * num, column(p.substr(star + 1))});
   }
   if (m.terms.empty()) throw bad("no column in the expression");
   return m;
@@ -322,11 +347,21 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     };
     auto value = [&](const Resolved& r, bool allow_missing) {
       double sum = r.offset;
-      for (const auto& [f, j] : r.terms) sum += f * cell(j, allow_missing);
-      return sum * r.factor;
+      bool missing = false;
+      for (const auto& [f, j] : r.terms) {
+        const double x = cell(j, allow_missing);
+        missing |= std::isnan(x);
+        sum += f * x;
+      }
+      sum *= r.factor;
+      if (!missing && !std::isfinite(sum)) {
+        errors.add(where + ": `" + r.name + "` is not finite here (" + std::to_string(sum) + ")");
+        return static_cast<double>(NAN);
+      }
+      return sum;
     };
     const double t = value(*time, false) + fmt.time_offset;
-    if (std::isnan(t)) continue;
+    if (!std::isfinite(t)) continue;
     if (!out.t.empty() && !(t > out.t.back())) {
       errors.add(where + ": time " + cells[time->terms[0].second] + " does not increase");
       continue;

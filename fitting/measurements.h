@@ -36,7 +36,8 @@ struct ColumnMapping {
 
 // Parses `CHANNEL=EXPR` or `CHANNEL:UNIT=EXPR`, EXPR a sum of terms `[FACTOR*]COLUMN` or
 // numbers joined by + and -: "psi=heading_deg", "z:ft=depth_ft", "z=0.3048*depth_ft",
-// "dr=0.5*upper_rudder+0.5*lower_rudder", "t=time-1000", "theta:rad=-pitch".
+// "dr=0.5*upper_rudder+0.5*lower_rudder", "t=time-1000", "theta:rad=-pitch". A column name
+// may hold spaces; one with + - * in it goes in "double quotes" or `backticks`.
 // Throws InputError (the message starts with `where`).
 ColumnMapping parse_mapping(const std::string& text, const std::string& where);
 

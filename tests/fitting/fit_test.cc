@@ -575,6 +575,29 @@ TEST(Fit, CrossValidationPredictsTheLeftOutTrial) {
   EXPECT_TRUE(worse);
 }
 
+// Every key of a fit file for real logs: overrides, robust loss, clipping, a current, sensor
+// positions, per-trial initial values, and column mappings in both forms.
+TEST(FitConfig, ReadsTheKeysOfARealLogFit) {
+  const FitConfig c = load_fit_config(std::string(SUBSIM_DATASETS) + "/../tests/fuzz/corpus/fuzz_fit_config/real_log.yaml");
+  ASSERT_EQ(c.set.size(), 2u);
+  EXPECT_EQ(c.set[0], "vehicle.coefficients.YRU=0.031");
+  ASSERT_TRUE(c.loss.has_value());
+  EXPECT_EQ(c.loss->kind, LossKind::Cauchy);
+  EXPECT_EQ(c.loss->scale, 2.0);
+  EXPECT_TRUE(c.clip);
+  ASSERT_EQ(c.current.size(), 2u);
+  EXPECT_EQ(c.sensor_positions.at(cZ)[0], 1.2);
+  EXPECT_EQ(c.trials[0].initial.at("psi"), 137.5);
+  EXPECT_TRUE(c.trials[0].format.time_zero_first);
+  ASSERT_EQ(c.trials[0].format.mappings.size(), 5u);
+  bool unit = false, sum = false;
+  for (const auto& m : c.trials[0].format.mappings) {
+    unit |= m.channel == cZ && m.unit == "ft";
+    sum |= m.channel == cDr && m.terms.size() == 2;
+  }
+  EXPECT_TRUE(unit && sum);
+}
+
 // A log with its own names and units goes through the fit file's column mapping.
 TEST(FitConfig, ColumnMappingReadsAForeignLog) {
   const auto dir = std::filesystem::temp_directory_path();

@@ -61,6 +61,46 @@ TEST(Measurements, BadInputNamesFileLineAndColumn) {
   expect_error("psi\n1\n", "no time column");
 }
 
+// Logs as they come: a byte order mark, CRLF, quoted fields; mappings that combine columns
+// linearly, with units converted to the vehicle's; a duplicate column is an error.
+TEST(Measurements, ReadsLogsAsTheyComeWithLinearMappingsAndUnits) {
+  const auto p = write_tmp("c.csv", "\xEF\xBB\xBF\"time\",\"a, quoted name\",up,down,kn,yaw-rate (deg/s)\r\n"
+                                    "1000,1,10,20,2,4\r\n1000.5,\"2\",11,,3,5\r\n");
+  MeasurementFormat f;
+  f.units = Units::FootSlugSecond;
+  f.mappings = {parse_mapping("t=time-1000", "x"), parse_mapping("dr=0.5*up+0.5*down", "x"),
+                parse_mapping("psi:rad=a, quoted name", "x"), parse_mapping("r=2*`yaw-rate (deg/s)`-1", "x"), parse_mapping("u:kn=kn", "x"),
+                parse_mapping("z:m=-2.5e-1*up+1", "x")};
+  const auto m = load_measurements(p, f);
+  EXPECT_DOUBLE_EQ(m.t[1], 0.5);
+  EXPECT_DOUBLE_EQ(m.values[0][0], 15.0);
+  EXPECT_TRUE(std::isnan(m.values[0][1]));  // a term missing: the sample is missing
+  EXPECT_NEAR(m.values[1][1], 2 * 180 / M_PI, 1e-12);
+  EXPECT_DOUBLE_EQ(m.values[2][0], 7.0);
+  EXPECT_NEAR(m.values[3][0], 2 * 1852.0 / 3600 / 0.3048, 1e-12);  // knots into ft/s
+  EXPECT_NEAR(m.values[4][1], (-2.75 + 1) / 0.3048, 1e-12);
+  auto error_of = [](const std::string& text, MeasurementFormat fmt) {
+    try {
+      load_measurements(write_tmp("bad2.csv", text), fmt);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("t,psi,r,psi\n0,1,2,3\n", {}).find(":1: column `psi` appears twice (columns 2 and 4)"), std::string::npos);
+  MeasurementFormat twice;
+  twice.mappings = {parse_mapping("psi=a", "x"), parse_mapping("psi=b", "x")};
+  EXPECT_NE(error_of("t,a,b\n0,1,2\n", twice).find("mapped twice"), std::string::npos);
+  MeasurementFormat wrong_unit;
+  wrong_unit.mappings = {parse_mapping("psi:ft=a", "x")};
+  EXPECT_NE(error_of("t,a\n0,1\n", wrong_unit).find("is not a unit of `psi`"), std::string::npos);
+  MeasurementFormat huge;
+  huge.mappings = {parse_mapping("psi=1e300*a", "x")};
+  EXPECT_NE(error_of("t,a\n0,1e300\n", huge).find("is not finite"), std::string::npos);
+  for (const char* bad : {"psi", "psi=", "nope=a", "psi=2*", "psi=a--b", "psi:=a", "psi=7", "psi=\"a", "psi=2*\"a\"\"b\""})
+    EXPECT_THROW(parse_mapping(bad, "--map"), InputError) << bad;
+}
+
 // Noise-free sensors sample the simulator exactly at their own times.
 TEST(Synthesize, NoiseFreeSamplesEqualTheSimulator) {
   const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
