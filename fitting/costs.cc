@@ -38,6 +38,19 @@ double RobustLoss::rho(double r) const {
   return s;
 }
 
+double RobustLoss::expected_rho() const {
+  if (kind == LossKind::None) return 1.0;
+  // ∫ ρ(r²) φ(r) dr by Simpson's rule on [−12, 12] (the tails beyond add < 1e-30).
+  const int n = 4000;
+  const double a = -12, h = 24.0 / n;
+  double sum = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double r = a + i * h, w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+    sum += w * rho(r) * std::exp(-0.5 * r * r);
+  }
+  return sum * h / 3 / std::sqrt(2 * M_PI);
+}
+
 void RobustLoss::apply(double r, double& rt, double& drt) const {
   if (kind == LossKind::None) {
     rt = r, drt = 1;

@@ -66,6 +66,9 @@ struct RobustLoss {
   double scale = 1.0;
   // ρ(r²), and r̃ = sign(r)√ρ(r²) with dr̃/dr.
   double rho(double r) const;
+  // E[ρ(r²)] for r ~ N(0, 1): what ρ averages to when the residuals are the noise they are
+  // weighted as (1 for least squares). The goodness of fit divides by it.
+  double expected_rho() const;
   void apply(double r, double& rt, double& drt) const;
 };
 const char* loss_name(LossKind k);
@@ -156,8 +159,10 @@ struct ChannelFit {
   double rms_sigma = 0, autocorrelation = 0;
 };
 
-// Goodness of fit: cost_per_residual = Σ ρ(r²)/N over the data residuals (r whitened, ρ the
-// robust loss or the identity; about 1 when the model and σ describe the data). The verdict
+// Goodness of fit: cost_per_residual = Σ ρ(r²) / (N·E[ρ]) over the data residuals (r whitened, ρ
+// the robust loss or the identity, E[ρ] its mean for unit normal residuals), so that it is about
+// 1 when the model and σ describe the data, whatever the loss; RMS/σ of a channel is
+// √(mean ρ / E[ρ]) likewise. The verdict
 // is "misfit" when cost_per_residual > 2, or a channel's RMS/σ > 3, or its residual lag-1
 // autocorrelation > 0.8; the σ are then also given inflated by √cost_per_residual.
 struct GoodnessOfFit {

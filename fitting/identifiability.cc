@@ -131,6 +131,7 @@ GoodnessOfFit goodness_of_fit(const std::vector<ResidualSeries>& series, const R
   GoodnessOfFit g;
   double total = 0;
   size_t count = 0;
+  const double e = loss.expected_rho();
   char b[256];
   for (const auto& s : series) {
     ChannelFit c;
@@ -140,7 +141,7 @@ GoodnessOfFit goodness_of_fit(const std::vector<ResidualSeries>& series, const R
     total += sum2, count += s.r.size();
     if (s.r.empty()) continue;
     mean /= static_cast<double>(s.r.size());
-    c.rms_sigma = std::sqrt(sum2 / static_cast<double>(s.r.size()));
+    c.rms_sigma = std::sqrt(sum2 / static_cast<double>(s.r.size()) / e);
     double num = 0, den = 0;
     for (size_t i = 0; i < s.r.size(); ++i) {
       den += (s.r[i] - mean) * (s.r[i] - mean);
@@ -158,8 +159,8 @@ GoodnessOfFit goodness_of_fit(const std::vector<ResidualSeries>& series, const R
     }
     g.channels.push_back(c);
   }
-  (void)loss;  // the series are already robust residuals: r̃² = ρ(r²)
-  g.cost_per_residual = count ? total / static_cast<double>(count) : 0.0;
+  // The series are robust residuals: r̃² = ρ(r²).
+  g.cost_per_residual = count ? total / static_cast<double>(count) / e : 0.0;
   if (g.cost_per_residual > 2) {
     std::snprintf(b, sizeof b, "cost per residual %.3g (> 2: the residuals are larger than their σ)", g.cost_per_residual);
     g.reasons.insert(g.reasons.begin(), b);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
@@ -139,6 +140,19 @@ TEST_F(FitCli, AForeignLogIsFittedThroughMapHuberAndCurrent) {
   EXPECT_EQ(json_of(dir_ / "plain" / "report.json")["goodness_of_fit"]["verdict"], "misfit");
   // --strict makes a misfit an exit code of its own.
   EXPECT_EQ(run(fit + " --strict --out " + (dir_ / "strict").string()).code, 5);
+}
+
+// The shipped fit file of the docs' walk-through (docs/fitting.md, "Fitting a real log") gives
+// what the docs say: consistent, every coefficient within 2σ of the truth.
+TEST_F(FitCli, TheShippedForeignLogFitIsConsistent) {
+  const fs::path d = dir_ / "fl";
+  const Result r = run("fit --config " + shipped("fits/nps_auv2_foreign_log.yaml") + " --no-plots --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = json_of(d / "report.json");
+  EXPECT_EQ(j["goodness_of_fit"]["verdict"], "consistent");
+  const std::map<std::string, double> truth = {{"YVU", -0.1}, {"NRU", -0.016}, {"NDR", -0.013}};
+  for (const auto& c : j["coefficients"])
+    EXPECT_LT(std::abs(c["estimate"].get<double>() - truth.at(c["name"])), 2 * c["std_error"].get<double>()) << c["name"];
 }
 
 // A log on its own clock: refused with the counts and the spans, unless shifted or clipped.

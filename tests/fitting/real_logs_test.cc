@@ -2,6 +2,7 @@
 // current, sensors off the origin, blind and undetermined coefficients, misfits, a fitted vehicle
 // that reloads to the fit's own vehicle. Each test is a regression test of a way a fit used to
 // return a confident wrong answer.
+#include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "fitting/fit.h"
@@ -121,6 +123,28 @@ TEST(RealLogs, HuberIsPerSampleAndResistsSpikes) {
   EXPECT_FALSE(h.goodness.misfit);   // the robust cost does not
 }
 
+// The per-sample transform r̃ = sign(r)√ρ(r²): its derivative (the Jacobian row's factor)
+// equals central differences, and E[ρ] for unit normal residuals equals the closed form for
+// Huber, 2Φ(a) − 1 + 2aφ(a) − 2a²(1 − Φ(a)), and 1 for least squares.
+TEST(RealLogs, RobustTransformAndItsExpectation) {
+  for (LossKind k : {LossKind::Huber, LossKind::Cauchy, LossKind::SoftL1})
+    for (double r : {-25.0, -3.0, -1.6, -0.2, 0.05, 1.2, 1.49, 1.51, 4.0, 30.0}) {
+      const RobustLoss l{k, 1.5};
+      double rt = 0, d = 0, rp = 0, rm = 0, dummy = 0;
+      l.apply(r, rt, d);
+      l.apply(r + 1e-6, rp, dummy);
+      l.apply(r - 1e-6, rm, dummy);
+      EXPECT_NEAR(d, (rp - rm) / 2e-6, 1e-6) << loss_name(k) << " r = " << r;
+      EXPECT_NEAR(rt * rt, l.rho(r), 1e-12 * (1 + r * r));
+      EXPECT_EQ(std::signbit(rt), std::signbit(r));
+    }
+  for (double a : {0.5, 1.5, 3.0}) {
+    const double Phi = 0.5 * std::erfc(-a / std::sqrt(2.0)), phi = std::exp(-0.5 * a * a) / std::sqrt(2 * M_PI);
+    EXPECT_NEAR((RobustLoss{LossKind::Huber, a}.expected_rho()), 2 * Phi - 1 + 2 * a * phi - 2 * a * a * (1 - Phi), 1e-7);  // Simpson across the kink at ±a
+  }
+  EXPECT_EQ(RobustLoss{}.expected_rho(), 1.0);
+}
+
 TEST(RealLogs, BadLossThresholdIsAnError) {
   const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
   const SensorModel s = suite(v);
@@ -132,14 +156,14 @@ TEST(RealLogs, BadLossThresholdIsAnError) {
   EXPECT_THROW(parse_loss("tukey", 1, "--loss"), InputError);
 }
 
-// 3. Time spans: a log longer than the maneuver is simulated for its whole span (no sample
-// dropped silently); samples before t = 0 are an error that gives the counts and the spans,
+// 3. Time spans: a log longer than the maneuver (100 s against 60 s) is simulated for its whole
+// span (no sample dropped silently); samples before t = 0 are an error that gives the counts and the spans,
 // unless clipped; a log shifted by 10 s is a misfit, not a confident wrong answer.
 TEST(RealLogs, EverySampleIsCountedAndTheSpanIsTheLogs) {
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
   const SensorModel s = suite(truth);
-  FitTrial t = trial(truth, "turning_circle", 150, 41, s);
-  t.maneuver.duration = 90;  // the maneuver file's span is shorter than the log
+  FitTrial t = trial(truth, "turning_circle", 100, 41, s);
+  t.maneuver.duration = 60;  // the maneuver file's span is shorter than the log
   FitSettings fs = sigmas_of(s);
   fs.free = free_at(truth, {{"NRU", 1.1}, {"NDR", 0.9}});
   size_t present = 0;
@@ -148,7 +172,7 @@ TEST(RealLogs, EverySampleIsCountedAndTheSpanIsTheLogs) {
   const FitResult r = fit_coefficients(truth, {t}, fs);
   EXPECT_EQ(r.residuals, present);
   EXPECT_EQ(r.clipped_samples, 0u);
-  EXPECT_DOUBLE_EQ(r.trials[0].duration, 150.0);
+  EXPECT_DOUBLE_EQ(r.trials[0].duration, 100.0);
   for (size_t j = 0; j < 2; ++j) EXPECT_LT(miss_sigma(r, truth, j), 3.0);
   // Shifted 10 s early: 10 s of samples lie before t = 0.
   FitTrial early = t;
@@ -322,7 +346,7 @@ TEST(RealLogs, WaterCurrentIsFlaggedOrEstimated) {
       FitTrial t;
       t.name = m;
       t.maneuver = load_maneuver(test::maneuver_path(m), truth);
-      t.maneuver.duration = 60;
+      t.maneuver.duration = 40;
       Maneuver with = t.maneuver;
       with.current = {c, c, 0};
       t.data = synthesize(truth, with, SimSettings{}, s, static_cast<std::uint64_t>(seed * 7 + (m[0] == 't')));
@@ -408,14 +432,26 @@ TEST(RealLogs, SensorPositionsArePredictedAtTheSensor) {
 // 4. The consistent mode's objective is continuous in the coefficients: the cost along a line
 // between two coefficient vectors, at 200 points, has no jump. Under the listing's blend rule
 // (β precedence) it jumps, and the augmented fit from the shipped starts found a wrong optimum.
-double max_jump(const Vehicle& v, const std::vector<FitTrial>& trials, FitSettings fs, const std::vector<double>& a,
-                const std::vector<double>& b) {
+double max_jump(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& fs,
+                const std::vector<double>& a, const std::vector<double>& b) {
   std::vector<double> cost;
-  fs.max_iterations = 0;
+  std::vector<int> ids;
+  for (const auto& f : fs.free) ids.push_back(term_id_or_die(f.name));
   for (int i = 0; i < 200; ++i) {
     const double l = i / 199.0;
-    for (size_t j = 0; j < a.size(); ++j) fs.free[j].initial = (1 - l) * a[j] + l * b[j];
-    cost.push_back(fit_coefficients(v, trials, fs).cost_initial);
+    std::vector<double> p;
+    for (size_t j = 0; j < a.size(); ++j) p.push_back((1 - l) * a[j] + l * b[j]);
+    const Vehicle at = with_primes(v, ids, p);
+    double c = 0;
+    for (const auto& t : trials) {  // the cost of each trial's residual block, as Ceres sees it
+      std::vector<double> x;
+      std::unique_ptr<ceres::CostFunction> f(trial_cost_function(at, t, fs, &x));
+      std::vector<double> r(static_cast<size_t>(f->num_residuals()));
+      const double* params[] = {x.data()};
+      EXPECT_TRUE(f->Evaluate(params, r.data(), nullptr));
+      for (double ri : r) c += 0.5 * ri * ri;
+    }
+    cost.push_back(c);
   }
   // A jump: a step far above what the neighbouring steps say the slope is.
   double worst = 0;
@@ -443,7 +479,7 @@ TEST(RealLogs, AugmentedObjectiveIsContinuousAndTheTwinIsRecovered) {
   EXPECT_LT(smooth, 3.0);
   Vehicle listing_rule = truth;  // the listing's β precedence, in the consistent mode
   listing_rule.options.blend_set = true, listing_rule.options.blend_max = false;
-  const double jumpy = max_jump(listing_rule, trials, fs, a, b);
+  const double jumpy = max_jump(listing_rule, {trials[1]}, fs, a, b);  // the crashback blends; the turn does not
   std::printf("the same under the listing's blend rule: %.3g\n", jumpy);
   EXPECT_GT(jumpy, 3.0);  // the measure sees the listing rule's jump (7.05 here)
   const FitResult r = fit_coefficients(truth, trials, fs);
