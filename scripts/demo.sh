@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds in Release and runs the demo on the shipped data: the thesis
 # maneuvers in both models (subsim thesis-report: claims, figures, listing differences), the
-# integrator verification on one of them, a fit of 12 coefficients to synthetic trials, two
-# sensitivity studies, and the
+# integrator verification on one of them, a fit of 12 coefficients to synthetic trials, a fit
+# to a log in a vehicle's own format, two sensitivity studies, and the
 # other shipped maneuvers on the representative UUV and NPS AUV II, written to demo_out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +32,10 @@ $bin fit --vehicle nps_auv2 $trials --free YVU,YRU,NVU,NRU,ZWU,ZQU,MWU,MQU,YDR,N
     --set vehicle.coefficients.MQU=-0.0884 --set vehicle.coefficients.ZWU=-0.21 \
     --set vehicle.coefficients.NDR=-0.0169 --set vehicle.coefficients.MWU=0.07 \
     --sensors ins_dvl_depth --duration 60 --out "$out/fit_nps_auv2"
+echo
+# A fit on a log in a vehicle's own format (names, units, clock, wrapped heading, spikes, a
+# current, two rudder fins; synthetic, so the truth is known): docs/fitting.md, "Fitting a real log".
+$bin fit --config datasets/fits/nps_auv2_foreign_log.yaml --out "$out/fit_foreign_log"
 echo
 # Sensitivity: which coefficients move the NPS turning circle (one at a time, ±10 %), and the
 # Sobol indices of the augmented ±15° turn for the race-rudder and damping coefficients.
