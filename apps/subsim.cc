@@ -42,17 +42,6 @@ constexpr int kExitDiverged = 3;      // the simulation left the model's range
 constexpr int kExitNotConverged = 4;  // fit: Ceres did not converge
 constexpr int kExitMisfit = 5;        // fit --strict: the goodness of fit is a misfit
 
-// The output folder: created if missing and checked writable before any work is done.
-void ensure_output_dir(const std::string& dir, const char* who) {
-  if (dir.empty()) throw InputError({std::string(who) + ": --out: expected a folder name, got an empty string"});
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw InputError({std::string(who) + ": --out " + dir + ": cannot create the folder (" +
-                      (ec ? ec.message() : std::string("a file of that name exists")) + ")"});
-  if (access(dir.c_str(), W_OK | X_OK) != 0)
-    throw InputError({std::string(who) + ": --out " + dir + ": the folder is not writable"});
-}
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -145,6 +134,7 @@ int cmd_simulate(int argc, char** argv) {
       ("rtol", po::value<double>()->default_value(1e-8), "cvodes relative tolerance")
       ("atol", po::value<double>()->default_value(1e-10), "cvodes absolute tolerance")
       ("method", po::value<std::string>()->default_value("bdf"), "cvodes method: bdf | adams")
+      ("max-rows", po::value<double>(), "refuse a run of more output rows than this (default 2e6)")
       ("set", po::value<std::vector<std::string>>()->composing(),
        "override a scalar of either file: vehicle.KEY.PATH=VALUE or maneuver.KEY.PATH=VALUE (repeatable)")
       ("out", po::value<std::string>()->required(), "output CSV file");
@@ -180,10 +170,13 @@ int cmd_simulate(int argc, char** argv) {
   s.dt = positive("dt");
   s.output_dt = positive("output-dt");
   s.duration = positive("duration");
+  if (const auto mr = positive("max-rows")) s.max_rows = static_cast<size_t>(std::min(*mr, 1e15));
+  const std::string out = vm["out"].as<std::string>();
+  check_output_file(out);
+  check_run(man, s);
   CvodesStats stats;
   const Trajectory<double> tr = integ == "cvodes" ? simulate_cvodes(veh, man, s, cs, &stats)
                                                   : simulate(veh, man, s);
-  const std::string out = vm["out"].as<std::string>();
   write_csv(out, tr);
   const auto& last = tr.rows.back();
   std::printf("%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
@@ -262,18 +255,21 @@ int cmd_thesis_report(int argc, char** argv) {
   auto vm = parse("thesis-report", d, argc, argv, "--out DIR [--vehicle V]");
   const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
   const std::string out = vm["out"].as<std::string>();
-  std::filesystem::create_directories(out);
+  ReportDir rd(out);  // checked before any work; written as a whole at the end
   const auto cases = run_thesis_cases(v, datasets_dir() + "/maneuvers");
   const auto claims = evaluate_thesis_claims(cases);
   const auto diffs = mode_differences(cases);
+  rd.begin();
   for (const auto& c : cases) {
-    write_csv(out + "/" + c.maneuver + "_revised.csv", c.revised);
-    write_csv(out + "/" + c.maneuver + "_augmented.csv", c.augmented);
-    write_csv(out + "/" + c.maneuver + "_revised_listing.csv", c.revised_listing);
-    write_csv(out + "/" + c.maneuver + "_augmented_listing.csv", c.augmented_listing);
+    write_csv(rd.file(c.maneuver + "_revised.csv"), c.revised);
+    write_csv(rd.file(c.maneuver + "_augmented.csv"), c.augmented);
+    write_csv(rd.file(c.maneuver + "_revised_listing.csv"), c.revised_listing);
+    write_csv(rd.file(c.maneuver + "_augmented_listing.csv"), c.augmented_listing);
   }
-  write_file_atomic(out + "/plots.gp", thesis_gnuplot_script(cases));
-  write_file_atomic(out + "/summary.md", thesis_summary_markdown(v, claims, diffs));
+  rd.write("plots.gp", thesis_gnuplot_script(cases));
+  rd.write("summary.md", thesis_summary_markdown(v, claims, diffs));
+  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "thesis-report");
+  rd.commit();
   int holds = 0;
   for (const auto& c : claims) holds += c.holds;
   std::printf("thesis-report on %s: %d of %zu claims hold; summary in %s/summary.md\n",
@@ -281,7 +277,6 @@ int cmd_thesis_report(int argc, char** argv) {
   for (const auto& c : claims)
     std::printf("  %-6s %-13s %-4s %s\n", c.id.c_str(), c.maneuver.c_str(), c.holds ? "yes" : "NO",
                 c.measured.c_str());
-  if (!vm.count("no-plots")) run_gnuplot(out, "thesis-report");
   return 0;
 }
 
@@ -313,20 +308,22 @@ int cmd_verify(int argc, char** argv) {
     vs.params.push_back(name);
   }
   const std::string out = vm["out"].as<std::string>();
-  std::filesystem::create_directories(out);
+  ReportDir rd(out);
   const VerifyReport rep = run_verification(veh, man, vs);
-  write_file_atomic(out + "/report.md", rep.markdown);
-  write_file_atomic(out + "/report.json", rep.json.dump(2) + "\n");
-  write_file_atomic(out + "/convergence.dat", rep.convergence_dat);
-  write_file_atomic(out + "/work_precision.dat", rep.work_precision_dat);
-  write_file_atomic(out + "/plots.gp", rep.plots_gp);
+  rd.begin();
+  rd.write("report.md", rep.markdown);
+  rd.write("report.json", rep.json.dump(2) + "\n");
+  rd.write("convergence.dat", rep.convergence_dat);
+  rd.write("work_precision.dat", rep.work_precision_dat);
+  rd.write("plots.gp", rep.plots_gp);
+  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "verify");
+  rd.commit();
   std::printf("verify %s on %s: report in %s/report.md\n", man.name.c_str(), veh.name.c_str(),
               out.c_str());
   for (const auto& c : rep.json["rk4_convergence"])
     if (!c["error"].is_null())
       std::printf("  RK4 dt %-7g error %-10.3g order %s\n", c["dt"].get<double>(),
                   c["error"].get<double>(), c["order"].is_null() ? "" : std::to_string(c["order"].get<double>()).c_str());
-  if (!vm.count("no-plots")) run_gnuplot(out, "verify");
   return 0;
 }
 
@@ -349,8 +346,10 @@ int cmd_synthesize(int argc, char** argv) {
   SimSettings s;
   s.model = model_kind(vm);
   if (vm.count("duration")) s.duration = vm["duration"].as<double>();
-  const Measurements m = synthesize(veh, man, s, sm, vm["seed"].as<std::uint64_t>());
   const std::string out = vm["out"].as<std::string>();
+  check_output_file(out);
+  check_run(man, s);
+  const Measurements m = synthesize(veh, man, s, sm, vm["seed"].as<std::uint64_t>());
   write_file_atomic(out, measurements_csv(m));
   std::printf("%s on %s sensed by %s (seed %llu): %zu sample times, %zu channels, %zu empty cells (not sampled or dropped) to %s\n",
               man.name.c_str(), veh.name.c_str(), sm.name.c_str(),
@@ -508,7 +507,7 @@ int cmd_fit(int argc, char** argv) {
   if (cfg.cross_validate && trials.size() < 2) throw Usage("--cross-validate: needs at least 2 trials");
   // The output folder must be writable before any work (a fit can take minutes).
   const std::string out = vm["out"].as<std::string>();
-  ensure_output_dir(out, "fit");
+  ReportDir rd(out);
   FitResult r;
   std::optional<Multistart> ms;
   if (cfg.multistart) {
@@ -534,19 +533,19 @@ int cmd_fit(int argc, char** argv) {
     md += cross_validation_markdown(cv);
   }
   std::vector<TrialCurves> curves;
-  for (const auto& t : trials) {
-    curves.push_back(trial_curves(veh, t, s, r));
-    write_file_atomic(out + "/fit_" + t.name + ".csv", trial_curves_csv(curves.back()));
-  }
-  write_file_atomic(out + "/plots.gp", fit_plots_gp(curves));
-  write_file_atomic(out + "/report.json", report.dump(2) + "\n");
-  write_file_atomic(out + "/report.md", md);
+  for (const auto& t : trials) curves.push_back(trial_curves(veh, t, s, r));
+  rd.begin();
+  for (const auto& c : curves) rd.write("fit_" + c.trial + ".csv", trial_curves_csv(c));
+  rd.write("plots.gp", fit_plots_gp(curves));
+  rd.write("report.json", report.dump(2) + "\n");
+  rd.write("report.md", md);
   std::vector<std::string> header = {"Fitted vehicle: " + vpath + " with the estimates of the report.json beside this file.",
                                      r.goodness.misfit ? "The fit is a MISFIT (report.md): use these values with care."
                                                        : "Goodness of fit: consistent (report.md)."};
   for (const auto& e : cfg.set) header.push_back("--set " + e + " applied.");
-  write_file_atomic(out + "/fitted_vehicle.yaml", fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header));
-  if (!vm.count("no-plots")) run_gnuplot(out, "fit");
+  rd.write("fitted_vehicle.yaml", fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header));
+  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "fit");
+  rd.commit();
   std::printf("fit: %s after %d iterations, cost %.6g -> %.6g; report in %s/report.md\n",
               r.converged ? "converged" : "NOT converged", r.iterations, r.cost_initial, r.cost_final, out.c_str());
   std::printf("%s\n", verdict_line(r).c_str());
@@ -586,6 +585,7 @@ int cmd_sensitivity(int argc, char** argv) {
       ("samples", po::value<int>(), "sobol: base samples N, runs N (k + 2) (default 512)")
       ("bootstrap", po::value<int>(), "resamples for the 95 % intervals (default 500)")
       ("seed", po::value<std::uint64_t>(), "random seed of the Morris design and the bootstrap (default 1)")
+      ("max-runs", po::value<double>(), "refuse a study of more runs than this (default 1e7)")
       ("threads", po::value<int>(), "worker threads (default: every core); results do not depend on it")
       ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
@@ -621,6 +621,11 @@ int cmd_sensitivity(int argc, char** argv) {
     if (n < 8) throw Usage("--samples: expected at least 8");
     s.samples = static_cast<size_t>(n);
   }
+  if (vm.count("max-runs")) {
+    const double x = vm["max-runs"].as<double>();
+    if (!(x >= 1) || !std::isfinite(x)) throw Usage("--max-runs: expected a positive number");
+    s.max_runs = x;
+  }
   if (vm.count("bootstrap")) s.bootstrap = vm["bootstrap"].as<int>();
   if (vm.count("seed")) s.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("threads")) s.threads = vm["threads"].as<int>();
@@ -634,14 +639,17 @@ int cmd_sensitivity(int argc, char** argv) {
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(*cfg.vehicle), ov);
   const Maneuver man = load_maneuver(resolve_maneuver(*cfg.maneuver), veh, ov);
+  const std::string out = vm["out"].as<std::string>();
+  ReportDir rd(out);  // checked before the study, written as a whole after it
   const auto t0 = std::chrono::steady_clock::now();
   const SensResult r = run_sensitivity(veh, man, s);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string out = vm["out"].as<std::string>();
-  std::filesystem::create_directories(out);
-  write_file_atomic(out + "/report.json", sensitivity_report_json(r).dump(2) + "\n");
-  write_file_atomic(out + "/report.md", sensitivity_report_markdown(r));
-  for (const auto& [name, text] : sensitivity_plot_files(r)) write_file_atomic(out + "/" + name, text);
+  rd.begin();
+  rd.write("report.json", sensitivity_report_json(r).dump(2) + "\n");
+  rd.write("report.md", sensitivity_report_markdown(r));
+  for (const auto& [name, text] : sensitivity_plot_files(r)) rd.write(name, text);
+  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "sensitivity");
+  rd.commit();
   std::printf("sensitivity %s of %s on %s (%s): %zu parameters, %zu runs (%zu failed or undefined) in %.1f s on %d threads; report in %s/report.md\n",
               method_name(r.method), man.name.c_str(), veh.name.c_str(), kind_name(r.kind), r.params.size(), r.runs,
               r.failures.size(), secs, resolve_threads(s.threads), out.c_str());
@@ -652,7 +660,6 @@ int cmd_sensitivity(int argc, char** argv) {
       std::printf(" %s (%.3g)", r.params[idx[n]].name.c_str(), rank_value(r, k, idx[n]));
     std::printf("\n");
   }
-  if (!vm.count("no-plots")) run_gnuplot(out, "sensitivity");
   return 0;
 }
 

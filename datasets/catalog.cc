@@ -1,10 +1,14 @@
 #include "datasets/catalog.h"
 
+#include "model/input.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 namespace subsim {
 namespace fs = std::filesystem;
@@ -38,11 +42,35 @@ std::vector<CatalogEntry> list(const std::string& sub) {
   return out;
 }
 
+// Levenshtein distance, for the nearest shipped names.
+size_t distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> d(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t prev = d[0];
+    d[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
 std::string resolve(const std::string& arg, const std::string& sub) {
   if (fs::exists(arg)) return arg;
   const fs::path p = fs::path(datasets_dir()) / sub / (arg + ".yaml");
   if (fs::exists(p)) return p.string();
-  return arg;
+  // Neither: say so, with the nearest shipped names.
+  const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : "sensor file";
+  std::vector<std::pair<size_t, std::string>> near;
+  for (const auto& e : list(sub)) near.push_back({distance(arg, e.name), e.name});
+  std::sort(near.begin(), near.end());
+  std::string names;
+  for (size_t i = 0; i < near.size() && i < 3; ++i) names += (i ? ", " : "") + near[i].second;
+  throw InputError({"`" + arg + "`: neither a file nor a shipped " + kind + " name" +
+                    (names.empty() ? std::string() : " (nearest shipped: " + names + "; `subsim " + sub + "` lists them)")});
 }
 
 }  // namespace

@@ -86,7 +86,15 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
 
 Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& s,
                         const SensorModel& sensors, std::uint64_t seed) {
+  check_run(m, s);  // a finite, positive duration before the sample times are counted
   const double T = s.duration.value_or(m.duration);
+  {
+    double samples = 0;
+    for (const auto& c : sensors.channels) samples += std::floor(c.rate * T) + 1;
+    if (samples > 5e7)
+      throw InputError({"synthesize: the sensors ask for " + std::to_string(static_cast<long long>(samples)) +
+                        " samples over " + std::to_string(T) + " s, above the limit of 50000000"});
+  }
   // Sample times of every channel (k / rate), on one time axis.
   std::set<double> all;
   std::vector<std::vector<double>> times(sensors.channels.size());

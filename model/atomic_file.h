@@ -5,10 +5,50 @@
 
 #include <string>
 
+#include "model/input.h"
+
 namespace subsim {
 
-// Throws std::runtime_error naming the path on any I/O failure (the temporary is removed).
+// An output path that cannot be written (a missing or read-only folder, a directory where a
+// file is wanted, an empty name, a full disk): bad input, exit code 2.
+class OutputError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+// Throws OutputError naming the path on any I/O failure (the temporary is removed). A path that
+// is a symbolic link is written through: the file it points to is replaced, the link kept.
 void write_file_atomic(const std::string& path, const std::string& content);
+
+// Checks, before any work, that `path` can be written as a file: a non-empty name, not a
+// directory, in an existing writable folder. Throws OutputError.
+void check_output_file(const std::string& path);
+
+// A report folder written as a whole. The constructor checks, before any work, that the folder
+// can be made (the nearest existing ancestor is a writable folder; an existing target is a
+// folder, or a link to one, which is written through). begin() creates a temporary sibling
+// folder (.NAME.tmp.XXXXXX) that receives every file; commit() puts it in place with one
+// rename, an existing folder being exchanged with it atomically (renameat2 RENAME_EXCHANGE) and
+// then removed. Until commit the target is untouched, and after a kill at any moment it holds
+// either the old report or the new one, whole, never files of two runs. A destroyed
+// uncommitted ReportDir removes its temporary.
+class ReportDir {
+ public:
+  explicit ReportDir(std::string target);
+  ~ReportDir();
+  ReportDir(const ReportDir&) = delete;
+  ReportDir& operator=(const ReportDir&) = delete;
+  void begin();
+  const std::string& dir() const { return tmp_; }  // where to write (after begin)
+  std::string file(const std::string& name) const { return tmp_ + "/" + name; }
+  void write(const std::string& name, const std::string& content) { write_file_atomic(file(name), content); }
+  void commit();
+  const std::string& target() const { return target_; }
+
+ private:
+  std::string target_, tmp_;
+  bool committed_ = false;
+};
 
 // Installs SIGINT and SIGTERM handlers that remove the temporary file of a write in progress and
 // then end the process as the signal would have (so an interrupted run leaves no temporary).
@@ -17,6 +57,8 @@ void remove_temporaries_on_interrupt();
 namespace testing_hooks {
 // Called by write_file_atomic after half of the content is written (tests interrupt there).
 extern void (*after_partial_write)();
+// Called by ReportDir::commit before the rename (tests kill the process there).
+extern void (*before_report_commit)();
 }  // namespace testing_hooks
 
 }  // namespace subsim

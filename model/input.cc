@@ -1,5 +1,6 @@
 #include "model/input.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -35,8 +36,18 @@ YAML::Node merge(const YAML::Node& base, YAML::Node over) {
   return over;
 }
 
-YAML::Node load_rec(const std::string& path, int depth) {
-  if (depth > 8) throw InputError({path + ": `extends` chain deeper than 8 files"});
+YAML::Node load_rec(const std::string& path, std::vector<std::string> chain) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string id = fs::weakly_canonical(path, ec).string();
+  for (const auto& c : chain)
+    if (c == id) {
+      std::string cycle;
+      for (const auto& x : chain) cycle += fs::path(x).filename().string() + " → ";
+      throw InputError({path + ": `extends` makes a cycle: " + cycle + fs::path(id).filename().string()});
+    }
+  chain.push_back(id);
+  if (chain.size() > 8) throw InputError({path + ": `extends` chain deeper than 8 files"});
   std::ifstream in(path);
   if (!in) throw InputError({path + ": cannot open file"});
   std::stringstream ss;
@@ -45,8 +56,14 @@ YAML::Node load_rec(const std::string& path, int depth) {
   try {
     doc = YAML::Load(ss.str());
   } catch (const YAML::Exception& e) {
-    throw InputError({path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg});
+    std::string why = e.msg;
+    if (why == "bad file") {  // yaml-cpp's words for a document nested deeper than it parses
+      int depth = 0, deepest = 0;
+      for (char c : ss.str()) depth += c == '[' || c == '{' ? 1 : c == ']' || c == '}' ? -1 : 0, deepest = std::max(deepest, depth);
+      if (deepest > 500) why = "nested " + std::to_string(deepest) + " levels deep (lists or mappings); no subsim file nests more than 4";
+    }
+    throw InputError({path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": malformed YAML: " + why});
   }
   if (!doc.IsMap())
     throw InputError({path + ": expected a YAML mapping at the top level"});
@@ -56,7 +73,7 @@ YAML::Node load_rec(const std::string& path, int depth) {
                         ": extends: expected a file name"});
     std::filesystem::path base = std::filesystem::path(path).parent_path() /
                                  doc["extends"].as<std::string>();
-    YAML::Node parent = load_rec(base.string(), depth + 1);
+    YAML::Node parent = load_rec(base.string(), chain);
     doc.remove("extends");
     return merge(parent, doc);
   }
@@ -78,7 +95,7 @@ std::string key_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-YAML::Node load_yaml_file(const std::string& path) { return load_rec(path, 0); }
+YAML::Node load_yaml_file(const std::string& path) { return load_rec(path, {}); }
 
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
@@ -199,13 +216,22 @@ MapReader::MapReader(YAML::Node node, std::string file, std::string path, ErrorL
                    ": a key must be a plain name, not a list or a mapping");
       continue;
     }
-    used_[it->first.Scalar()] = false;
+    const std::string key = it->first.Scalar();
+    const int line = line_of(it->second) ? line_of(it->second) : line_of(it->first);
+    if (const auto prev = line_.find(key); prev != line_.end()) {
+      // YAML forbids it, and yaml-cpp would quietly keep the first value.
+      errors_->add(file_ + (line ? ":" + std::to_string(line) : "") + ": " + key_path(path_, key) + ": given twice (lines " +
+                   std::to_string(prev->second) + " and " + std::to_string(line) + "); a key may appear once");
+      continue;
+    }
+    used_[key] = false;
+    line_[key] = line;
   }
 }
 
 std::string MapReader::where(const std::string& key) const {
   int line = 0;
-  if (ok_ && node_[key]) line = line_of(node_[key]);
+  if (const auto it = line_.find(key); it != line_.end()) line = it->second;  // no linear look-up per key
   if (line == 0) line = line_of(node_);
   return file_ + (line ? ":" + std::to_string(line) : "") + ": " + key_path(path_, key);
 }

@@ -101,6 +101,7 @@ class MapReader {
   std::string file_, path_;
   ErrorList* errors_;
   std::map<std::string, bool> used_;
+  std::map<std::string, int> line_;  // each key's line, read once
   bool ok_ = true;
 };
 

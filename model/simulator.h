@@ -24,7 +24,16 @@ struct SimSettings {
   // false: output rows hold the states and controls only; the diagnostic columns (thrust,
   // crossflow, race, ...) are 0. Saves a right-hand side per row (fits use it).
   bool diagnostics = true;
+  // Limits on what one run may ask for, checked before it starts (check_run): output rows
+  // (each 47 numbers) and RK4 steps.
+  size_t max_rows = 2'000'000;
+  double max_steps = 1e8;
 };
+
+// Throws InputError, before any work, when the run's dt, output_dt or duration is not a finite
+// positive number, or when it would make more output rows or RK4 steps than the limits; the
+// message gives the numbers asked for and the option that raises the limit.
+void check_run(const Maneuver& m, const SimSettings& s);
 
 // Output columns, in order (docs/cli.md lists each with its unit).
 enum Column : int {

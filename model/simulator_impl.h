@@ -54,8 +54,7 @@ class Runner {
         duration_(s.duration.value_or(m.duration)),
         out_times_(s.output_times),
         diagnostics_(s.diagnostics) {
-    if (!(dt_ > 0) || !(out_dt_ > 0) || !(duration_ > 0))
-      throw std::invalid_argument("dt, output_dt and duration must be positive");
+    check_run(m, s);
     breaks_ = m.breakpoints();
     const double u0 = m.initial.u;
     rpm0_ = m.initial.rpm ? *m.initial.rpm : 60.0 * dyn_.steady_rps(u0);

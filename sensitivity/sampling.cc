@@ -9,6 +9,8 @@
 #include <exception>
 #include <mutex>
 #include <stdexcept>
+#include <cstdio>
+#include <system_error>
 #include <thread>
 
 namespace subsim {
@@ -49,8 +51,19 @@ void parallel_for(size_t n, int threads, const std::function<void(size_t)>& fn,
   if (nt == 1) {
     worker();
   } else {
+    // Threads that cannot be created (a thread or memory limit) are done without: the runs'
+    // results do not depend on how many threads share them.
     std::vector<std::thread> pool;
-    for (int t = 0; t < nt; ++t) pool.emplace_back(worker);
+    for (int t = 0; t < nt; ++t) {
+      try {
+        pool.emplace_back(worker);
+      } catch (const std::system_error& e) {
+        std::fprintf(stderr, "warning: could create only %zu of %d threads (%s); going on with %zu\n", pool.size(), nt,
+                     e.what(), std::max<size_t>(pool.size(), 1));
+        break;
+      }
+    }
+    if (pool.empty()) worker();
     for (auto& t : pool) t.join();
   }
   if (err) std::rethrow_exception(err);

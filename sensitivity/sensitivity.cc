@@ -206,6 +206,16 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   if (s.method == SensMethod::Sobol && s.samples < 8)
     throw InputError({"sensitivity: sobol needs at least 8 base samples"});
   if (s.bootstrap < 0) throw InputError({"sensitivity: bootstrap must be >= 0"});
+  {  // the study's size, before any run
+    const double k = static_cast<double>(r.params.size());
+    const double runs = s.method == SensMethod::Sobol    ? static_cast<double>(s.samples) * (k + 2)
+                        : s.method == SensMethod::Morris ? static_cast<double>(s.trajectories) * (k + 1)
+                                                         : 2 * k + 1;
+    if (runs > s.max_runs)
+      throw InputError({"sensitivity: the study asks for " + std::to_string(static_cast<long long>(runs)) +
+                        " runs, above the limit of " + std::to_string(static_cast<long long>(s.max_runs)) +
+                        " (--max-runs raises it; each run keeps about 0.3 kB and takes a simulation)"});
+  }
 
   // The nominal run: the reference of the error norms, and the check that the metrics exist.
   std::vector<double> nominal_primes;

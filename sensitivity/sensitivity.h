@@ -49,6 +49,8 @@ struct SensSettings {
   int threads = 0;  // 0: every core
   bool progress = false;
   SimSettings sim;
+  // Refuse a study of more runs than this, before any run (each run keeps ~0.3 kB).
+  double max_runs = 1e7;
 };
 
 struct FailedRun {
