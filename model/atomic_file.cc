@@ -66,6 +66,8 @@ void check_output_file(const std::string& path) {
   const fs::path target = through_links(path);
   std::error_code ec;
   if (fs::is_directory(target, ec)) throw OutputError({path + ": is a folder; expected a file name"});
+  if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
+    throw OutputError({path + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) throw OutputError({path + ": the folder " + dir.string() + " does not exist"});
   if (::access(dir.c_str(), W_OK | X_OK) != 0) throw OutputError({path + ": the folder " + dir.string() + " is not writable"});
@@ -78,6 +80,8 @@ void write_file_atomic(const std::string& path_in, const std::string& content) {
   {
     std::error_code ec;
     if (fs::is_directory(target, ec)) throw OutputError({path_in + ": is a folder; expected a file name"});
+    if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
+      throw OutputError({path_in + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();

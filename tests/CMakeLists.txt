@@ -32,6 +32,8 @@ subsim_test(cli_test apps/cli_test.cc)
 add_dependencies(cli_test subsim)
 subsim_test(fit_cli_test apps/fit_cli_test.cc)
 add_dependencies(fit_cli_test subsim)
+subsim_test(unattended_test apps/unattended_test.cc)
+add_dependencies(unattended_test subsim)
 
 if(SUBSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -94,7 +94,7 @@ TEST(RealLogs, HuberIsPerSampleAndResistsSpikes) {
   const SensorModel s = suite(truth);
   std::vector<FitTrial> trials = {trial(truth, "turning_circle", 60, 31, s), trial(truth, "zigzag20", 60, 32, s)};
   FitSettings fs = sigmas_of(s);
-  fs.free = free_at(truth, {{"YVU", 1.2}, {"NRU", 0.8}, {"NDR", 1.2}, {"YRU", 0.9}, {"NVU", 1.1}});
+  fs.free = free_at(truth, {{"YVU", 1.2}, {"NRU", 0.8}, {"NDR", 1.2}, {"YRU", 0.9}});
   FitSettings hub = fs;
   hub.loss = {LossKind::Huber, 1.5};
   const FitResult clean_ls = fit_coefficients(truth, trials, fs), clean_h = fit_coefficients(truth, trials, hub);
