@@ -95,10 +95,20 @@ struct Handles {  // owns every SUNDIALS object of one solve
   }
 };
 
+// CVODES's own messages go here instead of its default "[CVODE ERROR]" lines on stderr; the
+// last one is part of the error a failed call throws.
+thread_local std::string g_cvodes_message;
+void on_cvodes_error(int, const char* module, const char* function, char* msg, void*) {
+  g_cvodes_message = std::string(module ? module : "CVODES") + " " + (function ? function : "") + ": " + (msg ? msg : "");
+}
+
 void ok(int flag, const char* what) {
-  if (flag < 0)
-    throw std::runtime_error(std::string("CVODES: ") + what + " failed: " +
-                             CVodeGetReturnFlagName(flag));
+  if (flag < 0) {
+    std::string m = std::string("CVODES: ") + what + " failed: " + CVodeGetReturnFlagName(flag);
+    if (!g_cvodes_message.empty()) m += " (" + g_cvodes_message + ")";
+    g_cvodes_message.clear();
+    throw std::runtime_error(m);
+  }
 }
 
 }  // namespace
@@ -131,6 +141,7 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
   run.set_zigzag_active(t);
   c.in = run.inputs_at(t);
   h.mem = CVodeCreate(cs.bdf ? CV_BDF : CV_ADAMS, h.ctx);
+  ok(CVodeSetErrHandlerFn(h.mem, on_cvodes_error, nullptr), "CVodeSetErrHandlerFn");
   ok(CVodeInit(h.mem, rhs_cb, t, h.y), "CVodeInit");
   ok(CVodeSStolerances(h.mem, cs.rtol, cs.atol), "CVodeSStolerances");
   ok(CVodeSetUserData(h.mem, &c), "CVodeSetUserData");
