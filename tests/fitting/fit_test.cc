@@ -17,6 +17,7 @@
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
 #include "model/input.h"
+#include "fit_helpers.h"
 #include "test_util.h"
 
 namespace subsim {
@@ -39,17 +40,7 @@ std::vector<FitTrial> noise_free_trials(const Vehicle& truth, double duration) {
   return out;
 }
 
-// Free coefficients started at factor × the truth.
-std::vector<FreeCoefficient> free_scaled(const Vehicle& truth, const std::vector<std::pair<std::string, double>>& start) {
-  std::vector<FreeCoefficient> out;
-  for (const auto& [n, f] : start) {
-    FreeCoefficient c;
-    c.name = n;
-    c.initial = truth.prime_of(n) * f;
-    out.push_back(c);
-  }
-  return out;
-}
+using test::free_scaled;
 
 TEST(Fit, NoiseFreeTwinRecoversTheTruthFromPlusMinus30Percent) {
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));

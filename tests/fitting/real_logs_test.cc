@@ -18,6 +18,7 @@
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
 #include "model/input.h"
+#include "fit_helpers.h"
 #include "test_util.h"
 
 namespace subsim {
@@ -45,14 +46,7 @@ FitTrial trial(const Vehicle& truth, const std::string& maneuver, double duratio
 }
 
 std::vector<FreeCoefficient> free_at(const Vehicle& truth, const std::vector<std::pair<std::string, double>>& f) {
-  std::vector<FreeCoefficient> out;
-  for (const auto& [n, k] : f) {
-    FreeCoefficient c;
-    c.name = n;
-    c.initial = truth.prime_of(n) * k;
-    out.push_back(c);
-  }
-  return out;
+  return test::free_scaled(truth, f);
 }
 
 size_t index_of(const Measurements& m, Column c) {
