@@ -34,6 +34,8 @@
 namespace po = boost::program_options;
 using namespace subsim;
 
+extern bool subsim_parse_only;  // defined with subsim_main below
+
 namespace {
 
 // Exit codes (docs/cli.md has the table).
@@ -46,6 +48,9 @@ constexpr int kExitMisfit = 5;        // fit --strict: the goodness of fit is a 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// `COMMAND --help` printed its options: the command ends there with exit code 0.
+struct HelpShown {};
 
 const char* kTopHelp =
     "subsim: submarine and UUV maneuvering simulator (Revised Standard 6-DOF equations)\n"
@@ -71,7 +76,7 @@ po::variables_map parse(const std::string& cmd, po::options_description& desc, i
     po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
     if (vm.count("help")) {
       std::cout << "usage: subsim " << cmd << " " << synopsis << "\n\n" << desc << "\n";
-      std::exit(0);
+      throw HelpShown{};
     }
     po::notify(vm);
   } catch (const po::error& e) {
@@ -174,6 +179,7 @@ int cmd_simulate(int argc, char** argv) {
   const std::string out = vm["out"].as<std::string>();
   check_output_file(out);
   check_run(man, s);
+  if (subsim_parse_only) return 0;
   CvodesStats stats;
   const Trajectory<double> tr = integ == "cvodes" ? simulate_cvodes(veh, man, s, cs, &stats)
                                                   : simulate(veh, man, s);
@@ -256,6 +262,7 @@ int cmd_thesis_report(int argc, char** argv) {
   const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);  // checked before any work; written as a whole at the end
+  if (subsim_parse_only) return 0;
   const auto cases = run_thesis_cases(v, datasets_dir() + "/maneuvers");
   const auto claims = evaluate_thesis_claims(cases);
   const auto diffs = mode_differences(cases);
@@ -309,6 +316,7 @@ int cmd_verify(int argc, char** argv) {
   }
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);
+  if (subsim_parse_only) return 0;
   const VerifyReport rep = run_verification(veh, man, vs);
   rd.begin();
   rd.write("report.md", rep.markdown);
@@ -349,6 +357,7 @@ int cmd_synthesize(int argc, char** argv) {
   const std::string out = vm["out"].as<std::string>();
   check_output_file(out);
   check_run(man, s);
+  if (subsim_parse_only) return 0;
   const Measurements m = synthesize(veh, man, s, sm, vm["seed"].as<std::uint64_t>());
   write_file_atomic(out, measurements_csv(m));
   std::printf("%s on %s sensed by %s (seed %llu): %zu sample times, %zu channels, %zu empty cells (not sampled or dropped) to %s\n",
@@ -508,6 +517,7 @@ int cmd_fit(int argc, char** argv) {
   // The output folder must be writable before any work (a fit can take minutes).
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);
+  if (subsim_parse_only) return 0;
   FitResult r;
   std::optional<Multistart> ms;
   if (cfg.multistart) {
@@ -641,6 +651,7 @@ int cmd_sensitivity(int argc, char** argv) {
   const Maneuver man = load_maneuver(resolve_maneuver(*cfg.maneuver), veh, ov);
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);  // checked before the study, written as a whole after it
+  if (subsim_parse_only) return 0;
   const auto t0 = std::chrono::steady_clock::now();
   const SensResult r = run_sensitivity(veh, man, s);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -665,7 +676,12 @@ int cmd_sensitivity(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// The whole command line as a function (apps/main.cc calls it; the option fuzzer too). With
+// subsim_parse_only set, each command stops after its options and inputs are read and checked,
+// before its work.
+bool subsim_parse_only = false;
+
+int subsim_main(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
       std::string(argv[1]) == "help") {
     std::cout << kTopHelp;
@@ -675,7 +691,11 @@ int main(int argc, char** argv) {
   // Ceres logs a rejected step (a trial point where the simulation diverges) as a warning; the
   // fit reports such steps itself, so only errors go to stderr.
   FLAGS_minloglevel = google::GLOG_ERROR;
-  google::InitGoogleLogging(argv[0]);
+  static const bool logging = [&] {
+    google::InitGoogleLogging(argv[0]);
+    return true;
+  }();
+  (void)logging;
   remove_temporaries_on_interrupt();  // Ctrl-C during a write leaves no temporary file
   try {
     if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
@@ -689,6 +709,8 @@ int main(int argc, char** argv) {
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;
     return kExitBadInput;
+  } catch (const HelpShown&) {
+    return 0;
   } catch (const InputError& e) {
     for (const auto& m : e.messages()) std::cerr << "error: " << m << "\n";
     return kExitBadInput;
@@ -699,6 +721,9 @@ int main(int argc, char** argv) {
     std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
+    std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::filesystem::filesystem_error& e) {  // a path given on the command line
     std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {

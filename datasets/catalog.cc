@@ -59,9 +59,10 @@ size_t distance(const std::string& a, const std::string& b) {
 }
 
 std::string resolve(const std::string& arg, const std::string& sub) {
-  if (fs::exists(arg)) return arg;
+  std::error_code ec;  // a name too long for the file system is simply not a file
+  if (fs::exists(arg, ec)) return arg;
   const fs::path p = fs::path(datasets_dir()) / sub / (arg + ".yaml");
-  if (fs::exists(p)) return p.string();
+  if (fs::exists(p, ec)) return p.string();
   // Neither: say so, with the nearest shipped names.
   const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : "sensor file";
   std::vector<std::pair<size_t, std::string>> near;

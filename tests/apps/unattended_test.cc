@@ -99,6 +99,29 @@ TEST_F(Unattended, OutputPathProblemsAreBadInput) {
   }
 }
 
+// 6 and 11. A write that fails half-way (a full disk; here a 1 kB file-size limit with SIGXFSZ
+// ignored, so that write() fails with EFBIG as it would with ENOSPC) is exit 2 and leaves no
+// file, no temporary, and an existing report folder as it was.
+TEST_F(Unattended, AFailedWriteLeavesNothingBehind) {
+  auto limited = [&](const std::string& args) {
+    const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 1; exec " + std::string(SUBSIM_BINARY) + " " + args + "\" >" +
+                            (dir_ / "o.txt").string() + " 2>" + (dir_ / "e.txt").string();
+    const int st = std::system(cmd.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  EXPECT_EQ(limited("simulate --vehicle nps_auv2 --maneuver zigzag20 --out " + (dir_ / "x.csv").string()), 2);
+  EXPECT_NE(slurp(dir_ / "e.txt").find("write failed"), std::string::npos) << slurp(dir_ / "e.txt");
+  EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
+  const fs::path d = dir_ / "report";
+  fs::create_directories(d);
+  write(d / "report.json", "{\"old\": true}\n");
+  EXPECT_EQ(limited("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params NRU,YVU,NDR,YRU,NVU "
+                    "--no-plots --out " + d.string()), 2);  // its report.json is above 1 kB
+  EXPECT_EQ(slurp(d / "report.json"), "{\"old\": true}\n");
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
 // 7. sensitivity and fit check --out before computing (a whole study was lost at the end).
 TEST_F(Unattended, OutputFolderIsCheckedBeforeTheStudy) {
   write(dir_ / "afile", "x");
@@ -194,6 +217,10 @@ TEST_F(Unattended, MessagesNameWhatIsWrong) {
   expect_rejected("simulate --vehicle " + (dir_ / "deep.yaml").string() + " --maneuver zigzag20", {"nested 5000 levels deep"});
   expect_rejected("simulate --vehicle nps_auv2 --maneuver zigzag200",
                   {"`zigzag200`: neither a file nor a shipped maneuver name", "zigzag20", "zigzag10"});
+  // A name longer than the file system allows (found by fuzz_cli: an internal error, exit 1).
+  const Result r = run("describe --vehicle " + std::string(300, 'a'));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("neither a file nor a shipped vehicle name"), std::string::npos) << r.err;
 }
 
 // The exit codes of docs/cli.md: 3 a diverged run, 4 a fit that did not converge.

@@ -11,3 +11,7 @@ endfunction()
 foreach(t fuzz_vehicle fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override)
   subsim_fuzz(${t})
 endforeach()
+
+# The command line's option parsing: the CLI's code with argv from the fuzzer.
+subsim_fuzz(fuzz_cli)
+target_link_libraries(fuzz_cli PRIVATE subsim_cli)
