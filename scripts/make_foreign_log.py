@@ -2,7 +2,7 @@
 """Makes datasets/trials/nps_auv2_foreign_log.csv: a synthetic NPS AUV II zig-zag rewritten as a
 vehicle's own log would be (docs/fitting.md, "Fitting a real log"). SYNTHETIC DATA.
 
-The truth run: nps_auv2 in a 0.15 m/s current from the south-west (0.1061 m/s north and east),
+The truth run: nps_auv2 in a 0.15 m/s current setting to the north-east (0.1061 m/s north and east),
 rudder ±20° held 10 s and reversed at 10°/s, sampled by the shipped suite ins_dvl_depth plus a
 20 Hz rudder, seed 7. Then: other column names and units (heading in degrees wrapped to
 [0, 360), depth in feet, speed in knots, roll and yaw rate in radians), the clock of the vehicle
