@@ -71,6 +71,18 @@ const char* kTopHelp =
 po::variables_map parse(const std::string& cmd, po::options_description& desc, int argc,
                         char** argv, const char* synopsis) {
   desc.add_options()("help,h", "show this help");
+  // Boost.Program_options writes its messages by replacing `%name%` placeholders with the
+  // arguments, and loops for ever on an argument that holds a placeholder itself (found by
+  // fuzz_cli). No subsim option takes such a value.
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    for (size_t p = a.find('%'); p != std::string::npos; p = a.find('%', p + 1)) {
+      const size_t q = a.find('%', p + 1);
+      if (q != std::string::npos && q > p + 1 &&
+          a.find_first_not_of("abcdefghijklmnopqrstuvwxyz_", p + 1) == q)
+        throw Usage("argument `" + a + "`: a %name% placeholder is not a valid value of any option");
+    }
+  }
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);

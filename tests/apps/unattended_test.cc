@@ -217,6 +217,13 @@ TEST_F(Unattended, MessagesNameWhatIsWrong) {
   expect_rejected("simulate --vehicle " + (dir_ / "deep.yaml").string() + " --maneuver zigzag20", {"nested 5000 levels deep"});
   expect_rejected("simulate --vehicle nps_auv2 --maneuver zigzag200",
                   {"`zigzag200`: neither a file nor a shipped maneuver name", "zigzag20", "zigzag10"});
+  // An argument holding a Boost.Program_options placeholder (found by fuzz_cli: the parser's
+  // message loop never ended). `timeout` turns a regression into a failure, not a hang.
+  const std::string loop = "timeout 20 " + std::string(SUBSIM_BINARY) + " fit -%original_token%-vehicle x >/dev/null 2>" +
+                           (dir_ / "loop.txt").string();
+  const int st = std::system(loop.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2) << slurp(dir_ / "loop.txt");
+  EXPECT_NE(slurp(dir_ / "loop.txt").find("placeholder"), std::string::npos);
   // A name longer than the file system allows (found by fuzz_cli: an internal error, exit 1).
   const Result r = run("describe --vehicle " + std::string(300, 'a'));
   EXPECT_EQ(r.code, 2) << r.err;
