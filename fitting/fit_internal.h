@@ -55,12 +55,6 @@ constexpr size_t kNoRow = static_cast<size_t>(-1);
 // channel without samples, a trial without samples.
 TrialSetup setup_trial(const FitTrial& t, const FitSettings& s);
 
-// The value a channel's sensor reads, from an output row (angles in degrees, rates in deg/s).
-template <typename T>
-T observed(const std::array<T, kColumnCount>& row, Column c, const std::array<double, 3>* pos) {
-  return observed_at_sensor(row, c, pos);
-}
-
 // A coefficient set from a free one: dimensional value = x_j · ratio.
 struct Follower {
   int id;
