@@ -2,6 +2,7 @@ add_library(subsim_model
   atomic_file.cc
   cvodes.cc
   dynamics.cc
+  energy.cc
   input.cc
   maneuver.cc
   schedule.cc

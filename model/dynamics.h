@@ -6,12 +6,14 @@
 // coefficients (so that Jets can carry derivatives with respect to any coefficient, added masses
 // included). It holds no per-run state: every method is const.
 //
-// The force terms, in the order they are summed (spec §3.1, RHS = BRHS + LOFRAC·DRHS + UPFRAC·ZRHS):
-//   rigid_body()      rigid-body velocity terms moved to the RHS      §2.3
-//   hydrostatics()    weight and buoyancy                              §2.4
-//   propulsion()      F_xp = thrust − drag, and the shaft torque       §5
-//   crossflow()       constant-C_D strip integral (CROSS)              §4.3, §4.5
-//   polynomial()      the Revised Standard / 2510 terms (DRHS)         §3.3
+// The force terms, in the order they are summed (spec §3.1, RHS = BRHS + LOFRAC·DRHS + UPFRAC·ZRHS),
+// each defined in its own file (listed in model/dynamics_impl.h):
+//   rigid_body()      rigid-body velocity terms moved to the RHS      §2.3   rigid_body.h
+//   hydrostatics()    weight and buoyancy                              §2.4   hydrostatics.h
+//   propulsion()      F_xp = thrust − drag, and the shaft torque       §5     propulsion.h
+//   crossflow()       strip integrals and their blending (CROSS)       §4     crossflow.h
+//   polynomial()      the Revised Standard / 2510 terms (DRHS, ZRHS)   §3.3   revised_hydrodynamics.h
+//   race_forces()     effective angles and the race EOM                §7     race_eom.h
 // and accelerations() solves A·ẋ = RHS with the 6×6 mass matrix A of §2.2.
 #pragma once
 
@@ -170,6 +172,11 @@ class Dynamics {
   double steady_rps(double u) const;
 
  private:
+  // Once-per-run setup of each force component (called by the constructor, in this order).
+  void init_mass_matrix();
+  void init_polynomial();
+  void init_race();
+  void init_crossflow();
   void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
   void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
   // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.

@@ -1,0 +1,185 @@
+// Propulsion (spec §5): RIHSIM open-water tables, shaft dynamics and EHP drag; the command-speed
+// F_xp model; Healey's η model; constant-coefficient thrusters.
+//
+// Part of the force model: definitions of Dynamics<T> members, included by model/dynamics_impl.h
+// (which assembles the parts in Dynamics<T>::body_rhs). Templated on the scalar, so that double,
+// ceres::Jet and the CVODES right-hand side run the same code.
+#pragma once
+
+namespace subsim {
+
+// §5.4: RIHSIM propulsion, evaluated from the given state (consistent mode: every stage).
+template <typename T>
+PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& rps_state,
+                                          const T& command) const {
+  using std::sin;
+  using std::sqrt;
+  const Vehicle& veh = *veh_;
+  const auto& pr = veh.propulsion.rihsim;
+  const double rho = veh.constants.rho, D = pr.diameter, knot = veh.constants.knot;
+  const double xp = veh.propulsion.x_prop;
+  const T &u = nu[0], &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
+  PropulsionOut<T> o;
+  o.rps = motor_ == MotorCommand::Rpm ? T(command / 60.0) : rps_state;
+  const T& n = o.rps;
+  // Inflow at the propeller (β_p, wake and thrust deduction with their β dependence).
+  const T vp = v + xp * r, wp = w - xp * q;
+  // sin β_p with β_p = atan2(√(v_p²+w_p²), u), 0 unless u > 0.01; only needed when the wake or
+  // the thrust deduction depend on it.
+  T sin_bp(0.0);
+  if (value_of(u) > 0.01 && (pr.wake_beta != 0.0 || pr.thrust_beta != 0.0))
+    sin_bp = sin(atan2_s(hypot_s(vp, wp), u));
+  const T wake = (1.0 - pr.wake) + pr.wake_beta * sin_bp;
+  const T thst = (1.0 - pr.thrust_deduction) + pr.thrust_beta * sin_bp;
+  const T va = wake * u;
+  const T nd = n * D;
+  const T s = va * va + nd * nd;
+  // β-form advance coordinate, robust at n = 0 and V_a = 0 (AMBIG-22): JB = nD/√(V_a² + (nD)²),
+  // 0 at rest (the listing's commented "SLIME" form). Moving astern (V_a < 0) the table, which
+  // covers V_a >= 0, is read for the mirrored flow (−V_a, −n) with the signs of thrust and torque
+  // flipped, T(V_a, n) = −T(−V_a, −n); the two readings are blended linearly over astern advance
+  // ratios |J| < 0.3 so that thrust and torque stay continuous through V_a = 0 (jb_rule: blend,
+  // the default). jb_rule: slime uses nD/√(..) for all V_a; jb_rule: signed the spec's
+  // recommended sign(V_a)·nD/√(..). See docs/model.md.
+  T ct(0.0), cq(0.0);
+  if (value_of(s) > 0.0) {
+    const T jb = nd / sqrt(s);
+    if (opt_.jb_rule == JbRule::Signed) {
+      const T jbs = sign_of(va) * jb;
+      ct = pr.ktt(jbs), cq = pr.kqq(jbs);
+    } else if (opt_.jb_rule == JbRule::Slime || value_of(va) >= 0.0) {
+      ct = pr.ktt(jb), cq = pr.kqq(jb);
+    } else {
+      const T ct_m = -pr.ktt(T(-jb)), cq_m = -pr.kqq(T(-jb));
+      const double jabs = std::abs(value_of(nd)) > 0.0 ? std::abs(value_of(va) / value_of(nd)) : 1e9;
+      if (jabs >= 0.3) {
+        ct = ct_m, cq = cq_m;
+      } else {
+        const T wgt = abs_s(va) / (0.3 * abs_s(nd));
+        ct = (1.0 - wgt) * pr.ktt(jb) + wgt * ct_m;
+        cq = (1.0 - wgt) * pr.kqq(jb) + wgt * cq_m;
+      }
+    }
+  }
+  o.va = va, o.s_adv = s, o.ktt = ct;
+  o.thrust = rho * D * D * s * ct * thst;
+  o.qprop = rho * D * D * D * s * cq;
+  // Drag from the EHP table: DRAG = P·EHP(V)/u with EHP/V² interpolated in knots. Written as
+  // P·(EHP/V²)·u/knot², which equals the listing for |u| > 0.01 and is smooth through u = 0.
+  const T uk = abs_s(u) / knot;
+  o.drag = veh.constants.power_unit * pr.ehp_over_v2(uk) * u / (knot * knot);
+  o.fxp = o.thrust - o.drag;
+  // Shaft dynamics (torque and power motors): d(rps)/dt = (η_s Q_m − Q_p)/(2π I_DT).
+  if (motor_ == MotorCommand::Torque || motor_ == MotorCommand::Power)
+    o.rps_dot = (pr.shaft_efficiency * motor_torque(command, n) - o.qprop) /
+                (2.0 * kPi * pr.shaft_inertia);
+  // η = ±u_c/u with u_c the steady speed at |rpm| (AMBIG-18); 0 for |u| <= 0.01.
+  const T rpm = 60.0 * n;
+  if (std::abs(value_of(u)) > 0.01 && !pr.speed_of_rpm.empty()) {
+    const T uc = pr.speed_of_rpm(abs_s(rpm)) * knot;
+    const double sgn = opt_.eta_rule == EtaRule::Signed ? sign_of(rpm) : 1.0;
+    o.eta = sgn * uc / u;
+  }
+  o.eta_factor = o.eta - 1.0;
+  return o;
+}
+
+template <typename T>
+T Dynamics<T>::motor_torque(const T& command, const T& n) const {
+  if (motor_ != MotorCommand::Power) return command;
+  // Q = P/(2π n); guard n = 0 (AMBIG-41) with a floor of 1 rpm.
+  const double nmin = 1.0 / 60.0;
+  const T nn = std::abs(value_of(n)) < nmin ? T(sign_of(n) * nmin) : n;
+  return command * veh_->constants.power_unit / (2.0 * kPi * nn);
+}
+
+template <typename T>
+PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rps_state,
+                                         const T& command) const {
+  using std::log10;
+  using std::sqrt;
+  const Vehicle& veh = *veh_;
+  const T& u = nu[0];
+  PropulsionOut<T> o;
+  switch (veh.propulsion.kind) {
+    case PropulsionKind::None:
+      return o;
+    case PropulsionKind::Rihsim: {
+      if (motor_ != MotorCommand::Speed) return prop_rihsim(nu, rps_state, command);
+      // §5.5, PROPOPT 4: Feldman/2510 F_xp from the command speed u_c = command.
+      const auto& pr = veh.propulsion.rihsim;
+      const T& uc = command;
+      if (std::abs(value_of(u)) > 0.01) {
+        o.eta = uc / u;
+        if (value_of(o.eta) > 5.0) o.eta = T(5.0);  // listing cap
+      }
+      const T ul = value_of(u) > 0.01 ? u : T(0.01);  // log10 guard (AMBIG-39)
+      const T lg = pr.delx[2] + log10(ul);
+      const T dx = pr.delx[0] + pr.delx[1] / (lg * lg);
+      const T cf = pr.etac[0] + pr.etac[3] * sqrt(abs_s(T(pr.etac[1] + pr.etac[2] * dx)) + 1e-300);
+      const double e = value_of(o.eta);
+      const int i = e >= pr.fxp_div[0] ? 0 : e >= pr.fxp_div[1] ? 1 : e >= pr.fxp_div[2] ? 2 : 3;
+      const double r2 = 0.5 * veh.constants.rho * veh.length * veh.length;
+      o.fxp = r2 * ((pr.fxp_a[i] + dx) * u * u + pr.fxp_b[i] * cf * u * uc +
+                    pr.fxp_c[i] * cf * cf * uc * uc);
+      o.thrust = o.fxp;
+      o.eta_factor = opt_.eta_c_factor ? T(cf * o.eta - 1.0) : T(o.eta - 1.0);  // AMBIG-19
+      return o;
+    }
+    case PropulsionKind::EtaModel: {
+      // Healey & Lienard 1993: η = k n/u (n in rad/s), X_prop = r2 Cd0 (|η|η − 1) u², written
+      // as r2 Cd0 (k² n|n| − u|u|), equal for u > 0 and smooth through u = 0.
+      const auto& em = veh.propulsion.eta;
+      const T n = command * (2.0 * kPi / 60.0);
+      o.rps = command / 60.0;
+      const double r2 = 0.5 * veh.constants.rho * veh.length * veh.length;
+      o.thrust = r2 * em.cd0 * em.k_eta * em.k_eta * x_abs_x(n);
+      o.drag = r2 * em.cd0 * x_abs_x(u);
+      o.fxp = o.thrust - o.drag;
+      if (std::abs(value_of(u)) > 0.01) o.eta = em.k_eta * n / u;  // η = 0 at rest (§9.6)
+      // ε = −1 + sign(n)/sign(u)·(√(Ct+1) − 1)/(√(Ct1+1) − 1), Ct = ct|η|η, Ct1 = ct.
+      T ct1 = em.ct * x_abs_x(o.eta) + 1.0;
+      if (value_of(ct1) < 0.0) ct1 = T(0.0);  // √ of a negative loading: clamp
+      const double s = sign_of(n) * sign_of(u);
+      const T root = value_of(ct1) > 0.0 ? T(sqrt(ct1)) : T(0.0);
+      o.eta_factor = -1.0 + s * (root - 1.0) / (std::sqrt(em.ct + 1.0) - 1.0);
+      return o;
+    }
+    case PropulsionKind::Quadratic: {
+      const auto& qm = veh.propulsion.quad;
+      const T n = command * (2.0 * kPi / 60.0);
+      o.rps = command / 60.0;
+      o.thrust = qm.t_nn * x_abs_x(n);
+      o.qprop = qm.q_nn * x_abs_x(n);
+      o.fxp = o.thrust;
+      return o;
+    }
+  }
+  return o;
+}
+
+template <typename T>
+double Dynamics<T>::steady_rps(double u) const {
+  const Vehicle& v = *veh_;
+  switch (v.propulsion.kind) {
+    case PropulsionKind::Rihsim: {
+      const auto& pr = v.propulsion.rihsim;
+      if (pr.rpm_of_speed.empty()) return 0.0;
+      return sign_of(u) * pr.rpm_of_speed(std::abs(u) / v.constants.knot) / 60.0;
+    }
+    case PropulsionKind::EtaModel:  // η = 1: n = u/k (rad/s)
+      return u / v.propulsion.eta.k_eta / (2.0 * kPi);
+    case PropulsionKind::Quadratic: {
+      // Thrust balances the axial drag X_u|u| u|u| when that term is given.
+      const double xuu = v.coefficient("XUABU");
+      const double tnn = v.propulsion.quad.t_nn;
+      if (tnn <= 0 || xuu >= 0) return 0.0;
+      return sign_of(u) * std::abs(u) * std::sqrt(-xuu / tnn) / (2.0 * kPi);
+    }
+    case PropulsionKind::None:
+      return 0.0;
+  }
+  return 0.0;
+}
+
+}  // namespace subsim
