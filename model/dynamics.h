@@ -180,9 +180,13 @@ class Dynamics {
   void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
   void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
   // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.
+  // fd gets the hull's own forces (the passive mode limits their power), fc the control and
+  // star terms; outside the passive mode everything goes to fd.
   void polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
-                  const T& eta_factor, const T& lofrac, const T& upfrac,
-                  std::array<T, 6>& f) const;
+                  const T& eta_factor, const T& lofrac, const T& upfrac, std::array<T, 6>& fd,
+                  std::array<T, 6>& fc) const;
+  std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
+  void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd) const;
   void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r,
                    std::array<T, 6>& f, EffectiveAngles<T>* eff_out) const;
   void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
@@ -193,7 +197,7 @@ class Dynamics {
   ModelOptions opt_;
   std::vector<T> coef_;
   MotorCommand motor_;
-  Eigen::Matrix<T, 6, 6> a_, ainv_;
+  Eigen::Matrix<T, 6, 6> a_, ainv_, ma_;  // ma_: symmetric added mass (passive mode)
   Eigen::Matrix<double, 6, 6> ainvd_;
   bool ainv_const_ = true;
   std::array<bool, kMonoCount> need_{};  // monomials used by an active term
@@ -205,6 +209,9 @@ class Dynamics {
     int eq, mono, id;
   };
   std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_, high_const_, high_var_;
+  // Passive mode: control and star terms (they may do work), kept apart from the hull's own.
+  std::vector<Active> ctrl_const_, ctrl_var_, eta_ctrl_const_, eta_ctrl_var_;
+  int xuabu_ = -1;  // passive mode: the axial drag X_u|u|, never blended away
   // Race EOM coefficient ids and signs (§7.4).
   int xdre2_, xdsse2_, xdspe2_, ydre_, ydre3_, ydre3r_, ndre_, ndre3_, ndre3r_, kdre_, kdre3_;
   int zdsse_, zdspe_, zdsse3_, zdspe3_, zdsse3r_, zdspe3r_, mdsse_, mdspe_, mdsse3_, mdspe3_;

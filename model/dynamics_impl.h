@@ -68,13 +68,48 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
   hydrostatics(gb, b, rhs);
   rhs[0] += prop.fxp;
   rhs[3] += opt_.prop_torque_sign * prop.qprop;  // AMBIG-29
-  for (int i = 0; i < 6; ++i) rhs[i] += aero.cross[i];
-  polynomial(nu, P, c, prop.eta_factor, aero.lofrac, aero.upfrac, rhs);
-  if (aero.has_race && (opt_.race_model || eff_out)) race_forces(nu, c, aero.race, rhs, eff_out);
+  // The hydrodynamic forces: fd the hull's own (crossflow, polynomial, race at zero deflection),
+  // fc the control and star terms (the passive mode keeps them apart; otherwise fc stays 0).
+  std::array<T, 6> fd = aero.cross, fc;
+  for (auto& x : fc) x = T(0.0);
+  polynomial(nu, P, c, prop.eta_factor, aero.lofrac, aero.upfrac, fd, fc);
+  if (aero.has_race && (opt_.race_model || eff_out)) {
+    race_forces(nu, c, aero.race, opt_.passive ? fc : fd, eff_out);
+    if (opt_.passive && opt_.race_model) {  // the fins' response to the flow alone is the hull's
+      std::array<T, 6> r0;
+      for (auto& x : r0) x = T(0.0);
+      race_forces(nu, ControlInputs<T>{}, aero.race, r0, nullptr);
+      for (int i = 0; i < 6; ++i) fd[i] += r0[i], fc[i] -= r0[i];
+    }
+  }
+  if (opt_.passive && opt_.power_limit) limit_power(nu, fd);
+  for (int i = 0; i < 6; ++i) rhs[i] += fd[i] + fc[i];
   if (vort) {  // VORT in BRHS, K_i (u) v_FW(t − τ_T) in DRHS4 (AMBIG-27)
     for (int i = 0; i < 6; ++i) rhs[i] += vort->force[i];
     rhs[3] += coef_[ki_id_] * (opt_.ki_times_u ? T(nu[0] * vort->vattail) : vort->vattail);
   }
+}
+
+// Passive mode: the hull's own forces may not deliver power to the body. Where a coefficient set
+// makes νᵀ f_d > 0, that power is taken out along the momentum M ν (the least change in the
+// kinetic-energy metric): f_d ← f_d − (νᵀ f_d / νᵀ M ν) M ν. Where the set dissipates, nothing
+// changes.
+template <typename T>
+void Dynamics<T>::limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd) const {
+  T pw = nu[0] * fd[0];
+  for (int i = 1; i < 6; ++i) pw += nu[i] * fd[i];
+  if (!(value_of(pw) > 0.0)) return;
+  std::array<T, 6> mv;
+  T den(0.0);
+  for (int i = 0; i < 6; ++i) {
+    T s = a_(i, 0) * nu[0];
+    for (int j = 1; j < 6; ++j) s += a_(i, j) * nu[j];
+    mv[i] = s;
+    den += nu[i] * s;
+  }
+  if (!(value_of(den) > 0.0)) return;
+  const T lam = pw / den;
+  for (int i = 0; i < 6; ++i) fd[i] -= lam * mv[i];
 }
 
 // α and β (§1.1), the one place their rules live. α (AMBIG-11): robust rule atan2(w, u) when

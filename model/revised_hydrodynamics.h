@@ -10,6 +10,13 @@
 
 namespace subsim {
 
+// Monomials that carry a control deflection, and the star terms' u²: forces that may do work on
+// the vehicle (a deflected fin, a built-in asymmetry), unlike the hull's own.
+inline bool is_control_or_star(Mono m) {
+  const int k = static_cast<int>(m);
+  return m == Mono::uu || (k >= static_cast<int>(Mono::uu_dr) && k <= static_cast<int>(Mono::ur_dr));
+}
+
 // The active terms of the polynomial and the monomials they need (spec §3.3, §3.5).
 template <typename T>
 void Dynamics<T>::init_polynomial() {
@@ -30,12 +37,34 @@ void Dynamics<T>::init_polynomial() {
     cval_.push_back(value_of(coef_[i]));
     if (t.mono == Mono::special || (!var && cval_.back() == 0.0)) continue;
     if (opt_.race_model && (t.group == Group::Eta || replaced_by_race(t.name))) continue;
-    const Active a{static_cast<int>(t.eq), static_cast<int>(t.mono), i};
+    Active a{static_cast<int>(t.eq), static_cast<int>(t.mono), i};
+    if (opt_.passive) {
+      // |u| in the diagonal damping (astern, −|u| keeps them damping); the axial drag at full
+      // weight at every angle; control and star terms apart from the hull's own forces.
+      if (t.name == "XUABU") {
+        xuabu_ = i;
+        need_[static_cast<int>(Mono::u_absu)] = true;
+        continue;
+      }
+      for (auto [name, mono] : {std::pair{"YVU", Mono::absu_v}, {"ZWU", Mono::absu_w},
+                                {"KPU", Mono::absu_p}, {"MQU", Mono::absu_q}, {"NRU", Mono::absu_r}})
+        if (t.name == name) a.mono = static_cast<int>(mono);
+      need_[a.mono] = true;
+      const bool ctrl = is_control_or_star(t.mono);
+      if (t.group == Group::Hull && ctrl) {
+        (var ? ctrl_var_ : ctrl_const_).push_back(a);
+        continue;
+      }
+      if (t.group == Group::Eta && ctrl) {
+        (var ? eta_ctrl_var_ : eta_ctrl_const_).push_back(a);
+        continue;
+      }
+    }
     if (t.group == Group::Hull) (var ? hull_var_ : hull_const_).push_back(a);
     if (t.group == Group::Eta) (var ? eta_var_ : eta_const_).push_back(a);
     if (t.group == Group::HighAngle) (var ? high_var_ : high_const_).push_back(a);
     if (t.group == Group::Hull || t.group == Group::Eta || t.group == Group::HighAngle)
-      need_[static_cast<int>(t.mono)] = true;
+      need_[a.mono] = true;
   }
   need_[static_cast<int>(Mono::p_absp)] = true;  // KPABP also enters ZRHS4
 }
@@ -73,6 +102,14 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P,
   if (need_[static_cast<int>(Mono::wp)]) M(Mono::wp) = P.wp;
   if (need_[static_cast<int>(Mono::uu)]) M(Mono::uu) = uu;
   if (need_[static_cast<int>(Mono::u_absu)]) M(Mono::u_absu) = x_abs_x(u);
+  if (opt_.passive) {
+    const T au = abs_s(u);
+    if (need_[static_cast<int>(Mono::absu_v)]) M(Mono::absu_v) = au * v;
+    if (need_[static_cast<int>(Mono::absu_w)]) M(Mono::absu_w) = au * w;
+    if (need_[static_cast<int>(Mono::absu_p)]) M(Mono::absu_p) = au * p;
+    if (need_[static_cast<int>(Mono::absu_q)]) M(Mono::absu_q) = au * q;
+    if (need_[static_cast<int>(Mono::absu_r)]) M(Mono::absu_r) = au * r;
+  }
   if (need_[static_cast<int>(Mono::u_absv)]) M(Mono::u_absv) = u * abs_s(v);
   if (need_[static_cast<int>(Mono::u_absw)]) M(Mono::u_absw) = u * abs_s(w);
   if (need_[static_cast<int>(Mono::v_absv)]) M(Mono::v_absv) = x_abs_x(v);
@@ -126,21 +163,24 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P,
 
 // §3.3: DRHS, the Revised Standard / 2510 polynomial (η terms carry eta_factor), weighted by
 // LOFRAC; §3.4: ZRHS, the zero-speed fin crossflow drag and K_p|p| p|p|, weighted by UPFRAC.
+// Passive mode: the Kirchhoff part of DRHS is not blended away, RHS = K + LOFRAC·(DRHS − K) +
+// UPFRAC·ZRHS, and X_u|u| keeps its full weight.
 template <typename T>
 void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P,
                              const ControlInputs<T>& c, const T& eta_factor, const T& lofrac,
-                             const T& upfrac, std::array<T, 6>& f) const {
+                             const T& upfrac, std::array<T, 6>& fd, std::array<T, 6>& fc) const {
   std::array<T, kMonoCount> mo;
   monomials(nu, P, c, mo);
-  std::array<T, 6> d;
-  for (auto& x : d) x = T(0.0);
-  for (const auto& a : hull_const_) d[a.eq] += cval_[a.id] * mo[a.mono];
-  for (const auto& a : hull_var_) d[a.eq] += coef_[a.id] * mo[a.mono];
+  auto sum = [&](const std::vector<Active>& cst, const std::vector<Active>& var,
+                 std::array<T, 6>& out) {
+    for (auto& x : out) x = T(0.0);
+    for (const auto& a : cst) out[a.eq] += cval_[a.id] * mo[a.mono];
+    for (const auto& a : var) out[a.eq] += coef_[a.id] * mo[a.mono];
+  };
+  std::array<T, 6> d, e;
+  sum(hull_const_, hull_var_, d);
   if (!eta_const_.empty() || !eta_var_.empty()) {
-    std::array<T, 6> e;
-    for (auto& x : e) x = T(0.0);
-    for (const auto& a : eta_const_) e[a.eq] += cval_[a.id] * mo[a.mono];
-    for (const auto& a : eta_var_) e[a.eq] += coef_[a.id] * mo[a.mono];
+    sum(eta_const_, eta_var_, e);
     for (int i = 0; i < 6; ++i) d[i] += e[i] * eta_factor;
   }
   if (opt_.arap_roll_term) {  // AMBIG-28: the listing's duplicate K4S·(v_s²+w_s²) sin 4φ_s
@@ -149,18 +189,36 @@ void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P,
     const T r2 = vs * vs + ws * ws;
     if (value_of(r2) > 0.0) d[3] += coef_[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
   }
+  std::array<T, 6> dc;  // control and star terms (passive mode only; empty otherwise)
+  const bool has_ctrl = !ctrl_const_.empty() || !ctrl_var_.empty() || !eta_ctrl_const_.empty() ||
+                        !eta_ctrl_var_.empty();
+  if (has_ctrl) {
+    sum(ctrl_const_, ctrl_var_, dc);
+    if (!eta_ctrl_const_.empty() || !eta_ctrl_var_.empty()) {
+      sum(eta_ctrl_const_, eta_ctrl_var_, e);
+      for (int i = 0; i < 6; ++i) dc[i] += e[i] * eta_factor;
+    }
+  }
+  if (xuabu_ >= 0) fd[0] += coef_[xuabu_] * mo[static_cast<int>(Mono::u_absu)];
   const bool pure_revised = value_of(upfrac) == 0.0 && !detail::has_derivative(upfrac);
-  if (pure_revised) {
-    for (int i = 0; i < 6; ++i) f[i] += d[i];  // LOFRAC = 1
+  if (pure_revised) {  // LOFRAC = 1
+    for (int i = 0; i < 6; ++i) fd[i] += d[i];
+    if (has_ctrl)
+      for (int i = 0; i < 6; ++i) fc[i] += dc[i];
     return;
   }
   std::array<T, 6> z;
-  for (auto& x : z) x = T(0.0);
-  for (const auto& a : high_const_) z[a.eq] += cval_[a.id] * mo[a.mono];
-  for (const auto& a : high_var_) z[a.eq] += coef_[a.id] * mo[a.mono];
+  sum(high_const_, high_var_, z);
   // ZRHS4 = K_p|p| p|p|: roll damping is never blended away (the listing uses it in both).
   z[3] += coef_[kpabp_] * mo[static_cast<int>(Mono::p_absp)];
-  for (int i = 0; i < 6; ++i) f[i] += lofrac * d[i] + upfrac * z[i];
+  if (opt_.passive) {
+    const std::array<T, 6> k = kirchhoff(nu);
+    for (int i = 0; i < 6; ++i) fd[i] += k[i] + lofrac * (d[i] - k[i]) + upfrac * z[i];
+  } else {
+    for (int i = 0; i < 6; ++i) fd[i] += lofrac * d[i] + upfrac * z[i];
+  }
+  if (has_ctrl)
+    for (int i = 0; i < 6; ++i) fc[i] += lofrac * dc[i];
 }
 
 }  // namespace subsim

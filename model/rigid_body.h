@@ -40,6 +40,21 @@ void Dynamics<T>::init_mass_matrix() {
   a_(5, 3) = T(-v.ixz) - C("NPDOT");
   a_(5, 4) = T(-v.iyz);
   a_(5, 5) = T(v.izz) - C("NRDOT");
+  // Passive mode: the symmetric part of the added mass (potential flow's is symmetric; a
+  // measured pair such as Z_q̇, M_ẇ is replaced by its mean). M_RB is symmetric, so this is
+  // the symmetric part of A.
+  if (opt_.passive) {
+    for (int i = 0; i < 6; ++i)
+      for (int j = i + 1; j < 6; ++j) a_(i, j) = a_(j, i) = 0.5 * (a_(i, j) + a_(j, i));
+    ma_ = a_;
+    const Vehicle& vv = *veh_;
+    const double rb[6][6] = {
+        {m, 0, 0, 0, m * zg, -m * yg},       {0, m, 0, -m * zg, 0, m * xg},
+        {0, 0, m, m * yg, -m * xg, 0},       {0, -m * zg, m * yg, vv.ixx, -vv.ixy, -vv.ixz},
+        {m * zg, 0, -m * xg, -vv.ixy, vv.iyy, -vv.iyz}, {-m * yg, m * xg, 0, -vv.ixz, -vv.iyz, vv.izz}};
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) ma_(i, j) -= rb[i][j];
+  }
   ainv_ = a_.inverse();  // once per run (AINV)
   ainv_const_ = true;
   for (int i = 0; i < 6; ++i)
@@ -47,6 +62,25 @@ void Dynamics<T>::init_mass_matrix() {
       ainvd_(i, j) = value_of(ainv_(i, j));
       ainv_const_ = ainv_const_ && !detail::has_derivative(ainv_(i, j));
     }
+}
+
+// Kirchhoff (added-mass) forces of an ideal fluid, from the symmetric added mass M_A:
+// with (p₁, p₂) = M_A ν, F = p₁ × ω, M = p₁ × v + p₂ × ω. They do no work: νᵀ K(ν) = 0.
+template <typename T>
+std::array<T, 6> Dynamics<T>::kirchhoff(const std::array<T, 6>& nu) const {
+  std::array<T, 6> p;
+  for (int i = 0; i < 6; ++i) {
+    T s = ma_(i, 0) * nu[0];
+    for (int j = 1; j < 6; ++j) s += ma_(i, j) * nu[j];
+    p[i] = s;
+  }
+  const T &u = nu[0], &v = nu[1], &w = nu[2], &wp = nu[3], &wq = nu[4], &wr = nu[5];
+  return {p[1] * wr - p[2] * wq,
+          p[2] * wp - p[0] * wr,
+          p[0] * wq - p[1] * wp,
+          p[1] * w - p[2] * v + p[4] * wr - p[5] * wq,
+          p[2] * u - p[0] * w + p[5] * wp - p[3] * wr,
+          p[0] * v - p[1] * u + p[3] * wq - p[4] * wp};
 }
 
 // §2.3: rigid-body terms moved to the right-hand side. The full set keeps y_G and the products

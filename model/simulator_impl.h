@@ -136,11 +136,14 @@ class Runner {
     if (!o.crosopt_set) o.crosopt = aug ? CrossflowOption::Blended : CrossflowOption::Revised;
     if (!o.race_set) o.race_model = aug;
     if (!o.blend_set) o.blend_max = mode == Mode::Consistent;  // AMBIG-10: continuous unless the listing
+    if (!o.passive_set) o.passive = mode == Mode::Consistent;
+    if (!o.alpha_fold_set && o.passive) o.alpha_fold_astern = true;  // astern is not high angle
     if (mode == Mode::Listing) {  // the program as printed (§13)
       o.alpha_rule = AlphaRule::Listing;
       o.eta_rule = EtaRule::Listing;
       o.full_rigid_body = false;
       o.arap_roll_term = true;
+      o.passive = false;
     }
     return o;
   }

@@ -31,6 +31,7 @@ enum class Mono : int {
   uv_dr, ur_dr,                      // u v δr, u r δr
   vs_absvs, ws_absws,                // fin crossflow drag (zero-speed terms, §3.4)
   k4s, k8s,                          // β_s²(u²+v_s²+w_s²)·sin(4φ_s), ·sin(8φ_s) (§3.3 K)
+  absu_v, absu_w, absu_p, absu_q, absu_r,  // |u|·v etc.: the passive mode's diagonal damping
   special,                           // not a plain monomial (race and vortex terms; own code)
   count
 };

@@ -42,6 +42,14 @@ struct ModelOptions {
   bool blend_max = false;
   bool blend_set = false;
   bool alpha_fold_astern = false;   // AMBIG-11: α' = atan(w/|u|)
+  bool alpha_fold_set = false;
+  // The consistent mode's passive equations (docs/model.md, "Passivity"): symmetric added mass,
+  // Kirchhoff terms at full weight, |u| in the diagonal damping, axial drag unblended, α folded
+  // astern, and no power from the hull's own forces. On in the consistent mode unless a file
+  // sets `passive: false`; never in the listing mode.
+  bool passive = false;
+  bool passive_set = false;
+  bool power_limit = true;  // passive mode: take out the power the hull's own forces would deliver
   bool eff_angle_principal = false; // AMBIG-14: principal arctan instead of atan2
   bool fin_sign_auto = true;        // AMBIG-17: σ from the coefficient signs
   bool reversed_cubic = true;       // AMBIG-16: the *3R cubic coefficients when c <= 0

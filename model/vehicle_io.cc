@@ -290,7 +290,15 @@ void read_model_options(MapReader& r, ModelOptions& o) {
     o.blend_max = r.choice("blend_angle", {"listing", "max"}) == "max";
     o.blend_set = true;
   }
-  o.alpha_fold_astern = r.boolean("alpha_fold_astern", o.alpha_fold_astern);
+  if (r.has("alpha_fold_astern")) {
+    o.alpha_fold_astern = r.boolean("alpha_fold_astern", o.alpha_fold_astern);
+    o.alpha_fold_set = true;
+  }
+  o.power_limit = r.boolean("power_limit", o.power_limit);
+  if (r.has("passive")) {
+    o.passive = r.boolean("passive", o.passive);
+    o.passive_set = true;
+  }
   if (r.has("eff_angle"))
     o.eff_angle_principal = r.choice("eff_angle", {"atan2", "principal"}) == "principal";
   o.fin_sign_auto = r.boolean("fin_sign_auto", o.fin_sign_auto);

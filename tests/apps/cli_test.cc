@@ -112,7 +112,7 @@ TEST_F(Cli, UnknownEvent) {
 }
 
 TEST_F(Cli, RunThatDivergesNamesTheTimeAndState) {
-  expect_rejected("simulate --vehicle nps_auv2 --maneuver heavy_sink",
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false",
                   {"diverged at t = 11.", "u=", "theta_deg="}, 3);  // exit 3: the simulation diverged
 }
 

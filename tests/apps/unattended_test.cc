@@ -144,8 +144,8 @@ TEST_F(Unattended, ManyUnknownKeysAreEachReported) {
 
 // 10. thesis-report and verify leave no folder behind when the run fails.
 TEST_F(Unattended, AFailedReportLeavesNoFolder) {
-  const Result r = run("verify --vehicle nps_auv2 --maneuver heavy_sink --no-plots --out " + (dir_ / "v").string());
-  EXPECT_EQ(r.code, 3) << r.err;  // the heavy sink diverges
+  const Result r = run("verify --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false --no-plots --out " + (dir_ / "v").string());
+  EXPECT_EQ(r.code, 3) << r.err;  // the heavy sink diverges in the unchanged (non-passive) equations
   EXPECT_FALSE(fs::exists(dir_ / "v"));
   for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".v.tmp"), std::string::npos);
 }
@@ -232,7 +232,7 @@ TEST_F(Unattended, MessagesNameWhatIsWrong) {
 
 // The exit codes of docs/cli.md: 3 a diverged run, 4 a fit that did not converge.
 TEST_F(Unattended, ExitCodesOfTheTable) {
-  EXPECT_EQ(run("simulate --vehicle nps_auv2 --maneuver heavy_sink --out " + out().string()).code, 3);
+  EXPECT_EQ(run("simulate --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false --out " + out().string()).code, 3);
   const Result r = run("fit --vehicle nps_auv2 --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv") +
                        " --free YVU,NRU,NDR --set vehicle.coefficients.NRU=-0.03 --sensors ins_dvl_depth --max-iterations 1"
                        " --duration 30 --no-plots --out " + (dir_ / "f").string());

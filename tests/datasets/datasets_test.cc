@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "model/simulator.h"
@@ -13,11 +14,10 @@
 namespace subsim {
 namespace {
 
-// Pairs that leave the range of the Revised Standard equations: NPS AUV II in the thesis heavy
-// sink (BG = 0, no pitch restoring) tumbles, then moves astern, where the u-linear damping terms
-// (M_q u q, ...) change sign; the run blows up in finite time for any step size. The simulator
-// must report it as a divergence, which this test asserts.
-const std::set<std::pair<std::string, std::string>> kDiverging = {{"nps_auv2", "heavy_sink"}};
+// The listing mode (the program as printed) keeps the u-linear damping terms (M_q u q, ...),
+// which change sign astern: NPS AUV II in the thesis heavy sink (BG = 0) tumbles, goes astern and
+// blows up in finite time for any step size. The simulator must report it as a divergence.
+const std::set<std::pair<std::string, std::string>> kListingDiverges = {{"nps_auv2", "heavy_sink"}};
 
 TEST(Datasets, ShipsTheRequiredFiles) {
   std::set<std::string> v, m;
@@ -30,18 +30,54 @@ TEST(Datasets, ShipsTheRequiredFiles) {
     EXPECT_TRUE(m.count(n)) << n;
 }
 
+// Physical bounds on the body rates of a run (the consistent mode), from the vehicle's own data:
+// - roll: twice the steady roll rate that its largest drives could hold against its roll damping,
+//   K_p u p + K_p|p| p|p| = M, with M the propeller torque plus every fin's roll moment at 30°
+//   and the sideslip moment K_v u v at 30° of sideslip, all at the run's largest speed U;
+// - pitch and yaw: a turn of radius L/2 at speed U, 2U/L, plus (pitch) a pendulum swing of ±180°
+//   at the natural frequency √(W·BG / (I_y − M_q̇)).
+// A rate above them is energy from nowhere or a runaway, not a maneuver.
+struct RateBounds {
+  double p, q, r;  // rad/s
+};
+RateBounds rate_bounds(const Vehicle& v, const Trajectory<double>& tr) {
+  double U = 0, qprop = 0;
+  for (const auto& r : tr.rows) {
+    U = std::max(U, std::abs(r[cSpeed]));
+    qprop = std::max(qprop, std::abs(r[cQprop]));
+  }
+  auto C = [&](const char* n) { return std::abs(v.coefficient(n)); };
+  const double d30 = 30.0 * kDegToRad;
+  const double fins = (C("KDR") + C("KDSS") + C("KDSP") + C("KDB") + C("KDRE") + C("KDSSE") + C("KDSPE")) * U * U * d30;
+  const double drive = qprop + fins + C("KVU") * U * U * std::sin(d30) + C("KSTAR") * U * U;
+  const double a = C("KPABP"), b = C("KPU") * U;  // a p² + b p = drive
+  const double p_ss = a > 0 ? (-b + std::sqrt(b * b + 4 * a * drive)) / (2 * a) : drive / b;
+  const double bg = v.buoyancy * v.cb[2] - v.weight * v.cg[2];  // −(z_B B − z_G W) > 0 when stable
+  const double wn = std::sqrt(std::max(0.0, -bg) / (v.iyy - v.coefficient("MQDOT")));
+  const double floor = 0.5 * kDegToRad;  // numerical noise in runs with no roll drive
+  return {2.0 * p_ss + floor, 2.0 * U / v.length + kPi * wn, 2.0 * U / v.length};
+}
+
+// Every shipped vehicle × maneuver runs to the end in the consistent mode in both models (the
+// augmented one with the race where the vehicle has one, the zero-speed crossflow alone where it
+// has not) with rates inside their bounds; and in the listing mode with finite values, except
+// the pairs known to diverge, which must be reported.
 TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
   int runs = 0;
   for (const auto& ve : shipped_vehicles()) {
-    const Vehicle v = load_vehicle(ve.path);
+    const Vehicle v0 = load_vehicle(ve.path);
     for (const auto& me : shipped_maneuvers()) {
-      const Maneuver m = load_maneuver(me.path, v);
-      for (Mode mode : {Mode::Consistent, Mode::Listing}) {
+      for (int k = 0; k < 3; ++k) {
+        Vehicle v = v0;
         SimSettings s;
-        s.mode = mode;
+        s.mode = k == 2 ? Mode::Listing : Mode::Consistent;
+        s.model = k == 1 ? ModelKind::Augmented : ModelKind::Revised;
+        if (k == 1 && !(v.propulsion.kind == PropulsionKind::Rihsim && v.race.present))
+          v.options.race_model = false, v.options.race_set = true;
+        const Maneuver m = load_maneuver(me.path, v);
         const std::string what = ve.name + " x " + me.name +
-                                 (mode == Mode::Listing ? " (listing)" : " (consistent)");
-        if (kDiverging.count({ve.name, me.name})) {
+                                 (k == 2 ? " (listing)" : k == 1 ? " (augmented)" : " (revised)");
+        if (k == 2 && kListingDiverges.count({ve.name, me.name})) {
           EXPECT_THROW(simulate(v, m, s), DivergenceError) << what;
           continue;
         }
@@ -54,10 +90,24 @@ TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
         for (const auto& r : tr.rows)
           for (int c = 0; c < kColumnCount; ++c)
             ASSERT_TRUE(std::isfinite(r[c])) << what << " column " << column_names()[c] << " t=" << r[cT];
+        if (k == 2) continue;  // the listing as printed: no bounds
+        const RateBounds b = rate_bounds(v, tr);
+        double pm = 0, qm = 0, rm = 0;
+        for (const auto& r : tr.rows) {
+          pm = std::max(pm, std::abs(r[cP]) * kDegToRad);
+          qm = std::max(qm, std::abs(r[cQ]) * kDegToRad);
+          rm = std::max(rm, std::abs(r[cR]) * kDegToRad);
+        }
+        std::printf("%-44s max |p| %6.1f (bound %6.1f)  |q| %5.1f (%5.1f)  |r| %5.1f (%5.1f) deg/s\n",
+                    what.c_str(), pm * kRadToDeg, b.p * kRadToDeg, qm * kRadToDeg, b.q * kRadToDeg,
+                    rm * kRadToDeg, b.r * kRadToDeg);
+        EXPECT_LE(pm, b.p) << what;
+        EXPECT_LE(qm, b.q) << what;
+        EXPECT_LE(rm, b.r) << what;
       }
     }
   }
-  EXPECT_GE(runs, 80);
+  EXPECT_GE(runs, 120);
 }
 
 // Roddy 1990: G = 1 − M_w'(Z_q' + m')/(Z_w' M_q') = −1.162874 for Config 1 with m' = 0.01833

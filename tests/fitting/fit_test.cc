@@ -428,7 +428,9 @@ TEST(Fit, MultistartCoversTheBoxAndFindsOneOptimum) {
 // ceres::Covariance, which is what an unevaluable Jacobian gave before); in a multistart such
 // starts are reported as failed and the others still find the truth.
 TEST(Fit, DivergingStartsAreReportedNotCrashes) {
-  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  // The unchanged equations: the passive mode's power limit would keep the run bounded.
+  Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  truth.options.passive = false, truth.options.passive_set = true;
   const auto trials = noise_free_trials(truth, 60.0);
   FitSettings s;
   FreeCoefficient c;
@@ -516,15 +518,19 @@ TEST(Fit, MultipleShootingRecoversTheTruth) {
   for (size_t j = 0; j < r.names.size(); ++j)
     EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]), 1e-6 * std::abs(truth.prime_of(r.names[j]))) << r.names[j];
 
+  // The unchanged equations for the diverging start (the passive mode's power limit keeps it
+  // bounded).
+  Vehicle unchanged = truth;
+  unchanged.options.passive = false, unchanged.options.passive_set = true;
   const std::vector<FitTrial> dc = {trials[1]};  // the depth change, 40 s
   FitSettings u;
   FreeCoefficient c;
   c.name = "MQU";
   c.initial = 0.05;  // destabilising: the whole run diverges at t ≈ 13.5 s
   u.free.push_back(c);
-  EXPECT_THROW(fit_coefficients(truth, dc, u), StartDivergesError);
+  EXPECT_THROW(fit_coefficients(unchanged, dc, u), StartDivergesError);
   u.segment = 5;
-  const FitResult m = fit_coefficients(truth, dc, u);
+  const FitResult m = fit_coefficients(unchanged, dc, u);
   std::printf("MQU from 0.05 by multiple shooting: %.8g (truth %.8g), %d iterations, defect %.2g σ\n", m.estimate[0],
               truth.prime_of("MQU"), m.iterations, m.max_defect);
   ASSERT_TRUE(m.converged) << m.termination;

@@ -26,7 +26,9 @@ const std::vector<Claim>& claims() {
 }
 
 // Claims measured not to hold on uuv_representative (see docs/thesis.md for the reasons).
-const std::set<std::string> kNotHolding = {"10.1e", "10.1f", "10.2a", "10.2b", "10.2c",
+// 10.1b–d held before the consistent mode kept the Kirchhoff (Munk) terms at full weight at high
+// angle: the Munk moment keeps the rising body broadside, so it no longer pitches bow up.
+const std::set<std::string> kNotHolding = {"10.1b", "10.1c", "10.1d", "10.1e", "10.1f",
                                            "10.2d", "10.3b", "10.3c", "10.3d"};
 
 void check_claim(const std::string& id) {

@@ -370,7 +370,9 @@ TEST_F(Study, DivergingRunsAreReportedWithTheirValues) {
   s.bounds["MQU"] = {-0.02, 2.0};
   s.trajectories = 8;
   s.metrics = {"pitch_max"};
-  const SensResult r = run_sensitivity(nps, m, s);
+  Vehicle unchanged = nps;  // the passive mode's power limit would keep every run bounded
+  unchanged.options.passive = false, unchanged.options.passive_set = true;
+  const SensResult r = run_sensitivity(unchanged, m, s);
   ASSERT_FALSE(r.failures.empty());
   for (const auto& f : r.failures) {
     ASSERT_EQ(f.primes.size(), 2u);
