@@ -6,6 +6,8 @@
 // ceres::Jet and the CVODES right-hand side run the same code.
 #pragma once
 
+#include "model/energy.h"
+
 namespace subsim {
 
 // Mass matrix A of spec §2.2 and its inverse, once per run.
@@ -46,14 +48,10 @@ void Dynamics<T>::init_mass_matrix() {
   if (opt_.passive) {
     for (int i = 0; i < 6; ++i)
       for (int j = i + 1; j < 6; ++j) a_(i, j) = a_(j, i) = 0.5 * (a_(i, j) + a_(j, i));
+    const Eigen::Matrix<double, 6, 6> rb = rigid_body_mass_matrix(v);
     ma_ = a_;
-    const Vehicle& vv = *veh_;
-    const double rb[6][6] = {
-        {m, 0, 0, 0, m * zg, -m * yg},       {0, m, 0, -m * zg, 0, m * xg},
-        {0, 0, m, m * yg, -m * xg, 0},       {0, -m * zg, m * yg, vv.ixx, -vv.ixy, -vv.ixz},
-        {m * zg, 0, -m * xg, -vv.ixy, vv.iyy, -vv.iyz}, {-m * yg, m * xg, 0, -vv.ixz, -vv.iyz, vv.izz}};
     for (int i = 0; i < 6; ++i)
-      for (int j = 0; j < 6; ++j) ma_(i, j) -= rb[i][j];
+      for (int j = 0; j < 6; ++j) ma_(i, j) -= rb(i, j);
   }
   ainv_ = a_.inverse();  // once per run (AINV)
   ainv_const_ = true;

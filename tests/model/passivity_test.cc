@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "datasets/catalog.h"
@@ -85,7 +84,6 @@ Worst passivity(const Vehicle& v, ModelKind model, int n_states, std::uint64_t s
   const double U = std::max(0.4 * v.length, 1.0), L = v.length;
   const auto M = energy_mass_matrix(v);
   Worst worst;
-  double kind_worst[6] = {-1, -1, -1, -1, -1, -1};
   for (int k = 0; k < n_states; ++k) {
     Maneuver m;
     m.name = "passivity";
@@ -122,11 +120,8 @@ Worst passivity(const Vehicle& v, ModelKind model, int n_states, std::uint64_t s
       lowest = std::min(lowest, e);
       const double rise = (e - lowest) / t0;
       if (rise > worst.rise) worst.rise = rise, worst.state = k;
-      kind_worst[k % 6] = std::max(kind_worst[k % 6], rise);
     }
   }
-  if (std::getenv("SUBSIM_PASSIVITY_DETAIL"))
-    for (int k = 0; k < 6; ++k) std::printf("    kind %d: %.3e\n", k, kind_worst[k]);
   return worst;
 }
 
