@@ -188,7 +188,8 @@ class Dynamics {
   std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
   void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd) const;
   void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r,
-                   std::array<T, 6>& f, EffectiveAngles<T>* eff_out) const;
+                   std::array<T, 6>& f, EffectiveAngles<T>* eff_out,
+                   std::array<T, 6>* f0 = nullptr) const;
   void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
                  std::array<T, kMonoCount>& m) const;
   PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;

@@ -74,12 +74,13 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
   for (auto& x : fc) x = T(0.0);
   polynomial(nu, P, c, prop.eta_factor, aero.lofrac, aero.upfrac, fd, fc);
   if (aero.has_race && (opt_.race_model || eff_out)) {
-    race_forces(nu, c, aero.race, opt_.passive ? fc : fd, eff_out);
     if (opt_.passive && opt_.race_model) {  // the fins' response to the flow alone is the hull's
       std::array<T, 6> r0;
       for (auto& x : r0) x = T(0.0);
-      race_forces(nu, ControlInputs<T>{}, aero.race, r0, nullptr);
+      race_forces(nu, c, aero.race, fc, eff_out, &r0);
       for (int i = 0; i < 6; ++i) fd[i] += r0[i], fc[i] -= r0[i];
+    } else {
+      race_forces(nu, c, aero.race, opt_.passive ? fc : fd, eff_out);
     }
   }
   if (opt_.passive && opt_.power_limit) limit_power(nu, fd);

@@ -64,21 +64,31 @@ RaceOut<T> race_velocities(const RaceConstants& rc, const T& k_forward, const T&
   return o;
 }
 
+// The two halves of the effective angle: the flow angle σ·atan2(crossflow, c) (0 for |c| ≤ 0.1),
+// which does not depend on the deflection, and the stall limit on δ − that angle.
+template <typename T>
+T race_flow_angle(const T& crossflow, const T& c, double sigma, bool principal) {
+  using std::atan;
+  using std::atan2;
+  if (!(std::abs(value_of(c)) > 0.1)) return T(0.0);
+  return sigma * (principal ? T(atan(crossflow / c)) : T(atan2(crossflow, c)));
+}
+template <typename T>
+T limit_effective_angle(const T& e, const T& c, const T& lim_ahead, const T& lim_reversed) {
+  const T& lim = value_of(c) > 0.0 ? lim_ahead : lim_reversed;
+  if (value_of(e) > value_of(lim)) return lim;
+  if (value_of(e) < -value_of(lim)) return T(-lim);
+  return e;
+}
+
 // §7.1–7.2: effective angle δ_e = δ − σ·atan2(crossflow, c) (|c| > 0.1), limited to ±lim_ahead
 // (0.70 rad, the coefficient DELIM) with the race ahead (c > 0) and ±lim_reversed (0.43 rad,
 // DELIMR) reversed. `principal` uses atan(crossflow/c) (AMBIG-14).
 template <typename T>
 T effective_angle(const T& delta, const T& crossflow, const T& c, double sigma, bool principal,
                   const T& lim_ahead, const T& lim_reversed) {
-  using std::atan;
-  using std::atan2;
-  T e = delta;
-  if (std::abs(value_of(c)) > 0.1)
-    e = delta - sigma * (principal ? T(atan(crossflow / c)) : T(atan2(crossflow, c)));
-  const T& lim = value_of(c) > 0.0 ? lim_ahead : lim_reversed;
-  if (value_of(e) > value_of(lim)) return lim;
-  if (value_of(e) < -value_of(lim)) return T(-lim);
-  return e;
+  return limit_effective_angle(T(delta - race_flow_angle(crossflow, c, sigma, principal)), c,
+                               lim_ahead, lim_reversed);
 }
 
 }  // namespace subsim

@@ -62,16 +62,18 @@ void Dynamics<T>::init_race() {
 template <typename T>
 void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c,
                               const RaceOut<T>& rc, std::array<T, 6>& f,
-                              EffectiveAngles<T>* eff_out) const {
+                              EffectiveAngles<T>* eff_out, std::array<T, 6>* f0) const {
   const T &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
   const double xs = veh_->x_stern;
   const T vs = v + xs * r, ws = w - xs * q;
   const bool pr = opt_.eff_angle_principal;
-  EffectiveAngles<T> e;
   const T &la = coef_[delim_], &lr = coef_[delimr_];
-  e.dre = effective_angle(c.dr, vs, rc.cr, sigma_r_, pr, la, lr);
-  e.dsse = effective_angle(c.dss, ws, rc.cs, sigma_s_, pr, la, lr);
-  e.dspe = effective_angle(c.dsp, ws, rc.cs, sigma_s_, pr, la, lr);
+  // The flow angles at the fins, shared by the deflected and the zero-deflection forces.
+  const T ar = race_flow_angle(vs, rc.cr, sigma_r_, pr), as = race_flow_angle(ws, rc.cs, sigma_s_, pr);
+  EffectiveAngles<T> e;
+  e.dre = limit_effective_angle(T(c.dr - ar), rc.cr, la, lr);
+  e.dsse = limit_effective_angle(T(c.dss - as), rc.cs, la, lr);
+  e.dspe = limit_effective_angle(T(c.dsp - as), rc.cs, la, lr);
   if (eff_out) *eff_out = e;
   if (!opt_.race_model) return;  // REVISED: logged, not applied (§3.5)
   const T cr2 = rc.cr * rc.cr, cs2 = rc.cs * rc.cs;
@@ -80,23 +82,34 @@ void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>
   const auto& C = coef_;
   // Rudders: (c_r − c_r0)(−v − x_s r) + δr c_r², the cubic on δ_re.
   const T rud = sigma_r_ * (rc.cr - rc.cr0) * (-v - xs * r);
-  const T dre3 = e.dre * e.dre * e.dre * cr2;
-  f[1] += C[ydre_] * (rud + c.dr * cr2) + C[rev_r ? ydre3r_ : ydre3_] * dre3;
-  f[5] += C[ndre_] * (rud + c.dr * cr2) + C[rev_r ? ndre3r_ : ndre3_] * dre3;
-  f[3] += C[kdre_] * (rud + c.dr * cr2) + C[kdre3_] * dre3;
   // Stern planes: (c_s − c_s0)(x_s q − w) + δ c_s², the cubic on δ_se.
   const T pl = sigma_s_ * (rc.cs - rc.cs0) * (xs * q - w);
-  const T ss3 = e.dsse * e.dsse * e.dsse * cs2, sp3 = e.dspe * e.dspe * e.dspe * cs2;
-  const T ss = pl + c.dss * cs2, sp = pl + c.dsp * cs2;
-  f[2] += C[zdsse_] * ss + C[zdspe_] * sp + C[rev_s ? zdsse3r_ : zdsse3_] * ss3 +
-          C[rev_s ? zdspe3r_ : zdspe3_] * sp3;
-  f[4] += C[mdsse_] * ss + C[mdspe_] * sp + C[rev_s ? mdsse3r_ : mdsse3_] * ss3 +
-          C[rev_s ? mdspe3r_ : mdspe3_] * sp3;
-  f[3] += C[kdsse_] * ss + C[kdspe_] * sp + C[rev_s ? kdsse3r_ : kdsse3_] * ss3 +
-          C[rev_s ? kdspe3r_ : kdspe3_] * sp3;
-  // Control-surface drag.
-  f[0] += C[xdre2_] * e.dre * e.dre * cr2 +
-          (C[xdsse2_] * e.dsse * e.dsse + C[xdspe2_] * e.dspe * e.dspe) * cs2;
+  auto add = [&](const T& dr, const T& dss, const T& dsp, const EffectiveAngles<T>& ea,
+                 std::array<T, 6>& out) {
+    const T dre3 = ea.dre * ea.dre * ea.dre * cr2;
+    out[1] += C[ydre_] * (rud + dr * cr2) + C[rev_r ? ydre3r_ : ydre3_] * dre3;
+    out[5] += C[ndre_] * (rud + dr * cr2) + C[rev_r ? ndre3r_ : ndre3_] * dre3;
+    out[3] += C[kdre_] * (rud + dr * cr2) + C[kdre3_] * dre3;
+    const T ss3 = ea.dsse * ea.dsse * ea.dsse * cs2, sp3 = ea.dspe * ea.dspe * ea.dspe * cs2;
+    const T ss = pl + dss * cs2, sp = pl + dsp * cs2;
+    out[2] += C[zdsse_] * ss + C[zdspe_] * sp + C[rev_s ? zdsse3r_ : zdsse3_] * ss3 +
+              C[rev_s ? zdspe3r_ : zdspe3_] * sp3;
+    out[4] += C[mdsse_] * ss + C[mdspe_] * sp + C[rev_s ? mdsse3r_ : mdsse3_] * ss3 +
+              C[rev_s ? mdspe3r_ : mdspe3_] * sp3;
+    out[3] += C[kdsse_] * ss + C[kdspe_] * sp + C[rev_s ? kdsse3r_ : kdsse3_] * ss3 +
+              C[rev_s ? kdspe3r_ : kdspe3_] * sp3;
+    // Control-surface drag.
+    out[0] += C[xdre2_] * ea.dre * ea.dre * cr2 +
+              (C[xdsse2_] * ea.dsse * ea.dsse + C[xdspe2_] * ea.dspe * ea.dspe) * cs2;
+  };
+  add(c.dr, c.dss, c.dsp, e, f);
+  if (!f0) return;
+  // The fins' response to the flow alone (zero deflection).
+  EffectiveAngles<T> e0;
+  e0.dre = limit_effective_angle(T(-ar), rc.cr, la, lr);
+  e0.dsse = e0.dspe = limit_effective_angle(T(-as), rc.cs, la, lr);
+  const T zero(0.0);
+  add(zero, zero, zero, e0, *f0);
 }
 
 template <typename T>
