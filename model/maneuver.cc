@@ -83,7 +83,7 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
 
   if (auto in = top.map("initial", true)) {
     auto& s = m.initial;
-    for (const char* k : {"u", "u_kt", "u_lengths_per_s", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"})
+    for (const char* k : {"u", "u_kt", "u_lengths_per_s", "u_design_fraction", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"})
       if (in->has(k)) m.initial_keys.push_back(k);
     s.u = in->number("u", 0.0);
     // Forward speed in knots or in vehicle lengths per second, for maneuvers shared by vehicles
@@ -92,6 +92,18 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     if (given > 1) in->error("u", "give only one of u, u_kt, u_lengths_per_s");
     if (in->has("u_kt")) s.u = in->number("u_kt") * vehicle.constants.knot;
     if (in->has("u_lengths_per_s")) s.u = in->number("u_lengths_per_s") * vehicle.length;
+    // A fraction of the vehicle's design speed; with u_lengths_per_s beside it, that is the
+    // speed of a vehicle that states no design speed.
+    if (in->has("u_design_fraction")) {
+      const double f = in->number("u_design_fraction");
+      if (in->has("u") || in->has("u_kt"))
+        in->error("u_design_fraction", "give u_design_fraction alone or with u_lengths_per_s, not with u or u_kt");
+      else if (vehicle.design_speed > 0)
+        s.u = f * vehicle.design_speed;
+      else if (!in->has("u_lengths_per_s"))
+        in->error("u_design_fraction", "the vehicle (" + vehicle.file +
+                                           ") has no design_speed; add u_lengths_per_s as the fallback");
+    }
     s.v = in->number("v", 0.0);
     s.w = in->number("w", 0.0);
     s.p = in->number("p", 0.0) * kDegToRad;

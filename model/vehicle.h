@@ -149,6 +149,9 @@ struct Vehicle {
   Units units = Units::FootSlugSecond;
   Constants constants;
   double length = 0;  // reference length l of the primes (SLEN)
+  // The speed the vehicle is designed to run at (speed units; 0: not given). A maneuver's
+  // `u_design_fraction` asks for a fraction of it.
+  double design_speed = 0;
 
   double weight = 0, buoyancy = 0;  // W, B
   std::array<double, 3> cg{}, cb{};

@@ -347,6 +347,7 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   v.units = top.choice("units", {"fss", "si"}) == "si" ? Units::SI : Units::FootSlugSecond;
   read_constants(top, v);
   v.length = top.positive("length");
+  if (top.has("design_speed")) v.design_speed = top.positive("design_speed");
   read_mass(top, v);
   read_hull(top, v);
   read_propulsion(top, v);

@@ -11,6 +11,7 @@ dt: 0.05
 output_dt: 0.25
 initial:
   u_lengths_per_s: 0.4   # 9.95 kt on uuv_representative
+  u_design_fraction: 1.0  # vehicles that state a design_speed (remus100: 1.54 m/s) run at it
   z: 100.0
   rpm: steady
 propulsion:

@@ -8,6 +8,7 @@ dt: 0.05
 output_dt: 0.5
 initial:
   u_lengths_per_s: 0.3
+  u_design_fraction: 1.0  # vehicles that state a design_speed (remus100: 1.54 m/s) run at it
   z: 30.0
   rpm: steady
 controls:

@@ -71,6 +71,26 @@ TEST_F(Cli, DescribeJson) {
   EXPECT_NE(r.out.find("\"m_prime\""), std::string::npos);
 }
 
+// u_design_fraction needs the vehicle's design_speed (or u_lengths_per_s beside it), and
+// excludes u and u_kt; on remus100 it is 0.8 × 1.54 m/s.
+TEST_F(Cli, DesignSpeedFraction) {
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver " + data("design_fraction_maneuver.yaml"),
+                  {"design_fraction_maneuver.yaml", "u_design_fraction", "nps_auv2.yaml", "has no design_speed"});
+  expect_rejected("simulate --vehicle remus100 --maneuver " + data("ok_maneuver.yaml") +
+                      " --set maneuver.initial.u_design_fraction=1",
+                  {"u_design_fraction", "not with u or u_kt"});
+  const auto r = run("simulate --vehicle remus100 --maneuver " + data("design_fraction_maneuver.yaml") +
+                     " --out " + out().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream f(out());
+  std::string header, row;
+  std::getline(f, header), std::getline(f, row);
+  std::stringstream ss(row);
+  std::string cell;
+  for (int i = 0; i <= subsim::cU; ++i) std::getline(ss, cell, ',');
+  EXPECT_NEAR(std::stod(cell), 0.8 * 1.54, 1e-9);
+}
+
 TEST_F(Cli, MalformedYaml) {
   expect_rejected("simulate --vehicle " + data("bad_malformed.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
                   {"bad_malformed.yaml:", "malformed YAML"});

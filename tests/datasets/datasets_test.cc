@@ -23,7 +23,7 @@ TEST(Datasets, ShipsTheRequiredFiles) {
   std::set<std::string> v, m;
   for (const auto& e : shipped_vehicles()) v.insert(e.name);
   for (const auto& e : shipped_maneuvers()) m.insert(e.name);
-  for (const char* n : {"nps_auv2", "remus100", "remus100_appendix_b", "suboff", "uuv_representative"})
+  for (const char* n : {"nps_auv2", "remus100", "remus100_chapter4", "suboff", "uuv_representative"})
     EXPECT_TRUE(v.count(n)) << n;
   for (const char* n : {"buoyant_rise", "heavy_sink", "turn15", "zigzag10", "crashback",
                         "turning_circle", "depth_change", "sternplane_jam"})
@@ -119,9 +119,39 @@ TEST(PublishedValue, SuboffStabilityMarginIsRoddys) {
   EXPECT_NEAR(s.gv, -1.162874, 1.5e-3);
 }
 
+// Prestero's step responses (2001, Ch. 8) on remus100 (the Appendix-B set he simulated,
+// neutrally trimmed): u = 1.54 m/s, φ = −5°, 1500 rpm, the step at t = 2 s.
+double remus_step(const char* surface, double deg, int column, double t) {
+  const Vehicle v = load_vehicle(test::vehicle_path("remus100"));
+  Maneuver m;
+  m.name = "prestero_step";
+  m.duration = t, m.dt = 0.01, m.output_dt = 0.1;
+  m.initial.u = 1.54, m.initial.phi = -5.0 * kDegToRad, m.initial.z = 10.0, m.initial.rpm = 1500.0;
+  Schedule step({0.0, 2.0, 2.0}, {0.0, 0.0, deg * kDegToRad});
+  if (std::string(surface) == "rudder")
+    m.rudder = step;
+  else
+    m.stern_starboard = m.stern_port = step;
+  const auto tr = simulate(v, m, SimSettings{});
+  return tr.rows.back()[column];
+}
+
+// Rudder +4°: r at 14 s is −9.48°/s in Prestero's model. Reproduced to 3 % (−9.21°/s). The
+// stern-plane runs have the right sense (−4°: bow up, +8°: bow down) but not his numbers
+// (θ at 3.8 s is 18.2° in his −4° run, 7.5° here): docs/vehicles.md.
+TEST(PublishedValue, PresteroRudderStepResponse) {
+  const double r14 = remus_step("rudder", 4.0, cR, 14.0);
+  std::printf("REMUS rudder +4 deg: r(14 s) = %.3f deg/s (Prestero -9.48)\n", r14);
+  EXPECT_NEAR(r14, -9.48, 0.03 * 9.48);
+  const double up = remus_step("stern", -4.0, cTheta, 3.8), down = remus_step("stern", 8.0, cTheta, 3.8);
+  std::printf("REMUS stern planes -4 / +8 deg: theta(3.8 s) = %.2f / %.2f deg (Prestero -4: 18.2)\n", up, down);
+  EXPECT_GT(up, 0.0);
+  EXPECT_LT(down, 0.0);
+}
+
 TEST(Datasets, RemusVariantDiffersOnlyInTheDisputedTerms) {
   const Vehicle a = load_vehicle(test::vehicle_path("remus100"));
-  const Vehicle b = load_vehicle(test::vehicle_path("remus100_appendix_b"));
+  const Vehicle b = load_vehicle(test::vehicle_path("remus100_chapter4"));
   const std::set<std::string> disputed = {"YVABV", "KPABP", "KPDOT", "MQABQ", "NRABR"};
   for (int i = 0; i < term_count(); ++i) {
     const std::string n(term_table()[i].name);
@@ -130,8 +160,8 @@ TEST(Datasets, RemusVariantDiffersOnlyInTheDisputedTerms) {
     else
       EXPECT_EQ(a.prime[i], b.prime[i]) << n;
   }
-  EXPECT_NEAR(b.coefficient("YVABV"), -1310.0, 1e-6);  // back to Prestero's SI value
-  EXPECT_NEAR(a.coefficient("MQABQ"), -9.40, 1e-8);
+  EXPECT_NEAR(a.coefficient("YVABV"), -1310.0, 1e-6);  // back to Prestero's SI value
+  EXPECT_NEAR(b.coefficient("MQABQ"), -9.40, 1e-8);
 }
 
 TEST(Datasets, NpsAuv2PerPlaneSplitsSumToThePublishedValues) {

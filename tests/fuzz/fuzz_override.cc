@@ -8,7 +8,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   subsim::fuzz::expect_clean([&] {
     const subsim::Override o = subsim::parse_override(text);
     subsim::fuzz::check(o.document == "vehicle" || o.document == "maneuver", "known document");
-    if (o.document == "vehicle") subsim::load_vehicle(SUBSIM_DATASETS "/vehicles/remus100_appendix_b.yaml", {o});
+    if (o.document == "vehicle") subsim::load_vehicle(SUBSIM_DATASETS "/vehicles/remus100_chapter4.yaml", {o});
   });
   return 0;
 }
