@@ -119,6 +119,22 @@ TEST(PublishedValue, SuboffStabilityMarginIsRoddys) {
   EXPECT_NEAR(s.gv, -1.162874, 1.5e-3);
 }
 
+// SUBOFF in the buoyant rise (no propulsor, +1 % buoyancy at the CG, from rest): the crossflow
+// drag of its C_D (from the cylinder data) brings the rise to a terminal speed, where the net
+// buoyancy balances ½ρ C_D w² ∫ b dx: w_t = √(0.02 W / (ρ C_DZ ∫ b dx)).
+TEST(PublishedValue, SuboffBuoyantRiseReachesTerminalSpeed) {
+  const Vehicle v = load_vehicle(test::vehicle_path("suboff"));
+  const Maneuver m = load_maneuver(test::maneuver_path("buoyant_rise"), v);
+  const auto tr = simulate(v, m, SimSettings{});
+  double area = 0;
+  for (size_t i = 0; i < v.hull.size(); ++i) area += v.simpson_weights[i] * v.hull[i].b;
+  const double wt = std::sqrt(0.02 * v.weight / (v.constants.rho * v.coefficient("CDZ") * area));
+  const double w60 = tr.rows.back()[cW], w50 = tr.rows[tr.rows.size() - 21][cW];
+  std::printf("SUBOFF buoyant rise: w(50 s) = %.4f, w(60 s) = %.4f ft/s, closed form %.4f\n", w50, w60, wt);
+  EXPECT_NEAR(-w60, wt, 0.01 * wt);
+  EXPECT_NEAR(w60, w50, 0.005 * wt);
+}
+
 // Prestero's step responses (2001, Ch. 8) on remus100 (the Appendix-B set he simulated,
 // neutrally trimmed): u = 1.54 m/s, φ = −5°, 1500 rpm, the step at t = 2 s.
 double remus_step(const char* surface, double deg, int column, double t) {

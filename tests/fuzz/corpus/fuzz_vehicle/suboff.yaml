@@ -66,10 +66,16 @@ hull:
 propulsion:
   model: none        # towed captive model
 coefficients:
-  CDY: 0.0           # Roddy's derivatives are slopes at the origin; no crossflow data: ASSUMED 0
-  CDZ: 0.0
-  CDM: 0.0
-  CDN: 0.0
+  # Crossflow drag (quadratic: it changes neither Roddy's slopes at the origin nor G). The 2-D
+  # smooth-cylinder C_D of DNV-RP-C205 (reference_data.md §7, via MSS cylinderDrag.m) at the
+  # model's crossflow Reynolds numbers: D = 1.67 ft, Re = U_c D / nu up to ~2e5 at crossflow
+  # speeds to ~1.4 ft/s (the table is 1.20-1.21 from 1e4 to 2.3e5): subcritical, C_D = 1.21; times
+  # the aspect-ratio factor for L/D = 8.6 (kappa 0.62 at 5, 0.68 at 10, subcritical; linear:
+  # 0.663): 0.80.
+  CDY: 0.80
+  CDZ: 0.80
+  CDM: 0.80
+  CDN: 0.80
   # ---- vertical plane, Roddy Table 4, Config 1 ----
   ZWU: -0.013910
   MWU: 0.010324
