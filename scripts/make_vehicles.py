@@ -414,15 +414,26 @@ def uuv():
     # Propeller and self propulsion: thrust (1 - t) balances R = rho/2 S C_T V^2.
     D, w, t, eta_s, c_t = 3.0, 0.2, 0.1, 0.95, 3.2e-3
     K = 0.5 * wetted * c_t / ((1 - t) * D * D * (1 - w) ** 2)
+    # The simulator reads the open-water table as KTT = KT JB^2 interpolated linearly in
+    # JB = 1/sqrt(1 + J^2) (ahead), so the balance is solved in that reading: thrust
+    # rho D^2 (Va^2 + (nD)^2) KTT(JB) (1 - t) = R, i.e. KTT(JB) (1 + J^2) / J^2 = K.
+    ow = [(1.0 / math.sqrt(1 + j * j), kt / (1 + j * j), kq / 10 / (1 + j * j))
+          for j, kt, kq in four_quadrant() if not str(j).startswith("-")]
+    ow.sort()
+
+    def kt_kq(j):  # KT, KQ at advance ratio j > 0 as the simulator reads them
+        jb = 1.0 / math.sqrt(1 + j * j)
+        return (interp(ow, jb, 1) * (1 + j * j), interp(ow, jb, 2) * (1 + j * j))
+
     lo, hi = 0.3, 1.0  # KT(J)/J^2 = K, decreasing in J
-    for _ in range(100):
+    for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if interp(B4_70, mid, 1) / mid ** 2 > K:
+        if kt_kq(mid)[0] / mid ** 2 > K:
             lo = mid
         else:
             hi = mid
     J = 0.5 * (lo + hi)
-    kq = interp(B4_70, J, 2) / 10
+    kq = kt_kq(J)[1]
     sp = []
     for kt_speed in range(0, 22, 2):
         V = kt_speed * 1.6878

@@ -175,6 +175,24 @@ TEST(Consistency, RihsimSteadyRpmHoldsTheSpeed) {
   EXPECT_NEAR(tr.rows.back()[cU], m.initial.u, 0.01 * m.initial.u);
 }
 
+// At every row of the self-propulsion table the simulator's own readings balance: the thrust of
+// the open-water table (KTT interpolated in JB) at the table's rpm equals the EHP drag at the
+// table's speed, to 1e-6 of the thrust (scripts/make_vehicles.py solves with the same
+// interpolation).
+TEST(Consistency, SelfPropulsionTableBalancesInTheSimulatorsInterpolation) {
+  const Vehicle v = load_vehicle(test::vehicle_path("uuv_representative"));
+  Dynamics<double> d(v, v.options, v.dimensional, MotorCommand::Rpm);
+  const auto& pr = v.propulsion.rihsim;
+  double worst = 0;
+  for (size_t i = 1; i < pr.sp_speed_kt.size(); ++i) {
+    const double u = pr.sp_speed_kt[i] * v.constants.knot, rpm = pr.sp_rpm[i];
+    const auto o = d.propulsion({u, 0, 0, 0, 0, 0}, 0.0, rpm);
+    worst = std::max(worst, std::abs(o.fxp) / o.thrust);
+  }
+  std::printf("self-propulsion rows: worst |thrust - drag| / thrust = %.2e\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
 }  // namespace
 }  // namespace subsim
 

@@ -167,16 +167,16 @@ propulsion:
       - [-0.0, -0.31829, -0.47278]
     self_propulsion:         # [speed kt, rpm, EHP hp, SHP hp] (derived, see header)
       - [0, 0, 0, 0]
-      - [2, 63.3756652, 0.103295524, 0.1391063948]
-      - [4, 126.7513304, 0.8263641918, 1.112851159]
-      - [6, 190.1269956, 2.788979147, 3.75587266]
-      - [8, 253.5026608, 6.610913534, 8.902809268]
-      - [10, 316.878326, 12.9119405, 17.38829935]
-      - [12, 380.2539912, 22.31183318, 30.04698128]
-      - [14, 443.6296564, 35.43036472, 47.71349342]
-      - [16, 507.0053216, 52.88730827, 71.22247415]
-      - [18, 570.3809868, 75.30243698, 101.4085618]
-      - [20, 633.756652, 103.295524, 139.1063948]
+      - [2, 63.26610327, 0.103295524, 0.1387596309]
+      - [4, 126.5322065, 0.8263641918, 1.110077047]
+      - [6, 189.7983098, 2.788979147, 3.746510034]
+      - [8, 253.0644131, 6.610913534, 8.880616376]
+      - [10, 316.3305163, 12.9119405, 17.34495386]
+      - [12, 379.5966196, 22.31183318, 29.97208027]
+      - [14, 442.8627229, 35.43036472, 47.59455339]
+      - [16, 506.1288261, 52.88730827, 71.04493101]
+      - [18, 569.3949294, 75.30243698, 101.1557709]
+      - [20, 632.6610327, 103.295524, 138.7596309]
 race:                # spec §6.2 (ASSUMED: race radius about 1.3 ft at the fins)
   rudder_area_top: 1.4
   rudder_area_bottom: 1.4
@@ -224,27 +224,27 @@ coefficients:
   ZHWABW: -0.001888888889   # spec §3.4
   NHVABV: 0.000832010582   # spec §3.4: x_s/L x Y_HV|V|
   MHWABW: -0.000832010582   # spec §3.4: -x_s/L x Z_HW|W|
-  YDRE: 0.007320968865   # Y_dr (u/c0)^2 = Y_dr x 1.5374: the same force at the steady race
-  NDRE: -0.003224712476   # N_dr (u/c0)^2
-  ZDSSE: -0.003660484433   # Z_dss (u/c0)^2
-  ZDSPE: -0.003660484433   # Z_dsp (u/c0)^2
-  MDSSE: -0.001612356238   # M_dss (u/c0)^2
-  MDSPE: -0.001612356238   # M_dsp (u/c0)^2
-  YDRE3: -0.007823497539   # 32-degree rule, spec §7.3
-  NDRE3: 0.003446064392   # 32-degree rule
-  ZDSSE3: 0.003911748769   # 32-degree rule
-  ZDSPE3: 0.003911748769   # 32-degree rule
-  MDSSE3: 0.001723032196   # 32-degree rule
-  MDSPE3: 0.001723032196   # 32-degree rule
-  YDRE3R: -0.007823497539   # reversed flow = forward (listing, AMBIG-16)
-  NDRE3R: 0.003446064392   # reversed flow = forward
-  ZDSSE3R: 0.003911748769   # reversed flow = forward
-  ZDSPE3R: 0.003911748769   # reversed flow = forward
-  MDSSE3R: 0.001723032196   # reversed flow = forward
-  MDSPE3R: 0.001723032196   # reversed flow = forward
-  XDRE2: -0.00270875848   # as XDRDR, (u/c0)^2
-  XDSSE2: -0.00135437924   # as XDSSDSS, (u/c0)^2
-  XDSPE2: -0.00135437924   # as XDSPDSP, (u/c0)^2
+  YDRE: 0.007321241496   # Y_dr (u/c0)^2 = Y_dr x 1.5375: the same force at the steady race
+  NDRE: -0.003224832564   # N_dr (u/c0)^2
+  ZDSSE: -0.003660620748   # Z_dss (u/c0)^2
+  ZDSPE: -0.003660620748   # Z_dsp (u/c0)^2
+  MDSSE: -0.001612416282   # M_dss (u/c0)^2
+  MDSPE: -0.001612416282   # M_dsp (u/c0)^2
+  YDRE3: -0.007823788884   # 32-degree rule, spec §7.3
+  NDRE3: 0.003446192723   # 32-degree rule
+  ZDSSE3: 0.003911894442   # 32-degree rule
+  ZDSPE3: 0.003911894442   # 32-degree rule
+  MDSSE3: 0.001723096361   # 32-degree rule
+  MDSPE3: 0.001723096361   # 32-degree rule
+  YDRE3R: -0.007823788884   # reversed flow = forward (listing, AMBIG-16)
+  NDRE3R: 0.003446192723   # reversed flow = forward
+  ZDSSE3R: 0.003911894442   # reversed flow = forward
+  ZDSPE3R: 0.003911894442   # reversed flow = forward
+  MDSSE3R: 0.001723096361   # reversed flow = forward
+  MDSPE3R: 0.001723096361   # reversed flow = forward
+  XDRE2: -0.002708859354   # as XDRDR, (u/c0)^2
+  XDSSE2: -0.001354429677   # as XDSSDSS, (u/c0)^2
+  XDSPE2: -0.001354429677   # as XDSPDSP, (u/c0)^2
   CDY: 0.6   # ASSUMED: supercritical cylinder, DNV C_D near 0.6 at Re ~ 2e6
   CDZ: 0.6   # as CDY
   CDM: 0.6   # as CDY
