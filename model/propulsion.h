@@ -50,7 +50,11 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
     } else if (opt_.jb_rule == JbRule::Slime || value_of(va) >= 0.0) {
       ct = pr.ktt(jb), cq = pr.kqq(jb);
     } else {
-      const T ct_m = -pr.ktt(T(-jb)), cq_m = -pr.kqq(T(-jb));
+      // The mirrored flow; backing astern (n < 0) at the table's own astern efficiency, so that
+      // the reading meets the table's bollard-astern row at V_a = 0.
+      const bool backing = value_of(jb) < 0.0;
+      const double st = backing ? pr.astern_thrust_ratio : 1.0, sq = backing ? pr.astern_torque_ratio : 1.0;
+      const T ct_m = -st * pr.ktt(T(-jb)), cq_m = -sq * pr.kqq(T(-jb));
       const double jabs = std::abs(value_of(nd)) > 0.0 ? std::abs(value_of(va) / value_of(nd)) : 1e9;
       if (jabs >= 0.3) {
         ct = ct_m, cq = cq_m;

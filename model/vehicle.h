@@ -86,6 +86,10 @@ struct RihsimPropulsion {
   double shaft_efficiency = 1, shaft_inertia = 0;  // η_s, I_DT
   // Open-water curves on the β-form coordinate JB (ascending): KTT = KT·JB², KQQ = KQ·JB².
   Table1D ktt, kqq, kt_raw;
+  // Backing astern (V_a < 0, n < 0) is read as the ahead curve for the mirrored flow times these:
+  // the table's bollard-astern over bollard-ahead KTT and KQQ (JB = −1 over JB = +1), 1 when the
+  // table does not reach JB = −1 (jb_rule: blend; docs/model.md).
+  double astern_thrust_ratio = 1, astern_torque_ratio = 1;
   std::vector<double> table_j, table_kt, table_kq;  // as given (for reports and tests)
   // Self-propulsion table (speed in knots, ascending): rpm, EHP and SHP in power units.
   std::vector<double> sp_speed_kt, sp_rpm, sp_ehp, sp_shp;

@@ -127,6 +127,12 @@ void read_rihsim(MapReader& p, Vehicle& v) {
     r.ktt = make_table(p, "open_water", jb, ktt);
     r.kqq = make_table(p, "open_water", jb, kqq);
     r.kt_raw = make_table(p, "open_water", jb, kt);
+    if (jb.front() <= -1.0 + 1e-12 && jb.back() >= 1.0 - 1e-12) {
+      const double t_ahead = r.ktt(1.0), q_ahead = r.kqq(1.0);
+      const double rt = t_ahead > 0 ? -r.ktt(-1.0) / t_ahead : 0, rq = q_ahead > 0 ? -r.kqq(-1.0) / q_ahead : 0;
+      if (rt > 0) r.astern_thrust_ratio = rt;
+      if (rq > 0) r.astern_torque_ratio = rq;
+    }
   }
   // Self propulsion: rows [speed (kt), rpm, EHP, SHP] (power in the file's power unit).
   auto sp = p.rows("self_propulsion", 4, 2);

@@ -204,5 +204,28 @@ TEST(Propeller, BetaFormReproducesKtAtEveryNode) {
   }
 }
 
+// Backing astern (V_a < 0, n < 0): the mirrored reading at the table's own astern efficiency meets
+// the table's bollard-astern row at V_a = 0 (thrust and torque continuous, within the 1e-3 of a
+// step of 1e-4 in J), and at the mirrored advance ratio it is that efficiency (0.70) times the
+// ahead thrust, so the boat backs slower than it goes ahead.
+TEST(Propeller, BackingAsternMeetsTheBollardAsternRow) {
+  Vehicle v = load_vehicle(test::vehicle_path("uuv_representative"));
+  v.propulsion.rihsim.wake = 0.0;  // V_a = u
+  const auto& p = v.propulsion.rihsim;
+  EXPECT_NEAR(p.astern_thrust_ratio, 0.70, 1e-9);
+  EXPECT_NEAR(p.astern_torque_ratio, 0.70, 1e-9);
+  Dynamics<double> d(v, v.options, v.dimensional, MotorCommand::Rpm);
+  const double rpm = -300.0, nD = rpm / 60.0 * p.diameter;
+  auto thrust = [&](double J) { return d.propulsion({J * nD, 0, 0, 0, 0, 0}, 0.0, rpm); };
+  const auto at0 = thrust(0.0), near0 = thrust(1e-4);  // J = V_a/(nD) > 0: V_a < 0 for n < 0
+  EXPECT_NEAR(near0.thrust, at0.thrust, 1e-3 * std::abs(at0.thrust));
+  EXPECT_NEAR(near0.qprop, at0.qprop, 1e-3 * std::abs(at0.qprop));
+  Dynamics<double> ahead(v, v.options, v.dimensional, MotorCommand::Rpm);
+  for (double J : {0.4, 0.6, 0.8}) {
+    const auto b = thrust(J), a = ahead.propulsion({J * -nD, 0, 0, 0, 0, 0}, 0.0, -rpm);
+    EXPECT_NEAR(b.thrust, -0.70 * a.thrust, 1e-9 * std::abs(a.thrust)) << J;
+  }
+}
+
 }  // namespace
 }  // namespace subsim
