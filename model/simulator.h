@@ -45,9 +45,18 @@ enum Column : int {
 const std::array<const char*, kColumnCount>& column_names();
 const std::array<const char*, kColumnCount>& column_units(Units u);
 
+// Time derivatives at each output row of the columns x … r (in their output units: deg/s for
+// the angles, deg/s² for the rates) and of the speed: what a metric needs to interpolate between
+// rows by cubic Hermite. Index: column − cX for x … r, kRateSpeed for the speed.
+constexpr int kRateSpeed = cR - cX + 1;
+constexpr int kRateCount = kRateSpeed + 1;
+
 template <typename T>
 struct Trajectory {
   std::vector<std::array<T, kColumnCount>> rows;
+  // One per row in the consistent mode with diagnostics; empty otherwise (metrics then fall back
+  // to linear interpolation).
+  std::vector<std::array<T, kRateCount>> rates;
   std::vector<double> event_times;  // zig-zag rudder flips
   ModelKind model = ModelKind::Revised;
   Mode mode = Mode::Consistent;

@@ -309,6 +309,27 @@ class Runner {
     using std::sqrt;
     const T qn = sqrt(x[kQ0] * x[kQ0] + x[kQ1] * x[kQ1] + x[kQ2] * x[kQ2] + x[kQ3] * x[kQ3]);
     push_row(t, {x[kXe], x[kYe], x[kZe]}, e, x, c, d, qn, tr);
+    if (diagnostics_) push_rates(x, dx, e, tr);
+  }
+
+  // The rows' time derivatives (Trajectory::rates): earth velocity, Euler rates, accelerations.
+  void push_rates(const State<T>& x, const State<T>& dx, const std::array<T, 3>& e,
+                  Trajectory<T>& tr) const {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    std::array<T, kRateCount> r;
+    for (int i = 0; i < 3; ++i) r[cX - cX + i] = dx[kXe + i] + m_.current[i];
+    const T sp = sin(e[0]), cp = cos(e[0]), ct = cos(e[1]);
+    const T qs = x[kQ] * sp + x[kR] * cp;
+    r[cPhi - cX] = (x[kP] + qs * sin(e[1]) / ct) * kRadToDeg;
+    r[cTheta - cX] = (x[kQ] * cp - x[kR] * sp) * kRadToDeg;
+    r[cPsi - cX] = qs / ct * kRadToDeg;
+    for (int i = 0; i < 3; ++i) r[cU - cX + i] = dx[kU + i];
+    for (int i = 0; i < 3; ++i) r[cP - cX + i] = dx[kP + i] * kRadToDeg;
+    const T U = sqrt(x[kU] * x[kU] + x[kV] * x[kV] + x[kW] * x[kW]);
+    r[kRateSpeed] = value_of(U) > 0 ? T((x[kU] * dx[kU] + x[kV] * dx[kV] + x[kW] * dx[kW]) / U) : T(0.0);
+    tr.rates.push_back(r);
   }
 
   void push_row(double t, const std::array<T, 3>& pos, const std::array<T, 3>& e,

@@ -74,7 +74,7 @@ const std::vector<MetricInfo>& metric_table() {
       {Metric::Advance, "advance", "L", "distance along the approach course from the rudder execute to a 90° heading change"},
       {Metric::Transfer, "transfer", "L", "distance across the approach course at a 90° heading change"},
       {Metric::TacticalDiameter, "tactical_diameter", "L", "distance across the approach course at a 180° heading change"},
-      {Metric::TurningDiameter, "turning_diameter", "L", "steady turning diameter 2U/|r| over the last quarter of the run"},
+      {Metric::TurningDiameter, "turning_diameter", "L", "diameter of the horizontal track circle in the steady turn (the last quarter of the run)"},
       {Metric::TurnRate, "turn_rate", "deg/s", "mean |r| over the last quarter of the run"},
       {Metric::SpeedLoss, "speed_loss", "1", "1 − U/U0, U the mean speed over the last quarter of the run"},
       {Metric::ReversalTime, "reversal_time", "s", "from the rudder reversal until the turn rate r changes sign"},

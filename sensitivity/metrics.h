@@ -1,10 +1,12 @@
 // Maneuver metrics: the numbers engineers read off a trajectory (docs/sensitivity.md defines
 // each). Templated on the scalar so that `sensitivity --method local` differentiates them
-// exactly with ceres::Jet: crossing times and extremes are interpolated between output rows
-// (linear for crossings, a parabola through the three rows around an extreme), so a metric moves
-// smoothly with the coefficients instead of jumping from row to row.
+// exactly with ceres::Jet: crossing times, extremes and the execute point are interpolated between
+// output rows, by cubic Hermite on the rows' values and time derivatives where the trajectory
+// carries them (the consistent mode), else linearly (a parabola for an extreme), so a metric
+// moves smoothly with the coefficients and does not depend on output_dt to first order.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -62,16 +64,30 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m);
 
 namespace metric_detail {
 
+// One channel of a trajectory: times, values and, when the trajectory has them
+// (Trajectory::rates), the time derivatives at the rows. Between rows a channel is the cubic
+// Hermite interpolant of values and derivatives (third order in the output interval, so that a
+// metric does not depend on output_dt to first order), else the straight line.
 template <typename T>
 struct Series {
   std::vector<double> t;
   std::vector<T> y;
+  std::vector<T> d;  // dy/dt per row, or empty
 };
+
+inline int rate_index(Column c) {
+  if (c >= cX && c <= cR) return c - cX;
+  if (c == cSpeed) return kRateSpeed;
+  return -1;
+}
 
 template <typename T>
 Series<T> series(const Trajectory<T>& tr, Column c) {
   Series<T> s;
   for (const auto& r : tr.rows) s.t.push_back(value_of(r[cT])), s.y.push_back(r[c]);
+  const int k = rate_index(c);
+  if (k >= 0 && tr.rates.size() == tr.rows.size())
+    for (const auto& r : tr.rates) s.d.push_back(r[k]);
   return s;
 }
 
@@ -90,41 +106,93 @@ Series<T> heading_change(const Trajectory<T>& tr) {
     s.t.push_back(value_of(tr.rows[i][cT]));
     s.y.push_back(acc);
   }
+  if (tr.rates.size() == tr.rows.size())
+    for (const auto& r : tr.rates) s.d.push_back(r[cPsi - cX]);
   return s;
 }
 
-// The first crossing of `level` by y at or after t0: the row index i (the crossing lies in
-// [t_{i-1}, t_i]) and the fraction f along that interval. nullopt if there is none.
+// The channel on the interval [t_{i-1}, t_i] at fraction f, and its derivative in f.
+template <typename T, typename F>
+T interpolate(const Series<T>& s, size_t i, const F& f) {
+  const T &y0 = s.y[i - 1], &y1 = s.y[i];
+  if (s.d.empty()) return y0 + (y1 - y0) * f;
+  const double h = s.t[i] - s.t[i - 1];
+  const F f2 = f * f, f3 = f2 * f;
+  return (2.0 * f3 - 3.0 * f2 + 1.0) * y0 + (f3 - 2.0 * f2 + f) * (h * s.d[i - 1]) +
+         (3.0 * f2 - 2.0 * f3) * y1 + (f3 - f2) * (h * s.d[i]);
+}
+template <typename T, typename F>
+T slope_in_f(const Series<T>& s, size_t i, const F& f) {
+  const T &y0 = s.y[i - 1], &y1 = s.y[i];
+  if (s.d.empty()) return y1 - y0;
+  const double h = s.t[i] - s.t[i - 1];
+  const F f2 = f * f;
+  return (6.0 * f2 - 6.0 * f) * (y0 - y1) + (3.0 * f2 - 4.0 * f + 1.0) * (h * s.d[i - 1]) +
+         (3.0 * f2 - 2.0 * f) * (h * s.d[i]);
+}
+
+// A point inside the row interval [t_{i-1}, t_i]: the row index i and the fraction f.
 template <typename T>
-std::optional<std::pair<size_t, T>> crossing(const Series<T>& s, double level, double t0) {
+using Point = std::pair<size_t, T>;
+
+// The first crossing of `level` by y at or after t0, or nullopt. The interval is the first whose
+// end rows straddle the level; inside it the root of the interpolant, found in double and then
+// carried to T by one Newton step (exact to first order in the Jet's dual part).
+template <typename T>
+std::optional<Point<T>> crossing(const Series<T>& s, double level, double t0) {
   for (size_t i = 1; i < s.y.size(); ++i) {
     if (s.t[i] < t0) continue;
     const double a = value_of(s.y[i - 1]) - level, b = value_of(s.y[i]) - level;
-    if (a == 0.0 && s.t[i - 1] >= t0) return std::make_pair(i, T(0.0));
-    if ((a < 0) != (b < 0) || b == 0.0) return std::make_pair(i, (T(level) - s.y[i - 1]) / (s.y[i] - s.y[i - 1]));
+    if (a == 0.0 && s.t[i - 1] >= t0) return Point<T>(i, T(0.0));
+    if (!((a < 0) != (b < 0) || b == 0.0)) continue;
+    if (s.d.empty()) return Point<T>(i, (T(level) - s.y[i - 1]) / (s.y[i] - s.y[i - 1]));
+    double lo = 0, hi = 1;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const double ym = value_of(interpolate(s, i, mid)) - level;
+      if ((ym < 0) == (a < 0) && ym != 0.0) lo = mid; else hi = mid;
+    }
+    const double f = 0.5 * (lo + hi);
+    const T g = slope_in_f(s, i, f);
+    if (value_of(g) == 0.0) return Point<T>(i, T(f));
+    return Point<T>(i, T(f) - (interpolate(s, i, f) - T(level)) / g);
   }
   return std::nullopt;
 }
 
+// The row interval that holds time t (clamped to the run), as a point.
 template <typename T>
-T lerp(const T& a, const T& b, const T& f) {
-  return a + (b - a) * f;
+Point<T> point_at(const std::vector<double>& t, double at) {
+  size_t i = 1;
+  while (i + 1 < t.size() && t[i] < at) ++i;
+  const double f = std::clamp((at - t[i - 1]) / (t[i] - t[i - 1]), 0.0, 1.0);
+  return Point<T>(i, T(f));
 }
 
-// Time of a crossing found by `crossing`.
+// Time of a point.
 template <typename T>
-T crossing_time(const Series<T>& s, const std::pair<size_t, T>& c) {
+T time_at(const Series<T>& s, const Point<T>& c) {
   return T(s.t[c.first - 1]) + (s.t[c.first] - s.t[c.first - 1]) * c.second;
 }
-
-// Column c of the trajectory at a crossing found by `crossing`.
 template <typename T>
-T at_crossing(const Trajectory<T>& tr, Column col, const std::pair<size_t, T>& c) {
-  return lerp(tr.rows[c.first - 1][col], tr.rows[c.first][col], c.second);
+T crossing_time(const Series<T>& s, const Point<T>& c) {
+  return time_at(s, c);
 }
 
-// The largest value of sign·y over rows with t in [t0, t1], refined by the parabola through the
-// rows around it (uniform output spacing). Returns sign·peak, or nullopt for an empty window.
+// A channel of the trajectory at a point.
+template <typename T>
+T at_point(const Trajectory<T>& tr, Column col, const Point<T>& c) {
+  const Series<T> s = series(tr, col);
+  return interpolate(s, c.first, c.second);
+}
+template <typename T>
+T at_crossing(const Trajectory<T>& tr, Column col, const Point<T>& c) {
+  return at_point(tr, col, c);
+}
+
+// The largest value of sign·y over t in [t0, t1]: the best row, refined inside its two
+// neighbouring intervals by the interpolant's stationary point (cubic Hermite) or the parabola
+// through the three rows (no derivatives). Returns sign·peak, or nullopt for an empty window.
 template <typename T>
 std::optional<T> peak(const Series<T>& s, double t0, double t1, double sign = 1.0) {
   std::optional<size_t> best;
@@ -134,6 +202,33 @@ std::optional<T> peak(const Series<T>& s, double t0, double t1, double sign = 1.
   if (!best) return std::nullopt;
   const size_t m = *best;
   T p = T(sign) * s.y[m];
+  if (!s.d.empty()) {
+    // Stationary points of the cubic on the intervals either side of row m: the roots of its
+    // quadratic derivative in f; the value there (exact in T: the slope is 0).
+    for (size_t i : {m, m + 1}) {
+      if (i < 1 || i >= s.y.size() || s.t[i - 1] < t0 || s.t[i] > t1) continue;
+      const double h = s.t[i] - s.t[i - 1];
+      const double y0 = value_of(s.y[i - 1]), y1 = value_of(s.y[i]);
+      const double d0 = h * value_of(s.d[i - 1]), d1 = h * value_of(s.d[i]);
+      const double A = 6 * (y0 - y1) + 3 * d0 + 3 * d1, B = -6 * (y0 - y1) - 4 * d0 - 2 * d1, C = d0;
+      std::vector<double> roots;
+      if (std::abs(A) < 1e-14 * (std::abs(B) + std::abs(C) + 1e-300)) {
+        if (B != 0) roots.push_back(-C / B);
+      } else {
+        const double disc = B * B - 4 * A * C;
+        if (disc >= 0) {
+          const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+          if (q != 0) roots.push_back(q / A), roots.push_back(C / q);
+        }
+      }
+      for (double f : roots)
+        if (f > 0 && f < 1) {
+          const T v = T(sign) * interpolate(s, i, f);
+          if (value_of(v) > value_of(p)) p = v;
+        }
+    }
+    return T(sign) * p;
+  }
   if (m > 0 && m + 1 < s.y.size() && s.t[m - 1] >= t0 && s.t[m + 1] <= t1) {
     const T a = T(sign) * s.y[m - 1], c = T(sign) * s.y[m + 1];
     const T den = a - 2.0 * p + c;
@@ -143,6 +238,11 @@ std::optional<T> peak(const Series<T>& s, double t0, double t1, double sign = 1.
     }
   }
   return T(sign) * p;
+}
+
+template <typename T>
+T lerp(const T& a, const T& b, const T& f) {
+  return a + (b - a) * f;
 }
 
 // Mean of y over rows with t >= t0.
@@ -185,27 +285,41 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
     case Metric::Transfer:
     case Metric::TacticalDiameter: {
       // From the execute point, when the heading has changed by 90° (180° for the diameter).
+      // The execute point is the state at the event time itself (interpolated between rows).
       const auto h = heading_change(tr);
-      const auto ex = crossing(series(tr, cT), ctx.event_time, 0.0);
-      const size_t ie = ex ? ex->first - 1 : 0;
+      const auto pe = point_at<T>(h.t, ctx.event_time);
       const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
       Series<T> hs = h;
       for (auto& y : hs.y) y = T(sgn) * y;
+      for (auto& y : hs.d) y = T(sgn) * y;
       const auto c = crossing(hs, m == Metric::TacticalDiameter ? 180.0 : 90.0, ctx.event_time);
       if (!c) return nan;
-      const T dx = at_crossing(tr, cX, *c) - tr.rows[ie][cX];
-      const T dy = at_crossing(tr, cY, *c) - tr.rows[ie][cY];
-      const double psi_e = value_of(tr.rows[ie][cPsi]);
+      const T dx = at_crossing(tr, cX, *c) - at_point(tr, cX, pe);
+      const T dy = at_crossing(tr, cY, *c) - at_point(tr, cY, pe);
+      const double psi_e = value_of(at_point(tr, cPsi, pe));
       const auto [along, cross] = track(dx, dy, psi_e);
       if (m == Metric::Advance) return along / ctx.length;
       return T(sgn) * cross / ctx.length;
     }
-    case Metric::TurningDiameter: {  // steady: 2 U / |r| over the last quarter of the run
+    case Metric::TurningDiameter: {
+      // ITTC: the diameter of the horizontal track circle in the steady turn (the last quarter
+      // of the run): twice the track's arc length over its heading change. Each chord between
+      // rows becomes its arc, chord·(δ/2)/sin(δ/2) with δ the heading change across it, which is
+      // exact on a circle whatever the output interval.
+      using std::sin;
       const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
-      const auto u = mean_after(series(tr, cSpeed), t0);
-      const auto r = mean_after(series(tr, cR), t0);
-      if (!u || !r || value_of(*r) == 0.0) return nan;
-      return 2.0 * *u / abs_of(T(*r * (M_PI / 180))) / ctx.length;
+      const auto h = heading_change(tr);
+      T arc(0.0), turn(0.0);
+      for (size_t i = 1; i < tr.rows.size(); ++i) {
+        if (h.t[i - 1] < t0) continue;
+        const T dx = tr.rows[i][cX] - tr.rows[i - 1][cX], dy = tr.rows[i][cY] - tr.rows[i - 1][cY];
+        const T chord = sqrt(dx * dx + dy * dy);
+        const T d = (h.y[i] - h.y[i - 1]) * (M_PI / 180);
+        arc += std::abs(value_of(d)) > 1e-9 ? T(chord * (0.5 * d) / sin(0.5 * d)) : chord;
+        turn += d;
+      }
+      if (std::abs(value_of(turn)) < 1e-12) return nan;
+      return 2.0 * arc / abs_of(turn) / ctx.length;
     }
     case Metric::TurnRate: {
       const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
@@ -308,16 +422,15 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       const auto us = series(tr, cU);
       const auto c = crossing(us, 0.0, ctx.event_time);
       if (!c) return nan;
-      const auto ex = crossing(series(tr, cT), ctx.event_time, 0.0);
-      const size_t ie = ex ? ex->first - 1 : 0;
+      const auto pe = point_at<T>(us.t, ctx.event_time);  // the execute point
       if (m == Metric::StoppingTime) return crossing_time(us, *c) - ctx.event_time;
       if (m == Metric::HeadingChange) {
         const auto h = heading_change(tr);
-        return lerp(h.y[c->first - 1], h.y[c->first], c->second) - h.y[ie];
+        return interpolate(h, c->first, c->second) - interpolate(h, pe.first, pe.second);
       }
-      const T dx = at_crossing(tr, cX, *c) - tr.rows[ie][cX];
-      const T dy = at_crossing(tr, cY, *c) - tr.rows[ie][cY];
-      const auto [along, cross] = track(dx, dy, value_of(tr.rows[ie][cPsi]));
+      const T dx = at_crossing(tr, cX, *c) - at_point(tr, cX, pe);
+      const T dy = at_crossing(tr, cY, *c) - at_point(tr, cY, pe);
+      const auto [along, cross] = track(dx, dy, value_of(at_point(tr, cPsi, pe)));
       if (m == Metric::StoppingDistance) return along / ctx.length;
       return abs_of(cross) / ctx.length;
     }

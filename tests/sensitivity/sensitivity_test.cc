@@ -196,6 +196,72 @@ TEST(Metrics, CircleGivesItsGeometry) {
   EXPECT_NEAR(compute_metric(tr, Metric::TacticalDiameter, c), 2 * R / L, 2e-4);
 }
 
+// The execute point is the state at the event time, also between output rows: a straight run
+// along x at U, the execute at t_e = 5.25 s, the turn (a circle of radius R) from t_s = 6 s, as a
+// rudder ramp would start it. From the execute point the advance is R + U (t_s − t_e), the
+// transfer R; taking the row before the execute (t = 5.0 s) would add U·0.25 s to the advance.
+TEST(Metrics, ExecutePointBetweenRows) {
+  const double R = 100, U = 5, te = 5.25, ts = 6.0, L = 10, dt = 0.5;
+  const double w = U / R;  // rad/s
+  auto tr = empty_trajectory(201);
+  for (size_t i = 0; i < tr.rows.size(); ++i) {
+    auto& r = tr.rows[i];
+    const double t = i * dt, a = t > ts ? w * (t - ts) : 0.0;
+    r[cT] = t;
+    r[cX] = t <= ts ? U * t : U * ts + R * std::sin(a);
+    r[cY] = t <= ts ? 0.0 : R * (1 - std::cos(a));
+    r[cPsi] = a * 180 / M_PI;
+    r[cU] = r[cSpeed] = U;
+  }
+  MetricContext c;
+  c.length = L, c.event_time = te;
+  const double adv = (R + U * (ts - te)) / L;
+  EXPECT_NEAR(compute_metric(tr, Metric::Advance, c), adv, 1e-4 * adv);
+  EXPECT_NEAR(compute_metric(tr, Metric::Transfer, c), R / L, 1e-4 * R / L);
+  EXPECT_NEAR(compute_metric(tr, Metric::TacticalDiameter, c), 2 * R / L, 1e-4 * R / L);
+}
+
+// Metrics do not depend on the output interval: with the rows' derivatives (cubic Hermite) the
+// turning-circle metrics at output_dt 0.5 and 0.05 agree to 1e-4, and so do their exact (Jet)
+// derivatives (`local`); and the turning diameter is the horizontal track's: on the climbing,
+// heeled turn of uuv_representative it equals the east-west extent of the track over one full
+// circle of the steady turn.
+TEST(Metrics, IndependentOfTheOutputInterval) {
+  const Vehicle v = load_vehicle(resolve_vehicle("nps_auv2"));
+  Maneuver m = load_maneuver(resolve_maneuver("turning_circle"), v);
+  m.duration = 100;
+  SensSettings s;
+  s.method = SensMethod::Local;
+  s.params = {"NRU", "YVU"};
+  s.metrics = {"advance", "transfer", "tactical_diameter", "turning_diameter"};
+  m.output_dt = 0.5;
+  const SensResult coarse = run_sensitivity(v, m, s);
+  m.output_dt = 0.05;
+  const SensResult fine = run_sensitivity(v, m, s);
+  for (size_t k = 0; k < s.metrics.size(); ++k) {
+    std::printf("%-18s %.7g (output_dt 0.5) %.7g (0.05); d/d ln NRU %.7g %.7g\n", s.metrics[k].c_str(),
+                coarse.nominal[k], fine.nominal[k], coarse.local[k][0], fine.local[k][0]);
+    EXPECT_NEAR(coarse.nominal[k], fine.nominal[k], 1e-4 * std::abs(fine.nominal[k])) << s.metrics[k];
+    for (size_t p = 0; p < s.params.size(); ++p)
+      EXPECT_NEAR(coarse.local[k][p], fine.local[k][p], 1e-4 * std::abs(fine.local[k][p]) + 1e-6)
+          << s.metrics[k] << " / " << s.params[p];
+  }
+
+  const Vehicle uuv = load_vehicle(resolve_vehicle("uuv_representative"));
+  Maneuver t = load_maneuver(resolve_maneuver("turning_circle"), uuv);
+  t.output_dt = 0.05;
+  const auto tr = simulate(uuv, t, SimSettings{});
+  MetricContext c = metric_context(uuv, t);
+  const double d = compute_metric(tr, Metric::TurningDiameter, c) * uuv.length;
+  // One full circle before the end: from the last time the heading was 360° short of the end.
+  const double psi_end = tr.rows.back()[cPsi];
+  double lo = 1e300, hi = -1e300;
+  for (const auto& r : tr.rows)
+    if (std::abs(psi_end - r[cPsi]) <= 360.0) lo = std::min(lo, r[cY]), hi = std::max(hi, r[cY]);
+  std::printf("uuv_representative turning circle: turning_diameter %.4f ft, track extent %.4f ft\n", d, hi - lo);
+  EXPECT_NEAR(d, hi - lo, 2e-3 * d);
+}
+
 TEST(Metrics, SinusoidalZigZag) {
   const double A = 25, H = 20, T = 30, dt = 0.05;
   auto tr = empty_trajectory(2401);
