@@ -661,6 +661,8 @@ int cmd_sensitivity(int argc, char** argv) {
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(*cfg.vehicle), ov);
   const Maneuver man = load_maneuver(resolve_maneuver(*cfg.maneuver), veh, ov);
+  // As `simulate`: --model, else the study file's, else the maneuver's `model:`.
+  if (!vm.count("model") && !cfg.model && man.model) s.sim.model = *man.model;
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);  // checked before the study, written as a whole after it
   if (subsim_parse_only) return 0;

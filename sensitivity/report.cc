@@ -250,12 +250,13 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
         }
         gp << "set output '" << name << ".png'\nset title '" << r.maneuver << ": " << name << " ["
            << mi.unit << "], " << method_name(r.method) << "'\nset xlabel '"
-           << (r.method == SensMethod::Oat ? "change of the metric at -x % / +x % of the value" : "d metric / d ln c")
+           << (r.method == SensMethod::Oat ? "change of the metric at -" + g(r.percent) + " % / +" + g(r.percent) + " % of the value" : std::string("d metric / d ln c"))
            << "'\nunset ylabel\nset ytics nomirror\nset style fill solid 0.6\n"
            << "plot '" << name << ".dat' using (($2<0)?$2/2:$2/2):0:(($2<0)?$2:0):(($2<0)?0:$2):($0-0.35):($0+0.35):ytic(1) with boxxyerror title '"
-           << (r.method == SensMethod::Oat ? "-x %" : "d/d ln c") << "'";
+           << (r.method == SensMethod::Oat ? "-" + g(r.percent) + " %" : std::string("d/d ln c")) << "'";
         if (r.method == SensMethod::Oat)
-          gp << ", '' using ($3/2):0:(($3<0)?$3:0):(($3<0)?0:$3):($0-0.35):($0+0.35) with boxxyerror title '+x %'";
+          gp << ", '' using ($3/2):0:(($3<0)?$3:0):(($3<0)?0:$3):($0-0.35):($0+0.35) with boxxyerror title '+"
+             << g(r.percent) << " %'";
         gp << "\nunset ytics\nset ytics\n";
         break;
       case SensMethod::Morris:

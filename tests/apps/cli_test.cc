@@ -167,6 +167,18 @@ TEST_F(Cli, AFailedRunLeavesAnExistingOutputFileUntouched) {
 
 // ---- subsim sensitivity
 
+// `sensitivity` honours a maneuver's `model:` as `simulate` does; --model overrides it; the
+// tornado plots name the step.
+TEST_F(Cli, SensitivityTakesTheManeuversModel) {
+  const std::string base = "sensitivity --vehicle nps_auv2 --maneuver " + data("augmented_maneuver.yaml") +
+                           " --method oat --params NRU --metrics turn_rate --no-plots --out ";
+  ASSERT_EQ(run(base + (dir_ / "a").string()).code, 0);
+  EXPECT_NE(slurp(dir_ / "a" / "report.json").find("\"model\": \"augmented\""), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "a" / "plots.gp").find("+10 %"), std::string::npos);
+  ASSERT_EQ(run(base + (dir_ / "r").string() + " --model revised").code, 0);
+  EXPECT_NE(slurp(dir_ / "r" / "report.json").find("\"model\": \"revised\""), std::string::npos);
+}
+
 TEST_F(Cli, SensitivityWritesItsReports) {
   const fs::path d = dir_ / "sens";
   const Result r = run("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method morris --trajectories 4 "
