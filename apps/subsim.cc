@@ -605,7 +605,8 @@ int cmd_sensitivity(int argc, char** argv) {
       ("trajectories", po::value<int>(), "morris: trajectories r (default 10)")
       ("levels", po::value<int>(), "morris: grid levels, even (default 4)")
       ("samples", po::value<int>(), "sobol: base samples N, runs N (k + 2) (default 512)")
-      ("bootstrap", po::value<int>(), "resamples for the 95 % intervals (default 500)")
+      ("replicates", po::value<int>(), "sobol: randomised replicates R, N/R samples each; the intervals come from them (default 8)")
+      ("bootstrap", po::value<int>(), "resamples for the 95 % intervals of morris, and of sobol with --replicates 1 (default 500)")
       ("seed", po::value<std::uint64_t>(), "random seed of the Morris design and the bootstrap (default 1)")
       ("max-runs", po::value<double>(), "refuse a study of more runs than this (default 1e7)")
       ("threads", po::value<int>(), "worker threads (default: every core); results do not depend on it")
@@ -649,6 +650,10 @@ int cmd_sensitivity(int argc, char** argv) {
     s.max_runs = x;
   }
   if (vm.count("bootstrap")) s.bootstrap = vm["bootstrap"].as<int>();
+  if (vm.count("replicates")) {
+    s.replicates = vm["replicates"].as<int>();
+    if (s.replicates < 1) throw Usage("--replicates: expected a count >= 1");
+  }
   if (vm.count("seed")) s.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("threads")) s.threads = vm["threads"].as<int>();
   if (s.threads < 0) throw Usage("--threads: expected 0 (every core) or a positive count");

@@ -36,6 +36,10 @@ SensConfig load_sensitivity_config(const std::string& path) {
     s.samples = static_cast<size_t>(std::max(n, 8));
   }
   if (top.has("bootstrap")) s.bootstrap = top.integer("bootstrap");
+  if (top.has("replicates")) {
+    s.replicates = top.integer("replicates");
+    if (s.replicates < 1) top.error("replicates", "expected a count >= 1");
+  }
   if (top.has("seed")) {
     const int seed = top.integer("seed");
     if (seed < 0) top.error("seed", "expected a seed >= 0");

@@ -46,7 +46,7 @@ nlohmann::ordered_json sensitivity_report_json(const SensResult& r) {
   j["kind"] = kind_name(r.kind);
   j["percent"] = r.percent;
   if (r.method == SensMethod::Morris) j["trajectories"] = r.trajectories, j["levels"] = r.levels;
-  if (r.method == SensMethod::Sobol) j["samples"] = r.samples;
+  if (r.method == SensMethod::Sobol) j["samples"] = r.samples, j["replicates"] = r.replicates;
   j["runs"] = r.runs;
   j["failed_runs"] = r.failures.size();
   J fails = J::array();
@@ -146,7 +146,9 @@ std::string sensitivity_report_markdown(const SensResult& r) {
   o << (r.method == SensMethod::Local ? "not used (derivatives at the nominal values)" : "±" + g(r.percent) + " % of each value unless bounded") << "\n";
   if (r.method == SensMethod::Morris)
     o << "- Morris: " << r.trajectories << " trajectories on " << r.levels << " levels\n";
-  if (r.method == SensMethod::Sobol) o << "- Sobol: N = " << r.samples << " base samples (Saltelli)\n";
+  if (r.method == SensMethod::Sobol)
+    o << "- Sobol: N = " << r.samples << " base samples (Saltelli) in " << r.replicates
+      << " randomised replicates\n";
   o << "- runs: " << r.runs << ", failed or undefined: " << r.failures.size() << "\n\n";
   switch (r.method) {
     case SensMethod::Oat:
@@ -168,8 +170,10 @@ std::string sensitivity_report_markdown(const SensResult& r) {
       break;
     case SensMethod::Sobol:
       o << "S1: the fraction of the metric's variance the coefficient explains alone; ST: with all "
-           "its interactions. 95 % bootstrap intervals. ST − S1 measures interaction. Ranked by "
-           "ST.\n\n";
+           "its interactions. "
+        << (r.replicates >= 2 ? "95 % intervals from the randomised replicates (Student's t). "
+                              : "95 % bootstrap intervals (one replicate: wider than the real error). ")
+        << "ST − S1 measures interaction. Ranked by ST.\n\n";
       break;
   }
   for (size_t k = 0; k < r.metrics.size(); ++k) {

@@ -187,23 +187,35 @@ MorrisIndices morris_indices(const MorrisDesign& d, const std::vector<double>& y
   return m;
 }
 
-SaltelliDesign saltelli_design(int k, size_t n) {
+SaltelliDesign saltelli_design(int k, size_t n, int replicates, uint64_t seed) {
   if (k < 1 || n < 4) throw std::invalid_argument("sobol: need k >= 1 and at least 4 base samples");
+  if (replicates < 1 || n / static_cast<size_t>(replicates) < 4)
+    throw std::invalid_argument("sobol: need at least 4 base samples per replicate");
   SaltelliDesign d;
-  d.k = k, d.n = n;
-  boost::random::sobol seq(2 * k);  // Boost starts after the origin (first point: all 1/2)
+  d.k = k, d.replicates = replicates;
+  const size_t per = n / replicates;
+  d.n = per * replicates;
   const double scale = 18446744073709551616.0;  // 2^64: the engine's integers are 64-bit
-  d.points.reserve(n * (k + 2));
-  for (size_t j = 0; j < n; ++j) {
-    std::vector<double> a(k), b(k);
-    for (int i = 0; i < k; ++i) a[i] = static_cast<double>(seq()) / scale;
-    for (int i = 0; i < k; ++i) b[i] = static_cast<double>(seq()) / scale;
-    d.points.push_back(a);
-    d.points.push_back(b);
-    for (int i = 0; i < k; ++i) {
-      auto ab = a;
-      ab[i] = b[i];
-      d.points.push_back(ab);
+  d.points.reserve(d.n * (k + 2));
+  for (int rep = 0; rep < replicates; ++rep) {
+    boost::random::sobol seq(2 * k);  // Boost starts after the origin (first point: all 1/2)
+    // The replicate's digital shift: one random word per coordinate (none for seed 0, R = 1).
+    std::vector<uint64_t> shift(2 * k, 0);
+    if (seed != 0 || replicates > 1) {
+      boost::random::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ULL + static_cast<uint64_t>(rep) + 1);
+      for (auto& w : shift) w = rng();
+    }
+    for (size_t j = 0; j < per; ++j) {
+      std::vector<double> a(k), b(k);
+      for (int i = 0; i < k; ++i) a[i] = static_cast<double>(seq() ^ shift[i]) / scale;
+      for (int i = 0; i < k; ++i) b[i] = static_cast<double>(seq() ^ shift[k + i]) / scale;
+      d.points.push_back(a);
+      d.points.push_back(b);
+      for (int i = 0; i < k; ++i) {
+        auto ab = a;
+        ab[i] = b[i];
+        d.points.push_back(ab);
+      }
     }
   }
   return d;
@@ -242,6 +254,69 @@ SobolPoint sobol_estimate(const SaltelliDesign& d, const std::vector<double>& y,
   return p;
 }
 
+// Student's t, 97.5 % quantile, for df = 1 .. 30 (then the normal's 1.96).
+double t975(int df) {
+  static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                             2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                             2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  return df >= 1 && df <= 30 ? t[df - 1] : 1.96;
+}
+
+// R >= 2 replicates: each replicate's estimate from its own finite base samples; the indices are
+// their mean, the interval the t interval of that mean, the convergence the first half of the
+// replicates against all of them.
+SobolIndices sobol_from_replicates(const SaltelliDesign& d, const std::vector<double>& y,
+                                   const std::vector<size_t>& rows, SobolIndices& s) {
+  const size_t per = d.n / d.replicates;
+  std::vector<SobolPoint> est;
+  double var = 0;
+  for (int rep = 0; rep < d.replicates; ++rep) {
+    std::vector<size_t> mine;
+    for (size_t j : rows)
+      if (j / per == static_cast<size_t>(rep)) mine.push_back(j);
+    if (mine.size() < 4) continue;
+    double v = 0;
+    est.push_back(sobol_estimate(d, y, mine, &v));
+    var += v;
+  }
+  const size_t R = est.size();
+  s.variance = R ? var / R : NAN;
+  auto mean_of = [&](size_t upto, int i, bool total) {
+    double acc = 0;
+    for (size_t r = 0; r < upto; ++r) acc += total ? est[r].st[i] : est[r].s1[i];
+    return acc / upto;
+  };
+  for (int i = 0; i < d.k; ++i) {
+    if (R < 2) {
+      for (auto* v : {&s.s1, &s.st, &s.s1_lo, &s.s1_hi, &s.st_lo, &s.st_hi}) v->push_back(NAN);
+      continue;
+    }
+    for (bool total : {false, true}) {
+      const double m = mean_of(R, i, total);
+      double ss = 0;
+      for (size_t r = 0; r < R; ++r) {
+        const double e = (total ? est[r].st[i] : est[r].s1[i]) - m;
+        ss += e * e;
+      }
+      const double half = t975(static_cast<int>(R) - 1) * std::sqrt(ss / (R - 1) / R);
+      (total ? s.st : s.s1).push_back(m);
+      (total ? s.st_lo : s.s1_lo).push_back(m - half);
+      (total ? s.st_hi : s.s1_hi).push_back(m + half);
+    }
+  }
+  s.converged = R >= 4;
+  if (R >= 4) {
+    for (int i = 0; i < d.k; ++i) {
+      const double c1 = std::abs(mean_of(R / 2, i, false) - s.s1[i]);
+      const double ct = std::abs(mean_of(R / 2, i, true) - s.st[i]);
+      s.max_change_s1 = std::max(s.max_change_s1, c1);
+      s.max_change_st = std::max(s.max_change_st, ct);
+      if (!(c1 <= kSobolConvergence && ct <= kSobolConvergence)) s.converged = false;
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y, int bootstrap,
@@ -260,6 +335,7 @@ SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y
     s.s1.assign(d.k, NAN), s.st = s.s1_lo = s.s1_hi = s.st_lo = s.st_hi = s.s1;
     return s;
   }
+  if (d.replicates >= 2) return sobol_from_replicates(d, y, rows, s);
   const SobolPoint full = sobol_estimate(d, y, rows, &s.variance);
   s.s1 = full.s1, s.st = full.st;
   // Bootstrap over the base samples.

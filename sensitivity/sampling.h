@@ -55,14 +55,20 @@ MorrisIndices morris_indices(const MorrisDesign& d, const std::vector<double>& y
                              uint64_t seed);
 
 // ---- Sobol indices by Saltelli sampling (Saltelli et al. 2010): S1 by Saltelli's estimator,
-// ST by Jansen's, on matrices A and B from one 2k-dimensional Sobol sequence (Boost.Random).
+// ST by Jansen's, on matrices A and B from a 2k-dimensional Sobol sequence (Boost.Random).
+// Randomised quasi-Monte Carlo: the n base samples are split into R replicates of n/R, each the
+// Sobol sequence under its own random digital shift (every coordinate's bits XORed with a
+// uniform random word drawn from the seed and the replicate). Each replicate is an unbiased
+// estimate, independent of the others, so the R estimates give the interval (Student's t), and
+// another seed gives another, independent answer. R = 1 with seed 0 is the plain sequence.
 struct SaltelliDesign {
   int k = 0;
-  size_t n = 0;                             // base samples
+  size_t n = 0;                             // base samples, all replicates
+  int replicates = 1;                       // R; base sample j belongs to replicate j / (n / R)
   std::vector<std::vector<double>> points;  // per base sample j: A_j, B_j, AB_j^1 .. AB_j^k
   size_t runs() const { return points.size(); }
 };
-SaltelliDesign saltelli_design(int k, size_t n);
+SaltelliDesign saltelli_design(int k, size_t n, int replicates = 1, uint64_t seed = 0);
 
 struct SobolIndices {
   std::vector<double> s1, st;                    // per factor
@@ -74,7 +80,10 @@ struct SobolIndices {
   bool converged = false;   // every change within kSobolConvergence
 };
 constexpr double kSobolConvergence = 0.05;  // largest change of an index from N/2 to N samples
-// y: one output at every design point, in design order.
+// y: one output at every design point, in design order. With R >= 2 replicates the indices are
+// the mean of the replicates' and the intervals mean ± t(0.975, R − 1)·s/√R (`bootstrap` unused);
+// with R = 1 the intervals come from a bootstrap over the base samples, which treats the design's
+// points as independent and so is much wider than the real error of a Sobol sequence.
 SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y, int bootstrap,
                            uint64_t seed);
 

@@ -206,6 +206,9 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   if (s.method == SensMethod::Sobol && s.samples < 8)
     throw InputError({"sensitivity: sobol needs at least 8 base samples"});
   if (s.bootstrap < 0) throw InputError({"sensitivity: bootstrap must be >= 0"});
+  if (s.method == SensMethod::Sobol && (s.replicates < 1 || s.samples / static_cast<size_t>(std::max(s.replicates, 1)) < 4))
+    throw InputError({"sensitivity: replicates must be >= 1 with at least 4 base samples each (samples " +
+                      std::to_string(s.samples) + ", replicates " + std::to_string(s.replicates) + ")"});
   {  // the study's size, before any run
     const double k = static_cast<double>(r.params.size());
     const double runs = s.method == SensMethod::Sobol    ? static_cast<double>(s.samples) * (k + 2)
@@ -331,9 +334,9 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
       break;
     }
     case SensMethod::Sobol: {
-      const SaltelliDesign d = saltelli_design(static_cast<int>(P), s.samples);
+      const SaltelliDesign d = saltelli_design(static_cast<int>(P), s.samples, s.replicates, s.seed);
       const auto y = run_design(d.points);
-      r.samples = s.samples;
+      r.samples = d.n, r.replicates = d.replicates;
       for (size_t k = 0; k < K; ++k) r.sobol.push_back(sobol_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
       break;
     }

@@ -43,8 +43,9 @@ struct SensSettings {
   std::optional<ManeuverKind> kind;  // empty: inferred from the maneuver
   double percent = 10;               // oat step and morris/sobol half-range, % of the value
   int trajectories = 10, levels = 4;  // morris
-  size_t samples = 512;               // sobol base samples N (runs: N (k + 2))
-  int bootstrap = 500;                // resamples for the intervals
+  size_t samples = 512;               // sobol base samples N, all replicates (runs: N (k + 2))
+  int replicates = 8;                 // sobol: randomised replicates R of N/R samples each
+  int bootstrap = 500;                // resamples for the morris intervals (sobol with R = 1)
   uint64_t seed = 1;
   int threads = 0;  // 0: every core
   bool progress = false;
@@ -88,6 +89,7 @@ struct SensResult {
   // morris: per metric; sobol: per metric.
   int trajectories = 0, levels = 0;
   size_t samples = 0;
+  int replicates = 0;
   std::vector<MorrisIndices> morris;
   std::vector<SobolIndices> sobol;
 };

@@ -299,7 +299,7 @@ TEST_F(Cli, FitByMultipleShootingReportsItsSegments) {
 TEST_F(Cli, TheShippedStudyFileRuns) {
   const fs::path d = dir_ / "study";
   const Result r = run("sensitivity --config " + std::string(SUBSIM_DATASETS) +
-                       "/studies/turn15_race.yaml --samples 16 --bootstrap 20 --no-plots --out " + d.string());
+                       "/studies/turn15_race.yaml --samples 16 --replicates 4 --bootstrap 20 --no-plots --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("reversal_time"), std::string::npos) << r.out;
   EXPECT_NE(slurp(d / "report.json").find("\"method\": \"sobol\""), std::string::npos);

@@ -62,6 +62,48 @@ TEST(Sobol, IshigamiIndicesInsideTheirIntervals) {
   EXPECT_TRUE(s.converged);
 }
 
+// Randomised replicates: another seed gives another, independent estimate; over 50 seeds the
+// 95 % intervals from 8 replicates of 128 samples cover Ishigami's exact indices about 95 % of the
+// time, and their half-width matches the estimates' actual spread across seeds (the bootstrap of
+// a single unscrambled sequence was 20–50× too wide).
+TEST(Sobol, ReplicateIntervalsCoverIshigamisIndices) {
+  const Ishigami f;
+  const double V = f.V();
+  const double exact[6] = {f.V1() / V, f.V2() / V, 0.0, (f.V1() + f.V13()) / V, f.V2() / V, f.V13() / V};
+  int covered = 0, total = 0;
+  double est_sum[6] = {}, est_sq[6] = {}, half_sum[6] = {};
+  const int seeds = 50;
+  std::vector<double> first;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const auto d = saltelli_design(3, 1024, 8, static_cast<uint64_t>(seed));
+    const auto s = sobol_indices(d, outputs(evaluate_all(f, d.points, 1, 2)), 0, 1);
+    for (int i = 0; i < 6; ++i) {
+      const double e = i < 3 ? s.s1[i] : s.st[i - 3];
+      const double lo = i < 3 ? s.s1_lo[i] : s.st_lo[i - 3], hi = i < 3 ? s.s1_hi[i] : s.st_hi[i - 3];
+      covered += lo <= exact[i] && exact[i] <= hi;
+      ++total;
+      est_sum[i] += e, est_sq[i] += e * e, half_sum[i] += 0.5 * (hi - lo);
+    }
+    if (seed == 1) first = s.s1;
+    if (seed == 2) {
+      EXPECT_NE(first, s.s1);  // a different seed is a different replicate set
+    }
+  }
+  const double coverage = double(covered) / total;
+  std::printf("coverage of the 95 %% intervals over %d seeds: %.3f\n", seeds, coverage);
+  EXPECT_GE(coverage, 0.88);
+  EXPECT_LE(coverage, 1.0);
+  for (int i = 0; i < 6; ++i) {
+    const double m = est_sum[i] / seeds, sd = std::sqrt(std::max(0.0, est_sq[i] / seeds - m * m));
+    const double half = half_sum[i] / seeds;
+    std::printf("index %d: mean %.4f (exact %.4f), spread over seeds %.4f, mean half-width / 1.96 %.4f\n", i, m,
+                exact[i], sd, half / 1.96);
+    if (sd > 1e-6) {
+      EXPECT_LT(half / 1.96, 2.5 * sd) << i;  // not much wider than the real error
+    }
+  }
+}
+
 TEST(Sobol, LinearModelIndicesAreTheSquaredCoefficientShares) {
   // y = Σ a_i x_i with x_i uniform: S1_i = ST_i = a_i² / Σ a_j².
   const std::vector<double> a = {4, 2, 1, 0.5, 0};
@@ -420,6 +462,7 @@ TEST_F(Study, DeterministicForAnyThreadCount) {
   EXPECT_EQ(a, b);
   s.method = SensMethod::Sobol;
   s.samples = 16;
+  s.replicates = 4;
   s.threads = 1;
   const auto c = sensitivity_report_json(run_sensitivity(nps, m, s)).dump();
   s.threads = 3;
