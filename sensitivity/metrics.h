@@ -179,11 +179,17 @@ T crossing_time(const Series<T>& s, const Point<T>& c) {
   return time_at(s, c);
 }
 
-// A channel of the trajectory at a point.
+// A channel of the trajectory at a point: the interpolant of the two rows around it alone (no
+// copy of the whole channel).
 template <typename T>
 T at_point(const Trajectory<T>& tr, Column col, const Point<T>& c) {
-  const Series<T> s = series(tr, col);
-  return interpolate(s, c.first, c.second);
+  const size_t i = c.first;
+  Series<T> s;
+  s.t = {value_of(tr.rows[i - 1][cT]), value_of(tr.rows[i][cT])};
+  s.y = {tr.rows[i - 1][col], tr.rows[i][col]};
+  const int k = rate_index(col);
+  if (k >= 0 && tr.rates.size() == tr.rows.size()) s.d = {tr.rates[i - 1][k], tr.rates[i][k]};
+  return interpolate(s, 1, c.second);
 }
 template <typename T>
 T at_crossing(const Trajectory<T>& tr, Column col, const Point<T>& c) {
