@@ -127,7 +127,8 @@ void read_rihsim(MapReader& p, Vehicle& v) {
     r.ktt = make_table(p, "open_water", jb, ktt);
     r.kqq = make_table(p, "open_water", jb, kqq);
     r.kt_raw = make_table(p, "open_water", jb, kt);
-    if (jb.front() <= -1.0 + 1e-12 && jb.back() >= 1.0 - 1e-12) {
+    // (Only from tables that were read: a bad table leaves them empty and its error recorded.)
+    if (!r.ktt.empty() && !r.kqq.empty() && jb.front() <= -1.0 + 1e-12 && jb.back() >= 1.0 - 1e-12) {
       const double t_ahead = r.ktt(1.0), q_ahead = r.kqq(1.0);
       const double rt = t_ahead > 0 ? -r.ktt(-1.0) / t_ahead : 0, rq = q_ahead > 0 ? -r.kqq(-1.0) / q_ahead : 0;
       if (rt > 0) r.astern_thrust_ratio = rt;

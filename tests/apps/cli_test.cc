@@ -121,6 +121,13 @@ TEST_F(Cli, NonMonotonicTable) {
                   {"bad_table.yaml", "propulsion.rihsim.self_propulsion", "non-monotonic"});
 }
 
+// A bad open-water table that spans bollard astern to ahead is an error, not a read of the empty
+// table it leaves (found by fuzz_vehicle: the astern-efficiency ratio read it).
+TEST_F(Cli, NonMonotonicOpenWaterTable) {
+  expect_rejected("simulate --vehicle " + data("bad_open_water.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+                  {"bad_open_water.yaml", "open_water"});
+}
+
 TEST_F(Cli, HullOffsetsOutOfOrder) {
   expect_rejected("simulate --vehicle " + data("bad_offsets.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
                   {"bad_offsets.yaml", "hull.offsets", "out of order"});
