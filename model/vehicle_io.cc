@@ -125,8 +125,10 @@ void read_rihsim(MapReader& p, Vehicle& v) {
   }
   if (!nodes.empty()) {
     r.ktt = make_table(p, "open_water", jb, ktt);
-    r.kqq = make_table(p, "open_water", jb, kqq);
-    r.kt_raw = make_table(p, "open_water", jb, kt);
+    if (!r.ktt.empty()) {  // the same abscissae: one error message for a bad table, not three
+      r.kqq = make_table(p, "open_water", jb, kqq);
+      r.kt_raw = make_table(p, "open_water", jb, kt);
+    }
     // (Only from tables that were read: a bad table leaves them empty and its error recorded.)
     if (!r.ktt.empty() && !r.kqq.empty() && jb.front() <= -1.0 + 1e-12 && jb.back() >= 1.0 - 1e-12) {
       const double t_ahead = r.ktt(1.0), q_ahead = r.kqq(1.0);
