@@ -65,6 +65,7 @@ class FitRun {
   FitRun(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s)
       : v_(v), trials_(trials), s_(s), n_(s.free.size()) {
     res_.loss = describe_loss(s.loss);
+    res_.model = s.sim.model;
     std::vector<double> start(n_);
     for (size_t j = 0; j < n_; ++j) {
       const auto id = term_id(s.free[j].name);
@@ -312,6 +313,8 @@ class FitRun {
     for (size_t i = 0; i < s_.ties.size(); ++i) {
       const auto& f = fs_.followers[i];
       res_.tied_names.push_back(s_.ties[i].coefficient);
+      res_.tied_leaders.push_back(s_.ties[i].leader);
+      res_.tied_factors.push_back(s_.ties[i].factor);
       res_.tied_values.push_back(x_[f.leader] * f.ratio / prime_scale(v_, f.id));
     }
   }
@@ -361,11 +364,13 @@ class FitRun {
     }
     res_.std_error.assign(n_, NAN);
     res_.correlation.assign(n_, std::vector<double>(n_, NAN));
+    res_.covariance.assign(n_, std::vector<double>(n_, NAN));
     for (size_t i = 0; i < n_; ++i) {
       res_.std_error[i] = std::isnan(C[i * N + i]) ? NAN : std::sqrt(std::max(C[i * N + i], 0.0)) * per_x[i];
       for (size_t j = 0; j < n_; ++j) {
         const double d = std::sqrt(C[i * N + i] * C[j * N + j]);
         res_.correlation[i][j] = std::isfinite(d) && d > 0 ? C[i * N + j] / d : NAN;
+        res_.covariance[i][j] = C[i * N + j] * per_x[i] * per_x[j];
       }
     }
     for (size_t k = 0, b = 1; k < trials_.size(); ++k) {

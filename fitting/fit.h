@@ -189,6 +189,9 @@ struct FitResult {
   bool covariance_ok = false;
   size_t blind_directions = 0;
   std::vector<std::vector<double>> correlation;
+  // The covariance of the free coefficients (primes², not inflated): the marginal of every
+  // parameter's, so that it holds the uncertainty of the trials' own parameters too.
+  std::vector<std::vector<double>> covariance;
   std::vector<bool> at_bound;
   std::vector<double> singular_values;  // of the scaled, whitened Jacobian at the estimate
   double condition = 0;
@@ -202,6 +205,9 @@ struct FitResult {
   double max_defect = 0;         // largest continuity defect at the end, in its σ (1/100 of the channel's)
   std::vector<std::string> tied_names;  // the tied coefficients and their fitted primes
   std::vector<double> tied_values;
+  std::vector<std::string> tied_leaders;  // prime(tied) = factor · prime(leader)
+  std::vector<double> tied_factors;
+  ModelKind model = ModelKind::Revised;  // the model the trials were simulated in
   std::vector<TrialParameter> trial_parameters;
   // Collinearity index of the free set (Brun et al. 2001): 1 / the smallest singular value of
   // the Jacobian with unit-length columns; above about 10–15 the set is poorly identifiable.

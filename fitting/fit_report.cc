@@ -45,6 +45,7 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   nlohmann::ordered_json j;
   auto num = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(); };
   j["vehicle"] = v.name;
+  j["model"] = r.model == ModelKind::Augmented ? "augmented" : "revised";
   j["converged"] = r.converged;
   j["termination"] = r.termination;
   j["iterations"] = r.iterations;
@@ -94,7 +95,8 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
                     {"value", num(c.value)}, {"std_error", num(c.std_error)}});
   j["combinations"] = comb;
   nlohmann::ordered_json ties = nlohmann::ordered_json::array();
-  for (size_t k = 0; k < r.tied_names.size(); ++k) ties.push_back({{"name", r.tied_names[k]}, {"value", r.tied_values[k]}});
+  for (size_t k = 0; k < r.tied_names.size(); ++k) ties.push_back({{"name", r.tied_names[k]}, {"value", r.tied_values[k]}, {"leader", r.tied_leaders[k]},
+                    {"factor", r.tied_factors[k]}});
   j["tied"] = ties;
   nlohmann::ordered_json tp = nlohmann::ordered_json::array();
   for (const auto& p : r.trial_parameters)
@@ -111,6 +113,13 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
     corr.push_back(row);
   }
   j["correlation"] = corr;
+  nlohmann::ordered_json cov = nlohmann::ordered_json::array();
+  for (const auto& row : r.covariance) {
+    nlohmann::ordered_json jr = nlohmann::ordered_json::array();
+    for (double x : row) jr.push_back(num(x));
+    cov.push_back(jr);
+  }
+  j["covariance"] = cov;
   j["correlated_pairs"] = high;
   j["singular_values"] = r.singular_values;
   j["suggested_drop"] = r.suggested_drop;

@@ -1,4 +1,4 @@
-add_library(subsim_sensitivity metrics.cc sampling.cc sensitivity.cc report.cc config.cc)
+add_library(subsim_sensitivity metrics.cc sampling.cc sensitivity.cc report.cc config.cc predict.cc predict_report.cc)
 add_library(subsim::sensitivity ALIAS subsim_sensitivity)
 target_include_directories(subsim_sensitivity PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(Threads REQUIRED)

@@ -1,21 +1,16 @@
 #include "sensitivity/sensitivity.h"
 
-#include <ceres/jet.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <unistd.h>
 
 #include "model/input.h"
+#include "sensitivity/sweep_internal.h"
 
 namespace subsim {
 namespace {
-
-constexpr int kChunk = 4;  // Jet width: 4 coefficients per simulation in `local`
-using J4 = ceres::Jet<double, kChunk>;
 
 const Column kLocalChannels[] = {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR};
 
@@ -38,48 +33,7 @@ std::string fmt_g(double x, int digits = 4) {
   return b;
 }
 
-// A progress line on stderr, at most every 0.2 s and at the end.
-class Progress {
- public:
-  Progress(bool on, const char* what) : on_(on), what_(what), start_(clock::now()), last_(start_) {}
-  void operator()(size_t done, size_t total) {
-    if (!on_) return;
-    const auto now = clock::now();
-    if (done < total && now - last_ < std::chrono::milliseconds(200)) return;
-    last_ = now;
-    const double el = std::chrono::duration<double>(now - start_).count();
-    const double eta = done > 0 ? el * (total - done) / done : 0;
-    const int width = 30, fill = static_cast<int>(width * done / std::max<size_t>(total, 1));
-    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu runs  %.0f s, %.0f s to go  ", what_,
-                 std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), done, total, el,
-                 eta);
-    if (done == total) std::fprintf(stderr, "\n");
-  }
-
- private:
-  using clock = std::chrono::steady_clock;
-  bool on_;
-  const char* what_;
-  clock::time_point start_, last_;
-};
-
-std::vector<Metric> resolve_metrics(const SensSettings& s, ManeuverKind kind) {
-  if (s.metrics.empty()) return default_metrics(kind);
-  std::vector<Metric> out;
-  ErrorList errs;
-  for (const auto& n : s.metrics) {
-    const auto m = metric_of_name(n);
-    if (!m) {
-      std::string known;
-      for (const auto& e : metric_table()) known += std::string(known.empty() ? "" : ", ") + e.name;
-      errs.add("sensitivity: unknown metric `" + n + "` (known: " + known + ")");
-    } else {
-      out.push_back(*m);
-    }
-  }
-  errs.throw_if_any();
-  return out;
-}
+using sweep::Progress;
 
 // Dimensional coefficients with the parameters set to the given primes.
 template <typename T>
@@ -141,6 +95,24 @@ std::optional<SensMethod> method_of_name(const std::string& s) {
   return std::nullopt;
 }
 
+std::vector<Metric> study_metrics(const std::vector<std::string>& names, ManeuverKind kind, const char* who) {
+  if (names.empty()) return default_metrics(kind);
+  std::vector<Metric> out;
+  ErrorList errs;
+  for (const auto& n : names) {
+    const auto m = metric_of_name(n);
+    if (!m) {
+      std::string known;
+      for (const auto& e : metric_table()) known += std::string(known.empty() ? "" : ", ") + e.name;
+      errs.add(std::string(who) + ": unknown metric `" + n + "` (known: " + known + ")");
+    } else {
+      out.push_back(*m);
+    }
+  }
+  errs.throw_if_any();
+  return out;
+}
+
 std::vector<SensParameter> sensitivity_parameters(const Vehicle& v, const SensSettings& s) {
   ErrorList errs;
   std::vector<SensParameter> out;
@@ -200,7 +172,7 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   MetricContext ctx = metric_context(v, m);
   if (s.kind) ctx.kind = *s.kind;
   r.kind = ctx.kind;
-  r.metrics = resolve_metrics(s, ctx.kind);
+  r.metrics = study_metrics(s.metrics, ctx.kind, "sensitivity");
   if (s.method == SensMethod::Morris && (s.trajectories < 2 || s.levels < 2 || s.levels % 2))
     throw InputError({"sensitivity: morris needs at least 2 trajectories and an even number of levels >= 2"});
   if (s.method == SensMethod::Sobol && s.samples < 8)
@@ -280,38 +252,29 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
       break;
     }
     case SensMethod::Local: {
-      const size_t chunks = (P + kChunk - 1) / kChunk;
+      const size_t chunks = sweep::jet_chunks(P);
       const size_t C = std::size(kLocalChannels);
       const size_t R = nominal.rows.size();
       r.local_channels.assign(std::begin(kLocalChannels), std::end(kLocalChannels));
       r.local.assign(K, std::vector<double>(P, NAN));
       r.local_series.assign(P, std::vector<std::vector<double>>(R, std::vector<double>(C, 0.0)));
-      parallel_for(
-          chunks, s.threads,
-          [&](size_t ch) {
-            std::vector<J4> c = coefficients_as<J4>(v);
-            for (size_t j = ch * kChunk; j < std::min(P, (ch + 1) * kChunk); ++j) {
-              const int id = r.params[j].id;
-              c[id] = J4(v.dimensional[id]);
-              c[id].v[j - ch * kChunk] = v.dimensional[id];  // d c / d ln c
-            }
-            const auto tr = simulate<J4>(v, m, sim, c);
-            if (tr.rows.size() != R) throw std::logic_error("local: Jet run has a different number of rows");
-            for (size_t j = ch * kChunk; j < std::min(P, (ch + 1) * kChunk); ++j) {
-              const int d = static_cast<int>(j - ch * kChunk);
-              for (size_t i = 0; i < R; ++i)
-                for (size_t q = 0; q < C; ++q) r.local_series[j][i][q] = tr.rows[i][kLocalChannels[q]].v[d];
-              for (size_t k = 0; k < K; ++k) {
-                const Metric mk = r.metrics[k];
-                if (is_error_norm(mk)) {  // the first-order error: RMS of the 3 channels' derivatives
-                  const size_t q0 = mk == Metric::PositionError ? 0 : mk == Metric::AttitudeError ? 3 : 6;
-                  double acc = 0;
-                  for (size_t i = 0; i < R; ++i)
-                    for (size_t q = q0; q < q0 + 3; ++q) acc += r.local_series[j][i][q] * r.local_series[j][i][q];
-                  r.local[k][j] = std::sqrt(acc / R) / (mk == Metric::AttitudeError ? 1.0 : ctx.length);
-                } else {
-                  r.local[k][j] = compute_metric(tr, mk, ctx).v[d];
-                }
+      sweep::JetSeeds seeds;
+      for (const auto& p : r.params) seeds.push_back({{p.id, v.dimensional[p.id]}});  // d c / d ln c
+      sweep::jet_sweep(
+          v, m, sim, seeds, R, s.threads,
+          [&](size_t j, const Trajectory<sweep::JetChunk>& tr, int d) {
+            for (size_t i = 0; i < R; ++i)
+              for (size_t q = 0; q < C; ++q) r.local_series[j][i][q] = tr.rows[i][kLocalChannels[q]].v[d];
+            for (size_t k = 0; k < K; ++k) {
+              const Metric mk = r.metrics[k];
+              if (is_error_norm(mk)) {  // the first-order error: RMS of the 3 channels' derivatives
+                const size_t q0 = mk == Metric::PositionError ? 0 : mk == Metric::AttitudeError ? 3 : 6;
+                double acc = 0;
+                for (size_t i = 0; i < R; ++i)
+                  for (size_t q = q0; q < q0 + 3; ++q) acc += r.local_series[j][i][q] * r.local_series[j][i][q];
+                r.local[k][j] = std::sqrt(acc / R) / (mk == Metric::AttitudeError ? 1.0 : ctx.length);
+              } else {
+                r.local[k][j] = compute_metric(tr, mk, ctx).v[d];
               }
             }
           },

@@ -94,6 +94,10 @@ struct SensResult {
   std::vector<SobolIndices> sobol;
 };
 
+// The metrics of these names (empty: the kind's defaults). Throws InputError for an unknown
+// name, listing the known ones; `who` opens the message.
+std::vector<Metric> study_metrics(const std::vector<std::string>& names, ManeuverKind kind, const char* who);
+
 // The parameters of a study: names checked, ranges from bounds or ±percent (a zero coefficient
 // needs bounds). Throws InputError.
 std::vector<SensParameter> sensitivity_parameters(const Vehicle& v, const SensSettings& s);

@@ -8,6 +8,21 @@
 
 namespace subsim::test {
 
+// Built with AddressSanitizer (scripts/sanitize.sh): a few tests skip what the sanitizer makes
+// impossible (an address-space limit) or far too slow to be worth it (long statistical runs whose
+// code the other tests exercise under it).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
 inline std::string vehicle_path(const std::string& name) {
   return std::string(SUBSIM_DATASETS) + "/vehicles/" + name + ".yaml";
 }

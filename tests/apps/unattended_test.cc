@@ -11,22 +11,13 @@
 
 #include "apps/cli_fixture.h"
 #include "model/atomic_file.h"
+#include "test_util.h"
 
 using namespace subsim_cli;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kAsan = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kAsan = true;
-#else
-constexpr bool kAsan = false;
-#endif
-#else
-constexpr bool kAsan = false;
-#endif
+using subsim::test::kAsan;
 
 class Unattended : public Cli {
  protected:
