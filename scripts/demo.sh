@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds in Release and runs the demo on the shipped data: the thesis
 # maneuvers in both models (subsim thesis-report: claims, figures, listing differences), the
-# integrator verification on one of them, a fit of 12 coefficients to synthetic trials, a fit
+# integrator verification on one of them, a fit of 12 coefficients to synthetic trials and its
+# prediction of a maneuver it never saw, a fit
 # to a log in a vehicle's own format, two sensitivity studies, and the
 # other shipped maneuvers on the representative UUV and NPS AUV II, written to demo_out/.
 set -euo pipefail
@@ -33,6 +34,9 @@ $bin fit --vehicle nps_auv2 $trials --free YVU,YRU,NVU,NRU,ZWU,ZQU,MWU,MQU,YDR,N
     --set vehicle.coefficients.NDR=-0.0169 --set vehicle.coefficients.MWU=0.07 \
     --sensors ins_dvl_depth --duration 60 --out "$out/fit_nps_auv2"
 echo
+# The fit carried to a maneuver it never saw: the 10/10 zig-zag's bands and metric spreads.
+$bin predict --fit "$out/fit_nps_auv2" --maneuver zigzag10 --samples 200 --out "$out/predict_zigzag10"
+echo
 # A fit on a log in a vehicle's own format (names, units, clock, wrapped heading, spikes, a
 # current, two rudder fins; synthetic, so the truth is known): docs/fitting.md, "Fitting a real log".
 $bin fit --config datasets/fits/nps_auv2_foreign_log.yaml --out "$out/fit_foreign_log"
@@ -52,4 +56,4 @@ done
 if command -v gnuplot >/dev/null; then
   scripts/plot.sh "$out"
 fi
-echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md, fit: $out/fit_nps_auv2/report.md, sensitivity: $out/sensitivity_*/report.md)"
+echo "demo: outputs in $out/ (thesis report: $out/thesis/summary.md, verification: $out/verify_zigzag10/report.md, fit: $out/fit_nps_auv2/report.md, prediction: $out/predict_zigzag10/report.md, sensitivity: $out/sensitivity_*/report.md)"

@@ -122,9 +122,6 @@ FitPosterior load_fit_posterior(const std::string& where) {
     throw InputError({post.report_path + ": not valid JSON: " + e.what()});
   }
   const ReportReader rr{post.report_path};
-  post.vehicle_path = (fs::path(post.report_path).parent_path() / "fitted_vehicle.yaml").string();
-  if (!fs::is_regular_file(post.vehicle_path, ec))
-    throw InputError({post.vehicle_path + ": missing (the fitted vehicle that `subsim fit` writes beside report.json)"});
   if (j.is_object() && j.contains("model")) {
     const std::string m = rr.text(j["model"], "model");
     if (m != "revised" && m != "augmented") rr.fail("model", "expected revised or augmented, got `" + m + "`");
@@ -137,8 +134,8 @@ FitPosterior load_fit_posterior(const std::string& where) {
     rr.fail("goodness_of_fit.sigma_inflation", "expected a finite number >= 1");
   if (!post.misfit) post.inflation = 1;
   const Json& cs = rr.at(j, "coefficients", "coefficients");
-  const Json& cov = rr.at(j, "covariance", "covariance");
   if (!cs.is_array() || cs.empty()) rr.fail("coefficients", "expected a non-empty list");
+  const Json& cov = rr.at(j, "covariance", "covariance");
   if (!cov.is_array() || cov.size() != cs.size()) rr.fail("covariance", "expected a square matrix, one row per coefficient");
   std::vector<size_t> drawn;
   for (size_t k = 0; k < cs.size(); ++k) {
@@ -182,6 +179,9 @@ FitPosterior load_fit_posterior(const std::string& where) {
       post.ties.push_back(t);
     }
   }
+  post.vehicle_path = (fs::path(post.report_path).parent_path() / "fitted_vehicle.yaml").string();
+  if (!fs::is_regular_file(post.vehicle_path, ec))
+    throw InputError({post.vehicle_path + ": missing (the fitted vehicle that `subsim fit` writes beside report.json)"});
   return post;
 }
 

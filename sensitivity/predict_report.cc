@@ -117,7 +117,8 @@ std::string prediction_report_markdown(const PredictResult& r, const FitPosterio
     << " model)\n\n"
     << "The coefficients of the fit in `" << post.report_path << "`, drawn " << r.samples << " times (seed " << r.seed
     << ") from the fitted Gaussian"
-    << (post.misfit ? " with its σ inflated by " + g(post.inflation) + " (the fit is a MISFIT: the bands assume the model's structure is right, which the fit says it is not)"
+    << (post.misfit ? (post.inflation > 1 ? " with its σ inflated by " + g(post.inflation) : std::string(" (σ not inflated: the cost per residual is not above 1)")) +
+                          " — the fit is a MISFIT: the bands assume the model's structure is right, which the fit says it is not"
                     : "")
     << "; " << r.runs_ok << " runs reached the end" << (r.runs_ok < r.samples ? " (the bands are of those only)" : "") << ".\n\n";
   o << "## Metrics\n\n| metric | nominal | mean ± σ | 5 – 95 % | 2.5 – 97.5 % | linearised ± σ | σ / σ linear |\n"

@@ -232,4 +232,51 @@ TEST_F(FitCli, AFitFileWithSetRerunsTheSameFit) {
   EXPECT_EQ(fv.prime_of("YRU"), 0.031);
 }
 
+
+// From a fit to a prediction on the command line: the fit's folder predicts a maneuver it never
+// saw; the report's draws and bands reproduce with the same seed on any thread count, and a bad
+// --fit or --samples is refused with the file or option named and nothing written.
+TEST_F(FitCli, AFitsFolderPredictsANewManeuver) {
+  const Result f = run("fit --vehicle nps_auv2 --sensors ins_dvl_depth --duration 40 --free NRU,NDR,YVU --trial zigzag20=" +
+                       shipped("trials/nps_auv2_zigzag20.csv") + " --no-plots --out " + (dir_ / "fit").string());
+  ASSERT_EQ(f.code, 0) << f.err;
+  const std::string base = "predict --fit " + (dir_ / "fit").string() + " --maneuver turning_circle --samples 16 --no-plots";
+  const Result a = run(base + " --threads 1 --out " + (dir_ / "p1").string());
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.out.find("tactical_diameter"), std::string::npos) << a.out;
+  for (const char* file : {"report.json", "report.md", "bands.csv", "samples.csv", "histograms.dat", "plots.gp"})
+    EXPECT_TRUE(fs::exists(dir_ / "p1" / file)) << file;
+  const auto j = json_of(dir_ / "p1" / "report.json");
+  EXPECT_EQ(j["samples"], 16);
+  EXPECT_EQ(j["runs_ok"], 16);
+  EXPECT_EQ(j["coefficients"].size(), 3u);
+  const auto fit = json_of(dir_ / "fit" / "report.json");
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(j["coefficients"][k]["name"], fit["coefficients"][k]["name"]);
+    EXPECT_EQ(j["coefficients"][k]["estimate"], fit["coefficients"][k]["estimate"]);
+    EXPECT_DOUBLE_EQ(j["coefficients"][k]["sigma"].get<double>(), fit["coefficients"][k]["std_error"].get<double>());
+  }
+  for (const auto& m : j["metrics"]) {
+    EXPECT_LE(m["p05"].get<double>(), m["p50"].get<double>()) << m["name"];
+    EXPECT_LE(m["p50"].get<double>(), m["p95"].get<double>()) << m["name"];
+    EXPECT_GT(m["sd"].get<double>(), 0) << m["name"];
+  }
+  const Result b = run(base + " --threads 2 --out " + (dir_ / "p2").string());
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_EQ(slurp(dir_ / "p1" / "samples.csv"), slurp(dir_ / "p2" / "samples.csv"));
+  EXPECT_EQ(slurp(dir_ / "p1" / "bands.csv"), slurp(dir_ / "p2" / "bands.csv"));
+  // Bad inputs.
+  const Result none = run("predict --fit " + (dir_ / "nowhere").string() + " --maneuver zigzag20 --out " + (dir_ / "x").string());
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("nowhere: cannot be read (--fit expects the output folder of `subsim fit`"), std::string::npos) << none.err;
+  const Result few = run(base + " --samples 1 --out " + (dir_ / "x").string());
+  EXPECT_EQ(few.code, 2);
+  EXPECT_NE(few.err.find("--samples"), std::string::npos) << few.err;
+  std::ofstream(dir_ / "fit" / "report.json") << "{\"goodness_of_fit\": {\"verdict\": \"consistent\", \"sigma_inflation\": 1}, \"coefficients\": 3}";
+  const Result broken = run(base + " --out " + (dir_ / "x").string());
+  EXPECT_EQ(broken.code, 2);
+  EXPECT_NE(broken.err.find("key `coefficients`: expected a non-empty list"), std::string::npos) << broken.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
 }  // namespace
