@@ -23,6 +23,7 @@
 #include <fstream>
 #include <sstream>
 #include "model/atomic_file.h"
+#include "model/autopilot.h"
 #include "model/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
@@ -243,6 +244,17 @@ int cmd_describe(int argc, char** argv) {
   j["gv"] = si.gv;
   j["gh"] = si.gh;
   j["hull_stations"] = v.hull.size();
+  // The autopilot tuning rule at the design speed (or 0.3 L/s): docs/maneuvers.md.
+  const double u_tune = v.design_speed > 0 ? v.design_speed : 0.3 * v.length;
+  const AutopilotGains tuned = tuned_autopilot_gains(v, u_tune);
+  nlohmann::ordered_json jg;
+  auto put_gains = [&](const char* name, const std::optional<PidGains>& g, double unit) {
+    if (g) jg[name] = {{"kp", g->kp / unit}, {"ki", g->ki / unit}, {"kd", g->kd / unit}};
+  };
+  put_gains("heading", tuned.heading, 1.0);
+  put_gains("pitch", tuned.pitch, 1.0);
+  put_gains("depth", tuned.depth, kDegToRad);
+  j["autopilot_gains_tuned"] = {{"speed", u_tune}, {"gains", jg}};
   if (vm.count("json")) {
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -261,6 +273,11 @@ int cmd_describe(int argc, char** argv) {
   std::printf("m'             %.6f\n", si.m_prime);
   std::printf("G_v (vertical) %.6f  (%s)\n", si.gv, si.gv > 0 ? "stable" : "unstable");
   std::printf("G_h (horizon.) %.6f  (%s)\n", si.gh, si.gh > 0 ? "stable" : "unstable");
+  std::printf("autopilot gains by the tuning rule at %.4g %s (docs/maneuvers.md; as autopilot_gains:):\n", u_tune,
+              s ? "m/s" : "ft/s");
+  for (const auto& [name, g] : jg.items())
+    std::printf("  %-8s {kp: %.4g, ki: %.4g, kd: %.4g}\n", name.c_str(), g["kp"].get<double>(), g["ki"].get<double>(),
+                g["kd"].get<double>());
   return 0;
 }
 

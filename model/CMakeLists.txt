@@ -1,5 +1,6 @@
 add_library(subsim_model
   atomic_file.cc
+  autopilot.cc
   cvodes.cc
   dynamics.cc
   energy.cc

@@ -139,7 +139,11 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
   from_state(x, h.y);
   double t = 0.0;
   run.set_zigzag_active(t);
+  run.begin(x);
   c.in = run.inputs_at(t);
+  if (ns > 0 && run.state_dependent_controls())
+    throw std::invalid_argument("--integrator cvodes: the forward sensitivities do not yet run through an autopilot "
+                                "or a rate-limited zig-zag rudder (the controls depend on the state); the RK4 Jets do");
   h.mem = CVodeCreate(cs.bdf ? CV_BDF : CV_ADAMS, h.ctx);
   ok(CVodeSetErrHandlerFn(h.mem, on_cvodes_error, nullptr), "CVodeSetErrHandlerFn");
   ok(CVodeInit(h.mem, rhs_cb, t, h.y), "CVodeInit");
@@ -204,7 +208,8 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
   long k_out = 1;
   while (t < T - 1e-9) {
     while (next_break < breaks.size() && breaks[next_break] <= t + 1e-12) ++next_break;
-    const double seg_end = next_break < breaks.size() ? std::min(breaks[next_break], T) : T;
+    double seg_end =
+        std::min(next_break < breaks.size() ? std::min(breaks[next_break], T) : T, run.next_dynamic_stop(t));
     ok(CVodeSetStopTime(h.mem, seg_end), "CVodeSetStopTime");
     while (t < seg_end - 1e-12) {
       const double tout = std::min(k_out * dto, seg_end);
@@ -223,7 +228,8 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
         run.rhs(t, x, c.in, fm);
         const double d = run.zigzag_direction();
         const double gdot = d * detail::Runner<double>::heading_rate_of(x);
-        run.zigzag_flip();
+        run.zigzag_flip(t);
+        c.in = run.inputs_at(t);  // the rudder's new segment (with an actuator)
         run.rhs(t, x, c.in, fp);
         for (int i = 0; i < ns && std::abs(gdot) > 1e-12; ++i) {
           sunrealtype* si = N_VGetArrayPointer(h.ys[i]);
@@ -236,6 +242,12 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
         tr.event_times.push_back(t);
         if (stats) ++stats->roots;
         restart();
+        // A rate-limited rudder turns from here: stop where its motion has a kink.
+        const double kink = run.next_dynamic_stop(t);
+        if (kink < seg_end) {
+          seg_end = kink;
+          ok(CVodeSetStopTime(h.mem, seg_end), "CVodeSetStopTime");
+        }
       }
       if (std::abs(t - k_out * dto) <= 1e-9 * std::max(1.0, t)) {
         run.record(k_out * dto, x, tr);
@@ -250,6 +262,7 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
     t = seg_end;
     if (t < T - 1e-9) {
       run.set_zigzag_active(t);
+      run.boundary(t, x);
       c.in = run.inputs_at(t);
       restart();
     }

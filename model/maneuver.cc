@@ -47,6 +47,47 @@ std::array<double, 3> read_position(MapReader& r, const std::string& key, const 
   return v.cg;
 }
 
+// autopilot: {rate, anti_windup, heading: {target, kp, ki, kd, limit}, depth: {target, kp, ki, kd,
+// pitch_limit}, pitch: {target?, kp, ki, kd, limit}, speed: {target, kp, ki, kd, limit}}.
+void read_autopilot(MapReader& top, Maneuver& m) {
+  auto a = top.map("autopilot");
+  if (!a) return;
+  Autopilot ap;
+  ap.rate = a->positive("rate", 10.0);
+  const std::string aw = a->choice("anti_windup", {"clamp", "back_calculation", "none"}, "clamp");
+  ap.anti_windup = aw == "none" ? AntiWindup::None : aw == "back_calculation" ? AntiWindup::BackCalculation : AntiWindup::Clamp;
+  // One loop: target schedule (scaled), gains (scaled), output limit (scaled).
+  auto loop = [&](const char* key, double target_unit, double gain_unit, const char* limit_key, double limit_unit,
+                  bool target_required) -> std::optional<AutopilotLoop> {
+    auto r = a->map(key);
+    if (!r) return std::nullopt;
+    AutopilotLoop l;
+    if (r->has("target") || target_required) {
+      l.target = read_schedule(*r, "target", target_unit);
+      if (l.target.empty() && target_required) r->error("target", "the loop needs a target schedule [[t, value], ...]");
+    }
+    if (r->has("kp") || r->has("ki") || r->has("kd")) {
+      l.gains.emplace();
+      read_pid_gains(*r, *l.gains, gain_unit);
+    }
+    if (r->has(limit_key)) l.limit = r->positive(limit_key) * limit_unit;
+    r->finish();
+    return l;
+  };
+  ap.heading = loop("heading", kDegToRad, 1.0, "limit", kDegToRad, true);
+  ap.depth = loop("depth", 1.0, kDegToRad, "pitch_limit", kDegToRad, true);
+  ap.pitch = loop("pitch", kDegToRad, 1.0, "limit", kDegToRad, false);
+  ap.speed = loop("speed", 1.0, 1.0, "limit", 1.0, true);
+  if (ap.pitch && ap.pitch->target.empty() && !ap.depth)
+    a->error("pitch", "without a depth loop the pitch loop needs its own target");
+  if (ap.pitch && !ap.pitch->target.empty() && ap.depth)
+    a->error("pitch", "with a depth loop the pitch target comes from it; remove pitch.target");
+  if (ap.depth && !ap.pitch) ap.pitch = AutopilotLoop{};  // the inner loop, on the vehicle's gains
+  if (!ap.heading && !ap.depth && !ap.pitch && !ap.speed) a->error("rate", "an autopilot needs at least one loop (heading, depth, pitch, speed)");
+  a->finish();
+  m.autopilot = ap;
+}
+
 }  // namespace
 
 std::vector<double> Maneuver::breakpoints() const {
@@ -215,6 +256,17 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
         e.finish();
       }
     }
+  }
+
+  read_autopilot(top, m);
+  if (m.autopilot) {
+    const auto& ap = *m.autopilot;
+    if (ap.heading && (!m.rudder.empty() || m.zigzag))
+      errors.add(top.where("autopilot") + ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
+    if (ap.pitch && (!m.stern_starboard.empty() || !m.stern_port.empty()))
+      errors.add(top.where("autopilot") + ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes");
+    if (ap.speed && (!m.command.empty() || m.motor != MotorCommand::Rpm))
+      errors.add(top.where("autopilot") + ": the speed autopilot drives the rpm; remove the propulsion table");
   }
 
   if (auto c = top.map("current")) {

@@ -38,6 +38,23 @@ struct ZigZag {
   double start = 0;    // s
 };
 
+// A sampled PID autopilot (docs/maneuvers.md): loops on heading (rudder), depth (a pitch
+// command for the pitch loop), pitch (stern planes) and speed (rpm), each a PID with the
+// derivative on the measurement, its output saturated at the actuator's limit and an anti-windup,
+// sampled at `rate` and held between samples.
+enum class AntiWindup { None, Clamp, BackCalculation };
+struct AutopilotLoop {
+  Schedule target;  // rad (heading, pitch), length units (depth), speed units (speed)
+  std::optional<PidGains> gains;  // nullopt: the vehicle's autopilot_gains
+  double limit = 0;  // output saturation (0: the default, docs/maneuvers.md)
+};
+struct Autopilot {
+  double rate = 10;  // Hz
+  AntiWindup anti_windup = AntiWindup::Clamp;
+  std::optional<AutopilotLoop> heading, depth, pitch, speed;
+  double sample_dt() const { return 1.0 / rate; }
+};
+
 enum class ModelKind { Revised, Augmented };
 enum class Mode { Consistent, Listing };
 
@@ -55,6 +72,7 @@ struct Maneuver {
   bool rpm_ratio = false;  // rpm command given as a multiple of the initial rpm
   std::vector<BuoyancyStep> buoyancy_steps;
   std::optional<ZigZag> zigzag;
+  std::optional<Autopilot> autopilot;
   std::optional<ModelKind> model;  // a default for `simulate --model`
   // Flags set by the maneuver, applied over the vehicle's (read by read_model_options).
   YAML::Node options;

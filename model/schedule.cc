@@ -21,4 +21,24 @@ int Schedule::piece(double t) const {
   return static_cast<int>(it - t_.begin()) - 1;
 }
 
+Schedule Schedule::clamped(double max) const {
+  if (t_.empty()) return *this;
+  std::vector<double> t, y;
+  auto cl = [&](double v) { return std::max(-max, std::min(max, v)); };
+  for (size_t i = 0; i < t_.size(); ++i) {
+    if (i > 0 && t_[i] > t_[i - 1]) {
+      const double y0 = y_[i - 1], y1 = y_[i];
+      std::vector<std::pair<double, double>> cross;  // (time, value) where the piece crosses ±max
+      for (double lim : {-max, max})
+        if ((y0 - lim) * (y1 - lim) < 0) cross.push_back({t_[i - 1] + (lim - y0) / (y1 - y0) * (t_[i] - t_[i - 1]), lim});
+      std::sort(cross.begin(), cross.end());
+      for (const auto& [tc, yc] : cross)
+        if (tc > t.back() && tc < t_[i]) t.push_back(tc), y.push_back(yc);
+    }
+    t.push_back(t_[i]);
+    y.push_back(cl(y_[i]));
+  }
+  return Schedule(t, y);
+}
+
 }  // namespace subsim

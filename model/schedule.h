@@ -37,6 +37,16 @@ class Schedule {
     return T(y_[i]) + (t - T(t_[i])) * ((y_[i + 1] - y_[i]) / dt);
   }
   double operator()(double t) const { return eval(piece(t), t); }
+  // The slope of a piece (0 before the first row, on the last and across a step).
+  double slope(int piece) const {
+    if (piece < 0 || static_cast<size_t>(piece) + 1 >= t_.size()) return 0.0;
+    const size_t i = static_cast<size_t>(piece);
+    const double dt = t_[i + 1] - t_[i];
+    return dt > 0 ? (y_[i + 1] - y_[i]) / dt : 0.0;
+  }
+  // The schedule clamped to [−max, max], with a row added wherever a piece crosses ±max (so that
+  // it stays piecewise linear with a breakpoint at every kink).
+  Schedule clamped(double max) const;
 
   void scale(double f) {
     for (auto& y : y_) y *= f;

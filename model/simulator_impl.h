@@ -6,6 +6,9 @@
 #include <sstream>
 #include <tuple>
 
+#include "model/actuator.h"
+#include "model/autopilot.h"
+
 namespace subsim {
 namespace detail {
 
@@ -13,6 +16,7 @@ namespace detail {
 struct StepInputs {
   int dr = -1, dss = -1, dsp = -1, db = -1, cmd = -1;
   BuoyancyState buoyancy;
+  std::array<int, 5> actuator_phase{};  // per actuated channel, the phase of its segment
 };
 
 inline StepInputs step_inputs(const Vehicle& v, const Maneuver& m, double t) {
@@ -66,6 +70,12 @@ class Runner {
       if (ndr == 0) zz_dir_ = zz_rudder_ > 0 ? 1.0 : -1.0;
     }
     speed_limit_ = 100.0 * std::max(1.0, v.length);
+    if (mode_ == Mode::Consistent) {
+      setup_channels();
+    } else if (m.autopilot) {
+      throw InputError({m.file + ": an autopilot runs in the consistent mode only (the listing mode is the "
+                                 "thesis program as printed, which has none)"});
+    }
   }
 
   size_t expected_rows() const {
@@ -90,13 +100,72 @@ class Runner {
     x[kDist] = T(0.0);
     return x;
   }
-  StepInputs inputs_at(double t) const { return step_inputs(v_, m_, t); }
+  // The pieces of the schedules and the phases of the actuators in force over a step from t.
+  StepInputs inputs_at(double t) const {
+    StepInputs s = step_inputs(v_, m_, t);
+    for (size_t k = 0; k < ch_.size(); ++k)
+      if (ch_[k].on) s.actuator_phase[k] = ch_[k].seg.phase_at(t);
+    return s;
+  }
   void rhs(double t, const State<T>& x, const StepInputs& in, State<T>& dx) const {
     f(t, x, in, dx);
   }
   ControlInputs<T> controls_at(const StepInputs& in, double t) const { return controls(in, T(t)); }
+  // ---- actuators and the autopilot (consistent mode) ----
+  // At the start: every actuated channel at rest at its initial deflection, then the first
+  // boundary (the autopilot's first sample, the tables' first pieces).
+  void begin(const State<T>& x) {
+    for (size_t k = 0; k < ch_.size(); ++k) {
+      Channel& c = ch_[k];
+      if (!c.on) continue;
+      const double d = c.from_table ? c.table(0.0) : (k == 4 ? rpm0_ : 0.0);
+      c.seg = ActuatorSegment<T>(c.lim, T(0.0), T(d), T(d), 0.0);
+      c.switches.clear();
+      c.piece = -2;
+    }
+    next_sample_ = 0;
+    zz_planned_ = false;
+    if (ap_) ap_->reset();
+    boundary(0.0, x);
+  }
+  // At a stop: a sample of the autopilot, a new piece of a table, the zig-zag's start.
+  void boundary(double t, const State<T>& x) {
+    if (ap_ && t < duration_ && std::abs(t - next_sample_ * ap_->sample_dt()) <= 1e-9 * std::max(1.0, t)) {
+      const auto o = ap_->sample(t, x);
+      ++next_sample_;
+      if (o.rudder) replan(0, T(t), *o.rudder, 0.0);
+      if (o.stern) replan(1, T(t), *o.stern, 0.0), replan(2, T(t), *o.stern, 0.0);
+      if (o.rpm) replan(4, T(t), *o.rpm, 0.0);
+    }
+    for (size_t k = 0; k < ch_.size(); ++k) {
+      Channel& c = ch_[k];
+      if (!c.on || !c.from_table) continue;
+      const int p = c.table.piece(t);
+      if (p != c.piece) {
+        replan(k, T(t), c.table.eval(p, T(t)), c.table.slope(p));
+        c.piece = p;
+      }
+    }
+    if (ch_[0].on && m_.zigzag && zz_active_ && !zz_planned_) {
+      replan(0, T(t), T(zz_rudder_), 0.0);
+      zz_planned_ = true;
+    }
+  }
+  // The next stop after t that the actuators and the autopilot need (∞ if none).
+  double next_dynamic_stop(double t) const {
+    const double eps = 1e-9 * std::max(1.0, t);
+    double nxt = std::numeric_limits<double>::infinity();
+    if (ap_) nxt = std::min(nxt, next_sample_ * ap_->sample_dt());
+    for (const auto& c : ch_)
+      for (double s : c.switches)
+        if (s > t + eps) nxt = std::min(nxt, s);
+    return nxt > t + eps ? nxt : std::numeric_limits<double>::infinity();
+  }
+  // The controls depend on the state (an autopilot, or an actuator after a zig-zag flip): the
+  // CVODES sensitivities do not carry that dependence.
+  bool state_dependent_controls() const { return ap_.has_value() || (m_.zigzag && ch_[0].on); }
   void record(double t, const State<T>& x, Trajectory<T>& tr) {
-    record_consistent(t, x, step_inputs(v_, m_, t), tr);
+    record_consistent(t, x, inputs_at(t), tr);
   }
   const std::vector<double>& breakpoints() const { return breaks_; }
   double duration() const { return duration_; }
@@ -111,7 +180,10 @@ class Runner {
   }
   double zigzag_g(const State<T>& x) const { return zz_g(heading_of(x)); }
   double zigzag_direction() const { return zz_dir_; }
-  void zigzag_flip() { zz_rudder_ = -zz_rudder_, zz_dir_ = -zz_dir_; }
+  void zigzag_flip(double t) {
+    zz_rudder_ = -zz_rudder_, zz_dir_ = -zz_dir_;
+    if (ch_[0].on) replan(0, T(t), T(zz_rudder_), 0.0);
+  }
   static double heading_rate_of(const State<T>& x) { return heading_rate(x); }
   template <typename S>
   static S heading_of_t(const std::array<S, kStateSize>& x) {
@@ -150,12 +222,17 @@ class Runner {
 
   ControlInputs<T> controls(const StepInputs& in, const T& t) const {
     ControlInputs<T> c;
-    c.dr = m_.zigzag ? T(zz_active_ ? zz_rudder_ : 0.0) : m_.rudder.eval(in.dr, t);
-    c.dss = m_.stern_starboard.eval(in.dss, t);
-    c.dsp = m_.stern_port.eval(in.dsp, t);
-    c.db = m_.bow.eval(in.db, t);
-    c.command = m_.command.empty() ? T(rpm0_) : m_.command.eval(in.cmd, t);
-    if (m_.rpm_ratio) c.command = c.command * rpm0_;
+    const auto& ph = in.actuator_phase;
+    c.dr = ch_[0].on ? ch_[0].seg.at(ph[0], t) : m_.zigzag ? T(zz_active_ ? zz_rudder_ : 0.0) : m_.rudder.eval(in.dr, t);
+    c.dss = ch_[1].on ? ch_[1].seg.at(ph[1], t) : m_.stern_starboard.eval(in.dss, t);
+    c.dsp = ch_[2].on ? ch_[2].seg.at(ph[2], t) : m_.stern_port.eval(in.dsp, t);
+    c.db = ch_[3].on ? ch_[3].seg.at(ph[3], t) : m_.bow.eval(in.db, t);
+    if (ch_[4].on) {
+      c.command = ch_[4].seg.at(ph[4], t);
+    } else {
+      c.command = m_.command.empty() ? T(rpm0_) : m_.command.eval(in.cmd, t);
+      if (m_.rpm_ratio) c.command = c.command * rpm0_;
+    }
     return c;
   }
 
@@ -171,7 +248,67 @@ class Runner {
     nxt = std::min(nxt, nout);
     auto it = std::upper_bound(breaks_.begin(), breaks_.end(), t + eps);
     if (it != breaks_.end()) nxt = std::min(nxt, *it);
+    nxt = std::min(nxt, next_dynamic_stop(t));
     return std::min(nxt, duration_);
+  }
+
+  // The channels that an actuator or the autopilot drives (consistent mode): 0 rudder, 1 and 2
+  // the starboard and port stern planes, 3 the bow planes, 4 the rpm command.
+  void setup_channels() {
+    const Actuators& a = v_.actuators;
+    if (m_.autopilot) ap_.emplace(v_, m_, [this](double u) { return 60.0 * dyn_.steady_rps(u); });
+    const bool rpm = m_.motor == MotorCommand::Rpm;
+    const ActuatorLimits* lim[5] = {&a.rudder, &a.stern, &a.stern, &a.bow, &a.shaft};
+    const bool by_ap[5] = {ap_ && ap_->drives_rudder(), ap_ && ap_->drives_stern(), ap_ && ap_->drives_stern(), false,
+                           ap_ && ap_->drives_rpm()};
+    const Schedule* tables[5] = {&m_.rudder, &m_.stern_starboard, &m_.stern_port, &m_.bow, &m_.command};
+    for (size_t k = 0; k < 5; ++k) {
+      Channel& c = ch_[k];
+      c.lim = *lim[k];
+      c.on = (k < 4 || rpm) && (c.lim.limited() || by_ap[k]);
+      if (!c.on || by_ap[k] || (k == 0 && m_.zigzag)) continue;
+      c.from_table = true;
+      if (k == 4) {
+        c.table = m_.command.empty() ? Schedule(rpm0_) : m_.command;
+        if (m_.rpm_ratio) c.table.scale(rpm0_);
+      } else {
+        c.table = tables[k]->empty() ? Schedule(0.0) : *tables[k];
+      }
+      if (std::isfinite(c.lim.max)) c.table = c.table.clamped(c.lim.max);
+      for (double t : c.table.times())
+        if (t > 0 && t < duration_) breaks_.push_back(t);
+    }
+    std::sort(breaks_.begin(), breaks_.end());
+    breaks_.erase(std::unique(breaks_.begin(), breaks_.end()), breaks_.end());
+  }
+
+  // A new command for channel k from time t0 (its deflection there is where it starts).
+  void replan(size_t k, const T& t0, const T& c0, double slope) {
+    Channel& c = ch_[k];
+    T cmd = c0;
+    if (std::isfinite(c.lim.max)) {
+      const double v = value_of(cmd);
+      if (v > c.lim.max) cmd = T(c.lim.max);
+      if (v < -c.lim.max) cmd = T(-c.lim.max);
+    }
+    const T d0 = c.seg.left(t0);
+    c.seg = ActuatorSegment<T>(c.lim, t0, d0, cmd, slope);
+    c.switches.clear();
+    c.seg.switch_times(c.switches);
+  }
+
+  // The zig-zag flip time as a Jet: τ(p) solves g(x(τ), p) = 0, dτ/dp = −(∂g/∂p)/ġ (x the state
+  // at the flip, before it; with double, just t).
+  T flip_time(double t, const State<T>& x) const {
+    if constexpr (std::is_same_v<T, double>) {
+      (void)x;
+      return t;
+    } else {
+      T tau(t);
+      const double gdot = zz_dir_ * heading_rate(x);
+      if (std::abs(gdot) >= 1e-12) tau.v = -(zz_dir_ * heading_t(x)).v / gdot;
+      return tau;
+    }
   }
 
   bool is_output_time(double t) const {
@@ -395,11 +532,12 @@ class Runner {
     zz_active_ = m_.zigzag && m_.zigzag->start <= 0.0;
     vortex_.reset();
     push_vortex(x);
-    record_consistent(t, x, step_inputs(v_, m_, t), tr);
+    begin(x);
+    record_consistent(t, x, inputs_at(t), tr);
     while (t < duration_ - 1e-9 * dt_) {
       const double t1 = next_stop(t);
       double h = t1 - t;
-      const StepInputs in = step_inputs(v_, m_, t);
+      const StepInputs in = inputs_at(t);
       State<T> y = rk4(x, t, h, in);
       bool flip = false;
       if (m_.zigzag && zz_active_) {
@@ -440,12 +578,16 @@ class Runner {
       push_vortex(x);
       check_state(t, x);
       if (flip) {
-        const StepInputs at_flip = step_inputs(v_, m_, t);
-        State<T> f_minus;
-        if constexpr (!std::is_same_v<T, double>) f(t, x, at_flip, f_minus);
+        State<T> f_minus;  // the left limit: the step's own pieces and phases
+        if constexpr (!std::is_same_v<T, double>) f(t, x, in, f_minus);
         const double dir_before = zz_dir_;
+        const T tau = flip_time(t, x);
         zz_rudder_ = -zz_rudder_;
         zz_dir_ = -zz_dir_;
+        // With an actuator the rudder turns from where it is, from the flip time on (its
+        // dependence on the coefficients included): f⁺ = f⁻ there, and the jump below vanishes.
+        if (ch_[0].on) replan(0, tau, T(zz_rudder_), 0.0);
+        const StepInputs at_flip = inputs_at(t);
         if constexpr (!std::is_same_v<T, double>) {
           const double keep = zz_dir_;
           zz_dir_ = dir_before;  // g is the function that vanished: the one before the flip
@@ -458,7 +600,8 @@ class Runner {
         tr.event_times.push_back(t);
       }
       if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;
-      if (is_output_time(t)) record_consistent(t, x, step_inputs(v_, m_, t), tr);
+      boundary(t, x);
+      if (is_output_time(t)) record_consistent(t, x, inputs_at(t), tr);
     }
     return tr;
   }
@@ -616,6 +759,18 @@ class Runner {
   double last_psi_ = 0, psi_offset_ = 0;
   VortexHistory<T> vortex_;
   VortexDelayLine<T> line_;
+  struct Channel {
+    bool on = false, from_table = false;
+    ActuatorLimits lim;
+    Schedule table;  // the command, clamped at the maximum, when a table drives the channel
+    int piece = -2;
+    ActuatorSegment<T> seg;
+    std::vector<double> switches;
+  };
+  std::array<Channel, 5> ch_;
+  std::optional<AutopilotController<T>> ap_;
+  long next_sample_ = 0;
+  bool zz_planned_ = false;
 };
 
 }  // namespace detail

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
+#include "model/actuator.h"
 #include "model/table.h"
 #include "model/terms.h"
 
@@ -133,6 +136,22 @@ struct RaceGeometry {
 };
 
 // Sail vortex geometry and lift (spec §8). Positions are body x and z (z negative above).
+// An autopilot loop's PID gains (docs/maneuvers.md): kp, ki (per second), kd (seconds), in the
+// units of the loop (heading and pitch: rad of fin per rad of error; depth: rad of pitch per
+// length unit; speed: rpm per speed unit).
+struct PidGains {
+  double kp = 0, ki = 0, kd = 0;
+};
+// Gains a vehicle carries for the autopilots of maneuvers that do not give their own.
+struct AutopilotGains {
+  std::optional<PidGains> heading, depth, pitch, speed;
+};
+// The vehicle's actuators (docs/files.md): the rudder, the stern planes (both), the bow planes
+// and the shaft (its rpm). Default: no limit.
+struct Actuators {
+  ActuatorLimits rudder, stern, bow, shaft;
+};
+
 struct SailVortex {
   bool present = false;
   double x_fw = 0, z_fw = 0;  // sail reference point (quarter chord, 42 % span)
@@ -177,6 +196,8 @@ struct Vehicle {
   Propulsion propulsion;
   RaceGeometry race;
   SailVortex sail;
+  Actuators actuators;
+  AutopilotGains autopilot_gains;
   Table1D cd_of_re;  // local C_D(Re) for the zero-speed crossflow (augmented model)
   ModelOptions options;
 

@@ -7,6 +7,14 @@
 #include <numeric>
 
 namespace subsim {
+
+void read_pid_gains(MapReader& r, PidGains& g, double unit) {
+  g.kp = r.number("kp", 0.0) * unit;
+  g.ki = r.number("ki", 0.0) * unit;
+  g.kd = r.number("kd", 0.0) * unit;
+  if (g.kp < 0 || g.ki < 0 || g.kd < 0) r.error("kp", "gains must be >= 0 (the sign comes from the vehicle's control derivatives)");
+}
+
 namespace {
 
 void read_constants(MapReader& top, Vehicle& v) {
@@ -232,6 +240,45 @@ void read_race(MapReader& top, Vehicle& v) {
   r->finish();
 }
 
+// actuators: {rudder: {max: deg, rate: deg/s, lag: s}, stern_planes, bow_planes, shaft: {max: rpm,
+// rate: rpm/s, lag: s}}; every key optional.
+void read_actuators(MapReader& top, Vehicle& v) {
+  auto a = top.map("actuators");
+  if (!a) return;
+  auto one = [&](const char* key, ActuatorLimits& lim, double unit) {
+    auto r = a->map(key);
+    if (!r) return;
+    if (r->has("max")) lim.max = r->positive("max") * unit;
+    if (r->has("rate")) lim.rate = r->positive("rate") * unit;
+    if (r->has("lag")) lim.lag = r->positive("lag");
+    r->finish();
+  };
+  one("rudder", v.actuators.rudder, kDegToRad);
+  one("stern_planes", v.actuators.stern, kDegToRad);
+  one("bow_planes", v.actuators.bow, kDegToRad);
+  one("shaft", v.actuators.shaft, 1.0);
+  a->finish();
+}
+
+// autopilot_gains: {heading: {kp, ki, kd}, pitch: {...}, depth: {...}, speed: {...}}. Depth gains
+// are in degrees of pitch per length unit in the file (radians here).
+void read_autopilot_gains(MapReader& top, Vehicle& v) {
+  auto a = top.map("autopilot_gains");
+  if (!a) return;
+  auto one = [&](const char* key, std::optional<PidGains>& g, double unit) {
+    auto r = a->map(key);
+    if (!r) return;
+    g.emplace();
+    read_pid_gains(*r, *g, unit);
+    r->finish();
+  };
+  one("heading", v.autopilot_gains.heading, 1.0);
+  one("pitch", v.autopilot_gains.pitch, 1.0);
+  one("depth", v.autopilot_gains.depth, kDegToRad);
+  one("speed", v.autopilot_gains.speed, 1.0);
+  a->finish();
+}
+
 void read_sail(MapReader& top, Vehicle& v) {
   auto r = top.map("sail_vortex");
   if (!r) return;
@@ -362,6 +409,8 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   read_propulsion(top, v);
   read_race(top, v);
   read_sail(top, v);
+  read_actuators(top, v);
+  read_autopilot_gains(top, v);
   if (auto o = top.map("options")) {
     read_model_options(*o, v.options);
     o->finish();

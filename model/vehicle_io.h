@@ -16,4 +16,8 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
 // Reads the model flags of an `options:` mapping into `opt` (shared by vehicle and maneuver).
 void read_model_options(MapReader& r, ModelOptions& opt);
 
+// Reads kp, ki, kd (each >= 0, default 0) times `unit` (shared by the vehicle's autopilot_gains
+// and a maneuver's autopilot).
+void read_pid_gains(MapReader& r, PidGains& g, double unit);
+
 }  // namespace subsim

@@ -17,7 +17,9 @@
 namespace subsim {
 namespace {
 
-const Column kBandChannels[] = {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR};
+// The state, the controls (a zig-zag's rudder flips when the heading says) and the flow angles.
+const Column kBandChannels[] = {cX,   cY,  cZ,  cPhi, cTheta, cPsi, cU,     cV,    cW,     cP,
+                                cQ,   cR,  cRpm, cDr, cDss,   cDsp, cDb,    cAlpha, cBeta, cSpeed};
 constexpr size_t kC = std::size(kBandChannels);
 
 using Json = nlohmann::json;
@@ -72,10 +74,11 @@ Moments moments(std::vector<double> x) {
   return m;
 }
 
-// Roll and heading unwrapped across ±180° along the run (output rows hold them wrapped).
+// Roll, heading and the flow angles unwrapped across ±180° along the run (output rows hold them
+// wrapped).
 template <typename Row>
 void unwrap_angles(std::vector<Row>& rows) {
-  for (Column c : {cPhi, cPsi}) {
+  for (Column c : {cPhi, cPsi, cAlpha, cBeta}) {
     double offset = 0;
     for (size_t i = 1; i < rows.size(); ++i) {
       const double prev = value_of(rows[i - 1][c]);  // already unwrapped

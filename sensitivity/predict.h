@@ -68,8 +68,9 @@ struct PredictSettings {
   double max_bytes = 4e9;  // refuse an ensemble whose trajectories would take more memory
 };
 
-// Pointwise band of one channel (output units: angles in degrees, roll and heading unwrapped
-// across ±180° run by run).
+// Pointwise band of one channel (output units: angles in degrees, roll, heading, α and β
+// unwrapped across ±180° run by run). The channels: x y z φ θ ψ u v w p q r, rpm, the control
+// angles dr dss dsp db, α, β and the speed.
 struct ChannelBand {
   Column channel = cX;
   std::vector<double> nominal, p05, p50, p95, mean, sd;

@@ -61,7 +61,8 @@ RateBounds rate_bounds(const Vehicle& v, const Trajectory<double>& tr) {
 // Every shipped vehicle × maneuver runs to the end in the consistent mode in both models (the
 // augmented one with the race where the vehicle has one, the zero-speed crossflow alone where it
 // has not) with rates inside their bounds; and in the listing mode with finite values, except
-// the pairs known to diverge, which must be reported.
+// the pairs known to diverge, which must be reported, and the closed-loop maneuvers, which the
+// listing mode refuses.
 TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
   int runs = 0;
   for (const auto& ve : shipped_vehicles()) {
@@ -79,6 +80,10 @@ TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
                                  (k == 2 ? " (listing)" : k == 1 ? " (augmented)" : " (revised)");
         if (k == 2 && kListingDiverges.count({ve.name, me.name})) {
           EXPECT_THROW(simulate(v, m, s), DivergenceError) << what;
+          continue;
+        }
+        if (k == 2 && m.autopilot) {  // the thesis program has no autopilot: refused, clearly
+          EXPECT_THROW(simulate(v, m, s), InputError) << what;
           continue;
         }
         Trajectory<double> tr;

@@ -66,14 +66,19 @@ TEST(Predict, TinyCovarianceMonteCarloEqualsTheLinearisedBand) {
     EXPECT_NEAR(d.sd / d.sd_linear, 1.0, 3.0 / std::sqrt(2.0 * (s.samples - 1))) << metric_table()[static_cast<int>(d.metric)].name;
     EXPECT_NEAR(d.mean, d.nominal, 4 * d.sd_linear / std::sqrt(s.samples));
   }
-  // The channel bands: pointwise Monte-Carlo σ against √(J Σ Jᵀ) where the band is wide.
+  // The channel bands: pointwise Monte-Carlo σ against √(J Σ Jᵀ) where the band is wide. The
+  // controls are left out: rpm and the planes are the maneuver's constants, and the rudder
+  // (no actuator here) is a step function of time whose flips only move.
   for (const auto& b : r.bands) {
     const double big = *std::max_element(b.sd_linear.begin(), b.sd_linear.end());
+    if (b.channel == cRpm || b.channel == cDr || b.channel == cDss || b.channel == cDsp || b.channel == cDb) continue;
     ASSERT_GT(big, 0) << column_names()[b.channel];
-    for (size_t i = 0; i < b.sd.size(); ++i)
-      if (b.sd_linear[i] > 0.2 * big)
+    for (size_t i = 0; i < b.sd.size(); ++i) {
+      if (b.sd_linear[i] > 0.2 * big) {
         ASSERT_NEAR(b.sd[i] / b.sd_linear[i], 1.0, 4.0 / std::sqrt(2.0 * (s.samples - 1)))
             << column_names()[b.channel] << " at t = " << r.times[i];
+      }
+    }
   }
 }
 
