@@ -49,7 +49,7 @@ std::array<double, 3> read_position(MapReader& r, const std::string& key, const 
 
 // autopilot: {rate, anti_windup, heading: {target, kp, ki, kd, limit}, depth: {target, kp, ki, kd,
 // pitch_limit}, pitch: {target?, kp, ki, kd, limit}, speed: {target, kp, ki, kd, limit}}.
-void read_autopilot(MapReader& top, Maneuver& m) {
+void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
   auto a = top.map("autopilot");
   if (!a) return;
   Autopilot ap;
@@ -62,7 +62,14 @@ void read_autopilot(MapReader& top, Maneuver& m) {
     auto r = a->map(key);
     if (!r) return std::nullopt;
     AutopilotLoop l;
-    if (r->has("target") || target_required) {
+    if (std::string(key) == "depth" && r->has("target_lengths")) {
+      // Depth offsets from the initial depth in vehicle lengths (a maneuver for any vehicle).
+      if (r->has("target")) r->error("target", "give target or target_lengths, not both");
+      const Schedule rel = read_schedule(*r, "target_lengths", vehicle.length);
+      std::vector<double> y = rel.values();
+      for (auto& z : y) z += m.initial.z;
+      if (!rel.empty()) l.target = Schedule(rel.times(), y);
+    } else if (r->has("target") || target_required) {
       l.target = read_schedule(*r, "target", target_unit);
       if (l.target.empty() && target_required) r->error("target", "the loop needs a target schedule [[t, value], ...]");
     }
@@ -258,7 +265,7 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     }
   }
 
-  read_autopilot(top, m);
+  read_autopilot(top, m, vehicle);
   if (m.autopilot) {
     const auto& ap = *m.autopilot;
     if (ap.heading && (!m.rudder.empty() || m.zigzag))

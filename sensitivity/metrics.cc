@@ -33,6 +33,12 @@ bool has_both_signs(const Schedule& s) {
          std::any_of(y.begin(), y.end(), [](double v) { return v < 0; });
 }
 
+bool changes(const Schedule& s) {
+  for (double y : s.values())
+    if (y != s.values().front()) return true;
+  return false;
+}
+
 bool nonzero(const Schedule& s) {
   const auto& y = s.values();
   return std::any_of(y.begin(), y.end(), [](double v) { return v != 0; });
@@ -66,7 +72,22 @@ ManeuverKind maneuver_kind(const Maneuver& m) {
   if (nonzero(m.rudder)) return ManeuverKind::Turn;
   if (nonzero(m.stern_starboard) || nonzero(m.stern_port) || nonzero(m.bow))
     return ManeuverKind::DepthChange;
+  if (m.autopilot && m.autopilot->depth && changes(m.autopilot->depth->target)) return ManeuverKind::DepthChange;
   return ManeuverKind::Generic;
+}
+
+std::vector<Metric> default_metrics(ManeuverKind k, const Maneuver& m) {
+  std::vector<Metric> out = default_metrics(k);
+  if (!m.autopilot || !m.autopilot->depth) return out;
+  auto add = [&](Metric x) {
+    if (std::find(out.begin(), out.end(), x) == out.end()) out.push_back(x);
+  };
+  if (k == ManeuverKind::Turn || k == ManeuverKind::TurnReversal || k == ManeuverKind::ZigZag) {
+    add(Metric::DepthChangeMax), add(Metric::PitchMax), add(Metric::RollMax);
+  } else if (k == ManeuverKind::DepthChange) {
+    add(Metric::DepthTime90);
+  }
+  return out;
 }
 
 const std::vector<MetricInfo>& metric_table() {
@@ -87,6 +108,8 @@ const std::vector<MetricInfo>& metric_table() {
       {Metric::DepthOvershoot, "depth_overshoot", "L", "largest |z − z0| less the final |z − z0|"},
       {Metric::SettlingTime, "settling_time", "s", "from the first plane movement to the last time z is outside ±5 % of the largest change around its final value"},
       {Metric::PitchMax, "pitch_max", "deg", "pitch angle of largest magnitude (signed)"},
+      {Metric::RollMax, "roll_max", "deg", "roll angle of largest magnitude (signed)"},
+      {Metric::DepthTime90, "depth_time_90", "s", "from the depth command (or the first plane movement) until |z − z0| first reaches 90 % of its final value"},
       {Metric::StoppingTime, "stopping_time", "s", "from the first rpm change until u = 0"},
       {Metric::StoppingDistance, "stopping_distance", "L", "distance along the approach course from the first rpm change until u = 0"},
       {Metric::HeadingChange, "heading_change", "deg", "heading change from the first rpm change until u = 0"},
@@ -149,6 +172,8 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
       double t = 1e300;
       for (const Schedule* s : {&m.stern_starboard, &m.stern_port, &m.bow})
         if (nonzero(*s)) t = std::min(t, first_change(*s));
+      if (m.autopilot && m.autopilot->depth && changes(m.autopilot->depth->target))
+        t = std::min(t, first_change(m.autopilot->depth->target));
       c.event_time = t;
       break;
     }

@@ -30,6 +30,7 @@ enum class Metric : int {
   ReversalTime, SpeedLossMax,                                                 // turn reversal
   Overshoot1, Overshoot2, Period, FirstExecuteTime,                           // zig-zag
   DepthChangeMax, DepthOvershoot, SettlingTime, PitchMax,                     // depth change
+  RollMax, DepthTime90,                                                       // closed loop
   StoppingTime, StoppingDistance, HeadingChange, OffTrack,                    // crashback
   AlphaMax, TimeToDepthChange,                                                // rise and sink
   PositionError, AttitudeError, VelocityError,                                // against nominal
@@ -46,6 +47,10 @@ struct MetricInfo {
 const std::vector<MetricInfo>& metric_table();
 std::optional<Metric> metric_of_name(const std::string& s);
 std::vector<Metric> default_metrics(ManeuverKind k);
+// The kind's defaults and, for a closed-loop maneuver, what its autopilot is judged by: with a
+// depth loop, the depth excursion (depth_change_max), pitch_max and roll_max of a turn, or the
+// time to 90 % of a commanded depth change.
+std::vector<Metric> default_metrics(ManeuverKind k, const Maneuver& m);
 // The error norms need the nominal trajectory; the others are read off one trajectory.
 inline bool is_error_norm(Metric m) {
   return m == Metric::PositionError || m == Metric::AttitudeError || m == Metric::VelocityError;
@@ -414,6 +419,22 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       const auto hi = peak(th, 0.0, t_end, 1.0), lo = peak(th, 0.0, t_end, -1.0);
       if (!hi || !lo) return nan;
       return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
+    }
+    case Metric::RollMax: {
+      const auto ph = series(tr, cPhi);
+      const auto hi = peak(ph, 0.0, t_end, 1.0), lo = peak(ph, 0.0, t_end, -1.0);
+      if (!hi || !lo) return nan;
+      return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
+    }
+    case Metric::DepthTime90: {  // from the event until |z − z0| first reaches 90 % of its final value
+      Series<T> dz = series(tr, cZ);
+      const double sgn = value_of(dz.y.back() - first[cZ]) < 0 ? -1.0 : 1.0;
+      for (auto& y : dz.y) y = T(sgn) * (y - first[cZ]);
+      for (auto& d : dz.d) d = T(sgn) * d;
+      const double level = 0.9 * value_of(dz.y.back());
+      if (!(level > 0)) return nan;
+      const auto c = crossing(dz, level, ctx.event_time);
+      return c ? crossing_time(dz, *c) - ctx.event_time : nan;
     }
     case Metric::AlphaMax: {  // |α|: continuous where α itself wraps at ±180° (a tumble)
       Series<T> a = series(tr, cAlpha);

@@ -237,7 +237,7 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
   MetricContext ctx = metric_context(v, m);
   if (s.kind) ctx.kind = *s.kind;
   r.kind = ctx.kind;
-  std::vector<Metric> metrics = study_metrics(s.metrics, ctx.kind, "predict");
+  std::vector<Metric> metrics = study_metrics(s.metrics, ctx.kind, m, "predict");
   if (s.metrics.empty())
     metrics.erase(std::remove_if(metrics.begin(), metrics.end(), is_error_norm), metrics.end());
 

@@ -95,8 +95,9 @@ std::optional<SensMethod> method_of_name(const std::string& s) {
   return std::nullopt;
 }
 
-std::vector<Metric> study_metrics(const std::vector<std::string>& names, ManeuverKind kind, const char* who) {
-  if (names.empty()) return default_metrics(kind);
+std::vector<Metric> study_metrics(const std::vector<std::string>& names, ManeuverKind kind, const Maneuver& m,
+                                  const char* who) {
+  if (names.empty()) return default_metrics(kind, m);
   std::vector<Metric> out;
   ErrorList errs;
   for (const auto& n : names) {
@@ -172,7 +173,7 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   MetricContext ctx = metric_context(v, m);
   if (s.kind) ctx.kind = *s.kind;
   r.kind = ctx.kind;
-  r.metrics = study_metrics(s.metrics, ctx.kind, "sensitivity");
+  r.metrics = study_metrics(s.metrics, ctx.kind, m, "sensitivity");
   if (s.method == SensMethod::Morris && (s.trajectories < 2 || s.levels < 2 || s.levels % 2))
     throw InputError({"sensitivity: morris needs at least 2 trajectories and an even number of levels >= 2"});
   if (s.method == SensMethod::Sobol && s.samples < 8)

@@ -94,9 +94,11 @@ struct SensResult {
   std::vector<SobolIndices> sobol;
 };
 
-// The metrics of these names (empty: the kind's defaults). Throws InputError for an unknown
-// name, listing the known ones; `who` opens the message.
-std::vector<Metric> study_metrics(const std::vector<std::string>& names, ManeuverKind kind, const char* who);
+// The metrics of these names (empty: the kind's defaults, with the closed-loop ones of the
+// maneuver's autopilot). Throws InputError for an unknown name, listing the known ones; `who`
+// opens the message.
+std::vector<Metric> study_metrics(const std::vector<std::string>& names, ManeuverKind kind, const Maneuver& m,
+                                  const char* who);
 
 // The parameters of a study: names checked, ranges from bounds or ±percent (a zero coefficient
 // needs bounds). Throws InputError.

@@ -353,6 +353,32 @@ TEST(Metrics, RiseAndPitchPeak) {
   EXPECT_NEAR(compute_metric(tr, Metric::AlphaMax, c), 30.0, 1e-3);  // unsigned
 }
 
+// A first-order depth change z = 30 + 10 (1 − e^{−(t−5)/8}) from t = 5 s: 90 % of the final change
+// (which is 10 (1 − e^{−115/8})) at t − 5 = −8 ln(1 − 0.9 (1 − e^{−115/8})); and a roll
+// oscillation whose largest magnitude is negative, between rows.
+TEST(Metrics, DepthTimeTo90PercentAndRollPeak) {
+  const double dt = 0.5;
+  auto tr = empty_trajectory(241);
+  for (size_t i = 0; i < tr.rows.size(); ++i) {
+    const double t = i * dt;
+    auto& r = tr.rows[i];
+    r[cT] = t, r[cZ] = t < 5 ? 30.0 : 30 + 10 * (1 - std::exp(-(t - 5) / 8));
+    r[cPhi] = -12 * std::sin(M_PI * t / 40.3) * std::exp(-t / 200) + 3 * std::sin(M_PI * t / 12.1);
+  }
+  MetricContext c;
+  c.length = 5;
+  c.event_time = 5;
+  const double want = -8 * std::log(1 - 0.9 * (1 - std::exp(-115.0 / 8)));
+  // Linear between rows (no rates here): within h² |z″| / (8 |ż|) = 0.25 / 64 s of the crossing.
+  EXPECT_NEAR(compute_metric(tr, Metric::DepthTime90, c), want, 0.25 / 64);
+  double lo = 0;
+  for (int k = 0; k <= 1200000; ++k) {
+    const double t = k * 1e-4;
+    lo = std::min(lo, -12 * std::sin(M_PI * t / 40.3) * std::exp(-t / 200) + 3 * std::sin(M_PI * t / 12.1));
+  }
+  EXPECT_NEAR(compute_metric(tr, Metric::RollMax, c), lo, 2e-3);
+}
+
 TEST(Metrics, UndefinedIsNaN) {
   auto tr = empty_trajectory(100);
   for (size_t i = 0; i < tr.rows.size(); ++i) tr.rows[i][cT] = i, tr.rows[i][cU] = 1, tr.rows[i][cPsi] = 0.1 * i;
@@ -370,11 +396,21 @@ TEST(Metrics, KindsOfTheShippedManeuvers) {
       {"zigzag10", ManeuverKind::ZigZag},       {"zigzag20", ManeuverKind::ZigZag},
       {"depth_change", ManeuverKind::DepthChange}, {"crashback", ManeuverKind::Crashback},
       {"buoyant_rise", ManeuverKind::Rise},     {"heavy_sink", ManeuverKind::Sink},
+      {"turning_circle_constant_depth", ManeuverKind::Turn}, {"depth_change_autopilot", ManeuverKind::DepthChange},
   };
   for (const auto& [name, kind] : expect) {
     const Maneuver m = load_maneuver(resolve_maneuver(name), v);
     EXPECT_EQ(maneuver_kind(m), kind) << name;
   }
+  // The closed-loop maneuvers add what their autopilot is judged by.
+  const Maneuver tc = load_maneuver(resolve_maneuver("turning_circle_constant_depth"), v);
+  const auto mt = default_metrics(maneuver_kind(tc), tc);
+  for (Metric x : {Metric::DepthChangeMax, Metric::PitchMax, Metric::RollMax, Metric::TacticalDiameter})
+    EXPECT_NE(std::find(mt.begin(), mt.end(), x), mt.end()) << metric_table()[static_cast<int>(x)].name;
+  const Maneuver dc = load_maneuver(resolve_maneuver("depth_change_autopilot"), v);
+  const auto md = default_metrics(maneuver_kind(dc), dc);
+  EXPECT_NE(std::find(md.begin(), md.end(), Metric::DepthTime90), md.end());
+  EXPECT_NEAR(metric_context(v, dc).event_time, 10.0, 1e-12);
 }
 
 // ---- the study through the simulator
