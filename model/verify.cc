@@ -136,7 +136,11 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     const auto a = simulate(v, m, s);
     s.mode = Mode::Listing;
     md << "\n## 3. Listing mode against the consistent mode (Δt = 0.05 s)\n\n";
-    try {
+    if (m.autopilot) {
+      md << "Skipped: the maneuver is flown by an autopilot, which the listing mode (the thesis program as printed) "
+            "does not have.\n";
+      J["listing_vs_consistent"] = {{"skipped", "closed-loop maneuver"}};
+    } else try {
       const auto b = simulate(v, m, s);
       md << "| channel | unit | max difference |\n|---|---|---|\n";
       nlohmann::ordered_json lj = nlohmann::ordered_json::object();
@@ -162,7 +166,11 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     CvodesSettings cs;
     cs.rtol = 1e-9, cs.atol = 1e-11;
     StateSensitivities sens;
-    const auto cv = simulate_cvodes(v, m, s, cs, nullptr, &ids, &sens);
+    // With the controls depending on the state (an autopilot, a rate-limited zig-zag rudder) the
+    // CVODES sensitivities are not available: Jets against differences only.
+    const bool closed_loop = m.autopilot.has_value() || (m.zigzag && v.actuators.rudder.limited());
+    Trajectory<double> cv;
+    if (!closed_loop) cv = simulate_cvodes(v, m, s, cs, nullptr, &ids, &sens);
     md << "\n## 4. Sensitivities three ways\n\nd(state)/d(coefficient, dimensional) for x, y, z, "
           "u, v, w over every output row: CVODES forward sensitivities (rtol 1e-9), Jets through "
           "RK4 and central finite differences of RK4 (both at Δt = " << dt_s << " s). Agreement: the "
@@ -181,15 +189,16 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
       cp[ids[k]] += h, cm[ids[k]] -= h;
       const auto tp = simulate<double>(v, m, s, cp), tm = simulate<double>(v, m, s, cm);
       double scale = 0, jf = 0, cf = 0, cj = 0;
-      for (size_t r = 0; r < tp.rows.size() && r < sens.ds.size(); ++r)
+      for (size_t r = 0; r < tp.rows.size() && (closed_loop || r < sens.ds.size()); ++r)
         for (const auto& [col, st] : ch) {
           const double fd = (tp.rows[r][col] - tm.rows[r][col]) / (2 * h);
           const double ja = jt.rows[r][col].v[0];
-          const double ca = sens.ds[r][k][st];
+          const double ca = closed_loop ? NAN : sens.ds[r][k][st];
           scale = std::max(scale, std::abs(fd));
           jf = std::max(jf, std::abs(ja - fd)), cf = std::max(cf, std::abs(ca - fd)),
           cj = std::max(cj, std::abs(ca - ja));
         }
+      if (closed_loop) cf = cj = NAN;  // not computed (above)
       const double sc = scale > 0 ? scale : 1.0;
       md << "| " << vs.params[k] << " | " << g(scale) << " | " << g(jf / sc) << " | " << g(cf / sc)
          << " | " << g(cj / sc) << " |\n";
@@ -243,6 +252,8 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     free.cb = free.cg, free.buoyancy = free.weight;
     Maneuver fm = m;
     fm.zigzag.reset();
+    fm.autopilot.reset();  // no control forces: nothing to steer
+    free.actuators = Actuators{};
     fm.buoyancy_steps.clear();
     fm.command = Schedule();
     fm.motor = MotorCommand::Rpm;

@@ -60,6 +60,13 @@ propulsion:
     k_eta: 0.012     # eta = 0.012 n/u, n in rad/s (H&L)
     cd0: 0.00385     # X_prop' = Cd0 (|eta| eta - 1) (H&L)
     ct: 0.11236      # Ct = 0.008 L^2 |eta| eta / 2 = 0.11236 |eta| eta (H&L, L = 5.3)
+# Autopilot gains made by the tuning rule of docs/maneuvers.md at the design speed, 1.59 m/s
+# (`subsim describe --vehicle nps_auv2` prints them): used by maneuvers whose autopilot loops
+# give no gains of their own.
+autopilot_gains:
+  heading: {kp: 2.022, ki: 0.09965, kd: 2.462}   # rad rudder / rad heading error, /s, s
+  pitch: {kp: 4.42, ki: 0.3864, kd: 3.317}       # rad stern plane / rad pitch error
+  depth: {kp: 7.874, ki: 0.3441, kd: 0}          # deg pitch / m depth error
 coefficients:
   # crossflow drag (pure numbers), H&L Cdy, Cdz; moments use the same coefficients
   CDY: 0.5
