@@ -21,7 +21,9 @@ std::vector<Column> input_channels(const FitTrial& t, const FitSettings& s) {
 Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
   Maneuver m = t.maneuver;
   const auto& d = t.data;
-  for (Column c : input_channels(t, s)) {
+  const auto inputs = input_channels(t, s);
+  const bool both_planes_logged = std::count(inputs.begin(), inputs.end(), cDss) + std::count(inputs.begin(), inputs.end(), cDsp) == 2;
+  for (Column c : inputs) {
     const size_t k = static_cast<size_t>(std::find(d.channels.begin(), d.channels.end(), c) - d.channels.begin());
     std::vector<double> ts, ys;
     const double unit = c == cRpm ? 1.0 : M_PI / 180;  // control angles are logged in degrees
@@ -30,21 +32,38 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
     if (ts.empty())
       throw InputError({"fit: trial `" + t.name + "`: input column `" + column_names()[c] + "` has no samples"});
     Schedule sch(ts, ys);
+    // A logged input replaces what drove that channel in the maneuver: the table, the automatic
+    // zig-zag, or the autopilot loop (`inputs: none` keeps the autopilot flying the trial).
+    auto& ap = m.autopilot;
     switch (c) {
-      case cDr: m.rudder = sch, m.zigzag.reset(); break;  // the logged rudder replaces the automatic zig-zag
-      case cDss: m.stern_starboard = sch; break;
-      case cDsp: m.stern_port = sch; break;
-      case cDb: m.bow = sch; break;
+      case cDr:
+        m.rudder = sch, m.zigzag.reset(), m.logged[0] = true;
+        if (ap) ap->heading.reset();
+        break;
+      case cDss:
+      case cDsp:
+        (c == cDss ? m.stern_starboard : m.stern_port) = sch;
+        m.logged[c == cDss ? 1 : 2] = true;
+        if (ap && ap->pitch) {  // the autopilot moved both planes together: one logged plane moves both
+          if (!both_planes_logged) m.stern_starboard = m.stern_port = sch, m.logged[1] = m.logged[2] = true;
+          ap->pitch.reset(), ap->depth.reset();
+        }
+        break;
+      case cDb: m.bow = sch, m.logged[3] = true; break;
       case cRpm:
         m.motor = MotorCommand::Rpm;
         m.command = sch;
         m.rpm_ratio = false;
         m.initial.rpm = ys.front();
+        m.logged[4] = true;
+        if (ap) ap->speed.reset();
         break;
       default:
         throw InputError({std::string("fit: `") + column_names()[c] + "` cannot drive a simulation (inputs: dr dss dsp db rpm)"});
     }
   }
+  if (m.autopilot && !m.autopilot->heading && !m.autopilot->depth && !m.autopilot->pitch && !m.autopilot->speed)
+    m.autopilot.reset();
   return m;
 }
 

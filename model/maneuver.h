@@ -73,6 +73,10 @@ struct Maneuver {
   std::vector<BuoyancyStep> buoyancy_steps;
   std::optional<ZigZag> zigzag;
   std::optional<Autopilot> autopilot;
+  // Channels whose table is a logged deflection (a fit's inputs): the surface's actual angle, so
+  // the vehicle's actuator is not applied to it again. 0 rudder, 1 and 2 the stern planes, 3 the
+  // bow planes, 4 the rpm.
+  std::array<bool, 5> logged{};
   std::optional<ModelKind> model;  // a default for `simulate --model`
   // Flags set by the maneuver, applied over the vehicle's (read by read_model_options).
   YAML::Node options;

@@ -265,7 +265,7 @@ class Runner {
     for (size_t k = 0; k < 5; ++k) {
       Channel& c = ch_[k];
       c.lim = *lim[k];
-      c.on = (k < 4 || rpm) && (c.lim.limited() || by_ap[k]);
+      c.on = (k < 4 || rpm) && ((c.lim.limited() && !m_.logged[k]) || by_ap[k]);
       if (!c.on || by_ap[k] || (k == 0 && m_.zigzag)) continue;
       c.from_table = true;
       if (k == 4) {

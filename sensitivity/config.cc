@@ -24,7 +24,7 @@ SensConfig load_sensitivity_config(const std::string& path) {
   }
   if (top.has("kind")) {
     const auto k = top.choice("kind", {"turn", "turn_reversal", "zigzag", "depth_change", "crashback", "rise",
-                                       "sink", "generic"}, std::string("generic"));
+                                       "sink", "heading_change", "generic"}, std::string("generic"));
     s.kind = kind_of_name(k);
   }
   if (top.has("percent")) s.percent = top.positive("percent");

@@ -14,7 +14,8 @@ constexpr KindName kKinds[] = {
     {ManeuverKind::Turn, "turn"},           {ManeuverKind::TurnReversal, "turn_reversal"},
     {ManeuverKind::ZigZag, "zigzag"},       {ManeuverKind::DepthChange, "depth_change"},
     {ManeuverKind::Crashback, "crashback"}, {ManeuverKind::Rise, "rise"},
-    {ManeuverKind::Sink, "sink"},           {ManeuverKind::Generic, "generic"},
+    {ManeuverKind::Sink, "sink"},           {ManeuverKind::HeadingChange, "heading_change"},
+    {ManeuverKind::Generic, "generic"},
 };
 
 // First time a schedule leaves its initial value (0 if it starts away from zero, or never).
@@ -73,6 +74,7 @@ ManeuverKind maneuver_kind(const Maneuver& m) {
   if (nonzero(m.stern_starboard) || nonzero(m.stern_port) || nonzero(m.bow))
     return ManeuverKind::DepthChange;
   if (m.autopilot && m.autopilot->depth && changes(m.autopilot->depth->target)) return ManeuverKind::DepthChange;
+  if (m.autopilot && m.autopilot->heading && changes(m.autopilot->heading->target)) return ManeuverKind::HeadingChange;
   return ManeuverKind::Generic;
 }
 
@@ -110,6 +112,8 @@ const std::vector<MetricInfo>& metric_table() {
       {Metric::PitchMax, "pitch_max", "deg", "pitch angle of largest magnitude (signed)"},
       {Metric::RollMax, "roll_max", "deg", "roll angle of largest magnitude (signed)"},
       {Metric::DepthTime90, "depth_time_90", "s", "from the depth command (or the first plane movement) until |z − z0| first reaches 90 % of its final value"},
+      {Metric::HeadingOvershoot, "heading_overshoot", "deg", "largest heading change beyond the final one, after the heading command"},
+      {Metric::HeadingTime90, "heading_time_90", "s", "from the heading command until the heading change first reaches 90 % of its final value"},
       {Metric::StoppingTime, "stopping_time", "s", "from the first rpm change until u = 0"},
       {Metric::StoppingDistance, "stopping_distance", "L", "distance along the approach course from the first rpm change until u = 0"},
       {Metric::HeadingChange, "heading_change", "deg", "heading change from the first rpm change until u = 0"},
@@ -148,6 +152,9 @@ std::vector<Metric> default_metrics(ManeuverKind k) {
     case ManeuverKind::Crashback:
       m = {Metric::StoppingTime, Metric::StoppingDistance, Metric::HeadingChange, Metric::OffTrack};
       break;
+    case ManeuverKind::HeadingChange:
+      m = {Metric::HeadingOvershoot, Metric::HeadingTime90, Metric::RollMax};
+      break;
     case ManeuverKind::Rise:
     case ManeuverKind::Sink:
       m = {Metric::PitchMax, Metric::AlphaMax, Metric::TimeToDepthChange};
@@ -178,6 +185,7 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
       break;
     }
     case ManeuverKind::Crashback: c.event_time = first_change(m.command); break;
+    case ManeuverKind::HeadingChange: c.event_time = first_change(m.autopilot->heading->target); break;
     default: c.event_time = 0;
   }
   if (c.kind == ManeuverKind::TurnReversal) {

@@ -20,7 +20,7 @@ namespace subsim {
 
 // What a maneuver is, for the default metrics. Inferred from the maneuver's inputs
 // (maneuver_kind) or named with `--kind`.
-enum class ManeuverKind { Turn, TurnReversal, ZigZag, DepthChange, Crashback, Rise, Sink, Generic };
+enum class ManeuverKind { Turn, TurnReversal, ZigZag, DepthChange, Crashback, Rise, Sink, HeadingChange, Generic };
 const char* kind_name(ManeuverKind k);
 std::optional<ManeuverKind> kind_of_name(const std::string& s);
 ManeuverKind maneuver_kind(const Maneuver& m);
@@ -30,7 +30,7 @@ enum class Metric : int {
   ReversalTime, SpeedLossMax,                                                 // turn reversal
   Overshoot1, Overshoot2, Period, FirstExecuteTime,                           // zig-zag
   DepthChangeMax, DepthOvershoot, SettlingTime, PitchMax,                     // depth change
-  RollMax, DepthTime90,                                                       // closed loop
+  RollMax, DepthTime90, HeadingOvershoot, HeadingTime90,                      // closed loop
   StoppingTime, StoppingDistance, HeadingChange, OffTrack,                    // crashback
   AlphaMax, TimeToDepthChange,                                                // rise and sink
   PositionError, AttitudeError, VelocityError,                                // against nominal
@@ -435,6 +435,21 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       if (!(level > 0)) return nan;
       const auto c = crossing(dz, level, ctx.event_time);
       return c ? crossing_time(dz, *c) - ctx.event_time : nan;
+    }
+    case Metric::HeadingOvershoot:
+    case Metric::HeadingTime90: {  // a commanded heading change: its overshoot, and 90 % of it
+      Series<T> h = heading_change(tr);
+      const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
+      for (auto& y : h.y) y = T(sgn) * y;
+      for (auto& d : h.d) d = T(sgn) * d;
+      const double final_change = value_of(h.y.back());
+      if (!(final_change > 0)) return nan;
+      if (m == Metric::HeadingOvershoot) {
+        const auto p = peak(h, ctx.event_time, t_end, 1.0);
+        return p ? *p - h.y.back() : nan;
+      }
+      const auto c = crossing(h, 0.9 * final_change, ctx.event_time);
+      return c ? crossing_time(h, *c) - ctx.event_time : nan;
     }
     case Metric::AlphaMax: {  // |α|: continuous where α itself wraps at ±180° (a tumble)
       Series<T> a = series(tr, cAlpha);

@@ -327,6 +327,47 @@ TEST(Fit, BiasesAndInitialStateAreEstimatedPerTrial) {
   }
 }
 
+// A closed-loop trial (the depth change by autopilot, stern planes through a 0.2 s lag and a
+// 10°/s rate limit), noise-free, with the planes logged at 50 Hz. Flown by the autopilot from
+// the maneuver's targets (`inputs: none`), the fit recovers the pitch derivatives to 1e-9 from a
+// start 20 % off (7e-14 measured); replayed from the logged planes (the default: the logged plane replaces the
+// pitch loop and, being the planes' actual angle, does not go through the actuator again),
+// within 1e-4 (2.3e-5 measured: the log is interpolated linearly between its samples).
+TEST(Fit, AClosedLoopTrialIsFittedThroughTheAutopilotOrFromTheLoggedPlanes) {
+  Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  truth.actuators.stern.lag = 0.2;
+  truth.actuators.stern.rate = 10 * M_PI / 180;
+  SensorModel sm;
+  for (Column c : {cZ, cTheta, cQ, cW, cU}) sm.channels.push_back({c, 10.0, 0, 0, 0});
+  sm.channels.push_back({cDss, 50.0, 0, 0, 0});
+  FitTrial t;
+  t.name = "depth_change_autopilot";
+  t.maneuver = load_maneuver(test::maneuver_path("depth_change_autopilot"), truth);
+  t.maneuver.duration = 60.0;
+  t.data = synthesize(truth, t.maneuver, SimSettings{}, sm, 1);
+  for (int by_autopilot = 0; by_autopilot < 2; ++by_autopilot) {
+    FitSettings s;
+    for (const char* n : {"MQU", "MWU", "ZWU"}) {
+      FreeCoefficient c;
+      c.name = n;
+      c.initial = 1.2 * truth.prime_of(n);
+      s.free.push_back(c);
+    }
+    if (by_autopilot) s.inputs = std::vector<Column>{};
+    const Maneuver driven = driven_maneuver(t, s);
+    EXPECT_EQ(driven.autopilot.has_value() && driven.autopilot->pitch.has_value(), by_autopilot == 1);
+    const FitResult r = fit_coefficients(truth, {t}, s);
+    ASSERT_TRUE(r.converged) << r.termination;
+    double worst = 0;
+    for (size_t j = 0; j < r.names.size(); ++j)
+      worst = std::max(worst, std::abs(r.estimate[j] / truth.prime_of(r.names[j]) - 1));
+    std::printf("%s: largest relative error of MQU, MWU, ZWU %.2g\n", by_autopilot ? "autopilot in the loop" : "logged planes", worst);
+    for (size_t j = 0; j < r.names.size(); ++j)
+      EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]), (by_autopilot ? 1e-9 : 1e-4) * std::abs(truth.prime_of(r.names[j])))
+          << r.names[j] << (by_autopilot ? " (autopilot in the loop)" : " (logged planes)");
+  }
+}
+
 }  // namespace
 }  // namespace subsim
 

@@ -379,6 +379,29 @@ TEST(Metrics, DepthTimeTo90PercentAndRollPeak) {
   EXPECT_NEAR(compute_metric(tr, Metric::RollMax, c), lo, 2e-3);
 }
 
+// A heading change with an overshoot, ψ(τ) = 90 + 12 sin(τ/5) e^{−τ/15} − 90 e^{−τ/4} (τ = t − 10),
+// which settles at 90°: its overshoot is the peak less the final heading and its 90 % time the
+// first crossing of 90 % of the final heading, both found here on a 1e-4 s grid.
+TEST(Metrics, HeadingOvershootAndTimeTo90Percent) {
+  auto psi = [](double t) {
+    const double tau = t - 10;
+    return tau <= 0 ? 0.0 : 90 + 12 * std::sin(tau / 5) * std::exp(-tau / 15) - 90 * std::exp(-tau / 4);
+  };
+  auto tr = empty_trajectory(481);
+  for (size_t i = 0; i < tr.rows.size(); ++i) tr.rows[i][cT] = i * 0.25, tr.rows[i][cPsi] = psi(i * 0.25);
+  MetricContext c;
+  c.event_time = 10;
+  const double final_psi = psi(120);
+  double peak = 0, t90 = NAN;
+  for (int k = 0; k <= 1200000; ++k) {
+    const double t = k * 1e-4, y = psi(t);
+    peak = std::max(peak, y);
+    if (std::isnan(t90) && y >= 0.9 * final_psi) t90 = t - 10;
+  }
+  EXPECT_NEAR(compute_metric(tr, Metric::HeadingOvershoot, c), peak - final_psi, 0.02);
+  EXPECT_NEAR(compute_metric(tr, Metric::HeadingTime90, c), t90, 0.01);
+}
+
 TEST(Metrics, UndefinedIsNaN) {
   auto tr = empty_trajectory(100);
   for (size_t i = 0; i < tr.rows.size(); ++i) tr.rows[i][cT] = i, tr.rows[i][cU] = 1, tr.rows[i][cPsi] = 0.1 * i;
@@ -397,6 +420,7 @@ TEST(Metrics, KindsOfTheShippedManeuvers) {
       {"depth_change", ManeuverKind::DepthChange}, {"crashback", ManeuverKind::Crashback},
       {"buoyant_rise", ManeuverKind::Rise},     {"heavy_sink", ManeuverKind::Sink},
       {"turning_circle_constant_depth", ManeuverKind::Turn}, {"depth_change_autopilot", ManeuverKind::DepthChange},
+      {"heading_change_autopilot", ManeuverKind::HeadingChange}, {"emergency_rise", ManeuverKind::Rise},
   };
   for (const auto& [name, kind] : expect) {
     const Maneuver m = load_maneuver(resolve_maneuver(name), v);
