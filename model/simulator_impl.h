@@ -298,7 +298,8 @@ class Runner {
   }
 
   // The zig-zag flip time as a Jet: τ(p) solves g(x(τ), p) = 0, dτ/dp = −(∂g/∂p)/ġ (x the state
-  // at the flip, before it; with double, just t).
+  // at the flip, g the event function before it; with double, just t). A flip with ġ ≈ 0 gets
+  // no sensitivity (dτ/dp = 0).
   T flip_time(double t, const State<T>& x) const {
     if constexpr (std::is_same_v<T, double>) {
       (void)x;
@@ -376,19 +377,14 @@ class Runner {
   }
 
   // At a located zig-zag flip, Jets carry the event time's dependence on the coefficients: the
-  // flip time τ(p) solves g(x(τ), p) = 0, so dτ/dp = −(∂g/∂p)/ġ, and the state after the flip
-  // jumps by (f⁻ − f⁺)·dτ/dp (the classical event sensitivity). f⁻, f⁺: before and after the
-  // rudder flip. No effect with double.
-  void event_sensitivity_jump(double t, State<T>& y, const StepInputs& in, State<T>& f_minus) {
+  // flip time τ(p) (flip_time) solves g(x(τ), p) = 0, and the state after the flip jumps by
+  // (f⁻ − f⁺)·dτ/dp (the classical event sensitivity). f⁻, f⁺: before and after the rudder flip.
+  // No effect with double.
+  void event_sensitivity_jump(double t, const T& tau, State<T>& y, const StepInputs& in, const State<T>& f_minus) {
     if constexpr (std::is_same_v<T, double>) {
-      (void)t, (void)y, (void)in, (void)f_minus;
+      (void)t, (void)tau, (void)y, (void)in, (void)f_minus;
     } else {
-      const T psi = heading_t(y);
-      const T g = zz_dir_ * psi;  // the derivative part of d·(ψ − ψ0) − heading (ψ0, heading fixed)
-      const double gdot = zz_dir_ * heading_rate(y);
-      if (std::abs(gdot) < 1e-12) return;
-      T dtau(0.0);
-      dtau.v = -g.v / gdot;
+      const T dtau = tau - T(t);  // dτ/dp in the dual part
       State<T> f_plus;
       f(t, y, in, f_plus);  // after the flip (the caller has flipped the rudder)
       for (int i = 0; i < kStateSize; ++i) y[i] = y[i] + (f_minus[i] - f_plus[i]) * dtau;
@@ -580,23 +576,13 @@ class Runner {
       if (flip) {
         State<T> f_minus;  // the left limit: the step's own pieces and phases
         if constexpr (!std::is_same_v<T, double>) f(t, x, in, f_minus);
-        const double dir_before = zz_dir_;
-        const T tau = flip_time(t, x);
+        const T tau = flip_time(t, x);  // of g before the flip: the function that vanished
         zz_rudder_ = -zz_rudder_;
         zz_dir_ = -zz_dir_;
         // With an actuator the rudder turns from where it is, from the flip time on (its
         // dependence on the coefficients included): f⁺ = f⁻ there, and the jump below vanishes.
         if (ch_[0].on) replan(0, tau, T(zz_rudder_), 0.0);
-        const StepInputs at_flip = inputs_at(t);
-        if constexpr (!std::is_same_v<T, double>) {
-          const double keep = zz_dir_;
-          zz_dir_ = dir_before;  // g is the function that vanished: the one before the flip
-          State<T> y2 = x;
-          event_sensitivity_jump(t, y2, at_flip, f_minus);
-          x = y2;
-          zz_dir_ = keep;
-        }
-        (void)dir_before;
+        event_sensitivity_jump(t, tau, x, inputs_at(t), f_minus);
         tr.event_times.push_back(t);
       }
       if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;

@@ -54,13 +54,14 @@ using JetSeeds = std::vector<std::vector<std::pair<int, double>>>;
 // take(j, trajectory, slot) reads parameter j's derivatives from the dual part `slot` of the
 // chunk's trajectory (called from the workers, once per parameter). Every chunk's trajectory
 // must have `rows` rows (the nominal run's).
+inline size_t jet_chunks(size_t parameters) { return (parameters + kJetChunk - 1) / kJetChunk; }
+
 template <typename Take>
 void jet_sweep(const Vehicle& v, const Maneuver& m, const SimSettings& sim, const JetSeeds& seeds,
                size_t rows, int threads, Take&& take, const std::function<void(size_t)>& progress = {}) {
   const size_t P = seeds.size();
-  const size_t chunks = (P + kJetChunk - 1) / kJetChunk;
   parallel_for(
-      chunks, threads,
+      jet_chunks(P), threads,
       [&](size_t ch) {
         std::vector<JetChunk> c = coefficients_as<JetChunk>(v);
         for (size_t j = ch * kJetChunk; j < std::min(P, (ch + 1) * kJetChunk); ++j)
@@ -72,7 +73,5 @@ void jet_sweep(const Vehicle& v, const Maneuver& m, const SimSettings& sim, cons
       },
       progress);
 }
-
-inline size_t jet_chunks(size_t parameters) { return (parameters + kJetChunk - 1) / kJetChunk; }
 
 }  // namespace subsim::sweep

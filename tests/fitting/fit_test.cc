@@ -117,24 +117,10 @@ namespace subsim {
 namespace {
 
 std::vector<FitTrial> noisy_trials(const Vehicle& truth, std::uint64_t seed) {
-  const SensorModel s = load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth);
-  std::vector<FitTrial> out;
-  for (const char* name : {"turning_circle", "zigzag20", "depth_change"}) {
-    FitTrial t;
-    t.name = name;
-    t.maneuver = load_maneuver(test::maneuver_path(name), truth);
-    t.maneuver.duration = 60.0;
-    t.data = synthesize(truth, t.maneuver, SimSettings{}, s, seed);
-    out.push_back(std::move(t));
-  }
-  return out;
+  return test::noisy_trials(truth, {"turning_circle", "zigzag20", "depth_change"}, test::shipped_suite(truth), seed, 60.0);
 }
 
-FitSettings sensor_sigmas(const SensorModel& s) {
-  FitSettings f;
-  for (const auto& c : s.channels) f.sigma[c.channel] = c.sigma;
-  return f;
-}
+using test::sensor_sigmas;
 
 // NPS AUV II, 12 linear and control derivatives, three noisy 60 s trials with the shipped sensor
 // suite (seed 11), starts up to ±30 % off: every estimate within 2 of its reported σ of the truth.

@@ -17,6 +17,7 @@
 #include "sensitivity/predict.h"
 #include "sensitivity/sampling.h"
 #include "test_util.h"
+#include "fitting/fit_helpers.h"
 
 namespace subsim {
 namespace {
@@ -158,23 +159,11 @@ struct TempDir {
 };
 
 std::vector<FitTrial> twin_trials(const Vehicle& truth, uint64_t seed) {
-  const SensorModel sensors = load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth);
-  std::vector<FitTrial> out;
-  for (const char* name : {"turning_circle", "depth_change"}) {
-    FitTrial t;
-    t.name = name;
-    t.maneuver = load_maneuver(test::maneuver_path(name), truth);
-    t.maneuver.duration = 60.0;
-    t.data = synthesize(truth, t.maneuver, SimSettings{}, sensors, seed);
-    out.push_back(std::move(t));
-  }
-  return out;
+  return test::noisy_trials(truth, {"turning_circle", "depth_change"}, test::shipped_suite(truth), seed, 60.0);
 }
 
 FitSettings twin_settings(const Vehicle& truth) {
-  FitSettings s;
-  for (const auto& c : load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth).channels)
-    s.sigma[c.channel] = c.sigma;
+  FitSettings s = test::sensor_sigmas(test::shipped_suite(truth));
   for (const char* n : {"YVU", "YRU", "NVU", "NRU", "YDR", "NDR", "ZWU", "MWU", "MQU", "MDSS"}) {
     FreeCoefficient c;
     c.name = n;
