@@ -653,7 +653,7 @@ int cmd_sensitivity(int argc, char** argv) {
   if (vm.count("metrics")) s.metrics = split_list(vm["metrics"].as<std::string>(), ',');
   if (vm.count("kind")) {
     s.kind = kind_of_name(vm["kind"].as<std::string>());
-    if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, depth_change, crashback, rise, sink, heading_change or generic");
+    if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, vertical_zigzag, depth_change, crashback, rise, sink, heading_change or generic");
   }
   if (vm.count("percent")) s.percent = vm["percent"].as<double>();
   if (vm.count("trajectories")) s.trajectories = vm["trajectories"].as<int>();
@@ -740,7 +740,7 @@ int cmd_predict(int argc, char** argv) {
   if (vm.count("metrics")) s.metrics = split_list(vm["metrics"].as<std::string>(), ',');
   if (vm.count("kind")) {
     s.kind = kind_of_name(vm["kind"].as<std::string>());
-    if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, depth_change, crashback, rise, sink, heading_change or generic");
+    if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, vertical_zigzag, depth_change, crashback, rise, sink, heading_change or generic");
   }
   if (vm.count("duration")) {
     const double t = vm["duration"].as<double>();

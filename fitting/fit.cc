@@ -128,7 +128,7 @@ class FitRun {
     const Maneuver& man = ts.maneuver;
     if (man.zigzag)
       throw InputError({"fit: trial `" + t.name + "`: multiple shooting cannot restart an automatic zig-zag "
-                        "mid-run; log the rudder (dr) so that it drives the trial"});
+                        "mid-run; log the rudder (dr), or the stern planes for a vertical zig-zag, so that it drives the trial"});
     const double T = *ts.sim.duration;
     std::vector<double> bounds = {0.0};
     while (bounds.back() + 1.5 * s_.segment < T) bounds.push_back(bounds.back() + s_.segment);

@@ -37,16 +37,20 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
     auto& ap = m.autopilot;
     switch (c) {
       case cDr:
-        m.rudder = sch, m.zigzag.reset(), m.logged[0] = true;
+        m.rudder = sch, m.logged[0] = true;
+        if (m.zigzag && !m.zigzag->vertical()) m.zigzag.reset();
         if (ap) ap->heading.reset();
         break;
       case cDss:
       case cDsp:
         (c == cDss ? m.stern_starboard : m.stern_port) = sch;
         m.logged[c == cDss ? 1 : 2] = true;
-        if (ap && ap->pitch) {  // the autopilot moved both planes together: one logged plane moves both
+        if ((ap && ap->pitch) || (m.zigzag && m.zigzag->vertical())) {
+          // The autopilot or the vertical zig-zag moved both planes together: one logged plane
+          // moves both.
           if (!both_planes_logged) m.stern_starboard = m.stern_port = sch, m.logged[1] = m.logged[2] = true;
-          ap->pitch.reset(), ap->depth.reset();
+          if (ap) ap->pitch.reset(), ap->depth.reset();
+          m.zigzag.reset();
         }
         break;
       case cDb: m.bow = sch, m.logged[3] = true; break;

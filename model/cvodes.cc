@@ -143,7 +143,7 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
   c.in = run.inputs_at(t);
   if (ns > 0 && run.state_dependent_controls())
     throw std::invalid_argument("--integrator cvodes: the forward sensitivities do not yet run through an autopilot "
-                                "or a rate-limited zig-zag rudder (the controls depend on the state); the RK4 Jets do");
+                                "or a rate-limited zig-zag surface (the controls depend on the state); the RK4 Jets do");
   h.mem = CVodeCreate(cs.bdf ? CV_BDF : CV_ADAMS, h.ctx);
   ok(CVodeSetErrHandlerFn(h.mem, on_cvodes_error, nullptr), "CVodeSetErrHandlerFn");
   ok(CVodeInit(h.mem, rhs_cb, t, h.y), "CVodeInit");
@@ -227,7 +227,7 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
         State<double> fm, fp;
         run.rhs(t, x, c.in, fm);
         const double d = run.zigzag_direction();
-        const double gdot = d * detail::Runner<double>::heading_rate_of(x);
+        const double gdot = d * run.zigzag_rate(x);
         run.zigzag_flip(t);
         c.in = run.inputs_at(t);  // the rudder's new segment (with an actuator)
         run.rhs(t, x, c.in, fp);
@@ -235,7 +235,7 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
           sunrealtype* si = N_VGetArrayPointer(h.ys[i]);
           State<J1> xj;
           for (int k = 0; k < kStateSize; ++k) xj[k] = J1(x[k]), xj[k].v[0] = si[k];
-          const double dg = d * detail::Runner<double>::heading_of_t(xj).v[0];
+          const double dg = d * run.zigzag_angle_t(xj).v[0];
           const double dtau = -dg / gdot;
           for (int k = 0; k < kStateSize; ++k) si[k] += (fm[k] - fp[k]) * dtau;
         }

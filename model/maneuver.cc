@@ -249,15 +249,21 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     } else {
       for (size_t i = 0; i < seq.size(); ++i) {
         MapReader e(seq[i], path, "events[" + std::to_string(i) + "]", errors);
-        const std::string type = e.choice("type", {"zigzag"});
-        if (type == "zigzag") {
-          if (m.zigzag) e.error("type", "only one zigzag event per maneuver");
+        const std::string type = e.choice("type", {"zigzag", "vertical_zigzag"});
+        if (type == "zigzag" || type == "vertical_zigzag") {
+          const bool vertical = type == "vertical_zigzag";
+          if (m.zigzag) e.error("type", "only one zigzag or vertical_zigzag event per maneuver");
           ZigZag z;
-          z.rudder = e.number("rudder") * kDegToRad;
-          z.heading = e.positive("heading") * kDegToRad;
+          z.plane = vertical ? ZigZagPlane::Vertical : ZigZagPlane::Horizontal;
+          const char* surface = vertical ? "stern_planes" : "rudder";
+          z.angle = e.number(surface) * kDegToRad;
+          z.check = e.positive(vertical ? "pitch" : "heading") * kDegToRad;
           z.start = e.number("start", 0.0);
-          if (z.rudder == 0) e.error("rudder", "the zig-zag rudder angle must not be 0");
-          if (!m.rudder.empty()) e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
+          if (z.angle == 0) e.error(surface, std::string("the zig-zag ") + (vertical ? "plane" : "rudder") + " angle must not be 0");
+          if (vertical && z.check >= 0.5 * kPi) e.error("pitch", "the check pitch must be below 90 degrees");
+          if (!vertical && !m.rudder.empty()) e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
+          if (vertical && (!m.stern_starboard.empty() || !m.stern_port.empty()))
+            e.error("type", "a vertical_zigzag event drives the stern planes; remove controls.stern_planes");
           m.zigzag = z;
         }
         e.finish();
@@ -268,10 +274,11 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
   read_autopilot(top, m, vehicle);
   if (m.autopilot) {
     const auto& ap = *m.autopilot;
-    if (ap.heading && (!m.rudder.empty() || m.zigzag))
+    const bool zz_h = m.zigzag && !m.zigzag->vertical(), zz_v = m.zigzag && m.zigzag->vertical();
+    if (ap.heading && (!m.rudder.empty() || zz_h))
       errors.add(top.where("autopilot") + ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
-    if (ap.pitch && (!m.stern_starboard.empty() || !m.stern_port.empty()))
-      errors.add(top.where("autopilot") + ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes");
+    if (ap.pitch && (!m.stern_starboard.empty() || !m.stern_port.empty() || zz_v))
+      errors.add(top.where("autopilot") + ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any vertical_zigzag event");
     if (ap.speed && (!m.command.empty() || m.motor != MotorCommand::Rpm))
       errors.add(top.where("autopilot") + ": the speed autopilot drives the rpm; remove the propulsion table");
   }

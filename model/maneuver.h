@@ -30,12 +30,17 @@ struct BuoyancyStep {
   std::array<double, 3> at{};
 };
 
-// Automatic zig-zag (spec §9.4): rudder ±`rudder` flipped when the heading change reaches
-// ±`heading` from the initial heading; starts at `start` with +rudder.
+// Automatic zig-zag (spec §9.4): rudder ±`angle` flipped when the heading change reaches
+// ±`check` from the initial heading; starts at `start` with +angle. The vertical zig-zag
+// (vertical overshoot) is its analogue in the vertical plane: both stern planes at ±`angle`,
+// flipped when the pitch change from the initial pitch reaches ±`check`.
+enum class ZigZagPlane { Horizontal, Vertical };
 struct ZigZag {
-  double rudder = 0;   // rad, signed: the first deflection
-  double heading = 0;  // rad, > 0
-  double start = 0;    // s
+  ZigZagPlane plane = ZigZagPlane::Horizontal;
+  double angle = 0;  // rad, signed: the first deflection of the rudder (or the stern planes)
+  double check = 0;  // rad, > 0: the heading (or pitch) change at which the surface reverses
+  double start = 0;  // s
+  bool vertical() const { return plane == ZigZagPlane::Vertical; }
 };
 
 // A sampled PID autopilot (docs/maneuvers.md): loops on heading (rudder), depth (a pitch

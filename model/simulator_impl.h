@@ -63,11 +63,14 @@ class Runner {
     const double u0 = m.initial.u;
     rpm0_ = m.initial.rpm ? *m.initial.rpm : 60.0 * dyn_.steady_rps(u0);
     if (m.zigzag) {
-      zz_rudder_ = m.zigzag->rudder;
-      // Target direction d = sign(N_δr δr) (§9.4): a positive N gives ψ̇ > 0.
-      const double ndr = v.coefficient("NDR") + v.coefficient("NDRE");
-      zz_dir_ = (ndr * zz_rudder_ >= 0) ? 1.0 : -1.0;
-      if (ndr == 0) zz_dir_ = zz_rudder_ > 0 ? 1.0 : -1.0;
+      zz_angle_ = m.zigzag->angle;
+      // Target direction d = sign(N_δr δr) (§9.4): a positive N gives ψ̇ > 0; in the vertical
+      // plane d = sign(M_δs δs), a positive M giving θ̇ > 0.
+      const double gain = m.zigzag->vertical() ? v.coefficient("MDSS") + v.coefficient("MDSP") +
+                                                     v.coefficient("MDSSE") + v.coefficient("MDSPE")
+                                               : v.coefficient("NDR") + v.coefficient("NDRE");
+      zz_dir_ = (gain * zz_angle_ >= 0) ? 1.0 : -1.0;
+      if (gain == 0) zz_dir_ = zz_angle_ > 0 ? 1.0 : -1.0;
     }
     speed_limit_ = 100.0 * std::max(1.0, v.length);
     if (mode_ == Mode::Consistent) {
@@ -146,8 +149,8 @@ class Runner {
         c.piece = p;
       }
     }
-    if (ch_[0].on && m_.zigzag && zz_active_ && !zz_planned_) {
-      replan(0, T(t), T(zz_rudder_), 0.0);
+    if (zz_actuated() && zz_active_ && !zz_planned_) {
+      zz_replan(T(t));
       zz_planned_ = true;
     }
   }
@@ -163,7 +166,7 @@ class Runner {
   }
   // The controls depend on the state (an autopilot, or an actuator after a zig-zag flip): the
   // CVODES sensitivities do not carry that dependence.
-  bool state_dependent_controls() const { return ap_.has_value() || (m_.zigzag && ch_[0].on); }
+  bool state_dependent_controls() const { return ap_.has_value() || zz_actuated(); }
   void record(double t, const State<T>& x, Trajectory<T>& tr) {
     record_consistent(t, x, inputs_at(t), tr);
   }
@@ -172,22 +175,27 @@ class Runner {
   double output_dt() const { return out_dt_; }
   const Dynamics<T>& dynamics() const { return dyn_; }
   const ModelOptions& options() const { return opt_; }
-  // Zig-zag: active from its start; g = d·(ψ − ψ0) − heading, rising through 0 at a flip.
+  // Zig-zag: active from its start; g = d·(ψ − ψ0) − check (θ for the vertical zig-zag), rising
+  // through 0 at a flip.
   bool zigzag() const { return m_.zigzag.has_value(); }
   bool zigzag_active() const { return zz_active_; }
   void set_zigzag_active(double t) {
     zz_active_ = m_.zigzag && t >= m_.zigzag->start - 1e-12;
   }
-  double zigzag_g(const State<T>& x) const { return zz_g(heading_of(x)); }
+  double zigzag_g(const State<T>& x) const { return zz_g(zz_angle_of(x)); }
   double zigzag_direction() const { return zz_dir_; }
   void zigzag_flip(double t) {
-    zz_rudder_ = -zz_rudder_, zz_dir_ = -zz_dir_;
-    if (ch_[0].on) replan(0, T(t), T(zz_rudder_), 0.0);
+    zz_angle_ = -zz_angle_, zz_dir_ = -zz_dir_;
+    if (zz_actuated()) zz_replan(T(t));
   }
-  static double heading_rate_of(const State<T>& x) { return heading_rate(x); }
+  // The zig-zag's trigger angle (heading, or pitch in the vertical plane), its rate, and the
+  // angle as a scalar of any type (for the event-time derivative).
+  double zigzag_rate(const State<T>& x) const {
+    return m_.zigzag && m_.zigzag->vertical() ? pitch_rate(x) : heading_rate(x);
+  }
   template <typename S>
-  static S heading_of_t(const std::array<S, kStateSize>& x) {
-    return heading_t(x);
+  S zigzag_angle_t(const std::array<S, kStateSize>& x) const {
+    return m_.zigzag && m_.zigzag->vertical() ? pitch_t(x) : heading_t(x);
   }
   void check_state(double t, const State<T>& x) const {
     Eigen::Matrix<double, 3, 3> R;
@@ -223,9 +231,10 @@ class Runner {
   ControlInputs<T> controls(const StepInputs& in, const T& t) const {
     ControlInputs<T> c;
     const auto& ph = in.actuator_phase;
-    c.dr = ch_[0].on ? ch_[0].seg.at(ph[0], t) : m_.zigzag ? T(zz_active_ ? zz_rudder_ : 0.0) : m_.rudder.eval(in.dr, t);
-    c.dss = ch_[1].on ? ch_[1].seg.at(ph[1], t) : m_.stern_starboard.eval(in.dss, t);
-    c.dsp = ch_[2].on ? ch_[2].seg.at(ph[2], t) : m_.stern_port.eval(in.dsp, t);
+    const T zz(zz_active_ ? zz_angle_ : 0.0);
+    c.dr = ch_[0].on ? ch_[0].seg.at(ph[0], t) : zz_drives(0) ? zz : m_.rudder.eval(in.dr, t);
+    c.dss = ch_[1].on ? ch_[1].seg.at(ph[1], t) : zz_drives(1) ? zz : m_.stern_starboard.eval(in.dss, t);
+    c.dsp = ch_[2].on ? ch_[2].seg.at(ph[2], t) : zz_drives(2) ? zz : m_.stern_port.eval(in.dsp, t);
     c.db = ch_[3].on ? ch_[3].seg.at(ph[3], t) : m_.bow.eval(in.db, t);
     if (ch_[4].on) {
       c.command = ch_[4].seg.at(ph[4], t);
@@ -266,7 +275,7 @@ class Runner {
       Channel& c = ch_[k];
       c.lim = *lim[k];
       c.on = (k < 4 || rpm) && ((c.lim.limited() && !m_.logged[k]) || by_ap[k]);
-      if (!c.on || by_ap[k] || (k == 0 && m_.zigzag)) continue;
+      if (!c.on || by_ap[k] || zz_drives(k)) continue;
       c.from_table = true;
       if (k == 4) {
         c.table = m_.command.empty() ? Schedule(rpm0_) : m_.command;
@@ -306,8 +315,8 @@ class Runner {
       return t;
     } else {
       T tau(t);
-      const double gdot = zz_dir_ * heading_rate(x);
-      if (std::abs(gdot) >= 1e-12) tau.v = -(zz_dir_ * heading_t(x)).v / gdot;
+      const double gdot = zz_dir_ * zigzag_rate(x);
+      if (std::abs(gdot) >= 1e-12) tau.v = -(zz_dir_ * zigzag_angle_t(x)).v / gdot;
       return tau;
     }
   }
@@ -358,6 +367,36 @@ class Runner {
                              value_of(x[kQ3]), R);
     return std::atan2(R(1, 0), R(0, 0));
   }
+  double zz_angle_of(const State<T>& x) const {
+    return m_.zigzag && m_.zigzag->vertical() ? value_of(pitch_t(x)) : heading_of(x);
+  }
+  // Pitch as a scalar of any type: θ = atan2(−R₃₁, √(R₁₁² + R₂₁²)).
+  template <typename S>
+  static S pitch_t(const std::array<S, kStateSize>& x) {
+    Eigen::Matrix<S, 3, 3> R;
+    rotation_from_quaternion(x[kQ0], x[kQ1], x[kQ2], x[kQ3], R);
+    using std::atan2;
+    using std::sqrt;
+    return atan2(-R(2, 0), sqrt(R(0, 0) * R(0, 0) + R(1, 0) * R(1, 0)));
+  }
+  // θ̇ = q cos φ − r sin φ.
+  static double pitch_rate(const State<T>& x) {
+    Eigen::Matrix<double, 3, 3> R;
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
+                             value_of(x[kQ3]), R);
+    const auto e = euler_from_rotation(R);
+    return value_of(x[kQ]) * std::cos(e[0]) - value_of(x[kR]) * std::sin(e[0]);
+  }
+  // The channels a zig-zag drives: the rudder, or both stern planes.
+  bool zz_drives(size_t k) const {
+    if (!m_.zigzag) return false;
+    return m_.zigzag->vertical() ? (k == 1 || k == 2) : k == 0;
+  }
+  bool zz_actuated() const { return m_.zigzag && (m_.zigzag->vertical() ? ch_[1].on : ch_[0].on); }
+  void zz_replan(const T& t) {
+    for (size_t k = 0; k < 3; ++k)
+      if (zz_drives(k) && ch_[k].on) replan(k, t, T(zz_angle_), 0.0);
+  }
   // Heading as a scalar of any type (for the event-time derivative).
   template <typename S>
   static S heading_t(const std::array<S, kStateSize>& x) {
@@ -391,11 +430,12 @@ class Runner {
     }
   }
 
-  // Zig-zag event function: d·(ψ − ψ0) − heading, ψ − ψ0 wrapped to (−π, π].
-  double zz_g(double psi) const {
-    double d = psi - m_.initial.psi;
+  // Zig-zag event function: d·(ψ − ψ0) − check, ψ − ψ0 wrapped to (−π, π] (θ − θ0 in the
+  // vertical plane).
+  double zz_g(double angle) const {
+    double d = angle - (m_.zigzag->vertical() ? m_.initial.theta : m_.initial.psi);
     d = std::remainder(d, 2.0 * kPi);
-    return zz_dir_ * d - m_.zigzag->heading;
+    return zz_dir_ * d - m_.zigzag->check;
   }
 
   void check(double t, const std::array<double, 12>& s) const {
@@ -537,7 +577,7 @@ class Runner {
       State<T> y = rk4(x, t, h, in);
       bool flip = false;
       if (m_.zigzag && zz_active_) {
-        const double g0 = zz_g(heading_of(x)), g1 = zz_g(heading_of(y));
+        const double g0 = zz_g(zz_angle_of(x)), g1 = zz_g(zz_angle_of(y));
         if (g0 < 0.0 && g1 >= 0.0) {
           // Locate the flip in time: Illinois-modified regula falsi on the step length,
           // re-integrating from the step start each time.
@@ -547,7 +587,7 @@ class Runner {
           int side = 0;
           for (int it = 0; it < 60 && b - a > 1e-12 * std::max(1.0, t); ++it) {
             const double c = b - fb * (b - a) / (fb - fa);
-            const double fc = zz_g(heading_of(rk4(x, t, c, in)));
+            const double fc = zz_g(zz_angle_of(rk4(x, t, c, in)));
             root = b;
             if (std::abs(fc) < 1e-12) {
               root = c;
@@ -577,11 +617,11 @@ class Runner {
         State<T> f_minus;  // the left limit: the step's own pieces and phases
         if constexpr (!std::is_same_v<T, double>) f(t, x, in, f_minus);
         const T tau = flip_time(t, x);  // of g before the flip: the function that vanished
-        zz_rudder_ = -zz_rudder_;
+        zz_angle_ = -zz_angle_;
         zz_dir_ = -zz_dir_;
-        // With an actuator the rudder turns from where it is, from the flip time on (its
+        // With an actuator the surface turns from where it is, from the flip time on (its
         // dependence on the coefficients included): f⁺ = f⁻ there, and the jump below vanishes.
-        if (ch_[0].on) replan(0, tau, T(zz_rudder_), 0.0);
+        if (zz_actuated()) zz_replan(tau);
         event_sensitivity_jump(t, tau, x, inputs_at(t), f_minus);
         tr.event_times.push_back(t);
       }
@@ -717,8 +757,8 @@ class Runner {
       for (int i = 0; i < 12; ++i) sv[i] = value_of(s[i]);
       check(t, sv);
       // Zig-zag logic after the step (§9.4), unlocated as in the listing.
-      if (m_.zigzag && zz_active_ && zz_g(sv[11]) >= 0.0) {
-        zz_rudder_ = -zz_rudder_;
+      if (m_.zigzag && zz_active_ && zz_g(sv[m_.zigzag->vertical() ? 10 : 11]) >= 0.0) {
+        zz_angle_ = -zz_angle_;
         zz_dir_ = -zz_dir_;
         tr.event_times.push_back(t);
       }
@@ -738,7 +778,7 @@ class Runner {
   bool diagnostics_ = true;
   std::vector<double> breaks_;
   double rpm0_ = 0;
-  double zz_rudder_ = 0, zz_dir_ = 1;
+  double zz_angle_ = 0, zz_dir_ = 1;
   bool zz_active_ = false;
   double speed_limit_ = 0;
   bool have_psi_ = false;

@@ -166,9 +166,9 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     CvodesSettings cs;
     cs.rtol = 1e-9, cs.atol = 1e-11;
     StateSensitivities sens;
-    // With the controls depending on the state (an autopilot, a rate-limited zig-zag rudder) the
+    // With the controls depending on the state (an autopilot, a rate-limited zig-zag surface) the
     // CVODES sensitivities are not available: Jets against differences only.
-    const bool closed_loop = m.autopilot.has_value() || (m.zigzag && v.actuators.rudder.limited());
+    const bool closed_loop = m.autopilot.has_value() || (m.zigzag && (m.zigzag->vertical() ? v.actuators.stern : v.actuators.rudder).limited());
     Trajectory<double> cv;
     if (!closed_loop) cv = simulate_cvodes(v, m, s, cs, nullptr, &ids, &sens);
     md << "\n## 4. Sensitivities three ways\n\nd(state)/d(coefficient, dimensional) for x, y, z, "

@@ -23,7 +23,7 @@ SensConfig load_sensitivity_config(const std::string& path) {
     c.has_method = true;
   }
   if (top.has("kind")) {
-    const auto k = top.choice("kind", {"turn", "turn_reversal", "zigzag", "depth_change", "crashback", "rise",
+    const auto k = top.choice("kind", {"turn", "turn_reversal", "zigzag", "vertical_zigzag", "depth_change", "crashback", "rise",
                                        "sink", "heading_change", "generic"}, std::string("generic"));
     s.kind = kind_of_name(k);
   }

@@ -15,7 +15,7 @@ constexpr KindName kKinds[] = {
     {ManeuverKind::ZigZag, "zigzag"},       {ManeuverKind::DepthChange, "depth_change"},
     {ManeuverKind::Crashback, "crashback"}, {ManeuverKind::Rise, "rise"},
     {ManeuverKind::Sink, "sink"},           {ManeuverKind::HeadingChange, "heading_change"},
-    {ManeuverKind::Generic, "generic"},
+    {ManeuverKind::VerticalZigZag, "vertical_zigzag"}, {ManeuverKind::Generic, "generic"},
 };
 
 // First time a schedule leaves its initial value (0 if it starts away from zero, or never).
@@ -60,7 +60,7 @@ std::optional<ManeuverKind> kind_of_name(const std::string& s) {
 }
 
 ManeuverKind maneuver_kind(const Maneuver& m) {
-  if (m.zigzag) return ManeuverKind::ZigZag;
+  if (m.zigzag) return m.zigzag->vertical() ? ManeuverKind::VerticalZigZag : ManeuverKind::ZigZag;
   if (!m.buoyancy_steps.empty()) {
     double net = 0;
     for (const auto& b : m.buoyancy_steps) net += b.delta;
@@ -106,6 +106,9 @@ const std::vector<MetricInfo>& metric_table() {
       {Metric::Overshoot2, "overshoot2", "deg", "heading change beyond the check heading after the second check"},
       {Metric::Period, "period", "s", "time from the first check to the third (one full cycle)"},
       {Metric::FirstExecuteTime, "first_check_time", "s", "time from the start of the zig-zag to the first check"},
+      {Metric::PitchOvershoot1, "pitch_overshoot1", "deg", "vertical zig-zag: pitch change beyond the check pitch after the first check"},
+      {Metric::PitchOvershoot2, "pitch_overshoot2", "deg", "vertical zig-zag: pitch change beyond the check pitch after the second check"},
+      {Metric::DepthOvershoot1, "depth_overshoot1", "L", "vertical zig-zag: the further depth change from the first check (the planes' first reversal) to the depth's turning point"},
       {Metric::DepthChangeMax, "depth_change_max", "L", "largest |z − z0| over the run"},
       {Metric::DepthOvershoot, "depth_overshoot", "L", "largest |z − z0| less the final |z − z0|"},
       {Metric::SettlingTime, "settling_time", "s", "from the first plane movement to the last time z is outside ±5 % of the largest change around its final value"},
@@ -146,6 +149,10 @@ std::vector<Metric> default_metrics(ManeuverKind k) {
     case ManeuverKind::ZigZag:
       m = {Metric::Overshoot1, Metric::Overshoot2, Metric::Period, Metric::FirstExecuteTime};
       break;
+    case ManeuverKind::VerticalZigZag:
+      m = {Metric::PitchOvershoot1, Metric::PitchOvershoot2, Metric::DepthOvershoot1, Metric::Period,
+           Metric::FirstExecuteTime};
+      break;
     case ManeuverKind::DepthChange:
       m = {Metric::DepthChangeMax, Metric::DepthOvershoot, Metric::SettlingTime, Metric::PitchMax};
       break;
@@ -174,7 +181,8 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
   switch (c.kind) {
     case ManeuverKind::Turn:
     case ManeuverKind::TurnReversal: c.event_time = first_change(m.rudder); break;
-    case ManeuverKind::ZigZag: c.event_time = m.zigzag->start; break;
+    case ManeuverKind::ZigZag:
+    case ManeuverKind::VerticalZigZag: c.event_time = m.zigzag->start; break;
     case ManeuverKind::DepthChange: {
       double t = 1e300;
       for (const Schedule* s : {&m.stern_starboard, &m.stern_port, &m.bow})
@@ -203,7 +211,10 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
           break;
         }
   }
-  if (m.zigzag) c.zigzag_heading = std::abs(m.zigzag->heading) * 180 / M_PI;
+  if (m.zigzag) {
+    c.zigzag_check = std::abs(m.zigzag->check) * 180 / M_PI;
+    c.zigzag_vertical = m.zigzag->vertical();
+  }
   return c;
 }
 

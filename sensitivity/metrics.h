@@ -20,7 +20,7 @@ namespace subsim {
 
 // What a maneuver is, for the default metrics. Inferred from the maneuver's inputs
 // (maneuver_kind) or named with `--kind`.
-enum class ManeuverKind { Turn, TurnReversal, ZigZag, DepthChange, Crashback, Rise, Sink, HeadingChange, Generic };
+enum class ManeuverKind { Turn, TurnReversal, ZigZag, VerticalZigZag, DepthChange, Crashback, Rise, Sink, HeadingChange, Generic };
 const char* kind_name(ManeuverKind k);
 std::optional<ManeuverKind> kind_of_name(const std::string& s);
 ManeuverKind maneuver_kind(const Maneuver& m);
@@ -29,6 +29,7 @@ enum class Metric : int {
   Advance, Transfer, TacticalDiameter, TurningDiameter, TurnRate, SpeedLoss,  // turning circle
   ReversalTime, SpeedLossMax,                                                 // turn reversal
   Overshoot1, Overshoot2, Period, FirstExecuteTime,                           // zig-zag
+  PitchOvershoot1, PitchOvershoot2, DepthOvershoot1,                          // vertical zig-zag
   DepthChangeMax, DepthOvershoot, SettlingTime, PitchMax,                     // depth change
   RollMax, DepthTime90, HeadingOvershoot, HeadingTime90,                      // closed loop
   StoppingTime, StoppingDistance, HeadingChange, OffTrack,                    // crashback
@@ -62,7 +63,8 @@ struct MetricContext {
   double length = 1;               // vehicle length: the distance of `time_to_depth_change`
   double event_time = 0;           // when the maneuver's input starts (rudder, planes, rpm)
   double reversal_time = 0;        // turn reversal: when the rudder changes sign
-  double zigzag_heading = 0;       // deg, the check heading of a zig-zag
+  double zigzag_check = 0;         // deg, the check heading (or pitch) of a zig-zag
+  bool zigzag_vertical = false;    // the vertical zig-zag: checks on the pitch
   const Trajectory<double>* nominal = nullptr;  // for the error norms
 };
 MetricContext metric_context(const Vehicle& v, const Maneuver& m);
@@ -113,6 +115,19 @@ Series<T> heading_change(const Trajectory<T>& tr) {
   }
   if (tr.rates.size() == tr.rows.size())
     for (const auto& r : tr.rates) s.d.push_back(r[cPsi - cX]);
+  return s;
+}
+
+// Pitch change from the first row, in degrees.
+template <typename T>
+Series<T> pitch_change(const Trajectory<T>& tr) {
+  Series<T> s = series(tr, cTheta);
+  const T y0 = s.y.front();
+  for (auto& y : s.y) y = y - y0;
+  if (tr.rates.size() == tr.rows.size()) {
+    s.d.clear();
+    for (const auto& r : tr.rates) s.d.push_back(r[cTheta - cX]);
+  }
   return s;
 }
 
@@ -356,11 +371,17 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
     case Metric::Overshoot1:
     case Metric::Overshoot2:
     case Metric::Period:
-    case Metric::FirstExecuteTime: {
-      // The checks: where the heading change reaches ±(check heading), alternating sides,
-      // starting with the side reached first.
-      const auto h = heading_change(tr);
-      const double H = ctx.zigzag_heading;
+    case Metric::FirstExecuteTime:
+    case Metric::PitchOvershoot1:
+    case Metric::PitchOvershoot2:
+    case Metric::DepthOvershoot1: {
+      // The checks: where the heading change (the pitch change in a vertical zig-zag) reaches
+      // ±(check angle), alternating sides, starting with the side reached first.
+      const bool pitch_metric = m == Metric::PitchOvershoot1 || m == Metric::PitchOvershoot2 || m == Metric::DepthOvershoot1;
+      const bool on_pitch = pitch_metric || ((m == Metric::Period || m == Metric::FirstExecuteTime) && ctx.zigzag_vertical);
+      if (pitch_metric != ctx.zigzag_vertical && m != Metric::Period && m != Metric::FirstExecuteTime) return nan;
+      const auto h = on_pitch ? pitch_change(tr) : heading_change(tr);
+      const double H = ctx.zigzag_check;
       if (H <= 0) return nan;
       std::vector<T> checks;
       double dir = 0, first_dir = 0;
@@ -382,7 +403,20 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       if (checks.empty()) return nan;
       if (m == Metric::FirstExecuteTime) return checks[0] - ctx.event_time;
       if (m == Metric::Period) return checks.size() < 3 ? nan : checks[2] - checks[0];
-      const size_t k = m == Metric::Overshoot1 ? 0 : 1;
+      if (m == Metric::DepthOvershoot1) {
+        // From the first check (the first reversal of the planes) the depth goes on changing the
+        // way the pitch drove it until it turns: that further change.
+        if (checks.size() < 2) return nan;
+        const auto pc = point_at<T>(h.t, value_of(checks[0]));
+        const T z1 = at_point(tr, cZ, pc);
+        Series<T> z = series(tr, cZ);
+        // A nose-up pitch (θ > 0) makes the vehicle rise (z falls), so the depth keeps changing
+        // with the sign −first_dir.
+        const double side = -first_dir;
+        const auto p = peak(z, value_of(checks[0]), value_of(checks[1]), side);
+        return p ? T(side) * (*p - z1) / ctx.length : nan;
+      }
+      const size_t k = (m == Metric::Overshoot1 || m == Metric::PitchOvershoot1) ? 0 : 1;
       if (checks.size() < k + 2) return nan;
       const double side = k == 0 ? first_dir : -first_dir;
       const auto p = peak(h, value_of(checks[k]), value_of(checks[k + 1]), side);

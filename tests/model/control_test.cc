@@ -289,5 +289,94 @@ TEST(Autopilot, ListingModeIsRefusedAndMissingGainsComeFromTheTuningRule) {
   }
 }
 
+// The vertical zig-zag: both stern planes at ±angle, reversed exactly where the pitch has
+// changed by ±check from its initial value, alternating sides.
+TEST(VerticalZigzag, ThePlanesReverseAtTheCheckPitch) {
+  for (const char* name : {"nps_auv2", "suboff", "uuv_representative"}) {
+    const Vehicle v = load_vehicle(test::vehicle_path(name));
+    const Maneuver m = load_maneuver(test::maneuver_path("vertical_zigzag10"), v);
+    const auto tr = simulate(v, m, SimSettings{});
+    ASSERT_GE(tr.event_times.size(), 4u) << name;
+    double side = 0;
+    for (size_t i = 0; i < 4; ++i) {
+      SimSettings upto;  // the run stopped at the flip: the state there, to the root's tolerance
+      upto.duration = tr.event_times[i];
+      const auto part = simulate(v, m, upto);
+      const double dtheta = part.rows.back()[cTheta] - m.initial.theta * kRadToDeg;
+      EXPECT_NEAR(std::abs(dtheta), 10.0, 1e-7) << name << " flip " << i;
+      if (i > 0) {
+        EXPECT_LT(dtheta * side, 0.0) << name << ": flip " << i << " on the same side";
+      }
+      side = dtheta;
+    }
+    // Between flips the planes sit at ±10° together, the rudder at 0.
+    for (const auto& r : tr.rows) {
+      if (r[cT] <= 2.0 + 1e-9) continue;
+      EXPECT_NEAR(std::abs(r[cDss]), 10.0, 1e-12) << name << " t = " << r[cT];
+      EXPECT_EQ(r[cDss], r[cDsp]);
+      EXPECT_EQ(r[cDr], 0.0);
+    }
+  }
+}
+
+TEST(VerticalZigzag, JetsThroughRateLimitedPlanesEqualCentralDifferences) {
+  Vehicle v = nps();
+  v.actuators.stern.rate = 5.0 * kDegToRad;
+  const Maneuver m = load_maneuver(test::maneuver_path("vertical_zigzag10"), v);
+  SimSettings s;
+  s.duration = 60;
+  using J = ceres::Jet<double, 1>;
+  const int id = *term_id("MQU");
+  std::vector<J> c = coefficients_as<J>(v);
+  c[id].v[0] = 1.0;
+  const auto tj = simulate<J>(v, m, s, c);
+  const double h = 1e-6 * std::abs(v.dimensional[id]);
+  std::vector<double> cp = v.dimensional, cm = v.dimensional;
+  cp[id] += h, cm[id] -= h;
+  const auto tp = simulate<double>(v, m, s, cp), tm = simulate<double>(v, m, s, cm);
+  ASSERT_GE(tp.event_times.size(), 2u);
+  double worst = 0, scale = 0, slew = 0;
+  for (size_t i = 0; i < tj.rows.size(); ++i) {
+    for (Column col : {cTheta, cQ, cZ, cW, cDss}) {
+      const double fd = (tp.rows[i][col] - tm.rows[i][col]) / (2 * h);
+      worst = std::max(worst, std::abs(tj.rows[i][col].v[0] - fd));
+      scale = std::max(scale, std::abs(fd));
+    }
+    if (i > 0) slew = std::max(slew, std::abs(tp.rows[i][cDss] - tp.rows[i - 1][cDss]) / (tp.rows[i][cT] - tp.rows[i - 1][cT]));
+  }
+  std::printf("rate-limited vertical zig-zag d/dMQU: largest |Jet - central difference| %.3g of %.3g (%zu flips)\n",
+              worst, scale, tp.event_times.size());
+  EXPECT_LT(worst, 1e-4 * scale);
+  EXPECT_LE(slew, 5.0 + 1e-9);  // the planes turn at 5°/s at most
+  EXPECT_GT(slew, 4.0);
+}
+
+TEST(VerticalZigzag, BadEventsAreRefusedNamingTheKey) {
+  const Vehicle v = nps();
+  auto message_of = [&](const std::string& yaml) {
+    try {
+      maneuver_of(yaml, v);
+    } catch (const InputError& e) {
+      std::string all;
+      for (const auto& msg : e.messages()) all += msg + "\n";
+      return all;
+    }
+    return std::string("no error");
+  };
+  const std::string head = "name: vz\nduration: 10\ninitial: {u: 1.5, z: 30, rpm: steady}\n";
+  EXPECT_NE(message_of(head + "controls: {stern_planes: [[0, 5]]}\nevents: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n")
+                .find("drives the stern planes"), std::string::npos);
+  EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10}]\n").find("pitch"), std::string::npos);
+  EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 0, pitch: 10}]\n").find("stern_planes"),
+            std::string::npos);
+  EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10, pitch: 95}]\n").find("below 90"),
+            std::string::npos);
+  EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n"
+                              "autopilot: {depth: {target: [[0, 30]]}}\n").find("vertical_zigzag"), std::string::npos);
+  // A heading autopilot may hold the course through a vertical zig-zag.
+  EXPECT_EQ(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n"
+                              "autopilot: {heading: {target: [[0, 0]]}}\n"), "no error");
+}
+
 }  // namespace
 }  // namespace subsim

@@ -106,6 +106,33 @@ TEST(Rk4AgainstCvodes, ZigzagFlipsHappenAtTheSameTimes) {
     EXPECT_NEAR(a.event_times[i], b.event_times[i], 1e-6) << "flip " << i;
 }
 
+// The vertical zig-zag's flips, located on the pitch: RK4 comes to CVODES's root times as the
+// step is halved (not at fourth order: the |w|w and crossflow terms are only C¹ where w changes
+// sign, which it does at every flip).
+TEST(Rk4AgainstCvodes, VerticalZigzagFlipsHappenAtTheSameTimes) {
+  for (const char* vehicle : {"nps_auv2", "suboff"}) {
+    const Case x = make_case(vehicle, "vertical_zigzag10", 120.0);
+    CvodesSettings cs;
+    cs.rtol = 1e-11, cs.atol = 1e-13;
+    const auto b = simulate_cvodes(x.v, x.m, x.s, cs);
+    double err[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      SimSettings s = x.s;
+      s.dt = 0.05 / (1 << k);
+      const auto a = simulate(x.v, x.m, s);
+      ASSERT_GE(a.event_times.size(), 5u) << vehicle;
+      ASSERT_EQ(a.event_times.size(), b.event_times.size()) << vehicle;
+      for (size_t i = 0; i < a.event_times.size(); ++i) err[k] = std::max(err[k], std::abs(a.event_times[i] - b.event_times[i]));
+      if (k == 1) {
+        EXPECT_LT(max_difference(a, b, cZ), 1e-5) << vehicle;
+      }
+    }
+    std::printf("%s vertical zig-zag: flip times RK4 - CVODES %.3g s (dt 0.05), %.3g s (dt 0.025)\n", vehicle, err[0], err[1]);
+    EXPECT_LT(err[1], 5e-7) << vehicle;
+    EXPECT_LT(err[1], err[0]) << vehicle;
+  }
+}
+
 // Forward sensitivities (CVodeSensInit, error control on) against Jets through RK4 and central
 // differences, including the event-time jump at the zig-zag flips.
 TEST(Sensitivities, CvodesJetsAndFiniteDifferencesAgree) {

@@ -107,3 +107,15 @@ TEST(JetDerivatives, ThroughLocatedZigzagFlips) {
 
 }  // namespace
 }  // namespace subsim
+
+namespace subsim {
+namespace {
+
+// The vertical zig-zag: flips located on the pitch; the flip times move with the pitch and heave
+// derivatives, and the Jets carry the event-sensitivity jump.
+TEST(JetDerivatives, ThroughLocatedVerticalZigzagFlips) {
+  check({"nps_auv2", "vertical_zigzag10", 40.0, {"MDSS", "MDSP", "MQU", "MWU", "ZWU", "XUDOT"}});
+}
+
+}  // namespace
+}  // namespace subsim

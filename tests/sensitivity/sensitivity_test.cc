@@ -312,12 +312,39 @@ TEST(Metrics, SinusoidalZigZag) {
     tr.rows[i][cT] = t, tr.rows[i][cPsi] = A * std::sin(2 * M_PI * t / T);
   }
   MetricContext c;
-  c.zigzag_heading = H;
+  c.zigzag_check = H;
   const double t1 = std::asin(H / A) * T / (2 * M_PI);
   EXPECT_NEAR(compute_metric(tr, Metric::FirstExecuteTime, c), t1, 1e-4);
   EXPECT_NEAR(compute_metric(tr, Metric::Overshoot1, c), A - H, 1e-5);
   EXPECT_NEAR(compute_metric(tr, Metric::Overshoot2, c), A - H, 1e-5);
   EXPECT_NEAR(compute_metric(tr, Metric::Period, c), T, 1e-4);
+}
+
+// A vertical zig-zag whose pitch is A sin(2πt/T) and whose depth is the integral of −U sin θ
+// (small angles, no angle of attack): z = z0 + U·A·T/(2π)·(cos(2πt/T) − 1)·(π/180).
+TEST(Metrics, SinusoidalVerticalZigZag) {
+  const double A = 14, H = 10, T = 24, dt = 0.05, U = 1.5, L = 5;
+  auto tr = empty_trajectory(2401);
+  const double w = 2 * M_PI / T;
+  for (size_t i = 0; i < tr.rows.size(); ++i) {
+    const double t = i * dt;
+    tr.rows[i][cT] = t, tr.rows[i][cTheta] = A * std::sin(w * t);
+    tr.rows[i][cZ] = 50 + U * A * (M_PI / 180) / w * (std::cos(w * t) - 1);
+  }
+  MetricContext c;
+  c.zigzag_check = H, c.zigzag_vertical = true, c.length = L;
+  const double t1 = std::asin(H / A) / w;
+  EXPECT_NEAR(compute_metric(tr, Metric::FirstExecuteTime, c), t1, 1e-4);
+  EXPECT_NEAR(compute_metric(tr, Metric::PitchOvershoot1, c), A - H, 1e-5);
+  EXPECT_NEAR(compute_metric(tr, Metric::PitchOvershoot2, c), A - H, 1e-5);
+  EXPECT_NEAR(compute_metric(tr, Metric::Period, c), T, 1e-4);
+  // From the first check (θ = +H, rising) the depth falls until θ returns to 0 at T/2.
+  const double z_check = U * A * (M_PI / 180) / w * (std::cos(w * t1) - 1), z_top = U * A * (M_PI / 180) / w * (-2);
+  // Without rates the depth at the check is interpolated linearly between rows: an error of
+  // up to dt²/8·|z''|/L ≈ 6e-6 here.
+  EXPECT_NEAR(compute_metric(tr, Metric::DepthOvershoot1, c), (z_check - z_top) / L, 2e-5);
+  // The heading overshoots are not a vertical zig-zag's metrics.
+  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Overshoot1, c)));
 }
 
 TEST(Metrics, UniformDecelerationStops) {
@@ -406,7 +433,7 @@ TEST(Metrics, UndefinedIsNaN) {
   auto tr = empty_trajectory(100);
   for (size_t i = 0; i < tr.rows.size(); ++i) tr.rows[i][cT] = i, tr.rows[i][cU] = 1, tr.rows[i][cPsi] = 0.1 * i;
   MetricContext c;
-  c.zigzag_heading = 20;
+  c.zigzag_check = 20;
   EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Advance, c)));        // never turns 90°
   EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::StoppingTime, c)));   // never stops
   EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Overshoot1, c)));     // never reaches 20°
@@ -421,6 +448,7 @@ TEST(Metrics, KindsOfTheShippedManeuvers) {
       {"buoyant_rise", ManeuverKind::Rise},     {"heavy_sink", ManeuverKind::Sink},
       {"turning_circle_constant_depth", ManeuverKind::Turn}, {"depth_change_autopilot", ManeuverKind::DepthChange},
       {"heading_change_autopilot", ManeuverKind::HeadingChange}, {"emergency_rise", ManeuverKind::Rise},
+      {"vertical_zigzag10", ManeuverKind::VerticalZigZag},
   };
   for (const auto& [name, kind] : expect) {
     const Maneuver m = load_maneuver(resolve_maneuver(name), v);
