@@ -35,6 +35,12 @@ template <typename T>
 struct ControlInputs {
   T dr{0.0}, dss{0.0}, dsp{0.0}, db{0.0};  // rad
   T command{0.0};                          // per MotorCommand
+  // The passive mode's power limit (Dynamics::limit_power): −1 applies it where the hull's power
+  // P > 0; 0 and 1 hold it off or on whatever the sign of P, for an integrator that locates the
+  // switches itself (the limited force is then smooth over a step). If set, P (its value part)
+  // is written to *hull_power.
+  int power_branch = -1;
+  double* hull_power = nullptr;
 };
 
 // Buoyancy in force at a time: B and the buoyancy moment arm sum Σ r_i B_i (piecewise constant).
@@ -186,7 +192,7 @@ class Dynamics {
                   const T& eta_factor, const T& lofrac, const T& upfrac, std::array<T, 6>& fd,
                   std::array<T, 6>& fc) const;
   std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
-  void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd) const;
+  void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch, double* power_out) const;
   void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r,
                    std::array<T, 6>& f, EffectiveAngles<T>* eff_out,
                    std::array<T, 6>* f0 = nullptr) const;

@@ -83,7 +83,7 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
       race_forces(nu, c, aero.race, opt_.passive ? fc : fd, eff_out);
     }
   }
-  if (opt_.passive && opt_.power_limit) limit_power(nu, fd);
+  if (opt_.passive && opt_.power_limit) limit_power(nu, fd, c.power_branch, c.hull_power);
   for (int i = 0; i < 6; ++i) rhs[i] += fd[i] + fc[i];
   if (vort) {  // VORT in BRHS, K_i (u) v_FW(t − τ_T) in DRHS4 (AMBIG-27)
     for (int i = 0; i < 6; ++i) rhs[i] += vort->force[i];
@@ -92,14 +92,17 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
 }
 
 // Passive mode: the hull's own forces may not deliver power to the body. Where a coefficient set
-// makes νᵀ f_d > 0, that power is taken out along the momentum M ν (the least change in the
+// makes P = νᵀ f_d > 0, that power is taken out along the momentum M ν (the least change in the
 // kinetic-energy metric): f_d ← f_d − (νᵀ f_d / νᵀ M ν) M ν. Where the set dissipates, nothing
-// changes.
+// changes. The force is continuous where P changes sign but has a kink there; `branch` 0 or 1
+// holds the choice fixed (an integrator that stops at the sign changes, docs/model.md).
 template <typename T>
-void Dynamics<T>::limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd) const {
+void Dynamics<T>::limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch,
+                              double* power_out) const {
   T pw = nu[0] * fd[0];
   for (int i = 1; i < 6; ++i) pw += nu[i] * fd[i];
-  if (!(value_of(pw) > 0.0)) return;
+  if (power_out) *power_out = value_of(pw);
+  if (branch == 0 || (branch < 0 && !(value_of(pw) > 0.0))) return;
   std::array<T, 6> mv;
   T den(0.0);
   for (int i = 0; i < 6; ++i) {

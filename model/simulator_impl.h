@@ -15,6 +15,7 @@ namespace detail {
 // The pieces of every schedule in force over one step, and the buoyancy then.
 struct StepInputs {
   int dr = -1, dss = -1, dsp = -1, db = -1, cmd = -1;
+  int power_branch = -1;  // the power limit held off (0) or on (1) over the step; −1 by P's sign
   BuoyancyState buoyancy;
   std::array<int, 5> actuator_phase{};  // per actuated channel, the phase of its segment
 };
@@ -333,8 +334,10 @@ class Runner {
   // ---------------- consistent mode: one ODE, RK4 over it ----------------
   void f(double t, const State<T>& x, const StepInputs& in, State<T>& dx,
          Diagnostics<T>* d = nullptr) const {
-    dyn_.derivative(T(t), x, controls(in, T(t)), in.buoyancy, dx, d,
-                    dyn_.vortex_on() ? &vortex_ : nullptr);
+    ControlInputs<T> c = controls(in, T(t));
+    c.power_branch = in.power_branch;
+    c.hull_power = &hull_power_;
+    dyn_.derivative(T(t), x, c, in.buoyancy, dx, d, dyn_.vortex_on() ? &vortex_ : nullptr);
     for (int i = 0; i < 3; ++i) dx[kXe + i] += m_.current[i];  // over ground = through the water + current
   }
 
@@ -350,12 +353,16 @@ class Runner {
   State<T> rk4(const State<T>& x, double t, double h, const StepInputs& in) const {
     State<T> k1, k2, k3, k4, y;
     f(t, x, in, k1);  // stage 1 at t
+    stage_power_[0] = hull_power_;
     for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + (0.5 * h) * k1[i];
     f(t + 0.5 * h, y, in, k2);  // stage 2 at t + h/2
+    stage_power_[1] = hull_power_;
     for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + (0.5 * h) * k2[i];
     f(t + 0.5 * h, y, in, k3);  // stage 3 at t + h/2
+    stage_power_[2] = hull_power_;
     for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + h * k3[i];
     f(t + h, y, in, k4);  // stage 4 at t + h
+    stage_power_[3] = hull_power_;
     for (int i = 0; i < kStateSize; ++i)
       y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     return y;
@@ -428,6 +435,49 @@ class Runner {
       f(t, y, in, f_plus);  // after the flip (the caller has flipped the rudder)
       for (int i = 0; i < kStateSize; ++i) y[i] = y[i] + (f_minus[i] - f_plus[i]) * dtau;
     }
+  }
+
+  // The hull's power P (Dynamics::limit_power) at a state.
+  double hull_power_at(double t, const State<T>& x, const StepInputs& in) const {
+    State<T> dx;
+    f(t, x, in, dx);
+    return hull_power_;
+  }
+  // Whether P has left the side of 0 that the step's branch assumed: by the step's end y
+  // (Once), or only in between (Unresolved: a stage on the wrong side, y back on the right one).
+  // The stages' P (free with the step) rule most steps out; P(y) itself is evaluated only when a
+  // stage is on the wrong side or P ends within one step's change of 0.
+  enum class PowerCrossing { None, Once, Unresolved };
+  PowerCrossing power_crossing(double t, double h, const State<T>& y, const StepInputs& in) const {
+    const double s = power_on_ ? 1.0 : -1.0;
+    const auto& p = stage_power_;
+    bool wrong = false;
+    for (double v : p) wrong |= s * v < 0.0;
+    if (!wrong && !(s * p[3] < std::abs(p[3] - p[0]))) return PowerCrossing::None;
+    if (s * hull_power_at(t + h, y, in) < 0.0) return PowerCrossing::Once;
+    return wrong ? PowerCrossing::Unresolved : PowerCrossing::None;
+  }
+  // Where in (0, h] P crosses 0 against the branch: Illinois regula falsi on the step length
+  // (as for the zig-zag), to a bracket of 1e-12 s; the right end, where the new branch holds.
+  double locate_power_switch(const State<T>& x, double t, double h, const StepInputs& in) const {
+    const double s = power_on_ ? -1.0 : 1.0;  // g = s·P rises through 0
+    double a = 0.0, fa = s * hull_power_at(t, x, in), b = h, fb = s * hull_power_at(t + h, rk4(x, t, h, in), in);
+    if (!(fa < 0.0)) return std::min(h, 1e-12 * std::max(1.0, t));  // already across at the start
+    int side = 0;
+    for (int it = 0; it < 80 && b - a > 1e-12 * std::max(1.0, t); ++it) {
+      const double c = b - fb * (b - a) / (fb - fa);
+      const double fc = s * hull_power_at(t + c, rk4(x, t, c, in), in);
+      if (fc >= 0.0) {
+        b = c, fb = fc;
+        if (side == -1) fa *= 0.5;
+        side = -1;
+      } else {
+        a = c, fa = fc;
+        if (side == +1) fb *= 0.5;
+        side = +1;
+      }
+    }
+    return b;
   }
 
   // Zig-zag event function: d·(ψ − ψ0) − check, ψ − ψ0 wrapped to (−π, π] (θ − θ0 in the
@@ -570,10 +620,13 @@ class Runner {
     push_vortex(x);
     begin(x);
     record_consistent(t, x, inputs_at(t), tr);
+    power_events_ = opt_.passive && opt_.power_limit;
+    if (power_events_) power_on_ = hull_power_at(t, x, inputs_at(t)) > 0.0;
     while (t < duration_ - 1e-9 * dt_) {
       const double t1 = next_stop(t);
       double h = t1 - t;
-      const StepInputs in = inputs_at(t);
+      StepInputs in = inputs_at(t);
+      if (power_events_) in.power_branch = power_on_ ? 1 : 0;
       State<T> y = rk4(x, t, h, in);
       bool flip = false;
       if (m_.zigzag && zz_active_) {
@@ -608,11 +661,34 @@ class Runner {
           flip = true;
         }
       }
+      bool power_switch = false;
+      if (power_events_) {
+        const PowerCrossing pc = power_crossing(t, h, y, in);
+        if (pc == PowerCrossing::Once) {
+          // The power limit switches inside the step: stop where P = 0 (the limited force has a
+          // kink there, and RK4 keeps its order only on a smooth right-hand side). Before any
+          // zig-zag flip later in the step, which the next step then finds again.
+          const double root = locate_power_switch(x, t, h, in);
+          if (root < h) flip = false;
+          h = root;
+          y = rk4(x, t, h, in);
+          power_switch = true;
+        } else if (pc == PowerCrossing::Unresolved) {
+          // P left its side and came back within the step (a fast oscillation, such as a fast
+          // roll): the step again with the limit decided at every evaluation, which keeps the
+          // hull from delivering power at the cost of the order over this step.
+          StepInputs any = in;
+          any.power_branch = -1;
+          y = rk4(x, t, h, any);
+          power_on_ = hull_power_at(t + h, y, any) > 0.0;
+        }
+      }
       t = t + h;
       if (std::abs(t - t1) < 1e-12 * std::max(1.0, t1)) t = t1;
       x = y;
       push_vortex(x);
       check_state(t, x);
+      if (power_switch) power_on_ = !power_on_;
       if (flip) {
         State<T> f_minus;  // the left limit: the step's own pieces and phases
         if constexpr (!std::is_same_v<T, double>) f(t, x, in, f_minus);
@@ -797,6 +873,11 @@ class Runner {
   std::optional<AutopilotController<T>> ap_;
   long next_sample_ = 0;
   bool zz_planned_ = false;
+  // The power limit's branch over the next step, and the hull's power P written by each RHS
+  // evaluation (value part; stage_power_: the four stages of the last RK4 step).
+  bool power_events_ = false, power_on_ = false;
+  mutable double hull_power_ = 0;
+  mutable std::array<double, 4> stage_power_{};
 };
 
 }  // namespace detail

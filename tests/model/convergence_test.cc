@@ -52,5 +52,16 @@ TEST(Rk4Convergence, FourthOrderThroughLocatedZigzagFlips) {
   expect_fourth_order("nps_auv2", "zigzag20", 40.0);
 }
 
+TEST(Rk4Convergence, FourthOrderThroughThePowerLimitsSwitches) {
+  // NPS AUV II's hull makes a little power in the depth change: the passive mode's power limit
+  // switches on and off, where its force has a kink. The order holds only if the integrator stops
+  // at those switches (docs/model.md, Passivity).
+  expect_fourth_order("nps_auv2", "depth_change", 40.0);
+}
+
+TEST(Rk4Convergence, FourthOrderThroughLocatedVerticalZigzagFlips) {
+  expect_fourth_order("nps_auv2", "vertical_zigzag10", 40.0);
+}
+
 }  // namespace
 }  // namespace subsim
