@@ -249,3 +249,9 @@ coefficients:
   CDZ: 0.6   # as CDY
   CDM: 0.6   # as CDY
   CDN: 0.6   # as CDY
+# Autopilot gains made by the tuning rule of docs/maneuvers.md at 12.6 speed units
+# (`subsim describe --vehicle uuv_representative` prints them): used by maneuvers whose loops give none of their own.
+autopilot_gains:
+  heading: {kp: 1.631, ki: 0.1148, kd: 1.391}   # rad rudder / rad heading error, /s, s
+  pitch: {kp: 4.092, ki: 0.2879, kd: 3.53}   # rad stern plane / rad pitch error, /s, s
+  depth: {kp: 0.7999, ki: 0.02814, kd: 0}   # deg pitch / length unit of depth error, /s, s

@@ -17,7 +17,8 @@ namespace {
 // The listing mode (the program as printed) keeps the u-linear damping terms (M_q u q, ...),
 // which change sign astern: NPS AUV II in the thesis heavy sink (BG = 0) tumbles, goes astern and
 // blows up in finite time for any step size. The simulator must report it as a divergence.
-const std::set<std::pair<std::string, std::string>> kListingDiverges = {{"nps_auv2", "heavy_sink"}};
+const std::set<std::pair<std::string, std::string>> kListingDiverges = {{"nps_auv2", "heavy_sink"},
+                                                                        {"nps_auv2_actuated", "heavy_sink"}};
 
 TEST(Datasets, ShipsTheRequiredFiles) {
   std::set<std::string> v, m;

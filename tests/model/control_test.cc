@@ -245,7 +245,7 @@ TEST(Autopilot, CvodesAgreesWithRk4ThroughTheControllerSamples) {
 }
 
 TEST(Autopilot, TheTurningCircleHoldsItsDepth) {
-  for (const char* name : {"nps_auv2", "remus100", "uuv_representative"}) {
+  for (const char* name : {"nps_auv2", "remus100", "uuv_representative", "nps_auv2_actuated", "remus100_actuated"}) {
     const Vehicle v = load_vehicle(test::vehicle_path(name));
     const Maneuver m = load_maneuver(test::maneuver_path("turning_circle_constant_depth"), v);
     const auto tr = simulate(v, m, SimSettings{});

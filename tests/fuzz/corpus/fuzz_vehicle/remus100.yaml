@@ -148,3 +148,9 @@ coefficients:
   KPDOT: -3.284787091e-05   # Prestero Kpdot = -0.0704 (SI), / (rho/2 L^5)
   MQABQ: -0.08771874618   # Prestero Mqq = -188 (SI), / (rho/2 L^5)
   NRABR: -0.04385937309   # Prestero Nrr = -94 (SI), / (rho/2 L^5)
+# Autopilot gains made by the tuning rule of docs/maneuvers.md at 1.54 speed units
+# (`subsim describe --vehicle remus100` prints them): used by maneuvers whose loops give none of their own.
+autopilot_gains:
+  heading: {kp: 0.1914, ki: 0.01108, kd: 0.3179}   # rad rudder / rad heading error, /s, s
+  pitch: {kp: 0.3639, ki: 0.04214, kd: 0.8469}   # rad stern plane / rad pitch error, /s, s
+  depth: {kp: 10.77, ki: 0.6235, kd: 0}   # deg pitch / length unit of depth error, /s, s

@@ -107,3 +107,9 @@ coefficients:
   XUDOT: -5.5e-4     # ASSUMED: Lamb k1 = 0.03 for L/D = 8.6 times m'
   XUABU: -1.19e-3    # [D] Liu & Huang 1998 Table 14 fully appended, 283.8 N at 10 kt and
                      # 102.3 N at 5.93 kt: -R/(rho/2 L^2 U^2) with rho = 998, mean of the two
+# Autopilot gains made by the tuning rule of docs/maneuvers.md at 4.194 speed units
+# (`subsim describe --vehicle suboff` prints them): used by maneuvers whose loops give none of their own.
+autopilot_gains:
+  heading: {kp: 2.952, ki: 0.1701, kd: 3.073}   # rad rudder / rad heading error, /s, s
+  pitch: {kp: 2.673, ki: 0.154, kd: 3.073}   # rad stern plane / rad pitch error, /s, s
+  depth: {kp: 1.968, ki: 0.0567, kd: 0}   # deg pitch / length unit of depth error, /s, s
