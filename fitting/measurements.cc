@@ -51,6 +51,15 @@ std::vector<std::string> split(const std::string& line, bool& ok) {
 
 enum class Dim { Time, Length, Speed, Angle, Rate, Shaft, None };
 
+Dim dimension_of(Target t) {
+  switch (t) {
+    case Target::Heading: case Target::Pitch: return Dim::Angle;
+    case Target::Depth: return Dim::Length;
+    case Target::Speed: return Dim::Speed;
+  }
+  return Dim::None;
+}
+
 Dim dimension_of(Column c) {
   switch (c) {
     case cT: return Dim::Time;
@@ -102,8 +111,10 @@ bool parse_number(const std::string& s, double& v) {
 
 }  // namespace
 
-double unit_factor(const std::string& unit, Column channel, Units vehicle_units, const std::string& where) {
-  const Dim d = dimension_of(channel);
+namespace {
+
+double unit_factor_of(const std::string& unit, Dim d, const std::string& what, Units vehicle_units,
+                      const std::string& where) {
   const UnitDef* u = nullptr;
   for (const auto& k : kUnits)
     if (unit == k.name) u = &k;
@@ -111,11 +122,32 @@ double unit_factor(const std::string& unit, Column channel, Units vehicle_units,
     throw InputError({where + ": unknown unit `" + unit + "` (docs/files.md lists the units: s ms min h, m ft cm mm km, "
                       "m/s ft/s kn cm/s km/h, deg rad, deg/s rad/s, rpm rps Hz)"});
   if (u->dim != d)
-    throw InputError({where + ": unit `" + unit + "` is not a unit of `" + column_names()[channel] + "`, which takes " +
-                      dim_name(d)});
+    throw InputError({where + ": unit `" + unit + "` is not a unit of `" + what + "`, which takes " + dim_name(d)});
   double target = 1.0;  // the output unit's value in SI
   if (d == Dim::Length || d == Dim::Speed) target = vehicle_units == Units::SI ? 1.0 : 0.3048;
   return u->si / target;
+}
+
+}  // namespace
+
+double unit_factor(const std::string& unit, Column channel, Units vehicle_units, const std::string& where) {
+  return unit_factor_of(unit, dimension_of(channel), column_names()[channel], vehicle_units, where);
+}
+
+const char* target_name(Target t) {
+  switch (t) {
+    case Target::Heading: return "heading_cmd";
+    case Target::Depth: return "depth_cmd";
+    case Target::Pitch: return "pitch_cmd";
+    case Target::Speed: return "speed_cmd";
+  }
+  return "";
+}
+
+std::optional<Target> target_of(const std::string& name) {
+  for (Target t : {Target::Heading, Target::Depth, Target::Pitch, Target::Speed})
+    if (name == target_name(t)) return t;
+  return std::nullopt;
 }
 
 ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
@@ -140,8 +172,9 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
     if (m.unit.empty()) throw bad("empty unit after `:`");
   }
   const auto c = column_of(lhs);
-  if (!c) throw bad("`" + lhs + "` is not a subsim channel (docs/cli.md) or t");
-  m.channel = *c;
+  m.target = target_of(lhs);
+  if (!c && !m.target) throw bad("`" + lhs + "` is not a subsim channel (docs/cli.md), an autopilot target (heading_cmd, depth_cmd, pitch_cmd, speed_cmd) or t");
+  if (c) m.channel = *c;
   // Terms: split at + and - outside quotes that are not a number's exponent sign; a term is
   // [FACTOR*]COLUMN or a number. A column name in "double quotes" or `backticks` may hold any
   // character (spaces, + - *); unquoted, it may hold spaces but no operator.
@@ -251,14 +284,16 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     std::vector<std::pair<double, size_t>> terms;
     double offset = 0, factor = 1;
     std::string name;
+    std::optional<Target> target;
   };
   std::optional<Resolved> time;
   std::vector<Resolved> used;
   auto resolve = [&](const ColumnMapping& m) -> std::optional<Resolved> {
     Resolved r;
     r.channel = m.channel;
+    r.target = m.target;
     r.offset = m.offset;
-    r.name = m.text.empty() ? column_names()[m.channel] : m.text;
+    r.name = m.text.empty() ? (m.target ? target_name(*m.target) : column_names()[m.channel]) : m.text;
     bool good = true;
     for (const auto& [f, src] : m.terms) {
       const auto it = index.find(src);
@@ -271,7 +306,9 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     }
     if (!m.unit.empty()) {
       try {
-        r.factor = unit_factor(m.unit, m.channel, fmt.units, path + ": mapping `" + r.name + "`");
+        r.factor = m.target ? unit_factor_of(m.unit, dimension_of(*m.target), target_name(*m.target), fmt.units,
+                                             path + ": mapping `" + r.name + "`")
+                            : unit_factor(m.unit, m.channel, fmt.units, path + ": mapping `" + r.name + "`");
       } catch (const InputError& e) {
         for (const auto& msg : e.messages()) errors.add(msg);
         good = false;
@@ -280,17 +317,19 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     if (!good) return std::nullopt;
     return r;
   };
-  std::map<Column, std::string> mapped;
+  std::map<std::string, std::string> mapped;
+  std::vector<Resolved> targets;
   for (const auto& m : fmt.mappings) {
-    if (const auto prev = mapped.find(m.channel); prev != mapped.end()) {
-      errors.add(path + ": channel `" + column_names()[m.channel] + "` is mapped twice (`" + prev->second + "` and `" +
-                 m.text + "`)");
+    const std::string key = m.target ? target_name(*m.target) : column_names()[m.channel];
+    if (const auto prev = mapped.find(key); prev != mapped.end()) {
+      errors.add(path + ": channel `" + key + "` is mapped twice (`" + prev->second + "` and `" + m.text + "`)");
       continue;
     }
-    mapped[m.channel] = m.text;
+    mapped[key] = m.text;
     auto r = resolve(m);
     if (!r) continue;
-    if (m.channel == cT) time = *r;
+    if (m.target) targets.push_back(*r);
+    else if (m.channel == cT) time = *r;
     else used.push_back(*r);
   }
   if (!time) {
@@ -298,25 +337,32 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     if (it == index.end()) {
       errors.add(path + ":1: no time column `" + fmt.time_column + "` (map one with t=COLUMN)");
     } else {
-      time = Resolved{cT, {{1.0, it->second}}, 0.0, 1.0, fmt.time_column};
+      time = Resolved{cT, {{1.0, it->second}}, 0.0, 1.0, fmt.time_column, std::nullopt};
     }
   }
   if (fmt.mappings.empty() || (fmt.mappings.size() == 1 && fmt.mappings[0].channel == cT)) {
     for (size_t j = 0; j < header.size(); ++j) {
       const std::string& h = header[j];
       if (time && time->terms.size() == 1 && time->terms[0].second == j) continue;
-      const auto c = column_of(h);
-      if (!c || *c == cT) {
-        errors.add(path + ":1: column `" + h + "`: not a subsim output channel (docs/cli.md) and no mapping given for it");
+      if (const auto tg = target_of(h)) {
+        targets.push_back(Resolved{cT, {{1.0, j}}, 0.0, 1.0, h, tg});
         continue;
       }
-      used.push_back(Resolved{*c, {{1.0, j}}, 0.0, 1.0, h});
+      const auto c = column_of(h);
+      if (!c || *c == cT) {
+        errors.add(path + ":1: column `" + h + "`: not a subsim output channel (docs/cli.md), not an autopilot target "
+                   "(heading_cmd, depth_cmd, pitch_cmd, speed_cmd), and no mapping given for it");
+        continue;
+      }
+      used.push_back(Resolved{*c, {{1.0, j}}, 0.0, 1.0, h, std::nullopt});
     }
   }
   errors.throw_if_any();
   Measurements out;
   for (const auto& u : used) out.channels.push_back(u.channel);
   out.values.assign(used.size(), {});
+  for (const auto& u : targets) out.targets.push_back(*u.target);
+  out.target_values.assign(targets.size(), {});
   int lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
@@ -368,6 +414,7 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     }
     out.t.push_back(t);
     for (size_t k = 0; k < used.size(); ++k) out.values[k].push_back(value(used[k], true));
+    for (size_t k = 0; k < targets.size(); ++k) out.target_values[k].push_back(value(targets[k], true));
   }
   errors.throw_if_any();
   if (out.t.empty()) throw InputError({path + ": no data rows"});
@@ -382,6 +429,7 @@ std::string measurements_csv(const Measurements& m) {
   std::ostringstream o;
   o << "t";
   for (Column c : m.channels) o << "," << column_names()[c];
+  for (Target g : m.targets) o << "," << target_name(g);
   o << "\n";
   char buf[40];
   for (size_t i = 0; i < m.t.size(); ++i) {
@@ -391,6 +439,13 @@ std::string measurements_csv(const Measurements& m) {
       o << ",";
       if (!std::isnan(m.values[k][i])) {
         std::snprintf(buf, sizeof buf, "%.9g", m.values[k][i]);
+        o << buf;
+      }
+    }
+    for (size_t k = 0; k < m.targets.size(); ++k) {
+      o << ",";
+      if (!std::isnan(m.target_values[k][i])) {
+        std::snprintf(buf, sizeof buf, "%.9g", m.target_values[k][i]);
         o << buf;
       }
     }

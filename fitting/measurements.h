@@ -16,11 +16,20 @@
 
 namespace subsim {
 
+// An autopilot's logged target (docs/files.md): `heading_cmd` and `pitch_cmd` in degrees,
+// `depth_cmd` in length units (z, down), `speed_cmd` in speed units. In a fit they drive the
+// maneuver's autopilot loop of that name; they are inputs, never fitted.
+enum class Target { Heading, Depth, Pitch, Speed };
+const char* target_name(Target t);
+std::optional<Target> target_of(const std::string& name);
+
 struct Measurements {
   std::vector<double> t;                 // strictly increasing, s
   std::vector<Column> channels;          // output columns present
   std::vector<std::vector<double>> values;  // [channel][sample]; NaN: no sample
-  size_t missing() const;                // number of NaN samples
+  std::vector<Target> targets;           // logged autopilot targets present
+  std::vector<std::vector<double>> target_values;  // [target][sample]; NaN: no sample
+  size_t missing() const;                // number of NaN samples (of the channels)
 };
 
 // How columns of a log become one subsim channel (or the time, channel cT):
@@ -28,6 +37,7 @@ struct Measurements {
 // A sample is missing when any column of its sum is.
 struct ColumnMapping {
   Column channel = cT;
+  std::optional<Target> target;  // the mapping gives an autopilot target, not a channel
   std::vector<std::pair<double, std::string>> terms;  // (factor, the log's column name)
   double offset = 0.0;
   std::string unit;  // the unit of the sum ("" : already the channel's output unit)

@@ -130,6 +130,20 @@ Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& 
                            c.sigma * n;
     }
   }
+  // A closed-loop trial logs what its autopilot was told: the targets at every sample time
+  // (exact, as a logged command is).
+  if (m.autopilot) {
+    const auto& ap = *m.autopilot;
+    const std::pair<Target, const std::optional<AutopilotLoop>*> loops[] = {
+        {Target::Heading, &ap.heading}, {Target::Depth, &ap.depth}, {Target::Pitch, &ap.pitch}, {Target::Speed, &ap.speed}};
+    for (const auto& [tg, loop] : loops) {
+      if (!*loop || (*loop)->target.empty()) continue;
+      const double unit = tg == Target::Heading || tg == Target::Pitch ? 180 / M_PI : 1.0;
+      out.targets.push_back(tg);
+      out.target_values.emplace_back();
+      for (double t : out.t) out.target_values.back().push_back((*loop)->target(t) * unit);
+    }
+  }
   return out;
 }
 

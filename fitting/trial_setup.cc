@@ -66,6 +66,38 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
         throw InputError({std::string("fit: `") + column_names()[c] + "` cannot drive a simulation (inputs: dr dss dsp db rpm)"});
     }
   }
+  // Logged targets drive the loops that still fly the trial, held from each sample to the next
+  // (a sampled command); a loop that a logged surface replaced ignores its target.
+  for (size_t k = 0; k < d.targets.size(); ++k) {
+    const Target tg = d.targets[k];
+    auto& ap = m.autopilot;
+    std::optional<AutopilotLoop>* loop = !ap ? nullptr
+                                         : tg == Target::Heading ? &ap->heading
+                                         : tg == Target::Depth   ? &ap->depth
+                                         : tg == Target::Pitch   ? &ap->pitch
+                                                                 : &ap->speed;
+    const bool replaced = (tg == Target::Heading && m.logged[0]) || ((tg == Target::Depth || tg == Target::Pitch) && m.logged[1]) ||
+                          (tg == Target::Speed && m.logged[4]);
+    if (replaced) continue;
+    if (!loop || !*loop)
+      throw InputError({"fit: trial `" + t.name + "`: the log has `" + target_name(tg) + "`, but the maneuver `" + m.name +
+                        "` has no autopilot " + std::string(target_name(tg)).substr(0, std::string(target_name(tg)).size() - 4) +
+                        " loop for it to drive (add one under autopilot:, or drop the column)"});
+    if (tg == Target::Pitch && ap->depth)
+      throw InputError({"fit: trial `" + t.name + "`: the log has `pitch_cmd`, but the maneuver's pitch loop takes its "
+                        "target from the depth loop; log depth_cmd instead"});
+    const double unit = tg == Target::Heading || tg == Target::Pitch ? M_PI / 180 : 1.0;
+    std::vector<double> ts, ys;  // a step at each change: the old value to here, the new one from here
+    for (size_t i = 0; i < d.t.size(); ++i) {
+      const double y = d.target_values[k][i] * unit;
+      if (std::isnan(y) || (!ys.empty() && y == ys.back())) continue;
+      if (!ys.empty()) ts.push_back(d.t[i]), ys.push_back(ys.back());
+      ts.push_back(d.t[i]), ys.push_back(y);
+    }
+    if (ts.empty())
+      throw InputError({"fit: trial `" + t.name + "`: target column `" + target_name(tg) + "` has no samples"});
+    (*loop)->target = Schedule(ts, ys);
+  }
   if (m.autopilot && !m.autopilot->heading && !m.autopilot->depth && !m.autopilot->pitch && !m.autopilot->speed)
     m.autopilot.reset();
   return m;

@@ -150,8 +150,20 @@ class AutopilotController {
       switch (ap_.anti_windup) {
         case AntiWindup::None: integ += T(g.ki * Ts) * e; break;
         case AntiWindup::Clamp: {
-          const bool saturated = value_of(us) != uv;
-          if (!(saturated && value_of(e) * uv > 0)) integ += T(g.ki * Ts) * e;
+          // The integrator moves only as far as the output stays within [lo, hi] on the side
+          // it is pushed to: none while the output is at or past that limit, part of the step
+          // where the step would cross it. Continuous in the state and the coefficients (an
+          // on/off integration would make the trajectory jump as a coefficient moves, which a
+          // fit through the loop cannot follow).
+          const T step = T(g.ki * Ts) * e;
+          const double sv = value_of(step);
+          if (sv > 0) {
+            if (uv >= hi) break;
+            integ += sv > hi - uv ? T(T(hi) - u) : step;
+          } else if (sv < 0) {
+            if (uv <= lo) break;
+            integ += sv < lo - uv ? T(T(lo) - u) : step;
+          }
           break;
         }
         case AntiWindup::BackCalculation: {

@@ -354,6 +354,66 @@ TEST(Fit, AClosedLoopTrialIsFittedThroughTheAutopilotOrFromTheLoggedPlanes) {
   }
 }
 
+// A closed-loop trial whose log carries the autopilot's targets (depth_cmd, heading_cmd): they
+// drive the loops in the fit, so a maneuver file that does not know the commanded depth change
+// (its depth target constant) still reproduces the trial. Without the logged targets it cannot.
+TEST(Fit, LoggedAutopilotTargetsDriveTheLoop) {
+  // No actuator lag: the planes follow the autopilot's held command at once, and the depth
+  // loop saturates at its 15° pitch limit. With the integrator switched on and off by the
+  // saturation (the clamping anti-windup before it was made continuous) this fit stalled at a
+  // cost of 0.015, 0.2 % off in MQU.
+  const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
+  SensorModel sm;
+  for (Column c : {cZ, cTheta, cQ, cW, cU}) sm.channels.push_back({c, 10.0, 0, 0, 0, std::nullopt});
+  FitTrial t;
+  t.name = "depth_change_autopilot";
+  t.maneuver = load_maneuver(test::maneuver_path("depth_change_autopilot"), truth);
+  t.maneuver.duration = 60.0;
+  t.data = synthesize(truth, t.maneuver, SimSettings{}, sm, 1);
+  ASSERT_EQ(t.data.targets.size(), 2u);  // heading and depth (the pitch loop's target is the depth loop's output)
+  // Through the CSV and back: the target columns survive.
+  const std::string p = (std::filesystem::temp_directory_path() / "subsim_targets.csv").string();
+  std::ofstream(p) << measurements_csv(t.data);
+  const Measurements back = load_measurements(p);
+  ASSERT_EQ(back.targets, t.data.targets);
+  for (size_t k = 0; k < back.targets.size(); ++k)
+    for (size_t i = 0; i < back.t.size(); ++i) EXPECT_NEAR(back.target_values[k][i], t.data.target_values[k][i], 1e-6);
+  // The fit's maneuver holds the initial depth: only the log says that the depth changes.
+  FitTrial blind = t;
+  blind.maneuver.autopilot->depth->target = Schedule(t.maneuver.initial.z);
+  FitSettings s;
+  s.inputs = std::vector<Column>{};
+  for (const char* n : {"MQU", "MWU", "ZWU"}) {
+    FreeCoefficient c;
+    c.name = n;
+    c.initial = 1.2 * truth.prime_of(n);
+    s.free.push_back(c);
+  }
+  const Maneuver driven = driven_maneuver(blind, s);
+  const auto& want = t.maneuver.autopilot->depth->target;
+  for (double ts = 0; ts < 60; ts += 0.1) EXPECT_EQ(driven.autopilot->depth->target(ts), want(ts)) << "t = " << ts;
+  const FitResult r = fit_coefficients(truth, {blind}, s);
+  std::printf("logged targets: cost %.3g -> %.3g in %d iterations\n", r.cost_initial, r.cost_final, r.iterations);
+  ASSERT_TRUE(r.converged) << r.termination;
+  for (size_t j = 0; j < r.names.size(); ++j)
+    EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]), 1e-9 * std::abs(truth.prime_of(r.names[j]))) << r.names[j];
+  // Without the target columns the same maneuver flies a constant depth, and the trial's 2 L
+  // depth change is far from it.
+  FitTrial no_targets = blind;
+  no_targets.data.targets.clear(), no_targets.data.target_values.clear();
+  const Maneuver flat = driven_maneuver(no_targets, s);
+  EXPECT_EQ(flat.autopilot->depth->target(30.0), t.maneuver.initial.z);
+  // A target for a loop the maneuver does not have is an error that names the column.
+  FitTrial open_loop = t;
+  open_loop.maneuver.autopilot->depth.reset(), open_loop.maneuver.autopilot->pitch.reset();
+  try {
+    driven_maneuver(open_loop, s);
+    FAIL() << "depth_cmd without a depth loop was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.messages().front().find("depth_cmd"), std::string::npos) << e.messages().front();
+  }
+}
+
 }  // namespace
 }  // namespace subsim
 

@@ -44,6 +44,32 @@ TEST(Measurements, MapsALogsNamesUnitsSignsAndTime) {
   EXPECT_DOUBLE_EQ(m.values[1][0], 3.0);
 }
 
+// Autopilot targets: by their own names, or mapped with a unit like a channel; a target mapped
+// with a unit of another dimension is refused naming the mapping.
+TEST(Measurements, ReadsLoggedAutopilotTargets) {
+  const auto p = write_tmp("targets.csv", "t,z,depth_cmd,heading_cmd\n0,30,30,90\n1,30.5,40,\n");
+  const Measurements a = load_measurements(p);
+  ASSERT_EQ(a.channels.size(), 1u);
+  ASSERT_EQ(a.targets, (std::vector<Target>{Target::Depth, Target::Heading}));
+  EXPECT_EQ(a.target_values[0][1], 40.0);
+  EXPECT_TRUE(std::isnan(a.target_values[1][1]));
+  const auto q = write_tmp("targets_mapped.csv", "time,depth_ft,demand_ft\n0,98.4,98.4\n1,99,131.2\n");
+  MeasurementFormat f;
+  f.time_column = "time";
+  f.units = Units::SI;
+  f.mappings = {parse_mapping("z:ft=depth_ft", "test"), parse_mapping("depth_cmd:ft=demand_ft", "test")};
+  const Measurements b = load_measurements(q, f);
+  ASSERT_EQ(b.targets.size(), 1u);
+  EXPECT_NEAR(b.target_values[0][1], 131.2 * 0.3048, 1e-12);
+  f.mappings = {parse_mapping("depth_cmd:deg=demand_ft", "test")};
+  try {
+    load_measurements(q, f);
+    FAIL() << "a depth target in degrees was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.messages().front().find("depth_cmd"), std::string::npos) << e.messages().front();
+  }
+}
+
 TEST(Measurements, BadInputNamesFileLineAndColumn) {
   auto expect_error = [](const std::string& text, const std::string& frag) {
     const auto p = write_tmp("bad.csv", text);
