@@ -92,7 +92,10 @@ class AutopilotController {
   bool drives_stern() const { return ap_.pitch.has_value(); }
   bool drives_rpm() const { return ap_.speed.has_value(); }
 
-  void reset() { i_heading_ = i_depth_ = i_pitch_ = i_speed_ = T(0.0); }
+  void reset() {
+    i_heading_ = i_depth_ = i_pitch_ = i_speed_ = T(0.0);
+    depth_filtered_.reset();
+  }
 
   // The commands at sample time t from the state x (and advances the integrators).
   Output sample(double t, const State<T>& x) {
@@ -113,14 +116,21 @@ class AutopilotController {
     std::optional<T> theta_ref;
     if (ap_.depth) {
       const T zdot = R(2, 0) * x[kU] + R(2, 1) * x[kV] + R(2, 2) * x[kW] + T(current_down_);
-      const T err = T(ap_.depth->target(t)) - x[kZe];
+      double zt = ap_.depth->target(t);
+      if (ap_.depth->prefilter > 0) {  // z_f ← a z_f + (1 − a) z_ref, a = exp(−Ts/T), from z_ref(0)
+        const double a = std::exp(-Ts / ap_.depth->prefilter);
+        depth_filtered_ = depth_filtered_ ? a * *depth_filtered_ + (1 - a) * zt : zt;
+        zt = *depth_filtered_;
+      }
+      const T err = T(zt) - x[kZe];
       theta_ref = -pid(g_depth_, i_depth_, err, zdot, lim_pitch_, Ts);
     } else if (ap_.pitch) {
       theta_ref = T(ap_.pitch->target(t));
     }
     if (ap_.pitch) {
       const T thetadot = x[kQ] * cp - x[kR] * sp;
-      o.stern = T(d_stern_) * pid(g_pitch_, i_pitch_, *theta_ref - e[1], thetadot, lim_stern_, Ts);
+      // δs = d_s·(kp e + I − kd θ̇ − kw w): an optional heave-velocity feedback inside the saturation.
+      o.stern = T(d_stern_) * pid(g_pitch_, i_pitch_, *theta_ref - e[1], thetadot, lim_stern_, Ts, T(ap_.pitch->kw) * x[kW]);
     }
     if (ap_.speed) {
       const double uref = ap_.speed->target(t);
@@ -139,11 +149,13 @@ class AutopilotController {
     if (loop > 0) l = std::min(l, loop);
     return l;
   }
-  T pid(const PidGains& g, T& integ, const T& e, const T& dmeas, double lim, double Ts) const {
-    return pid_asym(g, integ, e, dmeas, -lim, lim, Ts);
+  T pid(const PidGains& g, T& integ, const T& e, const T& dmeas, double lim, double Ts, const T& extra = T(0.0)) const {
+    return pid_asym(g, integ, e, dmeas, -lim, lim, Ts, extra);
   }
-  T pid_asym(const PidGains& g, T& integ, const T& e, const T& dmeas, double lo, double hi, double Ts) const {
-    const T u = T(g.kp) * e + integ - T(g.kd) * dmeas;
+  // u = kp e + I − kd·(measured rate) − extra, saturated at [lo, hi].
+  T pid_asym(const PidGains& g, T& integ, const T& e, const T& dmeas, double lo, double hi, double Ts,
+             const T& extra = T(0.0)) const {
+    const T u = T(g.kp) * e + integ - T(g.kd) * dmeas - extra;
     const double uv = value_of(u);
     const T us = uv > hi ? T(hi) : uv < lo ? T(lo) : u;
     if (g.ki > 0) {
@@ -184,6 +196,7 @@ class AutopilotController {
   double d_rudder_ = 1, d_stern_ = 1;
   double lim_rudder_ = 0, lim_pitch_ = 0, lim_stern_ = 0, lim_rpm_ = 0;
   T i_heading_{0.0}, i_depth_{0.0}, i_pitch_{0.0}, i_speed_{0.0};
+  std::optional<double> depth_filtered_;  // the depth loop's filtered target
 };
 
 }  // namespace subsim

@@ -78,6 +78,8 @@ void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
       read_pid_gains(*r, *l.gains, gain_unit);
     }
     if (r->has(limit_key)) l.limit = r->positive(limit_key) * limit_unit;
+    if (std::string(key) == "depth" && r->has("prefilter")) l.prefilter = r->positive("prefilter");
+    if (std::string(key) == "pitch" && r->has("kw")) l.kw = r->number("kw");
     r->finish();
     return l;
   };

@@ -52,6 +52,8 @@ struct AutopilotLoop {
   Schedule target;  // rad (heading, pitch), length units (depth), speed units (speed)
   std::optional<PidGains> gains;  // nullopt: the vehicle's autopilot_gains
   double limit = 0;  // output saturation (0: the default, docs/maneuvers.md)
+  double prefilter = 0;  // depth loop: time constant of a first-order filter on the target, s (0: none)
+  double kw = 0;         // pitch loop: heave-velocity feedback, rad of plane per speed unit of w
 };
 struct Autopilot {
   double rate = 10;  // Hz

@@ -378,5 +378,45 @@ TEST(VerticalZigzag, BadEventsAreRefusedNamingTheKey) {
                               "autopilot: {heading: {target: [[0, 0]]}}\n"), "no error");
 }
 
+// PythonVehicleSimulator's remus100 depthHeadingAutopilot, its depth part with its gains: a
+// first-order filter on the depth command (ω = 0.02 rad/s, T = 50 s), an outer PI (Kp_z = 0.1
+// rad/m, T_z = 100 s) giving θ_d, an inner PID on θ (Kp 5, Kd 2, Ki 0.3) with heave-velocity
+// feedback K_w = 5, sampled at 50 Hz, no anti-windup; planes at most 15° through a 0.1 s lag. On
+// this project's REMUS (Prestero's model, not PVS's) the loop follows its filtered command: the
+// depth reaches 90 % of the 20 m change within 10 s of the command itself, overshoots by less
+// than 0.5 % and keeps the planes off their limits once the command is smooth.
+TEST(Autopilot, RemusDepthChangeOnPythonVehicleSimulatorsGains) {
+  Vehicle v = load_vehicle(test::vehicle_path("remus100"));
+  v.actuators.stern.max = 15.0 * kDegToRad, v.actuators.stern.lag = 0.1;
+  const Maneuver m = maneuver_of(
+      "name: pvs_depth\nduration: 400\ndt: 0.02\noutput_dt: 1\ninitial: {u: 1.54, z: 10, rpm: steady}\n"
+      "autopilot:\n  rate: 50\n  anti_windup: none\n"
+      "  depth: {target: [[0, 10], [1, 10], [1, 30]], kp: 5.729578, ki: 0.05729578, kd: 0, prefilter: 50, pitch_limit: 45}\n"
+      "  pitch: {kp: 5.0, ki: 0.3, kd: 2.0, kw: 5.0}\n  heading: {target: [[0, 0]]}\n",
+      v);
+  const auto tr = simulate(v, m, SimSettings{});
+  // The filtered command, as the controller forms it at its samples.
+  double zf = 10, t90_cmd = -1;
+  const double a = std::exp(-0.02 / 50);
+  for (long k = 0; k * 0.02 <= 400; ++k) {
+    zf = a * zf + (1 - a) * (k * 0.02 >= 1 ? 30.0 : 10.0);
+    if (t90_cmd < 0 && zf >= 28) t90_cmd = k * 0.02;
+  }
+  double t90 = -1, zmax = 0, thmax = 0, late_planes = 0;
+  for (const auto& r : tr.rows) {
+    if (t90 < 0 && r[cZ] >= 28) t90 = r[cT];
+    zmax = std::max(zmax, r[cZ]), thmax = std::max(thmax, std::abs(r[cTheta]));
+    if (r[cT] > 20) late_planes = std::max(late_planes, std::abs(r[cDss]));
+  }
+  std::printf("REMUS on PVS depth gains: 90 %% at %.1f s (the filtered command at %.1f s), overshoot %.3f m, "
+              "largest pitch %.2f deg, planes after 20 s within %.2f deg, end z %.3f m\n",
+              t90, t90_cmd, zmax - 30, thmax, late_planes, tr.rows.back()[cZ]);
+  ASSERT_GT(t90, 0);
+  EXPECT_NEAR(t90, t90_cmd, 10.0);
+  EXPECT_LT(zmax - 30, 0.1);
+  EXPECT_LT(late_planes, 14.0);
+  EXPECT_NEAR(tr.rows.back()[cZ], 30.0, 0.1);
+}
+
 }  // namespace
 }  // namespace subsim
