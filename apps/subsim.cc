@@ -254,6 +254,7 @@ int cmd_describe(int argc, char** argv) {
   put_gains("heading", tuned.heading, 1.0);
   put_gains("pitch", tuned.pitch, 1.0);
   put_gains("depth", tuned.depth, kDegToRad);
+  put_gains("roll", tuned.roll, 1.0);
   j["autopilot_gains_tuned"] = {{"speed", u_tune}, {"gains", jg}};
   if (vm.count("json")) {
     std::cout << j.dump(2) << "\n";

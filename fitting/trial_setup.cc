@@ -45,6 +45,10 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
       case cDsp:
         (c == cDss ? m.stern_starboard : m.stern_port) = sch;
         m.logged[c == cDss ? 1 : 2] = true;
+        if (ap && ap->roll && !both_planes_logged)
+          throw InputError({"fit: trial `" + t.name + "`: the maneuver's roll loop moves the stern planes apart, so one "
+                            "logged plane cannot stand for both; log dss and dsp (or neither)"});
+        if (ap) ap->roll.reset();
         if ((ap && ap->pitch) || (m.zigzag && m.zigzag->vertical())) {
           // The autopilot or the vertical zig-zag moved both planes together: one logged plane
           // moves both.
@@ -98,7 +102,8 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
       throw InputError({"fit: trial `" + t.name + "`: target column `" + target_name(tg) + "` has no samples"});
     (*loop)->target = Schedule(ts, ys);
   }
-  if (m.autopilot && !m.autopilot->heading && !m.autopilot->depth && !m.autopilot->pitch && !m.autopilot->speed)
+  if (m.autopilot && !m.autopilot->heading && !m.autopilot->depth && !m.autopilot->pitch && !m.autopilot->speed &&
+      !m.autopilot->roll)
     m.autopilot.reset();
   return m;
 }

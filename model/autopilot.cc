@@ -42,6 +42,21 @@ AutopilotGains tuned_autopilot_gains(const Vehicle& v, double U) {
       g.pitch = p;
     }
   }
+  // Roll by differential stern planes: (I_x − K_ṗ) φ̈ − K_p U φ̇ + (z_G W − z_B B) φ =
+  // (K_δss − K_δsp) U² δd, the pitch rule's form.
+  {
+    const double I = v.ixx - v.coefficient("KPDOT"), D = -v.coefficient("KPU") * U;
+    const double K = v.cg[2] * v.weight - v.cb[2] * v.buoyancy;
+    const double B = std::abs((v.coefficient("KDSS") - v.coefficient("KDSP")) * U * U);
+    const double wr = std::max({wb, 1.2 * std::sqrt(std::max(K, 0.0) / I), D / I});
+    if (B > 0) {
+      PidGains p;
+      p.kp = std::max(0.0, (I * wr * wr - K) / B);
+      p.kd = std::max(0.0, (2 * zeta * wr * I - D) / B);
+      p.ki = p.kp * wr / 10;
+      g.roll = p;
+    }
+  }
   // Depth: with the pitch loop fast, ż ≈ −U θ_ref, a first-order loop of bandwidth U/(5L):
   // kp = ω/U (rad of pitch per length unit); the integral at a fifth of that bandwidth.
   if (g.pitch) {

@@ -40,6 +40,7 @@ class AutopilotController {
  public:
   struct Output {
     std::optional<T> rudder, stern, rpm;
+    std::optional<T> differential;  // the roll loop's δd: δss = δs + δd, δsp = δs − δd
   };
 
   // rpm_of_speed: the steady rpm at a forward speed (the speed loop's feed-forward).
@@ -75,6 +76,14 @@ class AutopilotController {
       d_stern_ = mds >= 0 ? 1.0 : -1.0;
       lim_stern_ = limit_of(ap_.pitch->limit, v.actuators.stern.max, 30.0 * kDegToRad);
     }
+    if (ap_.roll) {
+      g_roll_ = gains(ap_.roll, v.autopilot_gains.roll, rule.roll, "roll");
+      const double kd = v.coefficient("KDSS") - v.coefficient("KDSP");
+      if (kd == 0)
+        errs.add(m.file + ": autopilot.roll: the vehicle's stern planes have no differential roll moment (KDSS − KDSP = 0)");
+      d_roll_ = kd >= 0 ? 1.0 : -1.0;
+      lim_roll_ = limit_of(ap_.roll->limit, v.actuators.stern.max, 10.0 * kDegToRad);
+    }
     if (ap_.speed) {
       std::optional<PidGains> speed_rule;
       if (m.initial.u > 0) {
@@ -89,11 +98,11 @@ class AutopilotController {
 
   double sample_dt() const { return ap_.sample_dt(); }
   bool drives_rudder() const { return ap_.heading.has_value(); }
-  bool drives_stern() const { return ap_.pitch.has_value(); }
+  bool drives_stern() const { return ap_.pitch.has_value() || ap_.roll.has_value(); }
   bool drives_rpm() const { return ap_.speed.has_value(); }
 
   void reset() {
-    i_heading_ = i_depth_ = i_pitch_ = i_speed_ = T(0.0);
+    i_heading_ = i_depth_ = i_pitch_ = i_speed_ = i_roll_ = T(0.0);
     depth_filtered_.reset();
   }
 
@@ -106,6 +115,7 @@ class AutopilotController {
     const std::array<T, 3> e = euler_from_rotation(R);
     using std::cos;
     using std::sin;
+    using std::tan;
     const T sp = sin(e[0]), cp = cos(e[0]);
     if (ap_.heading) {
       T err = T(ap_.heading->target(t)) - e[2];
@@ -131,6 +141,10 @@ class AutopilotController {
       const T thetadot = x[kQ] * cp - x[kR] * sp;
       // δs = d_s·(kp e + I − kd θ̇ − kw w): an optional heave-velocity feedback inside the saturation.
       o.stern = T(d_stern_) * pid(g_pitch_, i_pitch_, *theta_ref - e[1], thetadot, lim_stern_, Ts, T(ap_.pitch->kw) * x[kW]);
+    }
+    if (ap_.roll) {
+      const T phidot = x[kP] + (x[kQ] * sp + x[kR] * cp) * tan(e[1]);
+      o.differential = T(d_roll_) * pid(g_roll_, i_roll_, T(ap_.roll->target(t)) - e[0], phidot, lim_roll_, Ts);
     }
     if (ap_.speed) {
       const double uref = ap_.speed->target(t);
@@ -192,10 +206,10 @@ class AutopilotController {
   const ::subsim::Autopilot& ap_;
   double current_down_ = 0;
   std::function<double(double)> rpm_of_speed_;
-  PidGains g_heading_, g_depth_, g_pitch_, g_speed_;
-  double d_rudder_ = 1, d_stern_ = 1;
-  double lim_rudder_ = 0, lim_pitch_ = 0, lim_stern_ = 0, lim_rpm_ = 0;
-  T i_heading_{0.0}, i_depth_{0.0}, i_pitch_{0.0}, i_speed_{0.0};
+  PidGains g_heading_, g_depth_, g_pitch_, g_speed_, g_roll_;
+  double d_rudder_ = 1, d_stern_ = 1, d_roll_ = 1;
+  double lim_rudder_ = 0, lim_pitch_ = 0, lim_stern_ = 0, lim_rpm_ = 0, lim_roll_ = 0;
+  T i_heading_{0.0}, i_depth_{0.0}, i_pitch_{0.0}, i_speed_{0.0}, i_roll_{0.0};
   std::optional<double> depth_filtered_;  // the depth loop's filtered target
 };
 

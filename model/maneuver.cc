@@ -87,12 +87,14 @@ void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
   ap.depth = loop("depth", 1.0, kDegToRad, "pitch_limit", kDegToRad, true);
   ap.pitch = loop("pitch", kDegToRad, 1.0, "limit", kDegToRad, false);
   ap.speed = loop("speed", 1.0, 1.0, "limit", 1.0, true);
+  ap.roll = loop("roll", kDegToRad, 1.0, "limit", kDegToRad, true);
   if (ap.pitch && ap.pitch->target.empty() && !ap.depth)
     a->error("pitch", "without a depth loop the pitch loop needs its own target");
   if (ap.pitch && !ap.pitch->target.empty() && ap.depth)
     a->error("pitch", "with a depth loop the pitch target comes from it; remove pitch.target");
   if (ap.depth && !ap.pitch) ap.pitch = AutopilotLoop{};  // the inner loop, on the vehicle's gains
-  if (!ap.heading && !ap.depth && !ap.pitch && !ap.speed) a->error("rate", "an autopilot needs at least one loop (heading, depth, pitch, speed)");
+  if (!ap.heading && !ap.depth && !ap.pitch && !ap.speed && !ap.roll)
+    a->error("rate", "an autopilot needs at least one loop (heading, depth, pitch, speed, roll)");
   a->finish();
   m.autopilot = ap;
 }
@@ -279,8 +281,8 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     const bool zz_h = m.zigzag && !m.zigzag->vertical(), zz_v = m.zigzag && m.zigzag->vertical();
     if (ap.heading && (!m.rudder.empty() || zz_h))
       errors.add(top.where("autopilot") + ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
-    if (ap.pitch && (!m.stern_starboard.empty() || !m.stern_port.empty() || zz_v))
-      errors.add(top.where("autopilot") + ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any vertical_zigzag event");
+    if ((ap.pitch || ap.roll) && (!m.stern_starboard.empty() || !m.stern_port.empty() || zz_v))
+      errors.add(top.where("autopilot") + ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any vertical_zigzag event (the roll loop drives them too)");
     if (ap.speed && (!m.command.empty() || m.motor != MotorCommand::Rpm))
       errors.add(top.where("autopilot") + ": the speed autopilot drives the rpm; remove the propulsion table");
   }

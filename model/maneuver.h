@@ -59,6 +59,7 @@ struct Autopilot {
   double rate = 10;  // Hz
   AntiWindup anti_windup = AntiWindup::Clamp;
   std::optional<AutopilotLoop> heading, depth, pitch, speed;
+  std::optional<AutopilotLoop> roll;  // differential stern planes: δss = δs + δd, δsp = δs − δd
   double sample_dt() const { return 1.0 / rate; }
 };
 

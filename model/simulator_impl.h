@@ -138,7 +138,10 @@ class Runner {
       const auto o = ap_->sample(t, x);
       ++next_sample_;
       if (o.rudder) replan(0, T(t), *o.rudder, 0.0);
-      if (o.stern) replan(1, T(t), *o.stern, 0.0), replan(2, T(t), *o.stern, 0.0);
+      if (o.stern || o.differential) {  // both planes: the mean from the pitch loop, ± the roll loop's
+        const T s = o.stern.value_or(T(0.0)), d = o.differential.value_or(T(0.0));
+        replan(1, T(t), T(s + d), 0.0), replan(2, T(t), T(s - d), 0.0);
+      }
       if (o.rpm) replan(4, T(t), *o.rpm, 0.0);
     }
     for (size_t k = 0; k < ch_.size(); ++k) {

@@ -144,7 +144,7 @@ struct PidGains {
 };
 // Gains a vehicle carries for the autopilots of maneuvers that do not give their own.
 struct AutopilotGains {
-  std::optional<PidGains> heading, depth, pitch, speed;
+  std::optional<PidGains> heading, depth, pitch, speed, roll;
 };
 // The vehicle's actuators (docs/files.md): the rudder, the stern planes (both), the bow planes
 // and the shaft (its rpm). Default: no limit.

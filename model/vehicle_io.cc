@@ -276,6 +276,7 @@ void read_autopilot_gains(MapReader& top, Vehicle& v) {
   one("pitch", v.autopilot_gains.pitch, 1.0);
   one("depth", v.autopilot_gains.depth, kDegToRad);
   one("speed", v.autopilot_gains.speed, 1.0);
+  one("roll", v.autopilot_gains.roll, 1.0);
   a->finish();
 }
 

@@ -418,5 +418,42 @@ TEST(Autopilot, RemusDepthChangeOnPythonVehicleSimulatorsGains) {
   EXPECT_NEAR(tr.rows.back()[cZ], 30.0, 0.1);
 }
 
+// The roll loop on differential stern planes: the representative UUV rolls to a steady angle
+// under its propeller's torque; given planes with a differential roll moment (K'_δss = −K'_δsp),
+// the loop on the tuning rule's gains holds it level, the planes moving apart about a zero mean.
+// A vehicle whose planes have no differential moment is refused naming the coefficients.
+TEST(Autopilot, TheRollLoopHoldsTheVehicleLevelOnDifferentialPlanes) {
+  Vehicle v = load_vehicle(test::vehicle_path("uuv_representative"));
+  v.prime[*term_id("KDSS")] = 2e-4, v.prime[*term_id("KDSP")] = -2e-4;
+  convert_primes(v);
+  const std::string yaml =
+      "name: roll\nduration: 500\noutput_dt: 1\ninitial: {u_lengths_per_s: 0.3, z: 100, rpm: steady}\n"
+      "autopilot: {rate: 10, roll: {target: [[0, 0]]}%s}\n";
+  char open_loop[512];
+  std::snprintf(open_loop, sizeof open_loop, yaml.c_str(), ", heading: {target: [[0, 0]]}");
+  const Maneuver free_roll = maneuver_of(open_loop, v);
+  Maneuver no_roll = free_roll;
+  no_roll.autopilot->roll.reset();
+  const auto a = simulate(v, no_roll, SimSettings{}), b = simulate(v, free_roll, SimSettings{});
+  const double phi_open = a.rows.back()[cPhi], phi_closed = b.rows.back()[cPhi];
+  const auto& e = b.rows.back();
+  std::printf("roll loop: steady roll %.4f deg open, %.2e deg held; planes %+.3f / %+.3f deg\n", phi_open, phi_closed,
+              e[cDss], e[cDsp]);
+  ASSERT_GT(std::abs(phi_open), 0.05);
+  EXPECT_LT(std::abs(phi_closed), 1e-3);  // the integral settles with a ~50 s time constant
+  EXPECT_NEAR(e[cDss], -e[cDsp], 1e-9);  // no pitch loop: the planes' mean is zero
+  EXPECT_GT(std::abs(e[cDss]), 1e-3);    // and they hold the torque
+  EXPECT_TRUE(tuned_autopilot_gains(v, 0.3 * v.length).roll.has_value());
+  const Vehicle plain = load_vehicle(test::vehicle_path("uuv_representative"));
+  try {
+    simulate(plain, maneuver_of(open_loop, plain), SimSettings{});
+    FAIL() << "a roll loop without a differential plane moment was accepted";
+  } catch (const InputError& err) {
+    bool named = false;
+    for (const auto& msg : err.messages()) named |= msg.find("KDSS − KDSP = 0") != std::string::npos;
+    EXPECT_TRUE(named) << err.messages().front();
+  }
+}
+
 }  // namespace
 }  // namespace subsim
