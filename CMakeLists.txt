@@ -4,9 +4,11 @@ project(subsim VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release by default when subsim is the project being built; a parent project's choice stands.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+include(GNUInstallDirs)
 
 option(SUBSIM_BUILD_TESTS "Build the tests" ON)
 option(SUBSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
@@ -42,9 +44,11 @@ find_package(Boost 1.74 REQUIRED COMPONENTS program_options)  # and Boost.Random
 find_package(Ceres 2.1 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)
 
-# Warnings for the project's own targets only (no global flags).
+# Warnings for the project's own targets only (no global flags), and sqrt without errno, which
+# lets the crossflow strip loop vectorise wherever the model's templates are instantiated. Every
+# target of the project links it PRIVATE, so none of it reaches a consumer.
 add_library(subsim_warnings INTERFACE)
-target_compile_options(subsim_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(subsim_warnings INTERFACE -Wall -Wextra -Wpedantic -fno-math-errno)
 add_library(subsim::warnings ALIAS subsim_warnings)
 
 add_subdirectory(model)
@@ -52,6 +56,37 @@ add_subdirectory(fitting)
 add_subdirectory(sensitivity)
 add_subdirectory(datasets)
 add_subdirectory(apps)
+
+# ---- install: the executable, the libraries, their headers under include/subsim/, the datasets
+# under share/subsim/, the docs, and a CMake package (find_package(subsim CONFIG)) with targets
+# subsim::model, subsim::fitting, subsim::sensitivity, subsim::datasets (docs/library.md).
+foreach(_t subsim_model subsim_fitting subsim_sensitivity subsim_datasets)
+  string(REPLACE "subsim_" "" _name ${_t})
+  set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})
+endforeach()
+install(TARGETS subsim_model subsim_fitting subsim_sensitivity subsim_datasets subsim_warnings
+        EXPORT subsimTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS subsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(_dir model fitting sensitivity datasets)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim/${_dir}
+          FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
+endforeach()
+foreach(_dir vehicles maneuvers sensors trials fits studies)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/${_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/subsim/datasets)
+endforeach()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+include(CMakePackageConfigHelpers)
+install(EXPORT subsimTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/subsimConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/subsimConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/subsimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/subsimConfig.cmake ${PROJECT_BINARY_DIR}/subsimConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
 
 if(SUBSIM_BUILD_TESTS AND EXISTS ${PROJECT_SOURCE_DIR}/tests/CMakeLists.txt)
   enable_testing()

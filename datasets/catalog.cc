@@ -15,8 +15,17 @@ namespace fs = std::filesystem;
 
 std::string datasets_dir() {
   if (const char* env = std::getenv("SUBSIM_DATASETS")) return env;
-  return SUBSIM_DATASETS_DIR;
+  // An installed subsim: share/subsim/datasets beside the executable's bin/.
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = (exe.parent_path() / SUBSIM_DATADIR_FROM_BIN).lexically_normal();
+    if (fs::is_directory(installed / "vehicles", ec)) return installed.string();
+  }
+  return SUBSIM_DATASETS_DIR;  // the source tree this subsim was built from
 }
+
+
 
 namespace {
 
@@ -65,6 +74,10 @@ std::string resolve(const std::string& arg, const std::string& sub) {
   if (fs::exists(p, ec)) return p.string();
   // Neither: say so, with the nearest shipped names.
   const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : "sensor file";
+  if (!fs::is_directory(fs::path(datasets_dir()) / sub, ec))
+    throw InputError({"`" + arg + "`: not a file, and the shipped datasets are not at " + datasets_dir() +
+                      " (a moved or copied subsim: set SUBSIM_DATASETS to its datasets folder, or install it with "
+                      "cmake --install, which puts them in share/subsim/datasets beside bin/)"});
   std::vector<std::pair<size_t, std::string>> near;
   for (const auto& e : list(sub)) near.push_back({distance(arg, e.name), e.name});
   std::sort(near.begin(), near.end());

@@ -6,7 +6,8 @@
 
 namespace subsim {
 
-// The datasets folder: $SUBSIM_DATASETS if set, else the source tree's datasets/.
+// The datasets folder: $SUBSIM_DATASETS if set, else an installed subsim's
+// share/subsim/datasets beside its bin/, else the source tree's datasets/.
 std::string datasets_dir();
 
 struct CatalogEntry {

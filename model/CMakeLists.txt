@@ -15,9 +15,7 @@ add_library(subsim_model
   verify.cc
 )
 add_library(subsim::model ALIAS subsim_model)
-target_include_directories(subsim_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(subsim_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(subsim_model
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE subsim::warnings SUNDIALS::cvodes Ceres::ceres)
-# sqrt without errno lets the crossflow strip loop vectorise.
-target_compile_options(subsim_model PUBLIC -fno-math-errno)

@@ -38,6 +38,15 @@ add_dependencies(fit_cli_test subsim)
 subsim_test(unattended_test apps/unattended_test.cc)
 add_dependencies(unattended_test subsim)
 
+# The installed package used by an outside project (not under the sanitizers: the consumer links
+# the instrumented libraries without their runtime).
+if(NOT SUBSIM_SANITIZE)
+  add_test(NAME Install.AConsumerProjectGetsTheCliNumbers
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer)
+  set_tests_properties(Install.AConsumerProjectGetsTheCliNumbers PROPERTIES TIMEOUT 300)
+endif()
+
 if(SUBSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_simulate bench/bench_simulate.cc)

@@ -1,0 +1,7 @@
+# A project outside subsim that uses its installed package (tests/install/install_test.sh).
+cmake_minimum_required(VERSION 3.20)
+project(subsim_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(subsim CONFIG REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE subsim::model)

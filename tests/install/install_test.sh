@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The installed package, as a consumer sees it: `cmake --install` into a fresh prefix puts the
+# executable, libraries, headers under include/subsim/, datasets and the CMake package there; the
+# installed subsim finds its datasets beside itself; an outside project builds against
+# find_package(subsim CONFIG REQUIRED) and gets the CLI's numbers for the NPS turning circle.
+# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR
+set -euo pipefail
+build=$1
+consumer=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+prefix=$work/prefix
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+for f in bin/subsim include/subsim/model/simulator.h include/subsim/fitting/fit.h \
+         share/subsim/datasets/vehicles/nps_auv2.yaml share/subsim/datasets/maneuvers/turning_circle.yaml \
+         lib/cmake/subsim/subsimConfig.cmake lib/cmake/subsim/subsimConfigVersion.cmake; do
+  [[ -e $prefix/$f ]] || { echo "not installed: $f"; exit 1; }
+done
+if compgen -G "$prefix/include/subsim/*/*_internal.h" > /dev/null; then echo "internal headers installed"; exit 1; fi
+# The installed executable, away from the source tree's environment, finds its own datasets.
+(unset SUBSIM_DATASETS; "$prefix/bin/subsim" vehicles) | grep -q '^nps_auv2 ' || { echo "installed subsim lists no vehicles"; exit 1; }
+# A missing datasets folder is an error that says how to point at one.
+if SUBSIM_DATASETS=$work/nowhere "$prefix/bin/subsim" describe --vehicle nps_auv2 2> "$work/err.txt"; then
+  echo "a missing datasets folder was not an error"; exit 1
+fi
+grep -q SUBSIM_DATASETS "$work/err.txt" || { echo "no hint about SUBSIM_DATASETS:"; cat "$work/err.txt"; exit 1; }
+# The consumer project.
+cmake -S "$consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" ||
+  { cat "$work/configure.log"; exit 1; }
+cmake --build "$work/consumer" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+data=$prefix/share/subsim/datasets
+mine=$("$work/consumer/consumer" "$data/vehicles/nps_auv2.yaml" "$data/maneuvers/turning_circle.yaml")
+(unset SUBSIM_DATASETS; "$prefix/bin/subsim" simulate --vehicle nps_auv2 --maneuver turning_circle --out "$work/tc.csv" > /dev/null)
+cli=$(tail -1 "$work/tc.csv" | cut -d, -f1-4,7)
+echo "consumer: $mine"
+echo "CLI:      $cli"
+python3 - "$mine" "$cli" <<'PY'
+import sys
+a = [float(x) for x in sys.argv[1].split(",")]
+b = [float(x) for x in sys.argv[2].split(",")]
+worst = max(abs(x - y) / max(1.0, abs(y)) for x, y in zip(a, b))
+print(f"largest relative difference {worst:.2e}")
+sys.exit(0 if worst < 1e-8 else 1)
+PY
