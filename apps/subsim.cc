@@ -24,6 +24,7 @@
 #include <sstream>
 #include "model/atomic_file.h"
 #include "model/autopilot.h"
+#include "model/version.h"
 #include "model/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
@@ -73,7 +74,7 @@ const char* kTopHelp =
 
 po::variables_map parse(const std::string& cmd, po::options_description& desc, int argc,
                         char** argv, const char* synopsis) {
-  desc.add_options()("help,h", "show this help");
+  desc.add_options()("help,h", "show this help")("version", "print subsim's version");
   // Boost.Program_options writes its messages by replacing `%name%` placeholders with the
   // arguments, and loops for ever on an argument that holds a placeholder itself (found by
   // fuzz_cli). No subsim option takes such a value.
@@ -91,6 +92,10 @@ po::variables_map parse(const std::string& cmd, po::options_description& desc, i
     po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
     if (vm.count("help")) {
       std::cout << "usage: subsim " << cmd << " " << synopsis << "\n\n" << desc << "\n";
+      throw HelpShown{};
+    }
+    if (vm.count("version")) {
+      std::cout << "subsim " << subsim_version() << "\n";
       throw HelpShown{};
     }
     po::notify(vm);
@@ -157,8 +162,8 @@ int cmd_simulate(int argc, char** argv) {
       ("max-rows", po::value<double>(), "refuse a run of more output rows than this (default 2e6)")
       ("set", po::value<std::vector<std::string>>()->composing(),
        "override a scalar of either file: vehicle.KEY.PATH=VALUE or maneuver.KEY.PATH=VALUE (repeatable)")
-      ("out", po::value<std::string>()->required(), "output CSV file");
-  auto vm = parse("simulate", d, argc, argv, "--vehicle V --maneuver M --out FILE.csv [options]");
+      ("out", po::value<std::string>()->required(), "output CSV file, or - for standard output");
+  auto vm = parse("simulate", d, argc, argv, "--vehicle V --maneuver M --out FILE.csv|- [options]");
   const auto integ = vm["integrator"].as<std::string>();
   if (integ != "rk4" && integ != "cvodes")
     throw Usage("--integrator: expected rk4 or cvodes, got `" + integ + "`");
@@ -192,20 +197,29 @@ int cmd_simulate(int argc, char** argv) {
   s.duration = positive("duration");
   if (const auto mr = positive("max-rows")) s.max_rows = static_cast<size_t>(std::min(*mr, 1e15));
   const std::string out = vm["out"].as<std::string>();
-  check_output_file(out);
+  const bool to_stdout = out == "-";
+  if (!to_stdout) check_output_file(out);
   check_run(man, s);
   if (subsim_parse_only) return 0;
   CvodesStats stats;
   const Trajectory<double> tr = integ == "cvodes" ? simulate_cvodes(veh, man, s, cs, &stats)
                                                   : simulate(veh, man, s);
-  write_csv(out, tr);
+  // With --out - the CSV is standard output and the summary goes to standard error.
+  FILE* info = to_stdout ? stderr : stdout;
+  if (to_stdout) {
+    const std::string text = csv_text(tr);
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+  } else {
+    write_csv(out, tr);
+  }
   const auto& last = tr.rows.back();
-  std::printf("%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
+  std::fprintf(info, "%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
               man.name.c_str(), veh.name.c_str(),
               s.model == ModelKind::Augmented ? "augmented" : "revised", mode.c_str(), tr.rows.size(),
               out.c_str(), last[cT], last[cX], last[cY], last[cZ], last[cPsi], last[cU]);
   if (integ == "cvodes")
-    std::printf("cvodes (%s, rtol %g, atol %g): %ld steps, %ld rhs evaluations, %ld restarts, %ld roots\n",
+    std::fprintf(info, "cvodes (%s, rtol %g, atol %g): %ld steps, %ld rhs evaluations, %ld restarts, %ld roots\n",
                 method.c_str(), cs.rtol, cs.atol, stats.steps, stats.rhs_evals, stats.restarts, stats.roots);
   return 0;
 }
@@ -434,7 +448,7 @@ int cmd_fit(int argc, char** argv) {
       ("cross-validate", "leave-one-trial-out prediction error per channel")
       ("strict", "exit with code 5 when the goodness of fit is a misfit (code 4 when the fit did not converge)")
       ("no-plots", "do not run gnuplot")
-      ("verbose", "print Ceres's own table per iteration (stdout)")
+      ("verbose", "print Ceres's own table per iteration (on standard error)")
       ("progress", "one line per iteration on stderr even when it is not a terminal")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("fit", d, argc, argv, "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
@@ -794,6 +808,10 @@ int cmd_predict(int argc, char** argv) {
 bool subsim_parse_only = false;
 
 int subsim_main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "--version") {
+    std::cout << "subsim " << subsim_version() << "\n";
+    return 0;
+  }
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
       std::string(argv[1]) == "help") {
     std::cout << kTopHelp;

@@ -2,6 +2,12 @@
 // then covariance, identifiability and goodness of fit at the estimate.
 #include "fitting/fit.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -13,6 +19,31 @@
 #include "model/input.h"
 
 namespace subsim {
+namespace {
+
+// Standard output sent to standard error while it lives (file descriptor 1 onto 2).
+class StdoutToStderr {
+ public:
+  StdoutToStderr() {
+    std::fflush(stdout);
+    std::cout.flush();
+    saved_ = ::dup(1);
+    if (saved_ >= 0) ::dup2(2, 1);
+  }
+  ~StdoutToStderr() {
+    std::fflush(stdout);
+    std::cout.flush();
+    if (saved_ >= 0) ::dup2(saved_, 1), ::close(saved_);
+  }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+}  // namespace
+
 
 using namespace fit_detail;
 
@@ -281,7 +312,13 @@ class FitRun {
     o.logging_type = s_.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
     o.num_threads = 1;
     ceres::Solver::Summary sum;
-    ceres::Solve(o, &problem_, &sum);
+    {
+      // Ceres prints its --verbose table on standard output; it is progress, not a result, so
+      // it goes to standard error (standard output keeps the fit's own summary).
+      std::optional<StdoutToStderr> redirect;
+      if (s_.verbose) redirect.emplace();
+      ceres::Solve(o, &problem_, &sum);
+    }
     res_.converged = sum.termination_type == ceres::CONVERGENCE;
     res_.termination = sum.message;
     res_.iterations = static_cast<int>(sum.iterations.size()) - 1;

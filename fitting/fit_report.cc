@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "model/version.h"
 #include "fitting/fit.h"
 
 namespace subsim {
@@ -44,6 +45,8 @@ std::string verdict_line(const FitResult& r) {
 nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   nlohmann::ordered_json j;
   auto num = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(); };
+  j["schema"] = "subsim-fit/1";
+  j["subsim_version"] = subsim_version();
   j["vehicle"] = v.name;
   j["model"] = r.model == ModelKind::Augmented ? "augmented" : "revised";
   j["converged"] = r.converged;

@@ -13,9 +13,11 @@ add_library(subsim_model
   vehicle.cc
   vehicle_io.cc
   verify.cc
+  version.cc
 )
 add_library(subsim::model ALIAS subsim_model)
 target_include_directories(subsim_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(subsim_model
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE subsim::warnings SUNDIALS::cvodes Ceres::ceres)
+target_compile_definitions(subsim_model PRIVATE SUBSIM_VERSION="${PROJECT_VERSION}")

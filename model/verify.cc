@@ -1,4 +1,5 @@
 #include "model/verify.h"
+#include "model/version.h"
 
 #include <ceres/jet.h>
 
@@ -59,6 +60,8 @@ double rms_difference(const Trajectory<double>& a, const Trajectory<double>& b, 
 VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifySettings& vs) {
   VerifyReport rep;
   auto& J = rep.json;
+  J["schema"] = "subsim-verify/1";
+  J["subsim_version"] = subsim_version();
   std::ostringstream md;
   SimSettings base = vs.sim;
   base.mode = Mode::Consistent;

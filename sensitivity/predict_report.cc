@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "model/version.h"
 #include "sensitivity/predict.h"
 
 namespace subsim {
@@ -53,6 +54,8 @@ double sd_sampling_error(size_t n) { return n > 1 ? 1.0 / std::sqrt(2.0 * static
 
 OJson prediction_report_json(const PredictResult& r, const FitPosterior& post) {
   OJson j;
+  j["schema"] = "subsim-predict/1";
+  j["subsim_version"] = subsim_version();
   j["fit"] = post.report_path;
   j["vehicle"] = r.vehicle;
   j["maneuver"] = r.maneuver;

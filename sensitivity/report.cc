@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "model/version.h"
 #include "sensitivity/sensitivity.h"
 
 namespace subsim {
@@ -39,6 +40,7 @@ nlohmann::ordered_json sensitivity_report_json(const SensResult& r) {
   using J = nlohmann::ordered_json;
   J j;
   j["schema"] = "subsim-sensitivity/1";
+  j["subsim_version"] = subsim_version();
   j["method"] = method_name(r.method);
   j["vehicle"] = r.vehicle;
   j["maneuver"] = r.maneuver;

@@ -55,6 +55,25 @@ TEST_F(Cli, HelpOnEveryCommand) {
   }
 }
 
+// `subsim --version` and `subsim COMMAND --version` print the project's version.
+TEST_F(Cli, VersionOnTheToolAndEveryCommand) {
+  for (const char* c : {"", "simulate ", "fit ", "sensitivity ", "predict ", "verify "}) {
+    const Result r = run(std::string(c) + "--version");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_EQ(r.out, "subsim 0.1.0\n") << c;
+  }
+}
+
+// `simulate --out -`: the CSV on standard output, the summary on standard error, no file.
+TEST_F(Cli, SimulateToStandardOutput) {
+  const Result a = run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 10 --out -");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 10 --out " + out().string()).code, 0);
+  EXPECT_EQ(a.out, slurp(out()));
+  EXPECT_NE(a.err.find("turning_circle on nps_auv2"), std::string::npos) << a.err;
+  EXPECT_FALSE(fs::exists("-"));
+}
+
 TEST_F(Cli, VehiclesAndManeuversListTheShippedFiles) {
   const Result v = run("vehicles");
   EXPECT_EQ(v.code, 0);

@@ -155,6 +155,20 @@ TEST_F(FitCli, TheShippedForeignLogFitIsConsistent) {
     EXPECT_LT(std::abs(c["estimate"].get<double>() - truth.at(c["name"])), 2 * c["std_error"].get<double>()) << c["name"];
 }
 
+// --verbose: Ceres's table goes to standard error, the fit's summary stays on standard output;
+// the report names its schema and the subsim version.
+TEST_F(FitCli, VerboseTableOnStandardErrorAndAVersionedReport) {
+  const fs::path d = dir_ / "verbose";
+  const Result r = run("fit --config " + shipped("fits/nps_auv2_foreign_log.yaml") + " --no-plots --verbose --out " + d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("cost_change"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("cost_change"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Goodness of fit"), std::string::npos) << r.out;
+  const auto j = json_of(d / "report.json");
+  EXPECT_EQ(j["schema"], "subsim-fit/1");
+  EXPECT_EQ(j["subsim_version"], "0.1.0");
+}
+
 // A log on its own clock: refused with the counts and the spans, unless shifted or clipped.
 TEST_F(FitCli, SamplesOutsideTheSpanAreRefusedWithTheirCount) {
   const fs::path log = foreign_log(8);

@@ -1,0 +1,7 @@
+#include "model/version.h"
+
+namespace subsim {
+
+const char* subsim_version() { return SUBSIM_VERSION; }
+
+}  // namespace subsim

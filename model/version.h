@@ -1,0 +1,8 @@
+// subsim's version (the CMake project version), for `--version` and the reports.
+#pragma once
+
+namespace subsim {
+
+const char* subsim_version();
+
+}  // namespace subsim
