@@ -3,8 +3,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace subsim {
+
+namespace {
+
+// The PID that gives the axis I ẍ + D ẋ + K x = B δ a natural frequency w and damping ζ:
+// kp = (I w² − K)/B, kd = (2ζwI − D)/B (neither below 0), ki = kp w/10. None without control
+// authority (B = 0).
+std::optional<PidGains> second_order_gains(double I, double D, double K, double B, double w, double zeta) {
+  if (!(B > 0)) return std::nullopt;
+  PidGains p;
+  p.kp = std::max(0.0, (I * w * w - K) / B);
+  p.kd = std::max(0.0, (2 * zeta * w * I - D) / B);
+  p.ki = p.kp * w / 10;
+  return p;
+}
+
+}  // namespace
 
 AutopilotGains tuned_autopilot_gains(const Vehicle& v, double U) {
   AutopilotGains g;
@@ -17,14 +34,7 @@ AutopilotGains tuned_autopilot_gains(const Vehicle& v, double U) {
     const double I = v.izz - v.coefficient("NRDOT"), D = -v.coefficient("NRU") * U;
     const double B = std::abs((v.coefficient("NDR") + v.coefficient("NDRE")) * U * U);
     // Faster than the hull's own yaw damping rate D/I, or than half a length per second.
-    const double wn = std::max(0.5 * wb, D / I);
-    if (B > 0) {
-      PidGains p;
-      p.kp = I * wn * wn / B;
-      p.kd = std::max(0.0, (2 * zeta * wn * I - D) / B);
-      p.ki = p.kp * wn / 10;
-      g.heading = p;
-    }
+    g.heading = second_order_gains(I, D, 0.0, B, std::max(0.5 * wb, D / I), zeta);
   }
   // Pitch: (I_y − M_q̇) θ̈ − M_q U θ̇ + (z_G W − z_B B) θ = M_δs U² δs; natural frequency U/L.
   double wp = 0;
@@ -34,13 +44,7 @@ AutopilotGains tuned_autopilot_gains(const Vehicle& v, double U) {
     const double B = std::abs((v.coefficient("MDSS") + v.coefficient("MDSP")) * U * U);
     // Faster than the hydrostatic pitch frequency √(K/I), the damping rate and a length per second.
     wp = std::max({wb, 1.2 * std::sqrt(std::max(K, 0.0) / I), D / I});
-    if (B > 0) {
-      PidGains p;
-      p.kp = std::max(0.0, (I * wp * wp - K) / B);
-      p.kd = std::max(0.0, (2 * zeta * wp * I - D) / B);
-      p.ki = p.kp * wp / 10;
-      g.pitch = p;
-    }
+    g.pitch = second_order_gains(I, D, K, B, wp, zeta);
   }
   // Roll by differential stern planes: (I_x − K_ṗ) φ̈ − K_p U φ̇ + (z_G W − z_B B) φ =
   // (K_δss − K_δsp) U² δd, the pitch rule's form.
@@ -48,14 +52,7 @@ AutopilotGains tuned_autopilot_gains(const Vehicle& v, double U) {
     const double I = v.ixx - v.coefficient("KPDOT"), D = -v.coefficient("KPU") * U;
     const double K = v.cg[2] * v.weight - v.cb[2] * v.buoyancy;
     const double B = std::abs((v.coefficient("KDSS") - v.coefficient("KDSP")) * U * U);
-    const double wr = std::max({wb, 1.2 * std::sqrt(std::max(K, 0.0) / I), D / I});
-    if (B > 0) {
-      PidGains p;
-      p.kp = std::max(0.0, (I * wr * wr - K) / B);
-      p.kd = std::max(0.0, (2 * zeta * wr * I - D) / B);
-      p.ki = p.kp * wr / 10;
-      g.roll = p;
-    }
+    g.roll = second_order_gains(I, D, K, B, std::max({wb, 1.2 * std::sqrt(std::max(K, 0.0) / I), D / I}), zeta);
   }
   // Depth: with the pitch loop fast, ż ≈ −U θ_ref, a first-order loop of bandwidth U/(5L):
   // kp = ω/U (rad of pitch per length unit); the integral at a fifth of that bandwidth.

@@ -38,6 +38,34 @@ inline StepInputs step_inputs(const Vehicle& v, const Maneuver& m, double t) {
   return s;
 }
 
+// Where g rises through 0 in (0, h], g(0) = fa < 0 ≤ g(h) = fb: Illinois-modified regula falsi on
+// the step length. Stops at |g| < tol_g (the point found) or on a bracket narrower than
+// 1e-12·max(1, t) s (its right end, where g ≥ 0), or after max_it iterations.
+template <typename G>
+double illinois_root(const G& g, double fa, double h, double fb, double t, int max_it, double tol_g) {
+  double a = 0.0, b = h, root = h;
+  int side = 0;
+  for (int it = 0; it < max_it && b - a > 1e-12 * std::max(1.0, t); ++it) {
+    const double c = b - fb * (b - a) / (fb - fa);
+    const double fc = g(c);
+    root = b;
+    if (std::abs(fc) < tol_g) {
+      root = c;
+      break;
+    }
+    if (fc >= 0.0) {
+      b = c, fb = fc, root = b;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    } else {
+      a = c, fa = fc;
+      if (side == +1) fb *= 0.5;
+      side = +1;
+    }
+  }
+  return root;
+}
+
 inline std::string format_state(const std::vector<std::pair<const char*, double>>& kv) {
   std::ostringstream o;
   o.precision(6);
@@ -464,23 +492,9 @@ class Runner {
   // (as for the zig-zag), to a bracket of 1e-12 s; the right end, where the new branch holds.
   double locate_power_switch(const State<T>& x, double t, double h, const StepInputs& in) const {
     const double s = power_on_ ? -1.0 : 1.0;  // g = s·P rises through 0
-    double a = 0.0, fa = s * hull_power_at(t, x, in), b = h, fb = s * hull_power_at(t + h, rk4(x, t, h, in), in);
+    const double fa = s * hull_power_at(t, x, in), fb = s * hull_power_at(t + h, rk4(x, t, h, in), in);
     if (!(fa < 0.0)) return std::min(h, 1e-12 * std::max(1.0, t));  // already across at the start
-    int side = 0;
-    for (int it = 0; it < 80 && b - a > 1e-12 * std::max(1.0, t); ++it) {
-      const double c = b - fb * (b - a) / (fb - fa);
-      const double fc = s * hull_power_at(t + c, rk4(x, t, c, in), in);
-      if (fc >= 0.0) {
-        b = c, fb = fc;
-        if (side == -1) fa *= 0.5;
-        side = -1;
-      } else {
-        a = c, fa = fc;
-        if (side == +1) fb *= 0.5;
-        side = +1;
-      }
-    }
-    return b;
+    return illinois_root([&](double c) { return s * hull_power_at(t + c, rk4(x, t, c, in), in); }, fa, h, fb, t, 80, 0.0);
   }
 
   // Zig-zag event function: d·(ψ − ψ0) − check, ψ − ψ0 wrapped to (−π, π] (θ − θ0 in the
@@ -635,31 +649,9 @@ class Runner {
       if (m_.zigzag && zz_active_) {
         const double g0 = zz_g(zz_angle_of(x)), g1 = zz_g(zz_angle_of(y));
         if (g0 < 0.0 && g1 >= 0.0) {
-          // Locate the flip in time: Illinois-modified regula falsi on the step length,
-          // re-integrating from the step start each time.
-          // Stops at |g| < 1e-12 rad (then the flip is taken there) or on a bracket narrower
-          // than 1e-12 s (then at its right end, where g >= 0).
-          double a = 0.0, fa = g0, b = h, fb = g1, root = h;
-          int side = 0;
-          for (int it = 0; it < 60 && b - a > 1e-12 * std::max(1.0, t); ++it) {
-            const double c = b - fb * (b - a) / (fb - fa);
-            const double fc = zz_g(zz_angle_of(rk4(x, t, c, in)));
-            root = b;
-            if (std::abs(fc) < 1e-12) {
-              root = c;
-              break;
-            }
-            if (fc > 0.0) {
-              b = c, fb = fc, root = b;
-              if (side == -1) fa *= 0.5;
-              side = -1;
-            } else {
-              a = c, fa = fc;
-              if (side == +1) fb *= 0.5;
-              side = +1;
-            }
-          }
-          h = root;
+          // Locate the flip in time, re-integrating from the step start each time: to
+          // |g| < 1e-12 rad (the flip is taken there) or a bracket narrower than 1e-12 s.
+          h = illinois_root([&](double c) { return zz_g(zz_angle_of(rk4(x, t, c, in))); }, g0, h, g1, t, 60, 1e-12);
           y = rk4(x, t, h, in);
           flip = true;
         }
