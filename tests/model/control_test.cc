@@ -188,32 +188,45 @@ TEST(Autopilot, JetsThroughTheLoopEqualCentralDifferences) {
   }
 }
 
-TEST(Actuator, JetsThroughARateLimitedZigzagEqualCentralDifferences) {
-  Vehicle v = nps();
-  v.actuators.rudder.rate = 6.0 * kDegToRad;
-  const Maneuver m = load_maneuver(test::maneuver_path("zigzag20"), v);
-  SimSettings s;
-  s.duration = 60;
+// d(channel)/d(coefficient) by a one-component Jet against central differences over every row
+// and the given columns: the largest difference, the largest derivative, and the + run.
+struct JetCheck {
+  double worst = 0, scale = 0;
+  Trajectory<double> plus;
+};
+JetCheck jet_against_central(const Vehicle& v, const Maneuver& m, const SimSettings& s, const char* name,
+                             std::initializer_list<Column> cols) {
   using J = ceres::Jet<double, 1>;
-  const int id = *term_id("NRU");
+  const int id = *term_id(name);
   std::vector<J> c = coefficients_as<J>(v);
   c[id].v[0] = 1.0;
   const auto tj = simulate<J>(v, m, s, c);
   const double h = 1e-6 * std::abs(v.dimensional[id]);
   std::vector<double> cp = v.dimensional, cm = v.dimensional;
   cp[id] += h, cm[id] -= h;
-  const auto tp = simulate<double>(v, m, s, cp), tm = simulate<double>(v, m, s, cm);
-  ASSERT_FALSE(tp.event_times.empty());
-  double worst = 0, scale = 0;
+  JetCheck r;
+  r.plus = simulate<double>(v, m, s, cp);
+  const auto tm = simulate<double>(v, m, s, cm);
   for (size_t i = 0; i < tj.rows.size(); ++i)
-    for (Column col : {cPsi, cR, cV, cDr}) {
-      const double fd = (tp.rows[i][col] - tm.rows[i][col]) / (2 * h);
-      worst = std::max(worst, std::abs(tj.rows[i][col].v[0] - fd));
-      scale = std::max(scale, std::abs(fd));
+    for (Column col : cols) {
+      const double fd = (r.plus.rows[i][col] - tm.rows[i][col]) / (2 * h);
+      r.worst = std::max(r.worst, std::abs(tj.rows[i][col].v[0] - fd));
+      r.scale = std::max(r.scale, std::abs(fd));
     }
-  std::printf("rate-limited zig-zag d/dNRU: largest |Jet - central difference| %.3g of %.3g (%zu flips)\n", worst, scale,
-              tp.event_times.size());
-  EXPECT_LT(worst, 1e-4 * scale);
+  return r;
+}
+
+TEST(Actuator, JetsThroughARateLimitedZigzagEqualCentralDifferences) {
+  Vehicle v = nps();
+  v.actuators.rudder.rate = 6.0 * kDegToRad;
+  const Maneuver m = load_maneuver(test::maneuver_path("zigzag20"), v);
+  SimSettings s;
+  s.duration = 60;
+  const JetCheck r = jet_against_central(v, m, s, "NRU", {cPsi, cR, cV, cDr});
+  ASSERT_FALSE(r.plus.event_times.empty());
+  std::printf("rate-limited zig-zag d/dNRU: largest |Jet - central difference| %.3g of %.3g (%zu flips)\n", r.worst,
+              r.scale, r.plus.event_times.size());
+  EXPECT_LT(r.worst, 1e-4 * r.scale);
 }
 
 TEST(Autopilot, CvodesAgreesWithRk4ThroughTheControllerSamples) {
@@ -325,28 +338,15 @@ TEST(VerticalZigzag, JetsThroughRateLimitedPlanesEqualCentralDifferences) {
   const Maneuver m = load_maneuver(test::maneuver_path("vertical_zigzag10"), v);
   SimSettings s;
   s.duration = 60;
-  using J = ceres::Jet<double, 1>;
-  const int id = *term_id("MQU");
-  std::vector<J> c = coefficients_as<J>(v);
-  c[id].v[0] = 1.0;
-  const auto tj = simulate<J>(v, m, s, c);
-  const double h = 1e-6 * std::abs(v.dimensional[id]);
-  std::vector<double> cp = v.dimensional, cm = v.dimensional;
-  cp[id] += h, cm[id] -= h;
-  const auto tp = simulate<double>(v, m, s, cp), tm = simulate<double>(v, m, s, cm);
+  const JetCheck r = jet_against_central(v, m, s, "MQU", {cTheta, cQ, cZ, cW, cDss});
+  const auto& tp = r.plus;
   ASSERT_GE(tp.event_times.size(), 2u);
-  double worst = 0, scale = 0, slew = 0;
-  for (size_t i = 0; i < tj.rows.size(); ++i) {
-    for (Column col : {cTheta, cQ, cZ, cW, cDss}) {
-      const double fd = (tp.rows[i][col] - tm.rows[i][col]) / (2 * h);
-      worst = std::max(worst, std::abs(tj.rows[i][col].v[0] - fd));
-      scale = std::max(scale, std::abs(fd));
-    }
-    if (i > 0) slew = std::max(slew, std::abs(tp.rows[i][cDss] - tp.rows[i - 1][cDss]) / (tp.rows[i][cT] - tp.rows[i - 1][cT]));
-  }
+  double slew = 0;
+  for (size_t i = 1; i < tp.rows.size(); ++i)
+    slew = std::max(slew, std::abs(tp.rows[i][cDss] - tp.rows[i - 1][cDss]) / (tp.rows[i][cT] - tp.rows[i - 1][cT]));
   std::printf("rate-limited vertical zig-zag d/dMQU: largest |Jet - central difference| %.3g of %.3g (%zu flips)\n",
-              worst, scale, tp.event_times.size());
-  EXPECT_LT(worst, 1e-4 * scale);
+              r.worst, r.scale, tp.event_times.size());
+  EXPECT_LT(r.worst, 1e-4 * r.scale);
   EXPECT_LE(slew, 5.0 + 1e-9);  // the planes turn at 5°/s at most
   EXPECT_GT(slew, 4.0);
 }
