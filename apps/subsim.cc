@@ -458,10 +458,6 @@ int cmd_fit(int argc, char** argv) {
   if (cfg.vehicle.empty()) throw Usage("give --vehicle or a fit file with `vehicle:`");
   if (vm.count("set"))
     for (const auto& e : vm["set"].as<std::vector<std::string>>()) cfg.set.push_back(e);
-  std::vector<Override> ov;
-  for (const auto& e : cfg.set) ov.push_back(parse_override(e));
-  const std::string vpath = resolve_vehicle(cfg.vehicle);
-  const Vehicle veh = load_vehicle(vpath, ov);
   MeasurementFormat cli_format;
   if (vm.count("map"))
     for (const auto& e : vm["map"].as<std::vector<std::string>>()) cli_format.mappings.push_back(parse_mapping(e, "--map"));
@@ -476,19 +472,6 @@ int cmd_fit(int argc, char** argv) {
       cfg.trials.push_back({spec.substr(0, eq), spec.substr(eq + 1), cli_format, {}});
     }
   if (cfg.trials.empty()) throw Usage("give at least one --trial or a fit file with `trials:`");
-  std::vector<FitTrial> trials;
-  for (auto& t : cfg.trials) {
-    FitTrial ft;
-    ft.name = std::filesystem::path(t.maneuver).stem().string();
-    for (const auto& other : trials)
-      if (other.name == ft.name) ft.name += "_" + std::to_string(trials.size() + 1);  // the same maneuver twice
-    ft.maneuver = load_maneuver(resolve_maneuver(t.maneuver), veh, ov);
-    apply_initial(ft.maneuver, t.initial);
-    t.format.units = veh.units;
-    ft.data = load_measurements(t.data, t.format);
-    trials.push_back(std::move(ft));
-  }
-  FitSettings s;
   if (vm.count("free")) {
     cfg.free.clear();
     for (const auto& n : split_list(vm["free"].as<std::string>(), ',')) {
@@ -499,16 +482,7 @@ int cmd_fit(int argc, char** argv) {
     }
   }
   if (cfg.free.empty()) throw Usage("give --free or a fit file with `free:`");
-  s.free = cfg.free;
   if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
-  if (cfg.sensors) {
-    for (const auto& c : load_sensors(resolve_sensors(*cfg.sensors), veh).channels) {
-      if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
-      if (c.position) s.sensor_position[c.channel] = *c.position;
-    }
-  }
-  for (const auto& [c, p] : cfg.sensor_positions) s.sensor_position[c] = p;
-  for (const auto& [c, v] : cfg.sigma) s.sigma[c] = v;
   if (vm.count("sigma"))
     for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {
       const auto eq = e.find('=');
@@ -518,7 +492,7 @@ int cmd_fit(int argc, char** argv) {
       const std::string num = e.substr(eq + 1);
       const double v = std::strtod(num.c_str(), &end);
       if (num.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) throw Usage("--sigma " + e + ": expected a positive value");
-      s.sigma[*c] = v;
+      cfg.sigma[*c] = v;
     }
   if (vm.count("huber") && vm.count("loss")) throw Usage("give either --huber or --loss");
   if (vm.count("huber")) cfg.loss = parse_loss("huber", vm["huber"].as<double>(), "--huber");
@@ -526,40 +500,35 @@ int cmd_fit(int argc, char** argv) {
     cfg.loss = parse_loss(vm["loss"].as<std::string>(), vm.count("loss-scale") ? vm["loss-scale"].as<double>() : 1.5, "--loss");
   else if (vm.count("loss-scale"))
     throw Usage("--loss-scale needs --loss");
-  if (cfg.loss) s.loss = *cfg.loss;
-  s.max_iterations = vm.count("max-iterations") ? vm["max-iterations"].as<int>() : cfg.max_iterations.value_or(100);
-  if (s.max_iterations < 0) throw Usage("--max-iterations: expected a count >= 0");
-  s.verbose = vm.count("verbose") > 0;
-  s.progress = vm.count("progress") > 0 || isatty(fileno(stderr));
-  s.sim.model = vm.count("model") ? model_kind(vm) : cfg.model.value_or(ModelKind::Revised);
+  if (vm.count("max-iterations")) cfg.max_iterations = vm["max-iterations"].as<int>();
+  if (cfg.max_iterations && *cfg.max_iterations < 0) throw Usage("--max-iterations: expected a count >= 0");
+  if (vm.count("model")) cfg.model = model_kind(vm);
   if (vm.count("duration")) cfg.duration = vm["duration"].as<double>();
-  if (cfg.duration) {
-    if (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)) throw Usage("--duration: expected a positive number");
-    s.sim.duration = *cfg.duration;
-  }
+  if (cfg.duration && (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)))
+    throw Usage("--duration: expected a positive number");
   if (vm.count("tie"))
     for (const auto& e : vm["tie"].as<std::vector<std::string>>()) cfg.ties.push_back(parse_tie(e, "--tie"));
-  s.ties = cfg.ties;
   if (vm.count("bias")) cfg.bias = parse_channel_list(vm["bias"].as<std::string>(), "--bias");
-  s.bias_channels = cfg.bias;
   if (vm.count("current")) cfg.current = parse_current(vm["current"].as<std::string>(), "--current");
-  s.current = cfg.current;
   if (vm.count("initial-state")) cfg.initial_state = parse_initial_state(vm["initial-state"].as<std::string>(), "--initial-state");
-  s.initial_offsets = cfg.initial_state;
   if (vm.count("inputs")) cfg.inputs = parse_inputs(vm["inputs"].as<std::string>(), "--inputs");
-  s.inputs = cfg.inputs;
   if (vm.count("clip")) cfg.clip = true;
-  s.clip = cfg.clip;
   if (vm.count("segment")) cfg.segment = vm["segment"].as<double>();
-  if (cfg.segment) {
-    if (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)) throw Usage("--segment: expected a positive number of seconds");
-    s.segment = *cfg.segment;
-  }
+  if (cfg.segment && (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)))
+    throw Usage("--segment: expected a positive number of seconds");
   if (vm.count("multistart")) cfg.multistart = vm["multistart"].as<int>();
   if (vm.count("seed")) cfg.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("cross-validate")) cfg.cross_validate = true;
   if (cfg.multistart && *cfg.multistart < 1) throw Usage("--multistart: expected at least 1");
-  if (cfg.cross_validate && trials.size() < 2) throw Usage("--cross-validate: needs at least 2 trials");
+  if (cfg.cross_validate && cfg.trials.size() < 2) throw Usage("--cross-validate: needs at least 2 trials");
+  PreparedFit prep = prepare_fit(cfg);
+  const std::string& vpath = prep.vehicle_path;
+  const std::vector<Override>& ov = prep.overrides;
+  const Vehicle& veh = prep.vehicle;
+  const std::vector<FitTrial>& trials = prep.trials;
+  FitSettings& s = prep.settings;
+  s.verbose = vm.count("verbose") > 0;
+  s.progress = vm.count("progress") > 0 || isatty(fileno(stderr));
   // The output folder must be writable before any work (a fit can take minutes).
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);

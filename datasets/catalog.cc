@@ -13,8 +13,18 @@
 namespace subsim {
 namespace fs = std::filesystem;
 
+namespace {
+std::string& embedder_dir() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+void set_datasets_dir(const std::string& dir) { embedder_dir() = dir; }
+
 std::string datasets_dir() {
   if (const char* env = std::getenv("SUBSIM_DATASETS")) return env;
+  if (!embedder_dir().empty()) return embedder_dir();
   // An installed subsim: share/subsim/datasets beside the executable's bin/.
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);

@@ -6,9 +6,11 @@
 
 namespace subsim {
 
-// The datasets folder: $SUBSIM_DATASETS if set, else an installed subsim's
-// share/subsim/datasets beside its bin/, else the source tree's datasets/.
+// The datasets folder: $SUBSIM_DATASETS if set, else the folder a program embedding subsim set
+// (set_datasets_dir: the Python module names the one installed beside it), else an installed
+// subsim's share/subsim/datasets beside its bin/, else the source tree's datasets/.
 std::string datasets_dir();
+void set_datasets_dir(const std::string& dir);
 
 struct CatalogEntry {
   std::string name;         // file stem, e.g. "nps_auv2"

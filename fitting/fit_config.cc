@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "datasets/catalog.h"
+#include "fitting/sensors.h"
 #include "model/input.h"
+#include "model/vehicle_io.h"
+#include <filesystem>
 #include "model/math.h"
 
 namespace subsim {
@@ -344,6 +348,66 @@ FitConfig load_fit_config(const std::string& path) {
   top.finish();
   errors.throw_if_any();
   return c;
+}
+
+PreparedFit prepare_fit(const FitConfig& cfg) {
+  auto bad = [](const std::string& what) { throw InputError({"fit: " + what}); };
+  if (cfg.vehicle.empty()) bad("no vehicle given");
+  if (cfg.trials.empty()) bad("no trial given");
+  if (cfg.free.empty()) bad("no free coefficient given");
+  PreparedFit p;
+  for (const auto& e : cfg.set) p.overrides.push_back(parse_override(e));
+  p.vehicle_path = resolve_vehicle(cfg.vehicle);
+  p.vehicle = load_vehicle(p.vehicle_path, p.overrides);
+  const Vehicle& veh = p.vehicle;
+  for (const auto& spec : cfg.trials) {
+    FitTrial ft;
+    ft.name = std::filesystem::path(spec.maneuver).stem().string();
+    for (const auto& other : p.trials)
+      if (other.name == ft.name) ft.name += "_" + std::to_string(p.trials.size() + 1);  // the same maneuver twice
+    ft.maneuver = load_maneuver(resolve_maneuver(spec.maneuver), veh, p.overrides);
+    apply_initial(ft.maneuver, spec.initial);
+    MeasurementFormat format = spec.format;
+    format.units = veh.units;
+    ft.data = load_measurements(spec.data, format);
+    p.trials.push_back(std::move(ft));
+  }
+  FitSettings& s = p.settings;
+  for (const auto& c : cfg.free)
+    if (!term_id(c.name)) bad("unknown coefficient `" + c.name + "` among the free ones");
+  s.free = cfg.free;
+  if (cfg.sensors) {
+    for (const auto& c : load_sensors(resolve_sensors(*cfg.sensors), veh).channels) {
+      if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
+      if (c.position) s.sensor_position[c.channel] = *c.position;
+    }
+  }
+  for (const auto& [c, pos] : cfg.sensor_positions) s.sensor_position[c] = pos;
+  for (const auto& [c, v] : cfg.sigma) {
+    if (!(v > 0) || !std::isfinite(v)) bad(std::string("sigma of ") + column_names()[c] + ": expected a positive value");
+    s.sigma[c] = v;
+  }
+  if (cfg.loss) s.loss = *cfg.loss;
+  s.max_iterations = cfg.max_iterations.value_or(100);
+  if (s.max_iterations < 0) bad("max_iterations: expected a count >= 0");
+  s.sim.model = cfg.model.value_or(ModelKind::Revised);
+  if (cfg.duration) {
+    if (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)) bad("duration: expected a positive number");
+    s.sim.duration = *cfg.duration;
+  }
+  s.ties = cfg.ties;
+  s.bias_channels = cfg.bias;
+  s.current = cfg.current;
+  s.initial_offsets = cfg.initial_state;
+  s.inputs = cfg.inputs;
+  s.clip = cfg.clip;
+  if (cfg.segment) {
+    if (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)) bad("segment: expected a positive number of seconds");
+    s.segment = *cfg.segment;
+  }
+  if (cfg.multistart && *cfg.multistart < 1) bad("multistart: expected at least 1");
+  if (cfg.cross_validate && p.trials.size() < 2) bad("cross_validate: needs at least 2 trials");
+  return p;
 }
 
 }  // namespace subsim

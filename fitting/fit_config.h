@@ -50,6 +50,19 @@ struct FitConfig {
 // Throws InputError listing every problem found.
 FitConfig load_fit_config(const std::string& path);
 
+// A fit ready to run, made from a FitConfig: the vehicle (shipped name or path, the `set`
+// overrides applied), every trial's maneuver and measurements loaded (the same maneuver twice is
+// named NAME_2 ...), the settings filled in (σ from the sensor file, then the config's own).
+// What `subsim fit` and the Python module's fit() run. Throws InputError naming what is wrong.
+struct PreparedFit {
+  std::string vehicle_path;  // resolved
+  std::vector<Override> overrides;
+  Vehicle vehicle;
+  std::vector<FitTrial> trials;
+  FitSettings settings;
+};
+PreparedFit prepare_fit(const FitConfig& cfg);
+
 // List options, each throwing InputError that names `what` (the option or key) and the entry:
 Tie parse_tie(const std::string& text, const std::string& what);  // COEF=LEADER, COEF=FACTOR*LEADER
 std::vector<Column> parse_channel_list(const std::string& list, const std::string& what);  // bias

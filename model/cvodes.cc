@@ -214,6 +214,7 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
     while (t < seg_end - 1e-12) {
       const double tout = std::min(k_out * dto, seg_end);
       sunrealtype tret = t;
+      if (s.interrupted && s.interrupted()) throw Interrupted();
       const int flag = CVode(h.mem, tout, h.y, &tret, CV_NORMAL);
       if (flag < 0)
         throw DivergenceError(t, "CVODES failed at t = " + std::to_string(tret) + " s: " +

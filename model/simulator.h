@@ -3,12 +3,14 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "model/dynamics.h"
+#include "model/interrupt.h"
 #include "model/maneuver.h"
 #include "model/vehicle.h"
 
@@ -28,7 +30,11 @@ struct SimSettings {
   // (each 47 numbers) and RK4 steps.
   size_t max_rows = 2'000'000;
   double max_steps = 1e8;
+  // Polled every 256 RK4 steps (and at every CVODES output row): true stops the run with
+  // Interrupted. An embedding program's Ctrl-C (the Python module's).
+  std::function<bool()> interrupted;
 };
+
 
 // Throws InputError, before any work, when the run's dt, output_dt or duration is not a finite
 // positive number, or when it would make more output rows or RK4 steps than the limits; the

@@ -86,7 +86,8 @@ class Runner {
         out_dt_(s.output_dt.value_or(m.output_dt)),
         duration_(s.duration.value_or(m.duration)),
         out_times_(s.output_times),
-        diagnostics_(s.diagnostics) {
+        diagnostics_(s.diagnostics),
+        interrupted_(s.interrupted) {
     check_run(m, s);
     breaks_ = m.breakpoints();
     const double u0 = m.initial.u;
@@ -506,6 +507,7 @@ class Runner {
   }
 
   void check(double t, const std::array<double, 12>& s) const {
+    if (interrupted_ && (++polls_ & 255u) == 0 && interrupted_()) throw Interrupted();
     bool bad = false;
     for (double x : s) bad |= !std::isfinite(x);
     const double speed = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
@@ -847,6 +849,8 @@ class Runner {
   double dt_, out_dt_, duration_;
   std::vector<double> out_times_;
   bool diagnostics_ = true;
+  std::function<bool()> interrupted_;
+  mutable unsigned polls_ = 0;
   std::vector<double> breaks_;
   double rpm0_ = 0;
   double zz_angle_ = 0, zz_dir_ = 1;

@@ -1,5 +1,7 @@
 #include "sensitivity/sampling.h"
 
+#include "model/interrupt.h"
+
 #include <algorithm>
 #include <atomic>
 #include <boost/random/mersenne_twister.hpp>
@@ -84,6 +86,8 @@ Evaluations evaluate_all(const UnitModel& f, const std::vector<std::vector<doubl
           ev.y[i] = std::move(y);
         } catch (const std::logic_error&) {
           throw;  // a programming error, not a failed run
+        } catch (const Interrupted&) {
+          throw;  // stopped by the caller
         } catch (const std::exception& e) {
           ev.failure[i] = e.what();
         }

@@ -334,4 +334,24 @@ std::vector<size_t> ranking(const SensResult& r, size_t k) {
   return idx;
 }
 
+TrajectoryDerivatives trajectory_derivatives(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                                             const std::vector<std::string>& params, int threads) {
+  TrajectoryDerivatives out;
+  sweep::JetSeeds seeds;
+  for (const auto& name : params) {
+    const auto id = term_id(name);
+    if (!id) throw InputError({"derivatives: unknown coefficient `" + name + "`"});
+    seeds.push_back({{*id, v.scale[*id]}});  // d dimensional / d prime
+  }
+  out.params = params;
+  out.nominal = simulate(v, m, s);
+  const size_t R = out.nominal.rows.size();
+  out.d.assign(params.size(), std::vector<std::array<double, kColumnCount>>(R));
+  sweep::jet_sweep(v, m, s, seeds, R, threads, [&](size_t j, const Trajectory<sweep::JetChunk>& tr, int d) {
+    for (size_t i = 0; i < R; ++i)
+      for (int c = 0; c < kColumnCount; ++c) out.d[j][i][c] = tr.rows[i][c].v[d];
+  });
+  return out;
+}
+
 }  // namespace subsim

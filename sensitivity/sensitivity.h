@@ -112,6 +112,19 @@ double rank_value(const SensResult& r, size_t k, size_t p);
 // Parameter indices ordered by rank_value, largest first (ties by name).
 std::vector<size_t> ranking(const SensResult& r, size_t k);
 
+// The whole trajectory differentiated by chosen coefficients: d column / d prime at every output
+// row, exact by ceres::Jet through the integrator (its events and limits included), kJetChunk
+// coefficients per run in parallel (the same numbers for any thread count). Units: the column's
+// per unit of the coefficient's prime (its nondimensional value in the vehicle file). Throws
+// InputError for an unknown coefficient, DivergenceError when the run diverges.
+struct TrajectoryDerivatives {
+  std::vector<std::string> params;
+  Trajectory<double> nominal;
+  std::vector<std::vector<std::array<double, kColumnCount>>> d;  // [param][row][column]
+};
+TrajectoryDerivatives trajectory_derivatives(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                                             const std::vector<std::string>& params, int threads = 0);
+
 nlohmann::ordered_json sensitivity_report_json(const SensResult& r);
 std::string sensitivity_report_markdown(const SensResult& r);
 // Data files (name → text) and a gnuplot script drawing them: tornado (oat, local), μ*–σ
