@@ -51,11 +51,38 @@ add_library(subsim_warnings INTERFACE)
 target_compile_options(subsim_warnings INTERFACE -Wall -Wextra -Wpedantic -fno-math-errno)
 add_library(subsim::warnings ALIAS subsim_warnings)
 
+# The Python module (docs/python.md): built when pybind11 and Python 3 are found, against Debian's
+# own interpreter /usr/bin/python3 unless -DPython3_EXECUTABLE names another (a python3 that comes
+# first on PATH may lack numpy, or be another version). Its libraries are then position-independent.
+option(SUBSIM_PYTHON "Build the Python module when pybind11 is found" ON)
+set(SUBSIM_WITH_PYTHON OFF)
+if(SUBSIM_PYTHON AND SUBSIM_SANITIZE)
+  message(STATUS "subsim: no Python module in a sanitizer build")
+elseif(SUBSIM_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(SUBSIM_WITH_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    message(STATUS "subsim: Python module for ${Python3_EXECUTABLE} (${Python3_VERSION}), pybind11 ${pybind11_VERSION}")
+  else()
+    message(STATUS "subsim: pybind11 or Python 3 development files not found: no Python module (-DSUBSIM_PYTHON=OFF to skip)")
+  endif()
+endif()
+
 add_subdirectory(model)
 add_subdirectory(fitting)
 add_subdirectory(sensitivity)
 add_subdirectory(datasets)
 add_subdirectory(apps)
+if(SUBSIM_WITH_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # ---- install: the executable, the libraries, their headers under include/subsim/, the datasets
 # under share/subsim/, the docs, and a CMake package (find_package(subsim CONFIG)) with targets

@@ -43,8 +43,22 @@ add_dependencies(unattended_test subsim)
 if(NOT SUBSIM_SANITIZE)
   add_test(NAME Install.AConsumerProjectGetsTheCliNumbers
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
-                   ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer "$<$<BOOL:${SUBSIM_WITH_PYTHON}>:${Python3_EXECUTABLE}>")
   set_tests_properties(Install.AConsumerProjectGetsTheCliNumbers PROPERTIES TIMEOUT 300)
+endif()
+
+# The Python module's pytest suite, a ctest test per file, run by the interpreter the module was
+# built for (with the build tree's package first on its path and the CLI to compare with).
+if(SUBSIM_WITH_PYTHON)
+  file(GLOB _pytests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(_f ${_pytests})
+    get_filename_component(_stem ${_f} NAME_WE)
+    add_test(NAME Python.${_stem}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_f}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(Python.${_stem} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SUBSIM_EXE=$<TARGET_FILE:subsim>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
 endif()
 
 if(SUBSIM_BUILD_BENCHMARKS)

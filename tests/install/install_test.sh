@@ -3,10 +3,13 @@
 # executable, libraries, headers under include/subsim/, datasets and the CMake package there; the
 # installed subsim finds its datasets beside itself; an outside project builds against
 # find_package(subsim CONFIG REQUIRED) and gets the CLI's numbers for the NPS turning circle.
-# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR
+# With PYTHON, the installed Python module too: it imports from the prefix, finds the installed
+# datasets and gives the CLI's numbers.
+# Usage: install_test.sh BUILD_DIR CONSUMER_SOURCE_DIR [PYTHON]
 set -euo pipefail
 build=$1
 consumer=$2
+python=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
@@ -42,3 +45,21 @@ worst = max(abs(x - y) / max(1.0, abs(y)) for x, y in zip(a, b))
 print(f"largest relative difference {worst:.2e}")
 sys.exit(0 if worst < 1e-8 else 1)
 PY
+if [[ -n $python ]]; then
+  site=$prefix/lib/python3/dist-packages
+  [[ -e $site/subsim/__init__.py ]] || { echo "Python module not installed in $site"; exit 1; }
+  (unset SUBSIM_DATASETS; cd "$work" && PYTHONPATH=$site PYTHONDONTWRITEBYTECODE=1 "$python" - "$prefix" "$cli" <<'PY'
+import os, sys
+import subsim
+prefix, cli = sys.argv[1], [float(x) for x in sys.argv[2].split(",")]
+assert os.path.dirname(os.path.dirname(subsim.__file__)).startswith(prefix), subsim.__file__
+assert os.path.realpath(subsim.datasets_dir()) == os.path.realpath(os.path.join(prefix, "share/subsim/datasets")), \
+    subsim.datasets_dir()
+t = subsim.simulate(subsim.load_vehicle("nps_auv2"), "turning_circle")
+mine = [t[c][-1] for c in ("t", "x", "y", "z", "psi")]
+worst = max(abs(x - y) / max(1.0, abs(y)) for x, y in zip(mine, cli))
+print("installed Python module: datasets %s, largest relative difference %.2e" % (subsim.datasets_dir(), worst))
+sys.exit(0 if worst < 1e-8 else 1)
+PY
+  ) || { echo "the installed Python module failed"; exit 1; }
+fi

@@ -1,0 +1,64 @@
+"""fit() against `subsim fit`, its fitted vehicle against a fresh simulation, and a twin fitted
+from in-memory data."""
+import numpy as np
+import pytest
+
+import subsim
+
+
+def test_fit_is_the_clis(trial, cli_report):
+    v = subsim.load_vehicle("nps_auv2")
+    log = trial("nps_auv2_zigzag20.csv")
+    f = subsim.fit(v, trials={"zigzag20": log}, free=["YVU", "NRU", "NDR"], sensors="ins_dvl_depth", duration=40)
+    ref = cli_report("fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + log, "--free", "YVU,NRU,NDR",
+                     "--sensors", "ins_dvl_depth", "--duration", 40)
+    assert f.converged and ref["converged"]
+    for c in ref["coefficients"]:
+        assert f.estimates[c["name"]] == pytest.approx(c["estimate"], rel=1e-12)
+        assert f.sigma[c["name"]] == pytest.approx(c["std_error"], rel=1e-9)
+    assert f.goodness_of_fit["cost_per_residual"] == pytest.approx(ref["goodness_of_fit"]["cost_per_residual"],
+                                                                    rel=1e-9)
+    np.testing.assert_allclose(f.correlation, np.array(ref["correlation"]), rtol=1e-9, atol=1e-12)
+    assert f.report["schema"] == ref["schema"] and f.report["subsim_version"] == subsim.__version__
+    assert f.correlation.shape == (3, 3) and np.allclose(np.diag(f.correlation), 1)
+
+
+def test_the_fitted_vehicle_reproduces_the_fitted_curve(trial):
+    v = subsim.load_vehicle("nps_auv2")
+    v.coefficients["NRU"] = 0.8 * v.coefficients["NRU"]  # the log is of the file's vehicle
+    f = subsim.fit(v, {"zigzag20": trial("nps_auv2_zigzag20.csv")}, free=["NRU", "NDR"], sensors="ins_dvl_depth",
+                   duration=30)
+    fv = f.fitted_vehicle
+    for n in ("NRU", "NDR"):
+        assert fv.coefficients[n] == f.estimates[n]  # 17 digits through the override
+    t, measured, initial, fitted = f.curves["zigzag20"]["psi"]
+    run = subsim.simulate(fv, "zigzag20", duration=30, output_dt=0.05)
+    ok = ~np.isnan(fitted)
+    assert ok.sum() > 100
+    np.testing.assert_allclose(np.interp(t[ok], run["t"], run["psi"]), fitted[ok], rtol=0, atol=1e-6)
+    assert np.nanstd(measured - fitted) < np.nanstd(measured - initial)
+
+
+def test_a_twin_from_in_memory_data_is_recovered():
+    truth = subsim.load_vehicle("nps_auv2")
+    m = subsim.load_maneuver("zigzag20", truth, {"duration": 40})
+    t = subsim.simulate(truth, m, output_dt=0.25)
+    data = {c: t[c] for c in ("t", "psi", "r", "y", "v")}
+    start = truth.copy()
+    start.coefficients["NRU"] = 0.8 * truth.coefficients["NRU"]
+    start.coefficients["NDR"] = 1.2 * truth.coefficients["NDR"]
+    f = subsim.fit(start, [(m, data)], free={"NRU": {}, "NDR": {"lower": -0.05, "upper": 0}},
+                   sigma={"psi": 0.1, "r": 0.05, "y": 0.1, "v": 0.01})
+    assert f.converged
+    for n in ("NRU", "NDR"):
+        assert f.initial[n] == start.coefficients[n]
+        assert f.estimates[n] == pytest.approx(truth.coefficients[n], rel=1e-6)
+    assert f.cost_final < 1e-10 * f.cost_initial
+
+
+def test_a_fit_needs_free_coefficients_it_knows(trial):
+    v = subsim.load_vehicle("nps_auv2")
+    with pytest.raises(ValueError, match="NOPE"):
+        subsim.fit(v, {"zigzag20": trial("nps_auv2_zigzag20.csv")}, free=["NOPE"])
+    with pytest.raises(ValueError, match="no free coefficient"):
+        subsim.fit(v, {"zigzag20": trial("nps_auv2_zigzag20.csv")}, free=[])
