@@ -123,3 +123,20 @@ endif()
 if(SUBSIM_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+
+# ---- a Debian package of the install (`cpack -G DEB` in the build folder; scripts/package.sh):
+# /usr/bin/subsim, the libraries, headers, datasets, docs, CMake package and the Python module in
+# /usr/lib/python3/dist-packages. Its Depends are computed from the linked shared libraries.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME subsim)
+set(CPACK_PACKAGE_VENDOR "subsim")
+set(CPACK_PACKAGE_CONTACT "subsim maintainers <subsim@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "submarine and UUV maneuvering: 6-DOF simulation, coefficient fits, sensitivity")
+set(CPACK_PACKAGE_DESCRIPTION "subsim simulates the Revised Standard Submarine Equations of Motion, with the zero-speed and propeller-race augmentation of Hickey (1990), fits hydrodynamic coefficients to trial logs with exact Jacobians, and ranks coefficients by sensitivity.")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, python3, python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libceres-dev, libsundials-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, python3-matplotlib")
+include(CPack)

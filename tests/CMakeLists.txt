@@ -45,6 +45,9 @@ if(NOT SUBSIM_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
                    ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer "$<$<BOOL:${SUBSIM_WITH_PYTHON}>:${Python3_EXECUTABLE}>")
   set_tests_properties(Install.AConsumerProjectGetsTheCliNumbers PROPERTIES TIMEOUT 300)
+  add_test(NAME Package.ADebInstallsAndListsTheVehicles
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(Package.ADebInstallsAndListsTheVehicles PROPERTIES TIMEOUT 300)
 endif()
 
 # The Python module's pytest suite, a ctest test per file, run by the interpreter the module was

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The Debian package: `cpack -G DEB` builds it from the install; apt resolves its Depends against
+# this Debian system (a simulated install: every dependency is a package apt knows); dpkg -i
+# installs it into a fresh root, where the installed subsim lists the shipped vehicles from
+# /usr/share/subsim/datasets and describes one.
+# Usage: deb_test.sh BUILD_DIR
+set -euo pipefail
+build=$(cd "$1" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+(cd "$build" && cpack -G DEB -B "$work/pkg" > "$work/cpack.log" 2>&1) || { cat "$work/cpack.log"; exit 1; }
+deb=$(ls "$work"/pkg/subsim_*.deb)
+echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
+dpkg-deb --field "$deb" Package Version Architecture Depends
+for f in ./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h; do
+  dpkg-deb --contents "$deb" | awk '{print $6}' | grep -qx "$f" || { echo "not in the package: $f"; exit 1; }
+done
+depends=$(dpkg-deb --field "$deb" Depends)
+[[ $depends == *libc6* ]] || { echo "no computed Depends: $depends"; exit 1; }
+# Every dependency is a Debian package apt can install here.
+apt-get install --simulate --no-install-recommends "$deb" > "$work/apt.log" 2>&1 || { cat "$work/apt.log"; exit 1; }
+grep -q "^Inst subsim " "$work/apt.log" || { echo "apt would not install subsim:"; cat "$work/apt.log"; exit 1; }
+# dpkg -i into a fresh root (its own dpkg database; the dependencies are this system's, so they
+# are not looked for in that root).
+root=$work/root
+mkdir -p "$root/var/lib/dpkg/updates" "$root/var/lib/dpkg/info"
+touch "$root/var/lib/dpkg/status"
+dpkg --root="$root" --force-not-root --force-depends --force-script-chrootless --log=/dev/null -i "$deb" > "$work/dpkg.log" 2>&1 ||
+  { cat "$work/dpkg.log"; exit 1; }
+dpkg --root="$root" -s subsim | grep -q "^Status: install ok installed" || { echo "dpkg does not list subsim as installed"; exit 1; }
+(unset SUBSIM_DATASETS; cd "$work" && "$root/usr/bin/subsim" vehicles) > "$work/vehicles.txt"
+cat "$work/vehicles.txt"
+grep -q '^nps_auv2 ' "$work/vehicles.txt" || { echo "the installed subsim lists no nps_auv2"; exit 1; }
+(unset SUBSIM_DATASETS; "$root/usr/bin/subsim" describe --vehicle suboff) | grep -q '^G_v' || { echo "describe failed"; exit 1; }
+"$root/usr/bin/subsim" --version
