@@ -25,6 +25,8 @@
 #include "model/atomic_file.h"
 #include "model/autopilot.h"
 #include "model/version.h"
+#include "model/provenance.h"
+#include "model/table_schema.h"
 #include "model/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
@@ -72,6 +74,55 @@ const char* kTopHelp =
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
 
+// The command's options as they ran (defaults included), for the provenance of its outputs.
+nlohmann::ordered_json options_json(const std::string& cmd, const po::variables_map& vm) {
+  nlohmann::ordered_json j;
+  j["command"] = cmd;
+  for (const auto& [name, value] : vm) {
+    const boost::any& a = value.value();
+    if (a.empty()) j[name] = true;  // a flag
+    else if (const auto* x = boost::any_cast<std::string>(&a)) j[name] = *x;
+    else if (const auto* x = boost::any_cast<double>(&a)) j[name] = *x;
+    else if (const auto* x = boost::any_cast<int>(&a)) j[name] = *x;
+    else if (const auto* x = boost::any_cast<std::uint64_t>(&a)) j[name] = *x;
+    else if (const auto* x = boost::any_cast<std::vector<std::string>>(&a)) j[name] = *x;
+    else j[name] = true;
+  }
+  return j;
+}
+
+// A metric column of a report table (predict's samples.csv): its unit and meaning.
+std::optional<FieldInfo> metric_field(const std::string& name) {
+  for (const auto& m : metric_table())
+    if (name == m.name) {
+      const std::string u = m.unit;
+      return FieldInfo{"number", u == "L" ? "vehicle lengths" : u == "1" ? "" : u, m.doc};
+    }
+  return std::nullopt;
+}
+
+// A CSV and its sidecar NAME.csv.schema.json (docs/files.md), each written atomically; a failed
+// CSV write takes the sidecar with it.
+void write_table(const std::string& path, const std::string& csv, Units units, const std::string& title) {
+  const std::string schema = path + ".schema.json";
+  write_file_atomic(schema, table_schema_json(path, csv, units, title, metric_field));
+  try {
+    write_file_atomic(path, csv);
+  } catch (...) {
+    std::remove(schema.c_str());
+    throw;
+  }
+}
+
+// The same in a report folder (committed as a whole).
+void write_table(ReportDir& rd, const std::string& name, const std::string& csv, Units units,
+                 const std::string& title) {
+  rd.write(name, csv);
+  rd.write(name + ".schema.json", table_schema_json(name, csv, units, title, metric_field));
+}
+
+bool is_csv(const std::string& name) { return name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0; }
+
 po::variables_map parse(const std::string& cmd, po::options_description& desc, int argc,
                         char** argv, const char* synopsis) {
   desc.add_options()("help,h", "show this help")("version", "print subsim's version");
@@ -102,6 +153,7 @@ po::variables_map parse(const std::string& cmd, po::options_description& desc, i
   } catch (const po::error& e) {
     throw Usage(std::string(e.what()) + " (see subsim " + cmd + " --help)");
   }
+  provenance_set_options(options_json(cmd, vm));
   return vm;
 }
 
@@ -211,7 +263,7 @@ int cmd_simulate(int argc, char** argv) {
     std::fwrite(text.data(), 1, text.size(), stdout);
     std::fflush(stdout);
   } else {
-    write_csv(out, tr);
+    write_table(out, csv_text(tr), veh.units, man.name + " on " + veh.name + " (subsim simulate)");
   }
   const auto& last = tr.rows.back();
   std::fprintf(info, "%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
@@ -314,10 +366,12 @@ int cmd_thesis_report(int argc, char** argv) {
   const auto diffs = mode_differences(cases);
   rd.begin();
   for (const auto& c : cases) {
-    write_csv(rd.file(c.maneuver + "_revised.csv"), c.revised);
-    write_csv(rd.file(c.maneuver + "_augmented.csv"), c.augmented);
-    write_csv(rd.file(c.maneuver + "_revised_listing.csv"), c.revised_listing);
-    write_csv(rd.file(c.maneuver + "_augmented_listing.csv"), c.augmented_listing);
+    for (const auto& [suffix, tr] : {std::pair<const char*, const Trajectory<double>*>{"_revised", &c.revised},
+                                     {"_augmented", &c.augmented},
+                                     {"_revised_listing", &c.revised_listing},
+                                     {"_augmented_listing", &c.augmented_listing}})
+      write_table(rd, c.maneuver + suffix + ".csv", csv_text(*tr), v.units,
+                  c.maneuver + " on " + v.name + ", " + (suffix + 1) + " (subsim thesis-report)");
   }
   rd.write("plots.gp", thesis_gnuplot_script(cases));
   rd.write("summary.md", thesis_summary_markdown(v, claims, diffs));
@@ -405,7 +459,8 @@ int cmd_synthesize(int argc, char** argv) {
   check_run(man, s);
   if (subsim_parse_only) return 0;
   const Measurements m = synthesize(veh, man, s, sm, vm["seed"].as<std::uint64_t>());
-  write_file_atomic(out, measurements_csv(m));
+  write_table(out, measurements_csv(m), veh.units,
+              "synthetic trial: " + man.name + " on " + veh.name + " sensed by " + sm.name + " (subsim synthesize)");
   std::printf("%s on %s sensed by %s (seed %llu): %zu sample times, %zu channels, %zu empty cells (not sampled or dropped) to %s\n",
               man.name.c_str(), veh.name.c_str(), sm.name.c_str(),
               static_cast<unsigned long long>(vm["seed"].as<std::uint64_t>()), m.t.size(),
@@ -560,7 +615,9 @@ int cmd_fit(int argc, char** argv) {
   std::vector<TrialCurves> curves;
   for (const auto& t : trials) curves.push_back(trial_curves(veh, t, s, r));
   rd.begin();
-  for (const auto& c : curves) rd.write("fit_" + c.trial + ".csv", trial_curves_csv(c));
+  for (const auto& c : curves)
+    write_table(rd, "fit_" + c.trial + ".csv", trial_curves_csv(c), veh.units,
+                "trial " + c.trial + ": measured, starting and fitted channels at the sample times (subsim fit)");
   rd.write("plots.gp", fit_plots_gp(curves));
   rd.write("report.json", report.dump(2) + "\n");
   rd.write("report.md", md);
@@ -680,7 +737,12 @@ int cmd_sensitivity(int argc, char** argv) {
   rd.begin();
   rd.write("report.json", sensitivity_report_json(r).dump(2) + "\n");
   rd.write("report.md", sensitivity_report_markdown(r));
-  for (const auto& [name, text] : sensitivity_plot_files(r)) rd.write(name, text);
+  for (const auto& [name, text] : sensitivity_plot_files(r)) {
+    if (is_csv(name))
+      write_table(rd, name, text, veh.units, "local sensitivities of " + man.name + " on " + veh.name + " (subsim sensitivity)");
+    else
+      rd.write(name, text);
+  }
   if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "sensitivity");
   rd.commit();
   std::printf("sensitivity %s of %s on %s (%s): %zu parameters, %zu runs (%zu failed or undefined) in %.1f s on %d threads; report in %s/report.md\n",
@@ -756,7 +818,14 @@ int cmd_predict(int argc, char** argv) {
   rd.begin();
   rd.write("report.json", prediction_report_json(r, post).dump(2) + "\n");
   rd.write("report.md", prediction_report_markdown(r, post));
-  for (const auto& [name, text] : prediction_files(r)) rd.write(name, text);
+  for (const auto& [name, text] : prediction_files(r)) {
+    if (is_csv(name))
+      write_table(rd, name, text, veh.units,
+                  man.name + " on " + veh.name + (name == "bands.csv" ? ": prediction bands" : ": Monte-Carlo samples") +
+                      " (subsim predict)");
+    else
+      rd.write(name, text);
+  }
   if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "predict");
   rd.commit();
   std::printf("predict %s with %s (%s model): %zu draws%s, %zu reached the end, in %.1f s on %d threads; report in %s/report.md\n",
@@ -787,6 +856,17 @@ int subsim_main(int argc, char** argv) {
     return argc < 2 ? kExitBadInput : 0;
   }
   const std::string cmd = argv[1];
+  {
+    std::string line = "subsim";
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_=./:,+@%") == std::string::npos;
+      std::string quoted = "'";
+      for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+      line += " " + (plain ? a : quoted + "'");
+    }
+    provenance_enable(line);
+  }
   // Ceres logs a rejected step (a trial point where the simulation diverges) as a warning; the
   // fit reports such steps itself, so only errors go to stderr.
   FLAGS_minloglevel = google::GLOG_ERROR;

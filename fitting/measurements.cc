@@ -1,5 +1,7 @@
 #include "fitting/measurements.h"
 
+#include "model/provenance.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -263,6 +265,12 @@ std::optional<Column> column_of(const std::string& name) {
 Measurements load_measurements(const std::string& path, const MeasurementFormat& fmt) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path + ": cannot open file"});
+  if (provenance_enabled()) {
+    std::ifstream all(path, std::ios::binary);
+    std::stringstream content;
+    content << all.rdbuf();
+    provenance_note_file(path, content.str());
+  }
   std::string line;
   if (!std::getline(in, line)) throw InputError({path + ":1: empty file, expected a header line"});
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);  // UTF-8 byte order mark

@@ -6,8 +6,10 @@ add_library(subsim_model
   energy.cc
   input.cc
   maneuver.cc
+  provenance.cc
   schedule.cc
   simulator.cc
+  table_schema.cc
   terms.cc
   thesis.cc
   vehicle.cc
@@ -19,5 +21,5 @@ add_library(subsim::model ALIAS subsim_model)
 target_include_directories(subsim_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(subsim_model
   PUBLIC Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json
-  PRIVATE subsim::warnings SUNDIALS::cvodes Ceres::ceres)
+  PRIVATE subsim::warnings SUNDIALS::cvodes Ceres::ceres Boost::boost)
 target_compile_definitions(subsim_model PRIVATE SUBSIM_VERSION="${PROJECT_VERSION}")

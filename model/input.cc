@@ -1,5 +1,7 @@
 #include "model/input.h"
 
+#include "model/provenance.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -52,6 +54,7 @@ YAML::Node load_rec(const std::string& path, std::vector<std::string> chain) {
   if (!in) throw InputError({path + ": cannot open file"});
   std::stringstream ss;
   ss << in.rdbuf();
+  provenance_note_file(path, ss.str());
   YAML::Node doc;
   try {
     doc = YAML::Load(ss.str());

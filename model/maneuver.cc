@@ -1,5 +1,7 @@
 #include "model/maneuver.h"
 
+#include "model/provenance.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -117,6 +119,7 @@ std::vector<double> Maneuver::breakpoints() const {
 Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
                        const std::vector<Override>& overrides) {
   YAML::Node root = load_yaml_file(path);
+  provenance_note_role("maneuver", path);
   ErrorList errors;
   apply_overrides(root, overrides, "maneuver", errors);
   errors.throw_if_any();

@@ -1,5 +1,7 @@
 #include "model/vehicle_io.h"
 
+#include "model/provenance.h"
+
 #include "model/race.h"
 
 #include <algorithm>
@@ -392,6 +394,7 @@ void read_model_options(MapReader& r, ModelOptions& o) {
 
 Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overrides) {
   YAML::Node root = load_yaml_file(path);
+  provenance_note_role("vehicle", path);
   ErrorList errors;
   apply_overrides(root, overrides, "vehicle", errors);
   errors.throw_if_any();

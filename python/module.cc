@@ -24,6 +24,7 @@
 #include "fitting/measurements.h"
 #include "model/cvodes.h"
 #include "model/interrupt.h"
+#include "model/table_schema.h"
 #include "model/simulator.h"
 #include "model/version.h"
 #include "model/vehicle_io.h"
@@ -478,6 +479,10 @@ PYBIND11_MODULE(_core, mod) {
   });
   mod.def("coefficient_doc", [](const std::string& name) {
     return std::string(term_table()[coefficient_id(name)].doc);
+  });
+  mod.def("table_schema", [](const std::string& file_name, const std::string& csv_header, const std::string& units,
+                             const std::string& title) {
+    return table_schema_json(file_name, csv_header, units == "si" ? Units::SI : Units::FootSlugSecond, title);
   });
   mod.def("channel_names", [] {
     return std::vector<std::string>(column_names().begin(), column_names().end());

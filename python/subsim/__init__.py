@@ -17,6 +17,8 @@ and end in KeyboardInterrupt on Ctrl-C.
 """
 
 import csv as _csv
+import hashlib as _hashlib
+import json as _json
 import os as _os
 import tempfile as _tempfile
 from collections.abc import Mapping as _Mapping, MutableMapping as _MutableMapping
@@ -211,9 +213,10 @@ class Trajectory(_Mapping):
     ``t.columns`` lists the channels in order, ``t.data`` is the rows × columns array,
     ``t.event_times`` the zig-zag flips; ``t.to_pandas()`` gives a DataFrame (pandas needed)."""
 
-    def __init__(self, d):
+    def __init__(self, d, source=None):
         self.data = d["data"]
         self.data.setflags(write=False)
+        self.source = source or {}  # what made it: vehicle, maneuver, options (the CSV sidecar's provenance)
         self.columns = list(d["columns"])
         self.units = dict(zip(self.columns, d["units"]))
         self.event_times = _np.asarray(d["event_times"], dtype=float)
@@ -244,13 +247,52 @@ class Trajectory(_Mapping):
         return df
 
     def to_csv(self, path, columns=None):
-        """The channels (all, or these) as CSV with a header: a log ``fit`` can read."""
+        """The channels (all, or these) as CSV with a header: a log ``fit`` can read; with its
+        sidecar PATH.schema.json (units, meanings, provenance), as the command line writes."""
         cols = columns or self.columns
-        _write_csv(path, cols, _np.column_stack([self[c] for c in cols]))
+        units = self.source.get("units", "si" if self.units.get("x") == "m" else "fss")
+        schema = _json.loads(_core.table_schema(_os.fspath(path), ",".join(cols) + "\n", units,
+                                                self.source.get("title", "subsim trajectory")))
+        schema["provenance"] = _provenance(self.source)
+        _write_text(_os.fspath(path) + ".schema.json", _json.dumps(schema, indent=2) + "\n")
+        try:
+            _write_csv(path, cols, _np.column_stack([self[c] for c in cols]))
+        except BaseException:
+            _os.unlink(_os.fspath(path) + ".schema.json")
+            raise
 
     def __repr__(self):
         return "<subsim.Trajectory %d rows × %d channels, %s model, t = 0 … %g s>" % (
             self.rows, len(self.columns), self.model, self.data[-1, 0] if self.rows else 0)
+
+
+def _file_record(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    return {"path": _os.path.realpath(path), "bytes": len(data), "sha1": _hashlib.sha1(data).hexdigest()}
+
+
+def _provenance(source):
+    p = {"subsim_version": __version__, "written_by": "the subsim Python module"}
+    for role in ("vehicle", "maneuver"):
+        if role in source:
+            p[role] = _file_record(source[role])
+            p[role + "_overrides"] = source.get(role + "_overrides", [])
+    if "options" in source:
+        p["options"] = source["options"]
+    return p
+
+
+def _write_text(path, text):
+    d = _os.path.dirname(_os.path.abspath(path))
+    fd, tmp = _tempfile.mkstemp(dir=d, prefix=".tmp-")
+    try:
+        with _os.fdopen(fd, "w") as f:
+            f.write(text)
+        _os.replace(tmp, path)
+    except BaseException:
+        _os.unlink(tmp)
+        raise
 
 
 def _write_csv(path, columns, data):
@@ -315,8 +357,17 @@ def simulate(vehicle, maneuver, model=None, integrator="rk4", dt=None, output_dt
     revised); ``integrator``: "rk4" (step ``dt``) or "cvodes" (``rtol``, ``atol``, ``method``
     "bdf" or "adams"); ``mode``: "consistent" or "listing". Returns a Trajectory."""
     m = _maneuver_of(vehicle, maneuver)
-    return Trajectory(_core.simulate(vehicle._core, m._core, model=model, mode=mode, integrator=integrator, dt=dt,
-                                     output_dt=output_dt, duration=duration, rtol=rtol, atol=atol, method=method))
+    d = _core.simulate(vehicle._core, m._core, model=model, mode=mode, integrator=integrator, dt=dt,
+                       output_dt=output_dt, duration=duration, rtol=rtol, atol=atol, method=method)
+    return Trajectory(d, _source(vehicle, m, dict(function="simulate", model=d["model"], mode=mode,
+                                                  integrator=integrator, dt=dt, output_dt=output_dt,
+                                                  duration=duration, rtol=rtol, atol=atol, method=method)))
+
+
+def _source(vehicle, m, options):
+    return {"vehicle": vehicle.file, "vehicle_overrides": vehicle.overrides, "maneuver": m.file,
+            "maneuver_overrides": m.overrides, "units": vehicle.units, "options": options,
+            "title": "%s on %s (subsim.simulate)" % (m.name, vehicle.name)}
 
 
 def simulate_derivatives(vehicle, maneuver, params, model=None, dt=None, output_dt=None, duration=None, threads=0):
