@@ -27,6 +27,7 @@
 #include "model/version.h"
 #include "model/provenance.h"
 #include "model/table_schema.h"
+#include "model/plot.h"
 #include "model/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
@@ -71,6 +72,7 @@ const char* kTopHelp =
     "  fit         identify coefficients from trials (Ceres, exact Jacobians through the simulator)\n"
     "  sensitivity rank coefficients by how much they move a maneuver (oat, local, morris, sobol)\n"
     "  predict     carry a fit's uncertainty to a new maneuver: Monte-Carlo and linearised bands, metric spreads\n"
+    "  plot        draw trajectory CSVs (track at equal scale, depth, angles, heading, velocities, surfaces)\n"
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
 
@@ -182,6 +184,12 @@ void run_gnuplot(const std::string& dir, const char* who) {
     std::fprintf(stderr, "%s: gnuplot failed; plots.gp is in %s\n", who, dir.c_str());
 }
 
+PlotFormat plot_format(const po::variables_map& vm) {
+  const auto f = plot_format_of(vm["plot-format"].as<std::string>());
+  if (!f) throw Usage("--plot-format: expected png or svg, got `" + vm["plot-format"].as<std::string>() + "`");
+  return *f;
+}
+
 std::vector<std::string> split_list(const std::string& s, char sep) {
   std::vector<std::string> out;
   std::string cur;
@@ -276,6 +284,80 @@ int cmd_simulate(int argc, char** argv) {
   return 0;
 }
 
+// `subsim plot CSV...`: the trajectory figure of each simulate CSV, beside it (docs/cli.md).
+int cmd_plot(int argc, char** argv) {
+  po::options_description d("plot options");
+  d.add_options()
+      ("csv", po::value<std::vector<std::string>>()->composing(), "trajectory CSV (subsim simulate's; repeatable, or positional)")
+      ("units", po::value<std::string>(), "si | fss: the CSV's units when it has no sidecar (NAME.csv.schema.json)")
+      ("plot-format", po::value<std::string>()->default_value("png"), "png | svg");
+  po::positional_options_description pos;
+  pos.add("csv", -1);
+  d.add_options()("help,h", "show this help")("version", "print subsim's version");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(d).positional(pos).run(), vm);
+    if (vm.count("help")) {
+      std::cout << "usage: subsim plot CSV... [--plot-format png|svg] [--units si|fss]\n\n" << d << "\n";
+      return 0;
+    }
+    if (vm.count("version")) {
+      std::cout << "subsim " << subsim_version() << "\n";
+      return 0;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    throw Usage(std::string(e.what()) + " (see subsim plot --help)");
+  }
+  provenance_set_options(options_json("plot", vm));
+  if (!vm.count("csv")) throw Usage("give at least one trajectory CSV (see subsim plot --help)");
+  const PlotFormat fmt = plot_format(vm);
+  std::optional<Units> given;
+  if (vm.count("units")) {
+    const auto u = vm["units"].as<std::string>();
+    if (u != "si" && u != "fss") throw Usage("--units: expected si or fss, got `" + u + "`");
+    given = u == "si" ? Units::SI : Units::FootSlugSecond;
+  }
+  struct Job {
+    std::string csv, image, script;
+  };
+  std::vector<Job> jobs;
+  for (const auto& csv : vm["csv"].as<std::vector<std::string>>()) {
+    std::ifstream in(csv);
+    std::string header;
+    if (!in || !std::getline(in, header)) throw InputError({csv + ": cannot read the file"});
+    if (header.rfind("t,x,y,z,phi,theta,psi,u,v,w", 0) != 0 || header.find("quat_norm") == std::string::npos)
+      throw InputError({csv + ":1: not a trajectory CSV of subsim simulate (its header starts t,x,y,z,phi,... and has quat_norm)"});
+    std::optional<Units> units = given;
+    std::ifstream side(csv + ".schema.json");
+    if (!units && side) {
+      try {
+        const auto j = nlohmann::json::parse(side);
+        const std::string u = j.at("units").get<std::string>();
+        units = u.rfind("si", 0) == 0 ? Units::SI : Units::FootSlugSecond;
+      } catch (const std::exception& e) {
+        throw InputError({csv + ".schema.json: expected a subsim table sidecar with `units` (" + std::string(e.what()) + ")"});
+      }
+    }
+    if (!units) throw InputError({csv + ": no sidecar " + csv + ".schema.json to give the units; give --units si or fss"});
+    const std::filesystem::path p(csv);
+    const std::string image = (p.parent_path() / (p.stem().string() + "." + plot_extension(fmt))).string();
+    const std::string png = (p.parent_path() / (p.stem().string() + ".png")).string();
+    std::string script = trajectory_plot_script(csv, png, *units, p.stem().string());
+    jobs.push_back({csv, image, plot_script_for(script, fmt)});
+  }
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    throw InputError({"plot: gnuplot not found (Debian: gnuplot-nox)"});
+  for (const auto& j : jobs) {
+    FILE* gp = popen("gnuplot 2>&1", "w");
+    if (!gp) throw std::runtime_error("plot: cannot start gnuplot");
+    std::fwrite(j.script.data(), 1, j.script.size(), gp);
+    if (pclose(gp) != 0) throw std::runtime_error("plot: gnuplot failed on " + j.csv);
+    std::printf("%s\n", j.image.c_str());
+  }
+  return 0;
+}
+
 int cmd_list(int argc, char** argv, bool vehicles) {
   po::options_description d(vehicles ? "vehicles options" : "maneuvers options");
   parse(vehicles ? "vehicles" : "maneuvers", d, argc, argv, "");
@@ -355,6 +437,7 @@ int cmd_thesis_report(int argc, char** argv) {
       ("vehicle", po::value<std::string>()->default_value("uuv_representative"), "vehicle file or shipped name")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
       ("no-plots", "do not run gnuplot")
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("thesis-report", d, argc, argv, "--out DIR [--vehicle V]");
   const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
@@ -373,7 +456,7 @@ int cmd_thesis_report(int argc, char** argv) {
       write_table(rd, c.maneuver + suffix + ".csv", csv_text(*tr), v.units,
                   c.maneuver + " on " + v.name + ", " + (suffix + 1) + " (subsim thesis-report)");
   }
-  rd.write("plots.gp", thesis_gnuplot_script(cases));
+  rd.write("plots.gp", plot_script_for(thesis_gnuplot_script(cases, v.units), plot_format(vm)));
   rd.write("summary.md", thesis_summary_markdown(v, claims, diffs));
   if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "thesis-report");
   rd.commit();
@@ -398,6 +481,7 @@ int cmd_verify(int argc, char** argv) {
       ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
       ("no-plots", "do not run gnuplot")
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("verify", d, argc, argv, "--vehicle V --maneuver M --out DIR [options]");
   const auto ov = overrides_of(vm);
@@ -423,7 +507,7 @@ int cmd_verify(int argc, char** argv) {
   rd.write("report.json", rep.json.dump(2) + "\n");
   rd.write("convergence.dat", rep.convergence_dat);
   rd.write("work_precision.dat", rep.work_precision_dat);
-  rd.write("plots.gp", rep.plots_gp);
+  rd.write("plots.gp", plot_script_for(rep.plots_gp, plot_format(vm)));
   if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "verify");
   rd.commit();
   std::printf("verify %s on %s: report in %s/report.md\n", man.name.c_str(), veh.name.c_str(),
@@ -503,6 +587,7 @@ int cmd_fit(int argc, char** argv) {
       ("cross-validate", "leave-one-trial-out prediction error per channel")
       ("strict", "exit with code 5 when the goodness of fit is a misfit (code 4 when the fit did not converge)")
       ("no-plots", "do not run gnuplot")
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("verbose", "print Ceres's own table per iteration (on standard error)")
       ("progress", "one line per iteration on stderr even when it is not a terminal")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
@@ -618,7 +703,7 @@ int cmd_fit(int argc, char** argv) {
   for (const auto& c : curves)
     write_table(rd, "fit_" + c.trial + ".csv", trial_curves_csv(c), veh.units,
                 "trial " + c.trial + ": measured, starting and fitted channels at the sample times (subsim fit)");
-  rd.write("plots.gp", fit_plots_gp(curves));
+  rd.write("plots.gp", plot_script_for(fit_plots_gp(curves, veh.units), plot_format(vm)));
   rd.write("report.json", report.dump(2) + "\n");
   rd.write("report.md", md);
   std::vector<std::string> header = {"Fitted vehicle: " + vpath + " with the estimates of the report.json beside this file.",
@@ -674,6 +759,7 @@ int cmd_sensitivity(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
       ("progress", "show a progress bar on stderr even when it is not a terminal")
       ("no-plots", "do not run gnuplot")
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("sensitivity", d, argc, argv,
                   "(--config study.yaml | --vehicle V --maneuver M) --method oat|local|morris|sobol --out DIR [options]");
@@ -741,7 +827,7 @@ int cmd_sensitivity(int argc, char** argv) {
     if (is_csv(name))
       write_table(rd, name, text, veh.units, "local sensitivities of " + man.name + " on " + veh.name + " (subsim sensitivity)");
     else
-      rd.write(name, text);
+      rd.write(name, name == "plots.gp" ? plot_script_for(text, plot_format(vm)) : text);
   }
   if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "sensitivity");
   rd.commit();
@@ -774,6 +860,7 @@ int cmd_predict(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE (not of a fitted coefficient)")
       ("progress", "show a progress bar on stderr even when it is not a terminal")
       ("no-plots", "do not run gnuplot")
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("out", po::value<std::string>()->required(), "output folder (created if missing)");
   auto vm = parse("predict", d, argc, argv, "--fit FIT_DIR --maneuver M --out DIR [--samples N] [--seed S] [options]");
   PredictSettings s;
@@ -824,7 +911,7 @@ int cmd_predict(int argc, char** argv) {
                   man.name + " on " + veh.name + (name == "bands.csv" ? ": prediction bands" : ": Monte-Carlo samples") +
                       " (subsim predict)");
     else
-      rd.write(name, text);
+      rd.write(name, name == "plots.gp" ? plot_script_for(text, plot_format(vm)) : text);
   }
   if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "predict");
   rd.commit();
@@ -885,6 +972,7 @@ int subsim_main(int argc, char** argv) {
     if (cmd == "fit") return cmd_fit(argc - 1, argv + 1);
     if (cmd == "sensitivity") return cmd_sensitivity(argc - 1, argv + 1);
     if (cmd == "predict") return cmd_predict(argc - 1, argv + 1);
+    if (cmd == "plot") return cmd_plot(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;

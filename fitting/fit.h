@@ -242,8 +242,9 @@ struct TrialCurves {
 };
 TrialCurves trial_curves(const Vehicle& v, const FitTrial& t, const FitSettings& s, const FitResult& r);
 std::string trial_curves_csv(const TrialCurves& c);
-// gnuplot script: one PNG per trial (`fit_<trial>.png`), a panel per channel.
-std::string fit_plots_gp(const std::vector<TrialCurves>& c);
+// gnuplot script: one PNG per trial (`fit_<trial>.png`), a panel per channel, labelled with the
+// channel and its unit in the vehicle's system u.
+std::string fit_plots_gp(const std::vector<TrialCurves>& c, Units u);
 
 // Multistart: the fit from its own start and from `starts` points of a Latin hypercube (seeded)
 // inside each free coefficient's bounds (±50 % of its start where it has none).

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "fitting/fit.h"
+#include "model/plot.h"
 #include "fitting/fit_internal.h"
 #include "model/input.h"
 
@@ -123,24 +124,28 @@ std::string trial_curves_csv(const TrialCurves& c) {
   return o.str();
 }
 
-std::string fit_plots_gp(const std::vector<TrialCurves>& cs) {
+std::string fit_plots_gp(const std::vector<TrialCurves>& cs, Units u) {
   std::ostringstream o;
   o << "# gnuplot script: measured, initial and fitted channels of every trial\n"
-       "set datafile separator ','\nset datafile missing ''\nset key below\nset grid\n";
+       "set datafile separator ','\nset datafile missing ''\nunset key\nset grid\n";
   for (const auto& c : cs) {
     const size_t n = c.channels.size();
     const size_t cols = n > 4 ? 3 : 2, rows = (n + cols - 1) / cols;
-    o << "set terminal pngcairo size " << 420 * cols << "," << 300 * rows << " noenhanced\n"
+    // The legend is the figure's title (a key in a panel would cover data).
+    o << "set terminal pngcairo size " << 440 * cols << "," << 310 * rows + 40 << " noenhanced\n"
       << "set output 'fit_" << c.trial << ".png'\nset multiplot layout " << rows << "," << cols << " title '"
-      << c.trial << ": measured (points), initial (thin), fitted (thick)'\n";
+      << c.trial << ": measured (grey points), start (red, thin), fitted (blue, thick)'\n"
+      << "set xlabel '" << axis_label(cT, u) << "'\n";
     for (size_t k = 0; k < n; ++k) {
       const size_t base = 2 + 3 * k;
-      o << "set title '" << column_names()[c.channels[k]] << "'\nplot 'fit_" << c.trial << ".csv' using 1:" << base
-        << " with points pt 7 ps 0.3 title 'measured', '' using 1:" << base + 1
-        << " with lines lw 1 title 'initial', '' using 1:" << base + 2 << " with lines lw 2.5 title 'fitted'\n";
-      if (k == 0) o << "unset key\n";  // one legend per figure
+      const Column ch = c.channels[k];
+      o << "set title '" << column_names()[ch] << "'\nset ylabel '" << axis_label(ch, u) << "'\n"
+        << (ch == cZ ? "set yrange [*:*] reverse\n" : "") << "plot 'fit_" << c.trial << ".csv' every ::1 using 1:" << base
+        << " with points pt 7 ps 0.3 lc rgb '#909090', '' every ::1 using 1:" << base + 1
+        << " with lines lw 1 lc rgb '#c03020', '' every ::1 using 1:" << base + 2 << " with lines lw 2.5 lc rgb '#2060a0'\n"
+        << (ch == cZ ? "set yrange [*:*] noreverse\n" : "");
     }
-    o << "unset multiplot\nset key below\n";
+    o << "unset multiplot\n";
   }
   return o.str();
 }

@@ -6,6 +6,7 @@ add_library(subsim_model
   energy.cc
   input.cc
   maneuver.cc
+  plot.cc
   provenance.cc
   schedule.cc
   simulator.cc

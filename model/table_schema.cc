@@ -128,7 +128,7 @@ std::string table_schema_json(const std::string& file_name, const std::string& c
   for (const auto& f : header_fields(csv)) {
     const auto info = describe_field(f, units, extra);
     nlohmann::ordered_json j = {{"name", f}, {"type", info ? info->type : "number"}};
-    if (info && !info->unit.empty()) j["unit"] = info->unit;
+    if (info && !info->unit.empty() && info->unit != "-") j["unit"] = info->unit;
     j["description"] = info ? info->description : "undocumented";
     fields.push_back(j);
   }

@@ -1,5 +1,7 @@
 #include "model/thesis.h"
 
+#include "model/plot.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -340,39 +342,48 @@ std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& 
   return o.str();
 }
 
-std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases) {
+std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases, Units u) {
   std::ostringstream o;
   o << "# Draws <maneuver>.png from <maneuver>_revised.csv and <maneuver>_augmented.csv.\n"
-       "set datafile separator ','\nset terminal pngcairo size 1500,900 noenhanced\n"
-       "set key autotitle columnhead\nset grid\n";
+       "set datafile separator ','\nset terminal pngcairo size 1800,1000 noenhanced\n"
+       "set grid\nset key below\n";
   // Columns by position in the CSV (1-based).
   auto col = [](Column c) { return std::to_string(static_cast<int>(c) + 1); };
+  const std::string speed = column_units(u)[cU];
   for (const auto& c : cases) {
     const std::string r = c.maneuver + "_revised.csv", a = c.maneuver + "_augmented.csv";
     const bool vertical = c.maneuver == "buoyant_rise" || c.maneuver == "heavy_sink";
     auto both = [&](Column k, const std::string& what) {
-      return "'" + r + "' using 1:" + col(k) + " with lines lw 2 title '" + what + " revised', '" + a +
-             "' using 1:" + col(k) + " with linespoints pi 20 title '" + what + " augmented'";
+      return "'" + r + "' every ::1 using 1:" + col(k) + " with lines lw 2 title '" + what + " revised', '" + a +
+             "' every ::1 using 1:" + col(k) + " with linespoints pi 20 title '" + what + " augmented'";
+    };
+    auto xy = [&](Column x, Column y) {
+      return "'" + r + "' every ::1 using " + col(x) + ":" + col(y) + " with lines lw 2 title 'revised', '" + a +
+             "' every ::1 using " + col(x) + ":" + col(y) + " with linespoints pi 20 title 'augmented'";
     };
     o << "set output '" << c.maneuver << ".png.tmp'\n"
-      << "set multiplot layout 2,3 title '" << c.maneuver << ": revised (lines) and augmented (points)'\n";
-    if (vertical) {
-      o << "set title 'depth and forward travel'; set xlabel 'x'; set ylabel 'z'; set yrange [*:*] reverse\n"
-        << "plot '" << r << "' using " << col(cX) << ":" << col(cZ) << " with lines lw 2 title 'revised', '" << a
-        << "' using " << col(cX) << ":" << col(cZ) << " with linespoints pi 20 title 'augmented'\n"
-        << "set yrange [*:*] noreverse\n";
-    } else {
-      o << "set title 'track'; set xlabel 'y'; set ylabel 'x'\n"
-        << "plot '" << r << "' using " << col(cY) << ":" << col(cX) << " with lines lw 2 title 'revised', '" << a
-        << "' using " << col(cY) << ":" << col(cX) << " with linespoints pi 20 title 'augmented'\n";
-    }
-    o << "set xlabel 't (s)'\n"
-      << "set title 'angles (deg)'; set ylabel 'deg'\nplot " << both(cTheta, "theta") << ", "
-      << both(vertical ? cAlpha : cPsi, vertical ? "alpha" : "psi") << ", " << both(cPhi, "phi") << "\n"
-      << "set title 'speeds'; set ylabel 'speed'\nplot " << both(cU, "u") << ", " << both(vertical ? cW : cV, vertical ? "w" : "v") << "\n"
-      << "set title 'race velocity at the rudders'; set ylabel 'c_r'\nplot " << both(cCr, "c_r") << ", " << both(cCr0, "c_r0") << "\n"
-      << "set title 'effective rudder angle (deg)'; set ylabel 'deg'\nplot " << both(cDre, "dre") << ", " << both(cDr, "dr") << "\n"
-      << "set title 'high-angle fraction'; set ylabel 'UPFRAC'; set yrange [-0.05:1.05]\nplot " << both(cUpfrac, "upfrac")
+      << "set multiplot layout 2," << (vertical ? 3 : 4) << " title '" << c.maneuver
+      << ": revised (lines) and augmented (points)'\n";
+    // The path at equal scale: depth against forward travel, or the track.
+    if (vertical)
+      o << "set title 'depth and forward travel (equal scale)'\nset size ratio -1\nset xlabel '" << axis_label(cX, u)
+        << "'\nset ylabel '" << axis_label(cZ, u) << "'\nset yrange [*:*] reverse\nplot " << xy(cX, cZ)
+        << "\nset yrange [*:*] noreverse\n";
+    else
+      o << "set title 'track (equal scale)'\nset size ratio -1\nset xlabel '" << axis_label(cY, u) << "'\nset ylabel '"
+        << axis_label(cX, u) << "'\nplot " << xy(cY, cX) << "\n";
+    o << "set size noratio\nset xlabel '" << axis_label(cT, u) << "'\n"
+      << "set title 'angles'\nset ylabel 'angle (deg)'\nplot " << both(cTheta, "theta") << ", " << both(cPhi, "phi")
+      << (vertical ? ", " + both(cAlpha, "alpha") : std::string()) << "\n";
+    if (!vertical)  // on its own panel: a turn's heading runs to hundreds of degrees
+      o << "set title 'heading (unwrapped)'\nset ylabel '" << axis_label(cPsi, u) << "'\nplot " << both(cPsi, "psi") << "\n";
+    o << "set title 'speeds'\nset ylabel 'velocity (" << speed << ")'\nplot " << both(cU, "u") << ", "
+      << both(vertical ? cW : cV, vertical ? "w" : "v") << "\n"
+      << "set title 'race velocity at the rudders'\nset ylabel 'race velocity (" << speed << ")'\nplot " << both(cCr, "c_r")
+      << ", " << both(cCr0, "c_r0") << "\n"
+      << "set title 'effective rudder angle'\nset ylabel 'angle (deg)'\nplot " << both(cDre, "dre") << ", " << both(cDr, "dr")
+      << "\n"
+      << "set title 'high-angle fraction'\nset ylabel 'UPFRAC (0 to 1)'\nset yrange [-0.05:1.05]\nplot " << both(cUpfrac, "upfrac")
       << "\nset yrange [*:*]\nunset multiplot\nset output\n"
       << "system('mv " << c.maneuver << ".png.tmp " << c.maneuver << ".png')\n";
   }

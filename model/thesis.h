@@ -43,7 +43,7 @@ std::vector<ModeDifference> mode_differences(const std::vector<ThesisCase>& case
 // overlaid figures from `<maneuver>_<model>.csv` files in the same folder.
 std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& claims,
                                     const std::vector<ModeDifference>& diffs);
-std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases);
+std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases, Units u);
 
 // Column of a trajectory as a vector (test and report helper).
 std::vector<double> column(const Trajectory<double>& tr, Column c);

@@ -111,6 +111,63 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
   }
   J["rk4_convergence"] = conv;
   rep.convergence_dat = dat.str();
+  // The observed slope (least squares of log error on log dt over the finite errors), and why
+  // it differs from RK4's 4 where it does.
+  {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    double smallest = INFINITY;
+    for (size_t i = 0; i < errs.size(); ++i)
+      if (std::isfinite(errs[i]) && errs[i] > 0) {
+        const double x = std::log(vs.dts[i]), y = std::log(errs[i]);
+        sx += x, sy += y, sxx += x * x, sxy += x * y, ++n;
+        smallest = std::min(smallest, errs[i]);
+      }
+    const double slope = n >= 2 ? (n * sxy - sx * sy) / (n * sxx - sx * sx) : NAN;
+    // The orders of successive pairs (largest steps first), and what lowers the slope where it
+    // is below 4: a floor at the reference's own accuracy, the largest steps outside RK4's
+    // asymptotic range, switches inside steps, or kinks of the right-hand side.
+    std::vector<double> orders;
+    for (size_t i = 1; i < errs.size(); ++i)
+      if (std::isfinite(errs[i]) && std::isfinite(errs[i - 1]) && errs[i] > 0) orders.push_back(std::log2(errs[i - 1] / errs[i]));
+    double pos = 0;
+    for (const auto& row : ref.rows) pos = std::max({pos, std::abs(row[cX]), std::abs(row[cY]), std::abs(row[cZ])});
+    std::vector<std::string> reasons;
+    if (std::isfinite(slope) && slope < 3.5) {
+      if (smallest < 10 * vs.ref_rtol * std::max(pos, 1.0))
+        reasons.push_back("the smallest errors are within 10 times the CVODES reference's own accuracy (rtol " +
+                          g(vs.ref_rtol) + " of positions up to " + g(pos) + ")");
+      if (orders.size() >= 3) {
+        if (orders.front() < 3 && *std::max_element(orders.begin(), orders.end()) >= 3.5)
+          reasons.push_back("the largest steps are outside RK4's asymptotic range (order " + g(orders.front()) + " there)");
+      }
+      if (reasons.empty()) {
+        if (m.zigzag || m.autopilot || !ref.event_times.empty())
+          reasons.push_back("the controls switch inside steps (zig-zag flips, the autopilot's samples and limits), "
+                            "where RK4 keeps its order only where the switch is located");
+        else
+          reasons.push_back("the right-hand side has kinks the maneuver crosses (piecewise model terms: stall, the "
+                            "high-angle blend, race reversal, limits), across which RK4 steps");
+      }
+    }
+    std::string why;
+    if (!std::isfinite(slope)) {
+      why = "fewer than two finite errors: no slope";
+    } else if (reasons.empty()) {
+      why = "RK4's order 4 on a smooth right-hand side";
+    } else {
+      why = "below 4 because ";
+      for (size_t i = 0; i < reasons.size(); ++i) why += (i ? "; and " : "") + reasons[i];
+    }
+    J["rk4_pair_orders"] = orders;
+    J["rk4_observed_slope"] = std::isfinite(slope) ? nlohmann::json(slope) : nlohmann::json();
+    J["rk4_slope_note"] = why;
+    md << "\nObserved slope over the steps (least squares on log-log): " << (std::isfinite(slope) ? g(slope) : "none")
+       << "; " << why << ".\n";
+    char sl[32];
+    std::snprintf(sl, sizeof sl, "%.2f", slope);
+    rep.slope_title = "observed slope " + (std::isfinite(slope) ? std::string(sl) : std::string("none")) + ": " + why;
+  }
 
   // 2. RK4 at the default step against the reference, per channel.
   const Trajectory<double> rk = simulate(v, m, base);
@@ -292,16 +349,26 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
                        {"quaternion_norm_drift_rk4", qn_rk}, {"quaternion_norm_drift_cvodes", qn_cv}};
   }
 
+  const std::string len = column_units(v.units)[cX];
+  std::string title = rep.slope_title;  // wrapped at a word near 70 characters for the figure
+  for (size_t at = 70; at < title.size(); at += 70) {
+    const size_t sp = title.rfind(' ', at);
+    if (sp == std::string::npos || sp + 70 < at) break;
+    title[sp] = '\n';
+    at = sp;
+  }
+  std::string quoted;
+  for (char ch : title) quoted += ch == '\n' ? std::string("\\n") : ch == '"' ? std::string("'") : std::string(1, ch);
   rep.plots_gp =
-      "set terminal pngcairo size 900,650 noenhanced\nset logscale xy\nset grid\nset key left top\n"
-      "set fit quiet\nset fit logfile '/dev/null'\n"
-      "set output 'convergence.png.tmp'\nset title 'RK4 against the CVODES reference'\n"
-      "set xlabel 'dt (s)'\nset ylabel 'max position error'\n"
-      "f(x) = a*x**4\na = 1e-3\nfit [*:*] f(x) 'convergence.dat' using 1:2 via a\n"
-      "plot 'convergence.dat' using 1:2 with linespoints lw 2 title 'RK4', f(x) with lines dt 2 title 'slope 4'\n"
+      "set terminal pngcairo size 900,700 noenhanced\nset logscale xy\nset grid\nset key below\n"
+      "set output 'convergence.png.tmp'\nset title \"RK4 against the CVODES reference\\n" + quoted + "\"\n"
+      "set xlabel 'time step dt (s)'\nset ylabel 'largest position error (" + len + ")'\n"
+      "plot 'convergence.dat' using 1:2 with linespoints lw 2 pt 7 title 'RK4', "
+      "(x/" + g(vs.dts.empty() ? 1.0 : vs.dts.back()) + ")**4*" + g(errs.empty() || !std::isfinite(errs.back()) ? 1.0 : errs.back()) +
+      " with lines dt 2 title 'slope 4 (through the smallest step)'\n"
       "set output\nsystem('mv convergence.png.tmp convergence.png')\n"
       "set output 'work_precision.png.tmp'\nset title 'work against precision'\n"
-      "set xlabel 'max position error'\nset ylabel 'CPU seconds per run'\n"
+      "set xlabel 'largest position error (" + len + ")'\nset ylabel 'CPU time per run (s)'\n"
       "plot 'work_precision.dat' index 0 using 4:3 with linespoints lw 2 title 'RK4 (dt)', "
       "'' index 1 using 4:3 with linespoints lw 2 title 'CVODES BDF (rtol)'\n"
       "set output\nsystem('mv work_precision.png.tmp work_precision.png')\n";

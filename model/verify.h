@@ -26,6 +26,7 @@ struct VerifyReport {
   nlohmann::ordered_json json;  // everything, machine-readable (schema in docs/verification.md)
   std::string markdown;
   std::string convergence_dat, work_precision_dat, plots_gp;
+  std::string slope_title;  // the convergence figure's statement of the observed slope
 };
 
 VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifySettings& s);

@@ -46,6 +46,16 @@ struct MetricInfo {
   const char* doc;
 };
 const std::vector<MetricInfo>& metric_table();
+// A metric's unit for an axis label: "vehicle lengths" for L, "" for a pure number, else the unit.
+inline std::string metric_axis_unit(const MetricInfo& m) {
+  const std::string u = m.unit;
+  return u == "L" ? "vehicle lengths" : u == "1" ? "" : u;
+}
+// "turning_diameter (vehicle lengths)", "overshoot1 (deg)", "speed_ratio".
+inline std::string metric_axis_label(const MetricInfo& m) {
+  const std::string u = metric_axis_unit(m);
+  return std::string(m.name) + (u.empty() ? "" : " (" + u + ")");
+}
 std::optional<Metric> metric_of_name(const std::string& s);
 std::vector<Metric> default_metrics(ManeuverKind k);
 // The kind's defaults and, for a closed-loop maneuver, what its autopilot is judged by: with a

@@ -221,6 +221,7 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
   sim.diagnostics = true;  // the rates, for the Hermite-interpolated metrics
   PredictResult r;
   r.vehicle = v.name, r.maneuver = m.name, r.model = sim.model, r.samples = s.samples, r.seed = s.seed;
+  r.units = v.units;
   r.names = post.names, r.estimate = post.estimate;
   const size_t P = post.names.size();
   for (size_t j = 0; j < P; ++j) r.sigma.push_back(std::sqrt(post.covariance[j][j]));

@@ -88,6 +88,7 @@ struct MetricDistribution {
 
 struct PredictResult {
   std::string vehicle, maneuver;
+  Units units = Units::FootSlugSecond;  // the vehicle's (the figures' axis units)
   ModelKind model = ModelKind::Revised;
   ManeuverKind kind = ManeuverKind::Generic;
   size_t samples = 0;

@@ -169,6 +169,7 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   SensResult r;
   r.method = s.method;
   r.vehicle = v.name, r.maneuver = m.name, r.model = model, r.percent = s.percent;
+  r.units = v.units;
   r.params = sensitivity_parameters(v, s);
   MetricContext ctx = metric_context(v, m);
   if (s.kind) ctx.kind = *s.kind;

@@ -70,6 +70,7 @@ struct SensResult {
   SensMethod method = SensMethod::Oat;
   ManeuverKind kind = ManeuverKind::Generic;
   std::string vehicle, maneuver;
+  Units units = Units::FootSlugSecond;  // the vehicle's (the figures' axis units)
   ModelKind model = ModelKind::Revised;
   double percent = 0;
   std::vector<SensParameter> params;

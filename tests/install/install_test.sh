@@ -21,7 +21,7 @@ for f in bin/subsim include/subsim/model/simulator.h include/subsim/fitting/fit.
 done
 if compgen -G "$prefix/include/subsim/*/*_internal.h" > /dev/null; then echo "internal headers installed"; exit 1; fi
 # The installed executable, away from the source tree's environment, finds its own datasets.
-(unset SUBSIM_DATASETS; "$prefix/bin/subsim" vehicles) | grep -q '^nps_auv2 ' || { echo "installed subsim lists no vehicles"; exit 1; }
+(unset SUBSIM_DATASETS; "$prefix/bin/subsim" vehicles) | grep '^nps_auv2 ' > /dev/null || { echo "installed subsim lists no vehicles"; exit 1; }
 # A missing datasets folder is an error that says how to point at one.
 if SUBSIM_DATASETS=$work/nowhere "$prefix/bin/subsim" describe --vehicle nps_auv2 2> "$work/err.txt"; then
   echo "a missing datasets folder was not an error"; exit 1

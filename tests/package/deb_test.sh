@@ -12,8 +12,10 @@ trap 'rm -rf "$work"' EXIT
 deb=$(ls "$work"/pkg/subsim_*.deb)
 echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
 dpkg-deb --field "$deb" Package Version Architecture Depends
-for f in ./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h; do
-  dpkg-deb --contents "$deb" | awk '{print $6}' | grep -qx "$f" || { echo "not in the package: $f"; exit 1; }
+dpkg-deb --contents "$deb" | awk '{print $6}' > "$work/contents.txt"  # (a file: grep -q would cut the pipe)
+for f in ./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h \
+         ./usr/lib/python3/dist-packages/subsim/__init__.py; do
+  grep -qx "$f" "$work/contents.txt" || { echo "not in the package: $f"; exit 1; }
 done
 depends=$(dpkg-deb --field "$deb" Depends)
 [[ $depends == *libc6* ]] || { echo "no computed Depends: $depends"; exit 1; }
@@ -27,9 +29,9 @@ mkdir -p "$root/var/lib/dpkg/updates" "$root/var/lib/dpkg/info"
 touch "$root/var/lib/dpkg/status"
 dpkg --root="$root" --force-not-root --force-depends --force-script-chrootless --log=/dev/null -i "$deb" > "$work/dpkg.log" 2>&1 ||
   { cat "$work/dpkg.log"; exit 1; }
-dpkg --root="$root" -s subsim | grep -q "^Status: install ok installed" || { echo "dpkg does not list subsim as installed"; exit 1; }
+dpkg --root="$root" -s subsim | grep "^Status: install ok installed" > /dev/null || { echo "dpkg does not list subsim as installed"; exit 1; }
 (unset SUBSIM_DATASETS; cd "$work" && "$root/usr/bin/subsim" vehicles) > "$work/vehicles.txt"
 cat "$work/vehicles.txt"
 grep -q '^nps_auv2 ' "$work/vehicles.txt" || { echo "the installed subsim lists no nps_auv2"; exit 1; }
-(unset SUBSIM_DATASETS; "$root/usr/bin/subsim" describe --vehicle suboff) | grep -q '^G_v' || { echo "describe failed"; exit 1; }
+(unset SUBSIM_DATASETS; "$root/usr/bin/subsim" describe --vehicle suboff) | grep '^G_v' > /dev/null || { echo "describe failed"; exit 1; }
 "$root/usr/bin/subsim" --version
