@@ -76,6 +76,7 @@ elseif(SUBSIM_PYTHON)
 endif()
 
 add_subdirectory(model)
+add_subdirectory(verification)
 add_subdirectory(fitting)
 add_subdirectory(sensitivity)
 add_subdirectory(datasets)
@@ -87,17 +88,25 @@ endif()
 # ---- install: the executable, the libraries, their headers under include/subsim/, the datasets
 # under share/subsim/, the docs, and a CMake package (find_package(subsim CONFIG)) with targets
 # subsim::model, subsim::fitting, subsim::sensitivity, subsim::datasets (docs/library.md).
-foreach(_t subsim_model subsim_fitting subsim_sensitivity subsim_datasets)
+# Two export sets: the model and the datasets need only Eigen, yaml-cpp and nlohmann-json
+# (subsimModelTargets.cmake); verification, fitting and sensitivity also Ceres, SUNDIALS, Boost and
+# Threads (subsimTargets.cmake), which the package config looks for only when they are asked for.
+foreach(_t subsim_model subsim_verification subsim_fitting subsim_sensitivity subsim_datasets)
   string(REPLACE "subsim_" "" _name ${_t})
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})
 endforeach()
-install(TARGETS subsim_model subsim_fitting subsim_sensitivity subsim_datasets subsim_warnings
+install(TARGETS subsim_model subsim_datasets subsim_warnings
+        EXPORT subsimModelTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS subsim_verification subsim_fitting subsim_sensitivity
         EXPORT subsimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS subsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(_dir model fitting sensitivity datasets)
+foreach(_dir model verification fitting sensitivity datasets)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim/${_dir}
           FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
 endforeach()
@@ -107,6 +116,7 @@ endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 include(CMakePackageConfigHelpers)
+install(EXPORT subsimModelTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
 install(EXPORT subsimTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/subsimConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/subsimConfig.cmake

@@ -28,10 +28,10 @@
 #include "model/provenance.h"
 #include "model/table_schema.h"
 #include "model/plot.h"
-#include "model/cvodes.h"
+#include "verification/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
-#include "model/verify.h"
+#include "verification/verify.h"
 #include "model/vehicle_io.h"
 #include "sensitivity/config.h"
 #include "sensitivity/predict.h"
@@ -346,6 +346,7 @@ int cmd_plot(int argc, char** argv) {
     std::string script = trajectory_plot_script(csv, png, *units, p.stem().string());
     jobs.push_back({csv, image, plot_script_for(script, fmt)});
   }
+  if (subsim_parse_only) return 0;
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
     throw InputError({"plot: gnuplot not found (Debian: gnuplot-nox)"});
   for (const auto& j : jobs) {

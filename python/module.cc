@@ -22,7 +22,7 @@
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
-#include "model/cvodes.h"
+#include "verification/cvodes.h"
 #include "model/interrupt.h"
 #include "model/table_schema.h"
 #include "model/simulator.h"

@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 function(subsim_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE subsim::model subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
+  target_link_libraries(${name} PRIVATE subsim::model subsim::verification subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
                                         Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(${name} PRIVATE
     SUBSIM_BINARY="$<TARGET_FILE:subsim>"

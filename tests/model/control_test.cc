@@ -14,7 +14,7 @@
 
 #include "model/actuator.h"
 #include "model/autopilot.h"
-#include "model/cvodes.h"
+#include "verification/cvodes.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
 #include "model/vehicle_io.h"

@@ -1,7 +1,7 @@
 // CVODES as a second integrator (SUNDIALS 6.4): RK4 converges to it at fourth order, the two
 // agree at small steps, the flips of a zig-zag happen at the same times, and the forward
 // sensitivities agree with Jets through RK4 and with finite differences.
-#include "model/cvodes.h"
+#include "verification/cvodes.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <thread>
 
-#include "model/verify.h"
+#include "verification/verify.h"
 #include "test_util.h"
 
 namespace subsim {

@@ -1,4 +1,4 @@
-#include "model/cvodes.h"
+#include "verification/cvodes.h"
 
 #include <ceres/jet.h>
 #include <cvodes/cvodes.h>

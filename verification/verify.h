@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "model/cvodes.h"
+#include "verification/cvodes.h"
 #include "model/simulator.h"
 
 namespace subsim {

@@ -1,4 +1,4 @@
-#include "model/verify.h"
+#include "verification/verify.h"
 #include "model/version.h"
 
 #include <ceres/jet.h>
