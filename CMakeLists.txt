@@ -77,6 +77,7 @@ endif()
 
 add_subdirectory(model)
 add_subdirectory(verification)
+add_subdirectory(estimation)
 add_subdirectory(fitting)
 add_subdirectory(sensitivity)
 add_subdirectory(datasets)
@@ -91,11 +92,11 @@ endif()
 # Two export sets: the model and the datasets need only Eigen, yaml-cpp and nlohmann-json
 # (subsimModelTargets.cmake); verification, fitting and sensitivity also Ceres, SUNDIALS, Boost and
 # Threads (subsimTargets.cmake), which the package config looks for only when they are asked for.
-foreach(_t subsim_model subsim_verification subsim_fitting subsim_sensitivity subsim_datasets)
+foreach(_t subsim_model subsim_estimation subsim_verification subsim_fitting subsim_sensitivity subsim_datasets)
   string(REPLACE "subsim_" "" _name ${_t})
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})
 endforeach()
-install(TARGETS subsim_model subsim_datasets subsim_warnings
+install(TARGETS subsim_model subsim_estimation subsim_datasets subsim_warnings
         EXPORT subsimModelTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -106,11 +107,11 @@ install(TARGETS subsim_verification subsim_fitting subsim_sensitivity
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS subsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(_dir model verification fitting sensitivity datasets)
+foreach(_dir model estimation verification fitting sensitivity datasets)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim/${_dir}
           FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
 endforeach()
-foreach(_dir vehicles maneuvers sensors trials fits studies)
+foreach(_dir vehicles maneuvers sensors trials fits studies geometry)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/${_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/subsim/datasets)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -28,6 +28,7 @@
 #include "model/provenance.h"
 #include "model/table_schema.h"
 #include "model/plot.h"
+#include "estimation/estimate.h"
 #include "verification/cvodes.h"
 #include "model/simulator.h"
 #include "model/thesis.h"
@@ -72,6 +73,7 @@ const char* kTopHelp =
     "  fit         identify coefficients from trials (Ceres, exact Jacobians through the simulator)\n"
     "  sensitivity rank coefficients by how much they move a maneuver (oat, local, morris, sobol)\n"
     "  predict     carry a fit's uncertainty to a new maneuver: Monte-Carlo and linearised bands, metric spreads\n"
+    "  estimate    a vehicle file from a geometry file (hull, fins, mass): every coefficient the methods give\n"
     "  plot        draw trajectory CSVs (track at equal scale, depth, angles, heading, velocities, surfaces)\n"
     "  vehicles    list the shipped vehicle files\n"
     "  maneuvers   list the shipped maneuver files\n";
@@ -356,6 +358,36 @@ int cmd_plot(int argc, char** argv) {
     if (pclose(gp) != 0) throw std::runtime_error("plot: gnuplot failed on " + j.csv);
     std::printf("%s\n", j.image.c_str());
   }
+  return 0;
+}
+
+// `subsim estimate`: a vehicle file from a geometry file (docs/estimation.md).
+int cmd_estimate(int argc, char** argv) {
+  po::options_description d("estimate options");
+  d.add_options()
+      ("geometry", po::value<std::string>()->required(), "geometry file or shipped name (datasets/geometry)")
+      ("out", po::value<std::string>()->required(), "the vehicle file to write");
+  auto vm = parse("estimate", d, argc, argv, "--geometry G --out vehicle.yaml");
+  const std::string out = vm["out"].as<std::string>();
+  const Geometry g = load_geometry(resolve_geometry(vm["geometry"].as<std::string>()));
+  check_output_file(out);
+  if (subsim_parse_only) return 0;
+  const Estimates e = estimate_coefficients(g);
+  const std::string text = estimated_vehicle_yaml(g, e);
+  // The file must load as a vehicle before it replaces anything.
+  const std::string check = out + ".check.tmp";
+  write_file_atomic(check, text);
+  try {
+    load_vehicle(check);
+  } catch (...) {
+    std::remove(check.c_str());
+    throw;
+  }
+  std::remove(check.c_str());
+  write_file_atomic(out, text);
+  std::printf("estimate %s: %zu coefficients from the geometry to %s (hull volume %.6g, fin lift slope %.3g /rad)\n",
+              g.name.c_str(), e.coefficients.size(), out.c_str(), e.volume, e.lift_slope);
+  for (const auto& n : e.not_estimated) std::printf("  not estimated: %s\n", n.c_str());
   return 0;
 }
 
@@ -974,6 +1006,7 @@ int subsim_main(int argc, char** argv) {
     if (cmd == "sensitivity") return cmd_sensitivity(argc - 1, argv + 1);
     if (cmd == "predict") return cmd_predict(argc - 1, argv + 1);
     if (cmd == "plot") return cmd_plot(argc - 1, argv + 1);
+    if (cmd == "estimate") return cmd_estimate(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
     std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;

@@ -83,7 +83,7 @@ std::string resolve(const std::string& arg, const std::string& sub) {
   const fs::path p = fs::path(datasets_dir()) / sub / (arg + ".yaml");
   if (fs::exists(p, ec)) return p.string();
   // Neither: say so, with the nearest shipped names.
-  const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : "sensor file";
+  const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : sub == "geometry" ? "geometry file" : "sensor file";
   if (!fs::is_directory(fs::path(datasets_dir()) / sub, ec))
     throw InputError({"`" + arg + "`: not a file, and the shipped datasets are not at " + datasets_dir() +
                       " (a moved or copied subsim: set SUBSIM_DATASETS to its datasets folder, or install it with "
@@ -104,5 +104,6 @@ std::vector<CatalogEntry> shipped_maneuvers() { return list("maneuvers"); }
 std::string resolve_vehicle(const std::string& arg) { return resolve(arg, "vehicles"); }
 std::string resolve_maneuver(const std::string& arg) { return resolve(arg, "maneuvers"); }
 std::string resolve_sensors(const std::string& arg) { return resolve(arg, "sensors"); }
+std::string resolve_geometry(const std::string& arg) { return resolve(arg, "geometry"); }
 
 }  // namespace subsim

@@ -25,5 +25,6 @@ std::vector<CatalogEntry> shipped_maneuvers();
 std::string resolve_vehicle(const std::string& arg);
 std::string resolve_maneuver(const std::string& arg);
 std::string resolve_sensors(const std::string& arg);
+std::string resolve_geometry(const std::string& arg);  // datasets/geometry/NAME.yaml
 
 }  // namespace subsim

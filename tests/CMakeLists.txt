@@ -5,7 +5,7 @@ find_package(Threads REQUIRED)
 function(subsim_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE subsim::model subsim::verification subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
+  target_link_libraries(${name} PRIVATE subsim::model subsim::verification subsim::estimation subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
                                         Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(${name} PRIVATE
     SUBSIM_BINARY="$<TARGET_FILE:subsim>"
@@ -24,6 +24,7 @@ subsim_test(vortex_test model/vortex_test.cc)
 subsim_test(control_test model/control_test.cc)
 subsim_test(thesis_test model/thesis_test.cc)
 subsim_test(cvodes_test model/cvodes_test.cc)
+subsim_test(estimate_test estimation/estimate_test.cc)
 subsim_test(datasets_test datasets/datasets_test.cc)
 subsim_test(measurements_test fitting/measurements_test.cc)
 subsim_test(fit_test fitting/fit_test.cc)

@@ -1,0 +1,41 @@
+// Coefficients from a vehicle's geometry by the semi-empirical methods Prestero (2001) applied
+// to REMUS 100 (docs/estimation.md): strip-theory added mass with the fin-body sections, the
+// equivalent ellipsoid's axial added mass, the Kirchhoff cross terms, Hoerner's body lift and
+// crossflow drag, lifting-line fin lift, a friction line with a form factor for the axial drag.
+// Each estimate names its method and source; `subsim estimate` writes them as a vehicle file.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "estimation/geometry.h"
+
+namespace subsim {
+
+struct CoefficientEstimate {
+  std::string name;      // subsim's coefficient (YVU, ...)
+  std::string symbol;    // the dimensional quantity in Prestero's notation (Yuv, ...)
+  double dimensional = 0;  // SI or fss, as the geometry's units
+  double prime = 0;        // dimensional / ((ρ/2) l^k)
+  std::string method;    // how, with its source
+};
+
+struct Estimates {
+  std::vector<CoefficientEstimate> coefficients;
+  // Terms these methods cannot give (a fit or a captive test must supply them); left at 0.
+  std::vector<std::string> not_estimated;
+  std::string zero_required;  // comma-separated required terms the methods do not give (written as 0)
+  double volume = 0, frontal_area = 0, planform_area = 0, wetted_area = 0;  // of the hull
+  double lift_slope = 0;  // the fins' dC_L/dα used
+};
+
+Estimates estimate_coefficients(const Geometry& g);
+
+// Lamb's axial added-mass coefficient k1 of a prolate spheroid of length l, diameter d < l.
+double prolate_spheroid_k1(double l, double d);
+
+// The vehicle file: the geometry's mass, hull offsets and propulsion, and every estimate with a
+// comment naming its method (loads with load_vehicle).
+std::string estimated_vehicle_yaml(const Geometry& g, const Estimates& e);
+
+}  // namespace subsim

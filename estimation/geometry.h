@@ -1,0 +1,59 @@
+// A vehicle's geometry file (docs/estimation.md): the hull (a Myring profile or offsets), a
+// cruciform fin set, the mass properties and what the geometry cannot say (the propulsion block,
+// copied into the vehicle). Loaded strictly, with file, line and key in every error.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "model/vehicle.h"
+
+namespace subsim {
+
+struct MyringHull {
+  double a = 0, a_offset = 0, b = 0, c = 0, c_offset = 0, n = 2, theta = 0, d = 0;  // Myring 1976
+  double length() const { return a - a_offset + b + c - c_offset; }
+  double radius(double s) const;  // s from the nose
+};
+
+struct FinSet {  // four identical fins: two rudders, two stern planes
+  double span = 0;         // a_fin: the fin tip's height above the centreline
+  double area = 0;         // planform area of one fin
+  double x_post = 0;       // the fins' axis of rotation (from the origin, positive forward)
+  double x_fore = 0, x_aft = 0;  // the fin section's ends (from the origin)
+  double lift_slope = 0;   // dC_L/dα per rad; 0: from the effective aspect ratio
+  double aspect_ratio = 0; // effective aspect ratio (for the lift slope)
+  double crossflow_cd = 0.56;  // the fin's crossflow drag coefficient (Hoerner)
+  double effectiveness = 1.0;  // multiplies the fin lift (Prestero's 0.902 for REMUS's fins)
+};
+
+struct Geometry {
+  std::string file, name, description;
+  Units units = Units::SI;
+  double rho = 1025, g = 9.81, nu = 1.19e-6;
+  double length = 0;            // the primes' reference length (default: the hull's)
+  double origin_from_nose = 0;  // body-axis origin aft of the nose
+  double design_speed = 0;
+  // the hull: offsets [s from the nose, r], ascending in s (a Myring profile is sampled to them)
+  std::vector<std::array<double, 2>> offsets;
+  double hull_length = 0, diameter = 0;
+  double hull_crossflow_cd = 1.1;  // Hoerner's circular cylinder
+  double axial_cd = 0;             // 0: from the friction line and form factor
+  FinSet fins;
+  double weight = 0, buoyancy = 0;
+  std::array<double, 3> cg{}, cb{};
+  double ixx = 0, iyy = 0, izz = 0;
+  YAML::Node propulsion;  // copied into the vehicle file as it is
+  double x_prop = 0;
+
+  // r(x) at x from the origin (positive forward), by linear interpolation; 0 off the hull
+  double radius_at(double x) const;
+};
+
+// Throws InputError listing every problem found.
+Geometry load_geometry(const std::string& path);
+
+}  // namespace subsim
