@@ -69,6 +69,15 @@ double fin_lift_slope(const FinSet& f) {
 
 Estimates estimate_coefficients(const Geometry& g) {
   if (g.offsets.size() < 3) throw InputError({g.file + ": hull: fewer than 3 stations"});
+  for (const auto& o : g.offsets)
+    if (!(o[1] >= 0)) throw InputError({g.file + ": hull: a negative radius at " + std::to_string(o[0])});
+  if (!(g.diameter > 0) || !(g.hull_length > g.diameter))
+    throw InputError({g.file + ": hull: expected a hull longer than its diameter (length " + std::to_string(g.hull_length) +
+                      ", diameter " + std::to_string(g.diameter) + ")"});
+  const double r_fin = std::max(g.radius_at(g.fins.x_fore), g.radius_at(g.fins.x_aft));
+  if (!(g.fins.span >= r_fin))
+    throw InputError({g.file + ": fins.span: the fin tip (" + std::to_string(g.fins.span) +
+                      ") must be outside the hull's radius at the fins (" + std::to_string(r_fin) + ")"});
   Estimates e;
   const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
   const auto& fin = g.fins;
@@ -165,6 +174,10 @@ Estimates estimate_coefficients(const Geometry& g) {
     axial = "friction C_sf 3.397e-3 on π l d with Hoerner's form factor 1 + 60 (d/l)³ + 0.0025 l/d";
   }
   add("XUABU", "Xuu", -q * cd * e.frontal_area, axial);
+  for (const auto& c : e.coefficients)
+    if (!std::isfinite(c.prime) || !std::isfinite(c.dimensional))
+      throw InputError({g.file + ": the geometry's numbers are out of range: the estimate of " + c.name + " (" + c.symbol +
+                        ") is not a finite number"});
   // Required terms (docs/files.md) these methods do not give: 0, named.
   std::string zero;
   for (const auto& t : term_table()) {

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "datasets/catalog.h"
+#include "estimation/estimate.h"
+#include "model/atomic_file.h"
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
@@ -463,6 +465,14 @@ PYBIND11_MODULE(_core, mod) {
   });
 
   mod.def("version", [] { return subsim_version(); });
+  mod.def("estimate", [](const std::string& geometry, const std::string& out) {
+    const Geometry g = load_geometry(resolve_geometry(geometry));
+    const Estimates e = estimate_coefficients(g);
+    write_file_atomic(out, estimated_vehicle_yaml(g, e));
+    std::vector<std::tuple<std::string, double, double, std::string>> rows;
+    for (const auto& c : e.coefficients) rows.emplace_back(c.name, c.prime, c.dimensional, c.method);
+    return std::make_pair(rows, e.not_estimated);
+  });
   mod.def("datasets_dir", [] { return datasets_dir(); });
   mod.def("set_datasets_dir", [](const std::string& d) { set_datasets_dir(d); });
   auto catalog = [](const std::vector<CatalogEntry>& l) {

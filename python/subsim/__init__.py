@@ -28,7 +28,7 @@ import numpy as _np
 from . import _core
 
 __all__ = [
-    "load_vehicle", "load_maneuver", "simulate", "simulate_derivatives", "fit", "sensitivity",
+    "load_vehicle", "load_maneuver", "estimate", "simulate", "simulate_derivatives", "fit", "sensitivity",
     "shipped_vehicles", "shipped_maneuvers", "coefficient_names", "channel_names", "datasets_dir",
     "Vehicle", "Maneuver", "Trajectory", "Derivatives", "FitResult", "SensitivityResult",
     "DivergenceError", "__version__",
@@ -183,6 +183,15 @@ def load_vehicle(name_or_path, overrides=None):
     """A shipped vehicle by name ("nps_auv2") or a vehicle file. ``overrides``: --set strings
     ("vehicle.coefficients.YVU=-0.1") or a {path: value} dict ({"coefficients.YVU": -0.1})."""
     return Vehicle(_core.load_vehicle(_os.fspath(name_or_path), _override_list(overrides, "vehicle")))
+
+
+def estimate(geometry, out):
+    """A vehicle from its geometry, as ``subsim estimate`` (docs/estimation.md): writes the
+    vehicle file ``out`` from the geometry file (or shipped name) and returns (vehicle,
+    estimates, not_estimated); estimates is {coefficient: (prime, dimensional, method)}."""
+    rows, missing = _core.estimate(_os.fspath(geometry), _os.fspath(out))
+    v = load_vehicle(out)
+    return v, {n: (p, d, m) for n, p, d, m in rows}, list(missing)
 
 
 def load_maneuver(name_or_path, vehicle, overrides=None):

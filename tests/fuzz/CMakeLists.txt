@@ -2,13 +2,13 @@
 function(subsim_fuzz name)
   add_executable(${name} ${name}.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE subsim::model subsim::fitting subsim::sensitivity subsim::warnings)
+  target_link_libraries(${name} PRIVATE subsim::model subsim::estimation subsim::fitting subsim::sensitivity subsim::warnings)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
 endfunction()
 
-foreach(t fuzz_vehicle fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report)
+foreach(t fuzz_vehicle fuzz_geometry fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report)
   subsim_fuzz(${t})
 endforeach()
 

@@ -108,3 +108,12 @@ def test_trajectory_to_csv_roundtrip(tmp_path):
     back = np.genfromtxt(p, delimiter=",", names=True)
     np.testing.assert_array_equal(back["psi"], t["psi"])
     assert not [f for f in os.listdir(tmp_path) if f.startswith(".tmp-")]
+
+
+def test_estimate_from_geometry_is_the_clis(run_cli, tmp_path):
+    v, est, missing = subsim.estimate("remus100", tmp_path / "py.yaml")
+    run_cli("estimate", "--geometry", "remus100", "--out", tmp_path / "cli.yaml")
+    assert (tmp_path / "py.yaml").read_text() == (tmp_path / "cli.yaml").read_text()
+    assert v.coefficients["YVDOT"] == pytest.approx(est["YVDOT"][0], rel=1e-9)
+    assert est["YVDOT"][1] == pytest.approx(-35.5, rel=0.02) and "strip theory" in est["YVDOT"][2]
+    assert any("KPU" in m for m in missing)
