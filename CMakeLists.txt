@@ -32,6 +32,14 @@ if(SUBSIM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# A build for this machine's vector units (AVX2, FMA, ...): faster, not portable, and its numbers
+# differ from the default build's in the last bits (fused multiply-adds). The default stays
+# portable x86-64 (docs/testing.md, benchmarks).
+option(SUBSIM_NATIVE "Compile for the build machine's instruction set (-march=native)" OFF)
+if(SUBSIM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
