@@ -706,17 +706,8 @@ int cmd_fit(int argc, char** argv) {
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out);
   if (subsim_parse_only) return 0;
-  FitResult r;
   std::optional<Multistart> ms;
-  if (cfg.multistart) {
-    ms = fit_multistart(veh, trials, s, *cfg.multistart, cfg.seed.value_or(1));
-    if (!std::isfinite(ms->fits[ms->best].cost_final))
-      throw StartDivergesError({"fit: every start diverged; the first: " + ms->fits.front().termination});
-    r = ms->fits[ms->best];
-    for (size_t j = 0; j < s.free.size(); ++j) s.free[j].initial = ms->starts[ms->best][j];  // the best start's curves
-  } else {
-    r = fit_coefficients(veh, trials, s);
-  }
+  const FitResult r = run_fit(veh, trials, s, cfg.multistart, cfg.seed.value_or(1), &ms);
   nlohmann::ordered_json report = fit_report_json(r, veh);
   std::string md = fit_report_markdown(r, veh);
   if (ms) {

@@ -258,6 +258,13 @@ struct Multistart {
 Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
                           int starts, std::uint64_t seed);
 
+// The fit as asked for: from its own start, or (multistart > 0) the best of fit_multistart, whose
+// start then becomes s.free's initial values so that the curves begin from it; *ms receives the
+// multistart. Throws StartDivergesError when every start diverged. What `subsim fit` and the
+// Python module's fit() run.
+FitResult run_fit(const Vehicle& v, const std::vector<FitTrial>& trials, FitSettings& s, std::optional<int> multistart,
+                  std::uint64_t seed, std::optional<Multistart>* ms);
+
 // Leave-one-trial-out: for each trial, fit on the others (same settings and start) and predict
 // it. RMS per channel of the prediction, beside the all-trials fit's RMS for that trial.
 struct CrossValidation {

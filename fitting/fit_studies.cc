@@ -150,6 +150,17 @@ std::string fit_plots_gp(const std::vector<TrialCurves>& cs, Units u) {
   return o.str();
 }
 
+FitResult run_fit(const Vehicle& v, const std::vector<FitTrial>& trials, FitSettings& s, std::optional<int> multistart,
+                  std::uint64_t seed, std::optional<Multistart>* ms) {
+  if (!multistart) return fit_coefficients(v, trials, s);
+  *ms = fit_multistart(v, trials, s, *multistart, seed);
+  const Multistart& m = **ms;
+  if (!std::isfinite(m.fits[m.best].cost_final))
+    throw StartDivergesError({"fit: every start diverged; the first: " + m.fits.front().termination});
+  for (size_t j = 0; j < s.free.size(); ++j) s.free[j].initial = m.starts[m.best][j];  // the best start's curves
+  return m.fits[m.best];
+}
+
 Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
                           int starts, std::uint64_t seed) {
   if (starts < 1) throw InputError({"fit: --multistart needs at least 1 start"});

@@ -312,15 +312,7 @@ py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std
   std::optional<Multistart> ms;
   std::vector<TrialCurves> curves;
   long_call([&] {
-    if (multistart) {
-      ms = fit_multistart(p.vehicle, p.trials, s, *multistart, seed);
-      if (!std::isfinite(ms->fits[ms->best].cost_final))
-        throw StartDivergesError({"fit: every start diverged; the first: " + ms->fits.front().termination});
-      r = ms->fits[ms->best];
-      for (size_t j = 0; j < s.free.size(); ++j) s.free[j].initial = ms->starts[ms->best][j];
-    } else {
-      r = fit_coefficients(p.vehicle, p.trials, s);
-    }
+    r = run_fit(p.vehicle, p.trials, s, multistart, seed, &ms);
     for (const auto& t : p.trials) curves.push_back(trial_curves(p.vehicle, t, s, r));
     return 0;
   });
