@@ -233,7 +233,7 @@ class TrialCost : public ceres::CostFunction {
           const size_t j0 = c.j0;
           const bool ok = with_jet_width(c.width, [&](auto width) {
             using J = ceres::Jet<double, decltype(width)::value>;
-            const auto tr = simulate<J>(v_, m, ts_.sim, fs_.jets<J::DIMENSION>(v_, p[0], j0));
+            const auto& tr = jet_run<J>(v_, m, ts_.sim, fs_.jets<J::DIMENSION>(v_, p[0], j0));
             return fill_samples(tr, ts_.samples, loss_, n, j0, linear(e), j0 == 0 ? residuals : nullptr, nullptr,
                                 j0 == 0 ? dscale.data() : nullptr, jacobians[0], n);
           });
@@ -415,7 +415,7 @@ class SegmentCost : public ceres::CostFunction {
       for (const JetChunk& c : jet_plan(n)) {
         const bool ok = with_jet_width(c.width, [&](auto width) {
           using J = ceres::Jet<double, decltype(width)::value>;
-          const auto tr = simulate<J>(v_, maneuver(start), sim_, fs_.jets<J::DIMENSION>(v_, p[0], c.j0));
+          const auto& tr = jet_run<J>(v_, maneuver(start), sim_, fs_.jets<J::DIMENSION>(v_, p[0], c.j0));
           return fill(tr, nxt, c.j0 == 0 ? residuals : nullptr, jacobians[0], c.j0);
         });
         if (!ok) return false;

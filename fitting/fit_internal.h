@@ -17,6 +17,7 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
+#include "model/simulator.h"
 
 namespace ceres {
 class CostFunction;
@@ -42,6 +43,20 @@ auto with_jet_width(int width, F&& f) {
     case 8: return f(std::integral_constant<int, 8>{});
     default: return f(std::integral_constant<int, 12>{});
   }
+}
+
+// A Jet simulation's rows, in a buffer kept per thread and Jet type: valid until the thread's
+// next jet_run of that type. A fit's Jacobians rerun the same trials; a new buffer per run
+// (1200 rows of Jet<12> are 6-7 MB) is faulted in page by page every time, and over-aligned Jets
+// (a native build's 32-byte Jet<12>) were given an mmap and munmap per run: glibc's dynamic mmap
+// threshold, raised to the size of the block freed, stays below the aligned request for the
+// same size (docs/testing.md).
+template <typename J>
+const Trajectory<J>& jet_run(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                             const std::vector<J>& coefficients) {
+  thread_local Trajectory<J> tr;
+  simulate_into(tr, v, m, s, coefficients);
+  return tr;
 }
 
 // One measured value of a fitted channel.

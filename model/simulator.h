@@ -81,6 +81,13 @@ template <typename T>
 Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
                        const std::vector<T>& coefficients);
 
+// As simulate(), into tr: its earlier rows are dropped and their storage kept, so that a caller
+// that reruns a maneuver (a fit's Jacobians) does not allocate and fault in a new buffer per
+// run (for Jets, megabytes).
+template <typename T>
+void simulate_into(Trajectory<T>& tr, const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                   const std::vector<T>& coefficients);
+
 // Runs the maneuver with the vehicle's own coefficients.
 Trajectory<double> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s);
 

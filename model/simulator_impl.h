@@ -116,8 +116,16 @@ class Runner {
     return static_cast<size_t>(std::ceil(duration_ / out_dt_ - 1e-9)) + 2;
   }
 
-  Trajectory<T> run() {
-    return mode_ == Mode::Consistent ? run_consistent() : run_listing();
+  // Into tr, whose rows' storage is kept (simulate_into).
+  void run(Trajectory<T>& tr) {
+    tr.rows.clear();
+    tr.rates.clear();
+    tr.event_times.clear();
+    tr.rows.reserve(expected_rows());  // a row of Jets is ~5 kB: no regrowth of large buffers
+    if (mode_ == Mode::Consistent)
+      run_consistent(tr);
+    else
+      run_listing(tr);
   }
 
   // ---- the consistent-mode ODE, for other integrators (CVODES) ----
@@ -628,9 +636,7 @@ class Runner {
     tr.rows.push_back(row);
   }
 
-  Trajectory<T> run_consistent() {
-    Trajectory<T> tr;
-    tr.rows.reserve(expected_rows());  // a row of Jets is ~2 kB: no regrowth of large buffers
+  void run_consistent(Trajectory<T>& tr) {
     tr.mode = Mode::Consistent;
     State<T> x = initial_state();
     double t = 0.0;
@@ -702,13 +708,10 @@ class Runner {
       boundary(t, x);
       if (is_output_time(t)) record_consistent(t, x, inputs_at(t), tr);
     }
-    return tr;
   }
 
   // ---------------- listing mode: the program as printed (§9.1, §9.2) ----------------
-  Trajectory<T> run_listing() {
-    Trajectory<T> tr;
-    tr.rows.reserve(expected_rows());  // a row of Jets is ~2 kB: no regrowth of large buffers
+  void run_listing(Trajectory<T>& tr) {
     tr.mode = Mode::Listing;
     const auto& s0 = m_.initial;
     // E = (u, v, w, p, q, r), P = (x, y, z, φ, θ, ψ).
@@ -838,7 +841,6 @@ class Runner {
       if (m_.zigzag && !zz_active_ && t >= m_.zigzag->start - 1e-12) zz_active_ = true;
       if (is_output_time(t)) record(t, s, step_inputs(v_, m_, t));
     }
-    return tr;
   }
 
   const Vehicle& v_;
@@ -882,11 +884,18 @@ class Runner {
 }  // namespace detail
 
 template <typename T>
+void simulate_into(Trajectory<T>& tr, const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                   const std::vector<T>& coefficients) {
+  detail::Runner<T> r(v, m, s, coefficients);
+  r.run(tr);
+  tr.model = s.model;
+}
+
+template <typename T>
 Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
                        const std::vector<T>& coefficients) {
-  detail::Runner<T> r(v, m, s, coefficients);
-  Trajectory<T> tr = r.run();
-  tr.model = s.model;
+  Trajectory<T> tr;
+  simulate_into(tr, v, m, s, coefficients);
   return tr;
 }
 

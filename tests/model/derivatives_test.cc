@@ -117,5 +117,44 @@ TEST(JetDerivatives, ThroughLocatedVerticalZigzagFlips) {
   check({"nps_auv2", "vertical_zigzag10", 40.0, {"MDSS", "MDSP", "MQU", "MWU", "ZWU", "XUDOT"}});
 }
 
+// simulate_into (a fit's Jacobians rerun trials into one buffer): a run into a buffer that held
+// a longer run, with its rates and zig-zag flips, gives what a fresh simulate gives, bit for bit,
+// values and derivatives, and no row, rate or flip of the earlier run is left.
+TEST(JetDerivatives, ARunIntoAReusedBufferEqualsAFreshRun) {
+  const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
+  const Maneuver zigzag = load_maneuver(test::maneuver_path("zigzag20"), v);
+  const Maneuver turn = load_maneuver(test::maneuver_path("turning_circle"), v);
+  SimSettings s;
+  s.duration = 40.0;
+  std::vector<Jet> coef = coefficients_as<Jet>(v);
+  const std::array<const char*, kN> params = {"YVU", "YRU", "NVU", "NRU", "YDR", "NDR"};
+  for (int k = 0; k < kN; ++k) coef[term_id_or_die(params[k])].v[k] = 1.0;
+  auto same = [](const Trajectory<Jet>& a, const Trajectory<Jet>& b) {
+    ASSERT_EQ(a.rows.size(), b.rows.size());
+    ASSERT_EQ(a.rates.size(), b.rates.size());
+    EXPECT_EQ(a.event_times, b.event_times);
+    for (size_t i = 0; i < a.rows.size(); ++i)
+      for (int c = 0; c < kColumnCount; ++c) {
+        ASSERT_EQ(a.rows[i][c].a, b.rows[i][c].a) << "row " << i << " " << column_names()[c];
+        for (int k = 0; k < kN; ++k) ASSERT_EQ(a.rows[i][c].v[k], b.rows[i][c].v[k]) << "row " << i;
+      }
+    for (size_t i = 0; i < a.rates.size(); ++i)
+      for (int c = 0; c < kRateCount; ++c) ASSERT_EQ(a.rates[i][c].a, b.rates[i][c].a) << "rate row " << i;
+  };
+  Trajectory<Jet> reused;
+  simulate_into(reused, v, zigzag, s, coef);
+  ASSERT_FALSE(reused.event_times.empty());  // the case must hold flips that could be left over
+  ASSERT_FALSE(reused.rates.empty());
+  same(reused, simulate<Jet>(v, zigzag, s, coef));
+  SimSettings shorter = s;
+  shorter.duration = 10.0;
+  shorter.output_dt = 0.5;
+  simulate_into(reused, v, turn, shorter, coef);
+  EXPECT_TRUE(reused.event_times.empty());
+  same(reused, simulate<Jet>(v, turn, shorter, coef));
+  simulate_into(reused, v, zigzag, s, coef);
+  same(reused, simulate<Jet>(v, zigzag, s, coef));
+}
+
 }  // namespace
 }  // namespace subsim
