@@ -329,6 +329,9 @@ class FitRun {
     res_.residual_evaluations = sum.num_residual_evaluations;
     res_.jacobian_evaluations = sum.num_jacobian_evaluations;
     res_.solve_seconds = sum.total_time_in_seconds;
+    res_.jacobian_seconds = sum.jacobian_evaluation_time_in_seconds;
+    res_.residual_seconds = sum.residual_evaluation_time_in_seconds;
+    res_.linear_solver_seconds = sum.linear_solver_time_in_seconds;
     res_.cost_initial = sum.initial_cost;
     res_.cost_final = sum.final_cost;
     for (const auto* c : costs_) res_.failed_evaluations += trial_failures(*c);

@@ -180,6 +180,9 @@ struct FitResult {
   int iterations = 0;
   int residual_evaluations = 0, jacobian_evaluations = 0;
   double solve_seconds = 0;  // Ceres's own time (the covariance and report come after)
+  // Of it: the Jacobian evaluations (with their residuals), the residual-only evaluations of
+  // trial steps, and the linear solves (Ceres's Summary). Timings only, never in a report.
+  double jacobian_seconds = 0, residual_seconds = 0, linear_solver_seconds = 0;
   double cost_initial = 0, cost_final = 0;
   std::vector<std::string> names;
   std::vector<double> initial, estimate, std_error;  // primes
