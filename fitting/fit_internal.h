@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -45,18 +46,25 @@ auto with_jet_width(int width, F&& f) {
   }
 }
 
-// A Jet simulation's rows, in a buffer kept per thread and Jet type: valid until the thread's
-// next jet_run of that type. A fit's Jacobians rerun the same trials; a new buffer per run
-// (1200 rows of Jet<12> are 6-7 MB) is faulted in page by page every time, and over-aligned Jets
-// (a native build's 32-byte Jet<12>) were given an mmap and munmap per run: glibc's dynamic mmap
-// threshold, raised to the size of the block freed, stays below the aligned request for the
-// same size (docs/testing.md).
+// A Jet simulation's rows for a fit's Jacobian: a reference valid until the thread's next
+// jet_run of that Jet type, or a Trajectory. Over-aligned Jets (a native build's 32-byte
+// Jet<12>) are run into a buffer kept per thread: a new one per run got an mmap and munmap every
+// time (1200 rows of Jet<12> are 7.2 MB; glibc's dynamic mmap threshold, raised to the size of
+// the block freed, stays below the aligned request for the same size), which made the native Jet
+// fit 2.5 times slower. Jets of the default alignment get a new buffer per run: malloc recycles
+// it, while a buffer held for the thread's life kept that memory from the fit's dense linear
+// algebra, which then faulted in fresh pages (bench_fit: 45.5k against 29.7k page faults;
+// docs/testing.md).
 template <typename J>
-const Trajectory<J>& jet_run(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                             const std::vector<J>& coefficients) {
-  thread_local Trajectory<J> tr;
-  simulate_into(tr, v, m, s, coefficients);
-  return tr;
+decltype(auto) jet_run(const Vehicle& v, const Maneuver& m, const SimSettings& s,
+                       const std::vector<J>& coefficients) {
+  if constexpr (alignof(J) > alignof(std::max_align_t)) {
+    thread_local Trajectory<J> tr;
+    simulate_into(tr, v, m, s, coefficients);
+    return static_cast<const Trajectory<J>&>(tr);
+  } else {
+    return simulate(v, m, s, coefficients);  // a Trajectory<J>, freed after its use
+  }
 }
 
 // One measured value of a fitted channel.

@@ -26,7 +26,7 @@ namespace {
 // Noise-free trials of the truth vehicle: every channel of interest at 2 Hz.
 std::vector<FitTrial> noise_free_trials(const Vehicle& truth, double duration) {
   SensorModel s;
-  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) s.channels.push_back({c, 2.0, 0, 0, 0});
+  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) s.channels.push_back({c, 2.0, 0, 0, 0, std::nullopt});
   std::vector<FitTrial> out;
   for (const char* name : {"turning_circle", "zigzag20", "depth_change"}) {
     FitTrial t;
@@ -272,7 +272,7 @@ TEST(Fit, TiedCoefficientFollowsItsLeader) {
 TEST(Fit, BiasesAndInitialStateAreEstimatedPerTrial) {
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
   SensorModel sm;
-  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) sm.channels.push_back({c, 2.0, 0, 0, 0});
+  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) sm.channels.push_back({c, 2.0, 0, 0, 0, std::nullopt});
   const double bias_psi[2] = {0.8, -0.5}, bias_z[2] = {0.3, 0.1};  // deg, ft
   const double du[2] = {0.05, -0.04}, dr[2] = {0.4, -0.3};           // ft/s, deg/s
   std::vector<FitTrial> trials;
@@ -324,8 +324,8 @@ TEST(Fit, AClosedLoopTrialIsFittedThroughTheAutopilotOrFromTheLoggedPlanes) {
   truth.actuators.stern.lag = 0.2;
   truth.actuators.stern.rate = 10 * M_PI / 180;
   SensorModel sm;
-  for (Column c : {cZ, cTheta, cQ, cW, cU}) sm.channels.push_back({c, 10.0, 0, 0, 0});
-  sm.channels.push_back({cDss, 50.0, 0, 0, 0});
+  for (Column c : {cZ, cTheta, cQ, cW, cU}) sm.channels.push_back({c, 10.0, 0, 0, 0, std::nullopt});
+  sm.channels.push_back({cDss, 50.0, 0, 0, 0, std::nullopt});
   FitTrial t;
   t.name = "depth_change_autopilot";
   t.maneuver = load_maneuver(test::maneuver_path("depth_change_autopilot"), truth);
@@ -554,7 +554,7 @@ TEST(Fit, DivergingStartsAreReportedNotCrashes) {
 TEST(Fit, LoggedRudderDrivesTheSimulation) {
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
   SensorModel sm;
-  for (Column c : {cPsi, cR, cV, cPhi, cP, cDr}) sm.channels.push_back({c, 20.0, 0, 0, 0});
+  for (Column c : {cPsi, cR, cV, cPhi, cP, cDr}) sm.channels.push_back({c, 20.0, 0, 0, 0, std::nullopt});
   FitTrial t;
   t.name = "zigzag20";
   const Maneuver zz = load_maneuver(test::maneuver_path("zigzag20"), truth);
