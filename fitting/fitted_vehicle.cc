@@ -13,12 +13,6 @@
 namespace subsim {
 namespace {
 
-std::string full(double x) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.17g", x);
-  return b;
-}
-
 void emit(YAML::Emitter& e, const YAML::Node& n, const std::string& path, const std::map<std::string, std::string>& comments) {
   switch (n.Type()) {
     case YAML::NodeType::Map:
@@ -99,11 +93,11 @@ std::string fitted_vehicle_yaml(const std::string& vehicle_path, const std::vect
     comments[path] = f.comment;
     if (!f.write) continue;
     race_factor |= is_race_factor(f.name);
-    node(path) = full(f.prime);
+    node(path) = round_trip_text(f.prime);
   }
   if (race_factor) {  // the loader takes both or neither: the other at the vehicle's value
     for (const char* k : {"KFWD", "KREV"})
-      if (!node(coefficient_key(k))) node(coefficient_key(k)) = full(v.prime_of(k));
+      if (!node(coefficient_key(k))) node(coefficient_key(k)) = round_trip_text(v.prime_of(k));
   }
   YAML::Emitter e;
   e.SetIndent(2);

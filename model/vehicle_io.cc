@@ -285,9 +285,7 @@ void read_actuators(MapReader& top, Actuators& act) {
   a->finish();
 }
 
-namespace {
-// The shortest of %.15g .. %.17g that reads back as x.
-std::string shortest(double x) {
+std::string round_trip_text(double x) {
   char b[64];
   for (int p = 15; p <= 17; ++p) {
     std::snprintf(b, sizeof b, "%.*g", p, x);
@@ -295,7 +293,6 @@ std::string shortest(double x) {
   }
   return b;
 }
-}  // namespace
 
 std::string actuators_yaml(const Actuators& act) {
   std::string out;
@@ -303,9 +300,9 @@ std::string actuators_yaml(const Actuators& act) {
     const ActuatorLimits& l = *k.limits;
     if (!l.limited()) continue;
     std::vector<std::string> items;
-    if (std::isfinite(l.max)) items.push_back("max: " + shortest(l.max / k.unit));
-    if (std::isfinite(l.rate)) items.push_back("rate: " + shortest(l.rate / k.unit));
-    if (l.lag > 0) items.push_back("lag: " + shortest(l.lag));
+    if (std::isfinite(l.max)) items.push_back("max: " + round_trip_text(l.max / k.unit));
+    if (std::isfinite(l.rate)) items.push_back("rate: " + round_trip_text(l.rate / k.unit));
+    if (l.lag > 0) items.push_back("lag: " + round_trip_text(l.lag));
     out += std::string("  ") + k.name + ": {";
     for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
     out += "}\n";

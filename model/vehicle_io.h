@@ -25,6 +25,10 @@ void read_pid_gains(MapReader& r, PidGains& g, double unit);
 bool is_race_factor(const std::string& name);
 std::string coefficient_key(const std::string& name);
 
+// x as the shortest of %.15g .. %.17g that reads back as x, bit for bit (what the tool writes
+// into vehicle files and --set overrides).
+std::string round_trip_text(double x);
+
 // Reads an `actuators:` mapping of `top` (rudder, stern_planes, bow_planes in degrees, shaft in
 // rpm; docs/files.md) into `a`, if present (shared by the vehicle and geometry files).
 void read_actuators(MapReader& top, Actuators& a);

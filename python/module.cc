@@ -11,7 +11,6 @@
 
 #include <atomic>
 #include <csignal>
-#include <cstdio>
 #include <map>
 #include <optional>
 #include <string>
@@ -103,12 +102,6 @@ std::vector<Override> parsed(const std::vector<std::string>& a, const std::vecto
   return out;
 }
 
-std::string full(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
 PyVehicle load_py_vehicle(const std::string& name_or_path, const std::vector<std::string>& overrides) {
   PyVehicle p;
   p.path = resolve_vehicle(name_or_path);
@@ -129,10 +122,10 @@ std::vector<std::string> coefficient_overrides(const Vehicle& v, const std::stri
   if (is_race_factor(name)) {
     std::vector<std::string> both;
     for (const char* k : {"KFWD", "KREV"})
-      both.push_back("vehicle." + coefficient_key(k) + "=" + full(k == name ? value : v.prime_of(k)));
+      both.push_back("vehicle." + coefficient_key(k) + "=" + round_trip_text(k == name ? value : v.prime_of(k)));
     return both;
   }
-  return {"vehicle." + coefficient_key(name) + "=" + full(value)};
+  return {"vehicle." + coefficient_key(name) + "=" + round_trip_text(value)};
 }
 
 void set_coefficient(PyVehicle& p, const std::string& name, double value) {
