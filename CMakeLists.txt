@@ -36,8 +36,17 @@ endif()
 # differ from the default build's in the last bits (fused multiply-adds). The default stays
 # portable x86-64 (docs/testing.md, benchmarks).
 option(SUBSIM_NATIVE "Compile for the build machine's instruction set (-march=native)" OFF)
+# With AVX, Eigen aligns fixed-size objects to 32 bytes and allocates matrices through its own
+# 64-byte aligned malloc, while Debian's Ceres library was compiled for the default 16 bytes and
+# plain malloc. subsim passes no Eigen object to or from the Ceres library, but
+# ceres::GradientChecker does (its results): the two tests that use it are skipped in such a build
+# (tests/fitting/fit_test.cc). GCC 12's AVX-512 headers warn of an uninitialised variable of their
+# own (GCC bug 105593, a false positive): with GCC 12 that warning is off in a native build.
 if(SUBSIM_NATIVE)
   add_compile_options(-march=native)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_program(CCACHE_PROGRAM ccache)

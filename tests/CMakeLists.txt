@@ -47,7 +47,8 @@ if(NOT SUBSIM_SANITIZE)
                    ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer "$<$<BOOL:${SUBSIM_WITH_PYTHON}>:${Python3_EXECUTABLE}>")
   set_tests_properties(Install.AConsumerProjectGetsTheCliNumbers PROPERTIES TIMEOUT 300)
   add_test(NAME Package.ADebInstallsAndListsTheVehicles
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR}
+                   "$<$<BOOL:${SUBSIM_WITH_PYTHON}>:python>")
   set_tests_properties(Package.ADebInstallsAndListsTheVehicles PROPERTIES TIMEOUT 300)
 endif()
 

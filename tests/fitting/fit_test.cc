@@ -23,6 +23,15 @@
 namespace subsim {
 namespace {
 
+// ceres::GradientChecker's results hold Eigen matrices that Debian's Ceres library allocates with
+// plain malloc (it is built for Eigen's default 16-byte alignment). A build whose Eigen aligns its
+// heap otherwise (SUBSIM_NATIVE on an AVX machine: 64 bytes through Eigen's own aligned malloc)
+// would free them with Eigen's aligned free: a crash, not a result, so the checker's tests skip.
+constexpr bool kEigenHeapAsCeres = EIGEN_DEFAULT_ALIGN_BYTES == 16;
+constexpr const char* kEigenHeapSkip =
+    "Eigen's heap alignment here is not Ceres's 16 bytes (a native build): ceres::GradientChecker's "
+    "results cannot be freed by this build (CMakeLists.txt, SUBSIM_NATIVE)";
+
 // Noise-free trials of the truth vehicle: every channel of interest at 2 Hz.
 std::vector<FitTrial> noise_free_trials(const Vehicle& truth, double duration) {
   SensorModel s;
@@ -58,6 +67,7 @@ TEST(Fit, NoiseFreeTwinRecoversTheTruthFromPlusMinus30Percent) {
 }
 
 TEST(Fit, GradientCheckerAcceptsTheTrialJacobian) {
+  if (!kEigenHeapAsCeres) GTEST_SKIP() << kEigenHeapSkip;
   const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
   const auto trials = noise_free_trials(v, 15.0);
   FitSettings s;
@@ -178,6 +188,7 @@ TEST(Fit, BlindAndCollinearCoefficientsAreFlagged) {
 // The trial's own parameter block (a heading bias and initial u and r offsets): its Jacobian
 // (exact for the bias, central differences for the initial state) against Ceres's checker.
 TEST(Fit, GradientCheckerAcceptsTheTrialParameterBlock) {
+  if (!kEigenHeapAsCeres) GTEST_SKIP() << kEigenHeapSkip;
   const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
   const auto trials = noise_free_trials(v, 15.0);
   FitSettings s;

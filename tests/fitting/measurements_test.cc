@@ -132,7 +132,7 @@ TEST(Synthesize, NoiseFreeSamplesEqualTheSimulator) {
   const Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
   const Maneuver m = load_maneuver(test::maneuver_path("turning_circle"), v);
   SensorModel s;
-  s.channels = {{cPsi, 3.0, 0, 0, 0}, {cU, 0.7, 0, 0, 0}};
+  s.channels = {{cPsi, 3.0, 0, 0, 0, std::nullopt}, {cU, 0.7, 0, 0, 0, std::nullopt}};
   SimSettings ss;
   ss.duration = 20;
   const auto meas = synthesize(v, m, ss, s, 1);
@@ -158,8 +158,8 @@ TEST(Synthesize, NoiseBiasAndDropoutsHaveTheirStatisticsAndAreReproducible) {
   SimSettings ss;
   ss.duration = 100;
   SensorModel clean, noisy;
-  clean.channels = {{cTheta, 50.0, 0, 0, 0}};
-  noisy.channels = {{cTheta, 50.0, 0.2, 0.5, 0.1}};
+  clean.channels = {{cTheta, 50.0, 0, 0, 0, std::nullopt}};
+  noisy.channels = {{cTheta, 50.0, 0.2, 0.5, 0.1, std::nullopt}};
   const auto a = synthesize(v, m, ss, clean, 7), b = synthesize(v, m, ss, noisy, 7);
   double s = 0, s2 = 0;
   size_t n = 0, dropped = 0;

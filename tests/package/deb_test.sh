@@ -3,9 +3,10 @@
 # this Debian system (a simulated install: every dependency is a package apt knows); dpkg -i
 # installs it into a fresh root, where the installed subsim lists the shipped vehicles from
 # /usr/share/subsim/datasets and describes one.
-# Usage: deb_test.sh BUILD_DIR
+# Usage: deb_test.sh BUILD_DIR [python]   (python: the build has the Python module, so must the package)
 set -euo pipefail
 build=$(cd "$1" && pwd)
+with_python=${2:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 (cd "$build" && cpack -G DEB -B "$work/pkg" > "$work/cpack.log" 2>&1) || { cat "$work/cpack.log"; exit 1; }
@@ -13,8 +14,9 @@ deb=$(ls "$work"/pkg/subsim_*.deb)
 echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
 dpkg-deb --field "$deb" Package Version Architecture Depends
 dpkg-deb --contents "$deb" | awk '{print $6}' > "$work/contents.txt"  # (a file: grep -q would cut the pipe)
-for f in ./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h \
-         ./usr/lib/python3/dist-packages/subsim/__init__.py; do
+expected=(./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h)
+[ -n "$with_python" ] && expected+=(./usr/lib/python3/dist-packages/subsim/__init__.py)
+for f in "${expected[@]}"; do
   grep -qx "$f" "$work/contents.txt" || { echo "not in the package: $f"; exit 1; }
 done
 depends=$(dpkg-deb --field "$deb" Depends)
