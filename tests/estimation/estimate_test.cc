@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <map>
 #include <string>
 
@@ -24,6 +25,24 @@ namespace {
 
 const std::string kGeometry = std::string(SUBSIM_DATASETS) + "/geometry/remus100.yaml";
 const std::string kSuboff = std::string(SUBSIM_DATASETS) + "/geometry/suboff.yaml";
+
+// Each of `bad` appended to `text` and written to `path`: `load(path)` must refuse it with an
+// InputError that names the file (path:line) and the key path `key`.
+template <typename Load>
+void expect_each_refused(const std::string& path, const std::string& text,
+                         std::initializer_list<const char*> bad, const std::string& key, Load load) {
+  for (const char* b : bad) {
+    std::ofstream(path) << text << b;
+    try {
+      load(path);
+      ADD_FAILURE() << "accepted " << b;
+    } catch (const InputError& err) {
+      const std::string msg = err.what();
+      EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(key), std::string::npos) << msg;
+    }
+  }
+}
 
 std::map<std::string, const CoefficientEstimate*> by_name(const Estimates& e) {
   std::map<std::string, const CoefficientEstimate*> m;
@@ -228,17 +247,8 @@ TEST(Estimate, ABadPriorNamesFileLineAndKey) {
   const std::string path = ::testing::TempDir() + "/bad_prior.yaml";
   std::ifstream in(std::string(SUBSIM_DATASETS) + "/vehicles/remus100.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* bad : {"priors:\n  YVU: {sigma: -1}\n", "priors:\n  NOPE: 0.1\n", "priors:\n  YVU: {sigma: 0.1, mean: 2}\n"}) {
-    std::ofstream(path) << text << bad;
-    try {
-      load_vehicle(path);
-      FAIL() << "accepted " << bad;
-    } catch (const InputError& err) {
-      const std::string msg = err.what();
-      EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
-      EXPECT_NE(msg.find("priors."), std::string::npos) << msg;
-    }
-  }
+  expect_each_refused(path, text, {"priors:\n  YVU: {sigma: -1}\n", "priors:\n  NOPE: 0.1\n", "priors:\n  YVU: {sigma: 0.1, mean: 2}\n"},
+                      "priors.", [](const std::string& f) { load_vehicle(f); });
   std::remove(path.c_str());
 }
 
@@ -507,17 +517,8 @@ TEST(Estimate, ActuatorLimitsPassIntoTheVehicleFile) {
   // Without the block the vehicle has no limits.
   std::ofstream(vpath) << estimated_vehicle_yaml(load_geometry(kGeometry), estimate_coefficients(load_geometry(kGeometry)));
   EXPECT_FALSE(load_vehicle(vpath).actuators.rudder.limited());
-  for (const char* bad : {"actuators:\n  rudder: {max: -5}\n", "actuators:\n  rudder: {speed: 5}\n"}) {
-    std::ofstream(gpath) << text << bad;
-    try {
-      load_geometry(gpath);
-      FAIL() << "accepted " << bad;
-    } catch (const InputError& err) {
-      const std::string m = err.what();
-      EXPECT_NE(m.find(gpath + ":"), std::string::npos) << m;
-      EXPECT_NE(m.find("actuators.rudder"), std::string::npos) << m;
-    }
-  }
+  expect_each_refused(gpath, text, {"actuators:\n  rudder: {max: -5}\n", "actuators:\n  rudder: {speed: 5}\n"},
+                      "actuators.rudder", [](const std::string& f) { load_geometry(f); });
   std::remove(gpath.c_str());
   std::remove(vpath.c_str());
 }
