@@ -1,7 +1,8 @@
 // Benchmarks of the forward model (not timed tests): a 100 s maneuver at Δt = 0.05 s (2000 RK4
 // steps) on uuv_representative (51 hull stations), consistent mode, with double and with Jets
 // of 4 to 16 coefficients (the widths a fit's Jacobian uses), and the scaling of the cost with
-// the run's length and the number of hull stations. Targets (issue "The simulator"): double ≤ 3 ms median; Jet ≤ 15× double.
+// the run's length and the number of hull stations. Targets (docs/testing.md): double ≤ 1.5 ms
+// median; Jet<10> ≤ 7× double; augmented ≤ 2× revised.
 #include <benchmark/benchmark.h>
 #include <ceres/jet.h>
 #include <unistd.h>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "model/simulator.h"
+#include "model/table.h"
 #include "model/vehicle_io.h"
 
 namespace {
@@ -117,16 +119,15 @@ void BM_CostAgainstDuration(benchmark::State& st) {
 }
 
 Vehicle resampled(const Vehicle& v, int n) {
+  std::vector<double> x, b, h;
+  for (const auto& st : v.hull) x.push_back(st.x), b.push_back(st.b), h.push_back(st.h);
+  const Table1D breadth(x, b), height(x, h);  // linear between the offsets
   Vehicle r = v;
   r.hull.clear();
-  const double x0 = v.hull.front().x, x1 = v.hull.back().x;
-  size_t k = 0;
+  const double x0 = x.front(), x1 = x.back();
   for (int i = 0; i < n; ++i) {
-    const double x = i == n - 1 ? x1 : x0 + (x1 - x0) * i / (n - 1);
-    while (k + 2 < v.hull.size() && v.hull[k + 1].x < x) ++k;
-    const auto &a = v.hull[k], &b = v.hull[k + 1];
-    const double f = (x - a.x) / (b.x - a.x);
-    r.hull.push_back({x, a.b + f * (b.b - a.b), a.h + f * (b.h - a.h)});
+    const double xi = i == n - 1 ? x1 : x0 + (x1 - x0) * i / (n - 1);
+    r.hull.push_back({xi, breadth(xi), height(xi)});
   }
   std::vector<double> xs;
   for (const auto& h : r.hull) xs.push_back(h.x);
