@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,7 @@
 #include "model/provenance.h"
 #include "model/table_schema.h"
 #include "model/plot.h"
+#include "model/process.h"
 #include "distributed/distributed.h"
 #include "estimation/estimate.h"
 #include "verification/cvodes.h"
@@ -145,7 +147,16 @@ po::variables_map parse(const std::string& cmd, po::options_description& desc, i
   }
   po::variables_map vm;
   try {
-    po::store(po::command_line_parser(argc, argv).options(desc).run(), vm);
+    const po::parsed_options parsed = po::command_line_parser(argc, argv).options(desc).run();
+    for (const auto& w : po::collect_unrecognized(parsed.options, po::include_positional))
+      throw Usage("unexpected argument `" + w + "`: every " + cmd + " option is --NAME VALUE (see subsim " + cmd + " --help)");
+    // A seed is a count: "-1" would wrap to 2^64 - 1 in the unsigned option.
+    for (const auto& o : parsed.options)
+      if (o.string_key == "seed")
+        for (const auto& v : o.value)
+          if (v.find_first_not_of(" ") != std::string::npos && v[v.find_first_not_of(" ")] == '-')
+            throw Usage("--seed: expected a whole number >= 0, got `" + v + "`");
+    po::store(parsed, vm);
     if (vm.count("help")) {
       std::cout << "usage: subsim " << cmd << " " << synopsis << "\n\n" << desc << "\n";
       throw HelpShown{};
@@ -169,6 +180,16 @@ std::vector<Override> overrides_of(const po::variables_map& vm) {
   return o;
 }
 
+// The same for a command that reads a vehicle and no maneuver (describe, thesis-report): a
+// maneuver override would change nothing, so it is refused.
+std::vector<Override> vehicle_overrides_of(const po::variables_map& vm, const std::string& cmd) {
+  const auto o = overrides_of(vm);
+  for (const auto& x : o)
+    if (x.document != "vehicle")
+      throw Usage("--set " + x.text + ": " + cmd + " reads no maneuver file; only vehicle.KEY=VALUE overrides apply");
+  return o;
+}
+
 ModelKind model_kind(const po::variables_map& vm) {
   const auto m = vm["model"].as<std::string>();
   if (m != "revised" && m != "augmented")
@@ -176,37 +197,28 @@ ModelKind model_kind(const po::variables_map& vm) {
   return m == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
 }
 
-// Runs `gnuplot plots.gp` in dir when gnuplot is there; says so when it is not.
-void run_gnuplot(const std::string& dir, const char* who) {
-  if (!writes_enabled()) return;  // an MPI rank other than 0: rank 0 draws
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    std::fprintf(stderr, "%s: gnuplot not found; run `gnuplot plots.gp` in %s\n", who, dir.c_str());
-    return;
-  }
-  const std::string cmd = "cd '" + dir + "' && gnuplot plots.gp >/dev/null 2>&1";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "%s: gnuplot failed; plots.gp is in %s\n", who, dir.c_str());
+// Runs `gnuplot plots.gp` in the report's temporary folder (no shell: run_gnuplot_script). What
+// went wrong, if anything, is said after the report is in place, naming the folder it ends in.
+std::optional<std::string> run_gnuplot(const ReportDir& rd) {
+  if (!writes_enabled()) return std::nullopt;  // an MPI rank other than 0: rank 0 draws
+  const auto why = run_gnuplot_script(rd.dir(), "plots.gp");
+  if (!why) return std::nullopt;
+  return *why + "; the figures are missing, plots.gp is in " + rd.target() + " (run `gnuplot plots.gp` there)";
+}
+
+// Draws the report's figures unless --no-plots, puts the report in place, then says what the
+// drawing reported.
+void draw_and_commit(ReportDir& rd, const po::variables_map& vm, const char* who) {
+  std::optional<std::string> note;
+  if (!vm.count("no-plots")) note = run_gnuplot(rd);
+  rd.commit();
+  if (note) std::fprintf(stderr, "%s: %s\n", who, note->c_str());
 }
 
 PlotFormat plot_format(const po::variables_map& vm) {
   const auto f = plot_format_of(vm["plot-format"].as<std::string>());
   if (!f) throw Usage("--plot-format: expected png or svg, got `" + vm["plot-format"].as<std::string>() + "`");
   return *f;
-}
-
-std::vector<std::string> split_list(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == sep) {
-      if (!cur.empty()) out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) out.push_back(cur);
-  return out;
 }
 
 int cmd_simulate(int argc, char** argv) {
@@ -240,6 +252,9 @@ int cmd_simulate(int argc, char** argv) {
   cs.bdf = method == "bdf";
   if (!(cs.rtol > 0) || !(cs.atol > 0) || !std::isfinite(cs.rtol) || !std::isfinite(cs.atol))
     throw Usage("--rtol and --atol: expected positive numbers");
+  // Below about 100 units in the last place of a double CVODES cannot meet a relative tolerance.
+  if (!(cs.rtol >= 1e-14 && cs.rtol <= 0.5))
+    throw Usage("--rtol: expected 1e-14 to 0.5 (a double carries 16 digits), got " + std::to_string(cs.rtol));
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
   const Maneuver man = load_maneuver(resolve_maneuver(vm["maneuver"].as<std::string>()), veh, ov);
@@ -272,8 +287,8 @@ int cmd_simulate(int argc, char** argv) {
   FILE* info = to_stdout ? stderr : stdout;
   if (to_stdout) {
     const std::string text = csv_text(tr);
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    std::fflush(stdout);
+    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
+      throw OutputError({std::string("standard output: cannot write the trajectory: ") + std::strerror(errno)});
   } else {
     write_table(out, csv_text(tr), veh.units, man.name + " on " + veh.name + " (subsim simulate)");
   }
@@ -327,14 +342,15 @@ int cmd_plot(int argc, char** argv) {
   };
   std::vector<Job> jobs;
   for (const auto& csv : vm["csv"].as<std::vector<std::string>>()) {
-    std::ifstream in(csv);
+    std::istringstream in(read_input_file(csv));
     std::string header;
-    if (!in || !std::getline(in, header)) throw InputError({csv + ": cannot read the file"});
+    if (!std::getline(in, header)) throw InputError({csv + ": empty file; expected a trajectory CSV of subsim simulate"});
     if (header.rfind("t,x,y,z,phi,theta,psi,u,v,w", 0) != 0 || header.find("quat_norm") == std::string::npos)
       throw InputError({csv + ":1: not a trajectory CSV of subsim simulate (its header starts t,x,y,z,phi,... and has quat_norm)"});
     std::optional<Units> units = given;
-    std::ifstream side(csv + ".schema.json");
-    if (!units && side) {
+    std::error_code ec;
+    if (!units && std::filesystem::exists(csv + ".schema.json", ec)) {
+      const std::string side = read_input_file(csv + ".schema.json");
       try {
         const auto j = nlohmann::json::parse(side);
         const std::string u = j.at("units").get<std::string>();
@@ -351,13 +367,25 @@ int cmd_plot(int argc, char** argv) {
     jobs.push_back({csv, image, plot_script_for(script, fmt)});
   }
   if (subsim_parse_only) return 0;
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    throw InputError({"plot: gnuplot not found (Debian: gnuplot-nox)"});
   for (const auto& j : jobs) {
-    FILE* gp = popen("gnuplot 2>&1", "w");
-    if (!gp) throw std::runtime_error("plot: cannot start gnuplot");
-    std::fwrite(j.script.data(), 1, j.script.size(), gp);
-    if (pclose(gp) != 0) throw std::runtime_error("plot: gnuplot failed on " + j.csv);
+    // gnuplot draws into a temporary beside the image, renamed over it when it has drawn.
+    const std::filesystem::path img(j.image);
+    const std::string tmp = (img.parent_path() / ("." + img.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+    std::string script = j.script;
+    const std::string out_line = "set output " + gnuplot_path(j.image) + "\n";
+    const size_t at = script.find(out_line);
+    if (at == std::string::npos) throw std::runtime_error("plot: the script has no output line");
+    script.replace(at, out_line.size(), "set output " + gnuplot_path(tmp) + "\n");
+    remove_stale_temporaries(j.image);
+    const auto why = run_gnuplot_script("", "", script);
+    if (why) {
+      std::remove(tmp.c_str());
+      throw InputError({"plot: " + *why + " (drawing " + j.csv + ")"});
+    }
+    if (std::rename(tmp.c_str(), j.image.c_str()) != 0) {
+      std::remove(tmp.c_str());
+      throw OutputError({j.image + ": cannot write the figure: " + std::strerror(errno)});
+    }
     std::printf("%s\n", j.image.c_str());
   }
   return 0;
@@ -409,7 +437,7 @@ int cmd_describe(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
       ("json", "print JSON instead of text");
   auto vm = parse("describe", d, argc, argv, "--vehicle V [--json]");
-  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
+  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), vehicle_overrides_of(vm, "describe"));
   const auto si = stability_indices(v);
   const double disp_volume = v.buoyancy / (v.constants.rho * v.constants.g);
   nlohmann::ordered_json j;
@@ -474,11 +502,12 @@ int cmd_thesis_report(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
       ("no-plots", "do not run gnuplot")
       ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
+      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
   auto vm = parse("thesis-report", d, argc, argv, "--out DIR [--vehicle V]");
-  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), overrides_of(vm));
+  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), vehicle_overrides_of(vm, "thesis-report"));
   const std::string out = vm["out"].as<std::string>();
-  ReportDir rd(out);  // checked before any work; written as a whole at the end
+  ReportDir rd(out, "thesis-report", vm.count("force") > 0);  // checked before any work; written as a whole at the end
   if (subsim_parse_only) return 0;
   const auto cases = run_thesis_cases(v, datasets_dir() + "/maneuvers");
   const auto claims = evaluate_thesis_claims(cases);
@@ -494,8 +523,7 @@ int cmd_thesis_report(int argc, char** argv) {
   }
   rd.write("plots.gp", plot_script_for(thesis_gnuplot_script(cases, v.units), plot_format(vm)));
   rd.write("summary.md", thesis_summary_markdown(v, claims, diffs));
-  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "thesis-report");
-  rd.commit();
+  draw_and_commit(rd, vm, "thesis-report");
   int holds = 0;
   for (const auto& c : claims) holds += c.holds;
   std::printf("thesis-report on %s: %d of %zu claims hold; summary in %s/summary.md\n",
@@ -518,7 +546,8 @@ int cmd_verify(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
       ("no-plots", "do not run gnuplot")
       ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
+      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
   auto vm = parse("verify", d, argc, argv, "--vehicle V --maneuver M --out DIR [options]");
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);
@@ -530,12 +559,12 @@ int cmd_verify(int argc, char** argv) {
     if (!(x > 0) || !std::isfinite(x)) throw Usage("--duration: expected a positive number");
     vs.sim.duration = x;
   }
-  for (const auto& name : split_list(vm["params"].as<std::string>(), ',')) {
+  for (const auto& name : parse_name_list(vm["params"].as<std::string>(), "--params", true)) {
     if (!term_id(name)) throw Usage("--params: unknown coefficient `" + name + "`");
     vs.params.push_back(name);
   }
   const std::string out = vm["out"].as<std::string>();
-  ReportDir rd(out);
+  ReportDir rd(out, "verify", vm.count("force") > 0);
   if (subsim_parse_only) return 0;
   const VerifyReport rep = run_verification(veh, man, vs);
   rd.begin();
@@ -544,8 +573,7 @@ int cmd_verify(int argc, char** argv) {
   rd.write("convergence.dat", rep.convergence_dat);
   rd.write("work_precision.dat", rep.work_precision_dat);
   rd.write("plots.gp", plot_script_for(rep.plots_gp, plot_format(vm)));
-  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "verify");
-  rd.commit();
+  draw_and_commit(rd, vm, "verify");
   std::printf("verify %s on %s: report in %s/report.md\n", man.name.c_str(), veh.name.c_str(),
               out.c_str());
   for (const auto& c : rep.json["rk4_convergence"])
@@ -628,7 +656,8 @@ int cmd_fit(int argc, char** argv) {
       ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("verbose", "print Ceres's own table per iteration (on standard error)")
       ("progress", "one line per iteration on stderr even when it is not a terminal")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
+      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
   auto vm = parse("fit", d, argc, argv, "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
   FitConfig cfg;
   if (vm.count("config")) cfg = load_fit_config(vm["config"].as<std::string>());
@@ -652,7 +681,7 @@ int cmd_fit(int argc, char** argv) {
   if (cfg.trials.empty()) throw Usage("give at least one --trial or a fit file with `trials:`");
   if (vm.count("free")) {
     cfg.free.clear();
-    for (const auto& n : split_list(vm["free"].as<std::string>(), ',')) {
+    for (const auto& n : parse_name_list(vm["free"].as<std::string>(), "--free")) {
       if (!term_id(n)) throw Usage("--free: unknown coefficient `" + n + "`");
       FreeCoefficient c;
       c.name = n;
@@ -662,7 +691,8 @@ int cmd_fit(int argc, char** argv) {
   if (cfg.free.empty()) throw Usage("give --free or a fit file with `free:`");
   if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
   if (vm.count("priors-from")) cfg.priors_from = vm["priors-from"].as<std::string>();
-  if (vm.count("sigma"))
+  if (vm.count("sigma")) {
+    std::vector<Column> given;
     for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {
       const auto eq = e.find('=');
       const auto c = eq == std::string::npos ? std::nullopt : column_of(e.substr(0, eq));
@@ -671,8 +701,12 @@ int cmd_fit(int argc, char** argv) {
       const std::string num = e.substr(eq + 1);
       const double v = std::strtod(num.c_str(), &end);
       if (num.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) throw Usage("--sigma " + e + ": expected a positive value");
+      if (std::find(given.begin(), given.end(), *c) != given.end())
+        throw Usage("--sigma: `" + e.substr(0, eq) + "` is given twice; give each channel's σ once");
+      given.push_back(*c);
       cfg.sigma[*c] = v;
     }
+  }
   if (vm.count("huber") && vm.count("loss")) throw Usage("give either --huber or --loss");
   if (vm.count("huber")) cfg.loss = parse_loss("huber", vm["huber"].as<double>(), "--huber");
   if (vm.count("loss"))
@@ -715,7 +749,7 @@ int cmd_fit(int argc, char** argv) {
   s.progress = vm.count("progress") > 0 || isatty(fileno(stderr));
   // The output folder must be writable before any work (a fit can take minutes).
   const std::string out = vm["out"].as<std::string>();
-  ReportDir rd(out);
+  ReportDir rd(out, "fit", vm.count("force") > 0);
   if (subsim_parse_only) return 0;
   std::optional<Multistart> ms;
   const FitResult r = run_fit(veh, trials, s, cfg.multistart, cfg.seed.value_or(1), &ms);
@@ -739,15 +773,17 @@ int cmd_fit(int argc, char** argv) {
     write_table(rd, "fit_" + c.trial + ".csv", trial_curves_csv(c), veh.units,
                 "trial " + c.trial + ": measured, starting and fitted channels at the sample times (subsim fit)");
   rd.write("plots.gp", plot_script_for(fit_plots_gp(curves, veh.units), plot_format(vm)));
-  rd.write("report.json", report.dump(2) + "\n");
-  rd.write("report.md", md);
   std::vector<std::string> header = {"Fitted vehicle: " + vpath + " with the estimates of the report.json beside this file.",
                                      r.goodness.misfit ? "The fit is a MISFIT (report.md): use these values with care."
                                                        : "Goodness of fit: consistent (report.md)."};
   for (const auto& e : cfg.set) header.push_back("--set " + e + " applied.");
-  rd.write("fitted_vehicle.yaml", fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header));
-  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "fit");
-  rd.commit();
+  const std::string fitted = fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header);
+  // The fitted vehicle's identity, checked by predict (an edited file is not the fit).
+  report["fitted_vehicle"] = {{"file", "fitted_vehicle.yaml"}, {"canonical_sha1", sha1_hex(canonical_yaml(YAML::Load(fitted)))}};
+  rd.write("report.json", report.dump(2) + "\n");
+  rd.write("report.md", md);
+  rd.write("fitted_vehicle.yaml", fitted);
+  draw_and_commit(rd, vm, "fit");
   std::printf("fit: %s after %d iterations, cost %.6g -> %.6g; report in %s/report.md\n",
               r.converged ? "converged" : "NOT converged", r.iterations, r.cost_initial, r.cost_final, out.c_str());
   std::printf("%s\n", verdict_line(r).c_str());
@@ -797,7 +833,8 @@ int cmd_sensitivity(int argc, char** argv) {
       ("progress", "show a progress bar on stderr even when it is not a terminal")
       ("no-plots", "do not run gnuplot")
       ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
+      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
   auto vm = parse("sensitivity", d, argc, argv,
                   "(--config study.yaml | --vehicle V --maneuver M) --method oat|local|morris|sobol --out DIR [options]");
   SensConfig cfg;
@@ -813,8 +850,8 @@ int cmd_sensitivity(int argc, char** argv) {
     s.method = *m;
   }
   s.sim.model = vm.count("model") ? model_kind(vm) : cfg.model.value_or(ModelKind::Revised);
-  if (vm.count("params")) s.params = split_list(vm["params"].as<std::string>(), ',');
-  if (vm.count("metrics")) s.metrics = split_list(vm["metrics"].as<std::string>(), ',');
+  if (vm.count("params")) s.params = parse_name_list(vm["params"].as<std::string>(), "--params");
+  if (vm.count("metrics")) s.metrics = parse_name_list(vm["metrics"].as<std::string>(), "--metrics");
   if (vm.count("kind")) {
     s.kind = kind_of_name(vm["kind"].as<std::string>());
     if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, vertical_zigzag, depth_change, crashback, rise, sink, heading_change or generic");
@@ -852,7 +889,7 @@ int cmd_sensitivity(int argc, char** argv) {
   // As `simulate`: --model, else the study file's, else the maneuver's `model:`.
   if (!vm.count("model") && !cfg.model && man.model) s.sim.model = *man.model;
   const std::string out = vm["out"].as<std::string>();
-  ReportDir rd(out);  // checked before the study, written as a whole after it
+  ReportDir rd(out, "sensitivity", vm.count("force") > 0);  // checked before the study, written as a whole after it
   if (subsim_parse_only) return 0;
   const auto t0 = std::chrono::steady_clock::now();
   const SensResult r = run_sensitivity(veh, man, s);
@@ -866,8 +903,7 @@ int cmd_sensitivity(int argc, char** argv) {
     else
       rd.write(name, name == "plots.gp" ? plot_script_for(text, plot_format(vm)) : text);
   }
-  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "sensitivity");
-  rd.commit();
+  draw_and_commit(rd, vm, "sensitivity");
   std::printf("sensitivity %s of %s on %s (%s): %zu parameters, %zu runs (%zu failed or undefined) in %.1f s on %d threads; report in %s/report.md\n",
               method_name(r.method), man.name.c_str(), veh.name.c_str(), kind_name(r.kind), r.params.size(), r.runs,
               r.failures.size(), secs, resolve_threads(s.threads), out.c_str());
@@ -898,7 +934,8 @@ int cmd_predict(int argc, char** argv) {
       ("progress", "show a progress bar on stderr even when it is not a terminal")
       ("no-plots", "do not run gnuplot")
       ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing)");
+      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
+      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
   auto vm = parse("predict", d, argc, argv, "--fit FIT_DIR --maneuver M --out DIR [--samples N] [--seed S] [options]");
   PredictSettings s;
   const int n = vm["samples"].as<int>();
@@ -907,7 +944,7 @@ int cmd_predict(int argc, char** argv) {
   s.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("threads")) s.threads = vm["threads"].as<int>();
   if (s.threads < 0) throw Usage("--threads: expected 0 (every core) or a positive count");
-  if (vm.count("metrics")) s.metrics = split_list(vm["metrics"].as<std::string>(), ',');
+  if (vm.count("metrics")) s.metrics = parse_name_list(vm["metrics"].as<std::string>(), "--metrics");
   if (vm.count("kind")) {
     s.kind = kind_of_name(vm["kind"].as<std::string>());
     if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, vertical_zigzag, depth_change, crashback, rise, sink, heading_change or generic");
@@ -929,7 +966,7 @@ int cmd_predict(int argc, char** argv) {
                  *man.model == ModelKind::Augmented ? "augmented" : "revised", *post.model == ModelKind::Augmented ? "augmented" : "revised");
   check_posterior(post, veh);
   const std::string out = vm["out"].as<std::string>();
-  ReportDir rd(out);
+  ReportDir rd(out, "predict", vm.count("force") > 0);
   if (subsim_parse_only) return 0;
   if (!post.held.empty()) {
     std::fprintf(stderr, "predict: not determined by the fit, held at their fitted-vehicle values (not in the bands):");
@@ -950,8 +987,7 @@ int cmd_predict(int argc, char** argv) {
     else
       rd.write(name, name == "plots.gp" ? plot_script_for(text, plot_format(vm)) : text);
   }
-  if (!vm.count("no-plots")) run_gnuplot(rd.dir(), "predict");
-  rd.commit();
+  draw_and_commit(rd, vm, "predict");
   std::printf("predict %s with %s (%s model): %zu draws%s, %zu reached the end, in %.1f s on %d threads; report in %s/report.md\n",
               man.name.c_str(), veh.name.c_str(), r.model == ModelKind::Augmented ? "augmented" : "revised", r.samples,
               post.misfit ? " (sigma inflated: the fit is a misfit)" : "", r.runs_ok, secs, resolve_threads(s.threads), out.c_str());
@@ -962,6 +998,10 @@ int cmd_predict(int argc, char** argv) {
   return 0;
 }
 
+}  // namespace
+
+namespace {
+int run_command(const std::string& cmd, int argc, char** argv);
 }  // namespace
 
 // The whole command line as a function (apps/main.cc calls it; the option fuzzer too). With
@@ -980,6 +1020,12 @@ int subsim_run(int argc, char** argv) {
     return argc < 2 ? kExitBadInput : 0;
   }
   const std::string cmd = argv[1];
+  for (int i = 1; i < argc; ++i)
+    if (const auto bad = first_invalid_utf8(argv[i])) {
+      std::cerr << "error: argument " << i << ": byte " << *bad + 1
+                << " is not UTF-8; subsim reads names, values and paths as UTF-8 text\n";
+      return kExitBadInput;
+    }
   {
     std::string line = "subsim";
     for (int i = 1; i < argc; ++i) {
@@ -1000,6 +1046,20 @@ int subsim_run(int argc, char** argv) {
   }();
   (void)logging;
   remove_temporaries_on_interrupt();  // Ctrl-C during a write leaves no temporary file
+  const int code = run_command(cmd, argc, argv);
+  // What went to standard output must have arrived (a full disk, a closed pipe): say so, exit 2.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    const int err = errno;
+    std::cerr << "error: standard output: cannot write" << (err ? std::string(": ") + std::strerror(err) : std::string())
+              << "\n";
+    return code == 0 ? kExitBadInput : code;
+  }
+  return code;
+}
+
+namespace {
+
+int run_command(const std::string& cmd, int argc, char** argv) {
   try {
     if (cmd == "simulate") return cmd_simulate(argc - 1, argv + 1);
     if (cmd == "describe") return cmd_describe(argc - 1, argv + 1);
@@ -1037,6 +1097,8 @@ int subsim_run(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace
 
 // Under mpirun or srun (docs/scaling.md): every rank runs the same command; the studies deal
 // their runs out and gather the results, and only rank 0 prints and writes. A rank that ends in

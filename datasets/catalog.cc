@@ -93,14 +93,32 @@ std::string resolve(const std::string& arg, const std::string& sub) {
   std::sort(near.begin(), near.end());
   std::string names;
   for (size_t i = 0; i < near.size() && i < 3; ++i) names += (i ? ", " : "") + near[i].second;
+  // Only vehicles and maneuvers have a listing command; the others are named by their folder.
+  const std::string listed = sub == "vehicles" || sub == "maneuvers" ? "`subsim " + sub + "` lists them"
+                                                                     : "the files of " + (fs::path(datasets_dir()) / sub).string();
   throw InputError({"`" + arg + "`: neither a file nor a shipped " + kind + " name" +
-                    (names.empty() ? std::string() : " (nearest shipped: " + names + "; `subsim " + sub + "` lists them)")});
+                    (names.empty() ? std::string() : " (nearest shipped: " + names + "; " + listed + ")")});
 }
 
 }  // namespace
 
-std::vector<CatalogEntry> shipped_vehicles() { return list("vehicles"); }
-std::vector<CatalogEntry> shipped_maneuvers() { return list("maneuvers"); }
+namespace {
+// A listing of a folder that is not there is an error, not an empty list.
+std::vector<CatalogEntry> listing(const std::string& sub) {
+  std::error_code ec;
+  const fs::path dir = fs::path(datasets_dir()) / sub;
+  if (!fs::is_directory(dir, ec)) {
+    const char* env = std::getenv("SUBSIM_DATASETS");
+    throw InputError({dir.string() + ": no such folder; " +
+                      (env ? std::string("SUBSIM_DATASETS (") + env + ") must name a datasets folder with vehicles/ and maneuvers/"
+                           : std::string("the shipped datasets are missing (set SUBSIM_DATASETS to a datasets folder)"))});
+  }
+  return list(sub);
+}
+}  // namespace
+
+std::vector<CatalogEntry> shipped_vehicles() { return listing("vehicles"); }
+std::vector<CatalogEntry> shipped_maneuvers() { return listing("maneuvers"); }
 std::string resolve_vehicle(const std::string& arg) { return resolve(arg, "vehicles"); }
 std::string resolve_maneuver(const std::string& arg) { return resolve(arg, "maneuvers"); }
 std::string resolve_sensors(const std::string& arg) { return resolve(arg, "sensors"); }

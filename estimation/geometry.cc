@@ -85,7 +85,10 @@ void read_fin_set(MapReader& f, FinSet& s, const char* centre) {
   if (!(s.x_fore > s.x_aft)) f.error("x_fore", "the section's fore end must be ahead of its aft end");
   s.lift_slope = f.number("lift_slope", 0.0);
   s.aspect_ratio = f.number("aspect_ratio", 0.0);
-  if (!(s.lift_slope > 0) && !(s.aspect_ratio > 0)) f.error("lift_slope", "give lift_slope or aspect_ratio (> 0)");
+  if (f.has("lift_slope") && f.has("aspect_ratio"))
+    f.error("lift_slope", "give lift_slope or aspect_ratio, not both (the lift slope follows from the aspect ratio)");
+  else if (!(s.lift_slope > 0) && !(s.aspect_ratio > 0))
+    f.error("lift_slope", "give lift_slope or aspect_ratio (> 0)");
   s.crossflow_cd = f.positive("crossflow_cd", 0.56);
   s.effectiveness = f.positive("effectiveness", 1.0);
 }
@@ -107,7 +110,7 @@ Geometry load_geometry(const std::string& path) {
   g.g = top.positive("g", si ? 9.81 : 32.174);
   g.nu = top.positive("nu", si ? 1.19e-6 : 1.28e-5);
   g.origin_from_nose = top.number("origin_from_nose");
-  g.design_speed = top.number("design_speed", 0.0);
+  g.design_speed = top.has("design_speed") ? top.positive("design_speed") : 0.0;
   if (auto h = top.map("hull", true)) {
     const bool myring = h->has("myring"), offsets = h->has("offsets");
     if (myring == offsets) h->error("myring", "give the hull as `myring:` or as `offsets:` (one of them)");
@@ -121,6 +124,8 @@ Geometry load_geometry(const std::string& path) {
         p.c_offset = m->number("c_offset", 0.0);
         p.n = m->positive("n", 2.0);
         p.theta = m->number("theta");
+        if (!(p.theta >= 0 && p.theta < 1.5707963267948966))
+          m->error("theta", "the tail cone's half-angle must lie in [0, pi/2) rad, got " + std::to_string(p.theta));
         p.d = m->positive("d");
         m->finish();
         const int n = 41;
@@ -148,14 +153,33 @@ Geometry load_geometry(const std::string& path) {
   }
   if (!g.offsets.empty()) g.hull_length = g.offsets.back()[0] - g.offsets.front()[0];
   g.length = top.positive("length", g.hull_length > 0 ? g.hull_length : 1.0);
+  // The body axes' origin lies on the hull, and every surface and the propeller on or just
+  // behind it: x runs from the nose (x = origin_from_nose) to the tail (x = origin - hull length).
+  const double hl = g.hull_length > 0 ? g.hull_length : g.length;
+  if (hl > 0 && !(g.origin_from_nose >= 0 && g.origin_from_nose <= hl))
+    top.error("origin_from_nose", "expected 0 to the hull's length (" + std::to_string(hl) + "), got " +
+                                      std::to_string(g.origin_from_nose));
+  const double x_nose = g.origin_from_nose, x_tail = g.origin_from_nose - hl;
+  auto on_hull = [&](MapReader& r, const char* key, double x, double behind) {
+    if (hl > 0 && std::isfinite(x) && !(x <= x_nose + 1e-9 && x >= x_tail - behind * hl))
+      r.error(key, std::to_string(x) + " lies off the hull (x from " + std::to_string(x_tail) + " at the tail to " +
+                       std::to_string(x_nose) + " at the nose, body axes)");
+  };
+  auto surface_on_hull = [&](MapReader& r, const FinSet& fs, const char* centre) {
+    on_hull(r, centre, fs.x_post, 0.1);
+    on_hull(r, "x_fore", fs.x_fore, 0.1);
+    on_hull(r, "x_aft", fs.x_aft, 0.1);
+  };
   if (auto f = top.map("fins", true)) {
     read_fin_set(*f, g.fins, "x_post");
+    surface_on_hull(*f, g.fins, "x_post");
     if (f->has("layout")) g.fins.layout = f->choice("layout", {"cross", "x"}) == "x" ? FinSet::Layout::X : FinSet::Layout::Cross;
     f->finish();
   }
   if (auto s = top.map("sail")) {
     g.sail_present = true;
     read_fin_set(*s, g.sail, "x_lift");
+    surface_on_hull(*s, g.sail, "x_lift");
     // the lift's height: given, or halfway between the hull's top and the tip
     g.sail_z = s->has("z_lift") ? s->number("z_lift") : std::numeric_limits<double>::quiet_NaN();
     s->finish();
@@ -163,8 +187,11 @@ Geometry load_geometry(const std::string& path) {
   if (auto b = top.map("bow_planes")) {
     g.bow_planes_present = true;
     read_fin_set(*b, g.bow_planes, "x_post");
+    surface_on_hull(*b, g.bow_planes, "x_post");
     b->finish();
   }
+  // A vehicle weighs at most a few times the water its hull's bounding cylinder displaces.
+  const double weight_bound = 5 * g.rho * g.g * 3.141592653589793 / 4 * g.diameter * g.diameter * hl;
   if (auto m = top.map("mass", true)) {
     if (m->has("parts")) {
       for (const char* k : {"weight", "cg", "inertia"})
@@ -176,6 +203,8 @@ Geometry load_geometry(const std::string& path) {
         MassPart p;
         p.name = pr.string("name", std::string());
         p.mass = pr.positive("mass");
+        if (weight_bound > 0 && p.mass * g.g > weight_bound)
+          pr.error("mass", "more than 5 times the mass of the water the hull's bounding cylinder displaces");
         const bool point = pr.has("at"), cyl = pr.has("cylinder"), tube = pr.has("tube");
         if (int(point) + int(cyl) + int(tube) != 1) {
           pr.error("mass", "give one of `at: [x, y, z]` (a point), `cylinder:` or `tube:` ({x_fore, x_aft, radius, y, z})");
@@ -197,6 +226,9 @@ Geometry load_geometry(const std::string& path) {
       }
     } else {
       g.weight = m->positive("weight");
+      if (weight_bound > 0 && g.weight > weight_bound)
+        m->error("weight", std::to_string(g.weight) + " is more than 5 times the weight of the water the hull's bounding "
+                           "cylinder displaces (" + std::to_string(weight_bound / 5) + "); expected a vehicle's weight");
       const auto cg = m->vector("cg", 3);
       if (cg.size() == 3) g.cg = {cg[0], cg[1], cg[2]};
       if (auto in = m->map("inertia", true)) {
@@ -222,6 +254,7 @@ Geometry load_geometry(const std::string& path) {
     auto& pr = g.propeller;
     pr.present = true;
     pr.x = p->number("x");
+    on_hull(*p, "x", pr.x, 0.25);
     pr.diameter = p->positive("diameter");
     pr.series.blades = p->integer("blades");
     pr.series.area_ratio = p->positive("area_ratio");

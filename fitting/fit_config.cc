@@ -14,17 +14,8 @@
 namespace subsim {
 namespace {
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : s) {
-    if (c == ',') out.push_back(cur), cur.clear();
-    else if (c != ' ') cur += c;
-  }
-  out.push_back(cur);
-  out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
-  return out;
-}
+// The lists of the fit options (bias, inputs, initial_state, current): strict (parse_name_list).
+std::vector<std::string> split_commas(const std::string& s, const std::string& what) { return parse_name_list(s, what); }
 
 const char* const kInitialKeys[] = {"u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"};
 
@@ -52,7 +43,7 @@ Tie parse_tie(const std::string& e, const std::string& what) {
 
 std::vector<Column> parse_channel_list(const std::string& list, const std::string& what) {
   std::vector<Column> out;
-  for (const auto& n : split_commas(list)) {
+  for (const auto& n : split_commas(list, what)) {
     const auto c = column_of(n);
     if (!c || *c == cT) throw InputError({what + ": `" + n + "` is not an output channel (docs/cli.md)"});
     out.push_back(*c);
@@ -63,7 +54,7 @@ std::vector<Column> parse_channel_list(const std::string& list, const std::strin
 std::vector<Column> parse_inputs(const std::string& list, const std::string& what) {
   std::vector<Column> out;
   if (list == "none") return out;
-  for (const auto& n : split_commas(list)) {
+  for (const auto& n : split_commas(list, what)) {
     const auto c = column_of(n);
     if (!c || !(*c == cDr || *c == cDss || *c == cDsp || *c == cDb || *c == cRpm))
       throw InputError({what + ": `" + n + "` is not one of dr dss dsp db rpm (or none)"});
@@ -74,7 +65,7 @@ std::vector<Column> parse_inputs(const std::string& list, const std::string& wha
 
 std::vector<StateOffset> parse_initial_state(const std::string& list, const std::string& what) {
   std::vector<StateOffset> out;
-  for (const auto& n : split_commas(list)) {
+  for (const auto& n : split_commas(list, what)) {
     const auto o = state_offset_of(n);
     if (!o) throw InputError({what + ": `" + n + "` is not one of u v w p q r phi theta psi z"});
     out.push_back(*o);
@@ -84,7 +75,7 @@ std::vector<StateOffset> parse_initial_state(const std::string& list, const std:
 
 std::vector<CurrentAxis> parse_current(const std::string& list, const std::string& what) {
   std::vector<CurrentAxis> out;
-  for (const auto& n : split_commas(list)) {
+  for (const auto& n : split_commas(list, what)) {
     const CurrentAxis a = n == "north" ? CurrentAxis::North : n == "east" ? CurrentAxis::East : CurrentAxis::Down;
     if (n != "north" && n != "east" && n != "down") throw InputError({what + ": `" + n + "` is not one of north east down"});
     if (std::find(out.begin(), out.end(), a) != out.end()) throw InputError({what + ": `" + n + "` given twice"});
@@ -392,15 +383,46 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
     p.trials.push_back(std::move(ft));
   }
   FitSettings& s = p.settings;
-  for (const auto& c : cfg.free)
-    if (!term_id(c.name)) bad("unknown coefficient `" + c.name + "` among the free ones");
+  // Each free coefficient, wherever it was given (fit file, command line, Python): the same rules.
+  {
+    ErrorList errs;
+    std::vector<std::string> seen;
+    for (const auto& c : cfg.free) {
+      const std::string w = "fit: free coefficient `" + c.name + "`: ";
+      if (!term_id(c.name)) {
+        errs.add("fit: unknown coefficient `" + c.name + "` among the free ones");
+        continue;
+      }
+      if (std::find(seen.begin(), seen.end(), c.name) != seen.end()) errs.add(w + "named twice");
+      seen.push_back(c.name);
+      for (const auto& [key, x] : {std::pair<const char*, std::optional<double>>{"initial", c.initial}, {"lower", c.lower},
+                                   {"upper", c.upper}, {"prior mean", c.prior_mean}, {"prior sigma", c.prior_sigma}})
+        if (x && !std::isfinite(*x)) errs.add(w + key + ": expected a finite number");
+      if (c.lower && c.upper && !(*c.lower < *c.upper))
+        errs.add(w + "lower (" + round_trip_text(*c.lower) + ") must be below upper (" + round_trip_text(*c.upper) + ")");
+      const double x0 = c.initial.value_or(veh.prime[*term_id(c.name)]);
+      if ((c.lower && x0 < *c.lower) || (c.upper && x0 > *c.upper))
+        errs.add(w + "the start " + round_trip_text(x0) + (c.initial ? "" : " (the vehicle's value)") +
+                 " lies outside its bounds [" + (c.lower ? round_trip_text(*c.lower) : "-inf") + ", " +
+                 (c.upper ? round_trip_text(*c.upper) : "inf") + "]");
+      if (c.prior_sigma && !(*c.prior_sigma > 0)) errs.add(w + "prior sigma: expected a positive number");
+      if (bool(c.prior_mean) != bool(c.prior_sigma)) errs.add(w + "a prior needs both its mean and its sigma");
+    }
+    errs.throw_if_any();
+  }
   s.free = cfg.free;
   if (cfg.priors_from) {
     const std::string pf = resolve_vehicle(*cfg.priors_from);
     p.without_prior = apply_priors(load_vehicle(pf), s.free);
   }
   if (cfg.sensors) {
-    for (const auto& c : load_sensors(resolve_sensors(*cfg.sensors), veh).channels) {
+    const std::string sp = resolve_sensors(*cfg.sensors);
+    for (const auto& c : load_sensors(sp, veh).channels) {
+      const bool control = c.channel == cDr || c.channel == cDss || c.channel == cDsp || c.channel == cDb;
+      if (!(c.sigma > 0) && !control)
+        bad(sp + ": channels." + column_names()[c.channel] +
+            ".sigma is 0; a fit weighs each measured channel by 1/sigma: give its noise (a sensor file for "
+            "synthesize may say 0, a fit's may not)");
       if (c.sigma > 0) s.sigma[c.channel] = c.sigma;
       if (c.position) s.sensor_position[c.channel] = *c.position;
     }

@@ -135,14 +135,14 @@ std::string fit_plots_gp(const std::vector<TrialCurves>& cs, Units u) {
     const size_t cols = n > 4 ? 3 : 2, rows = (n + cols - 1) / cols;
     // The legend is the figure's title (a key in a panel would cover data).
     o << "set terminal pngcairo size " << 440 * cols << "," << 310 * rows + 40 << " noenhanced\n"
-      << "set output 'fit_" << c.trial << ".png'\nset multiplot layout " << rows << "," << cols << " title '"
-      << c.trial << ": measured (grey points), start (red, thin), fitted (blue, thick)'\n"
-      << "set xlabel '" << axis_label(cT, u) << "'\n";
+      << "set output " << gnuplot_path("fit_" + c.trial + ".png") << "\nset multiplot layout " << rows << "," << cols
+      << " title " << gnuplot_quote(c.trial + ": measured (grey points), start (red, thin), fitted (blue, thick)") << "\n"
+      << "set xlabel " << gnuplot_quote(axis_label(cT, u)) << "\n";
     for (size_t k = 0; k < n; ++k) {
       const size_t base = 2 + 3 * k;
       const Column ch = c.channels[k];
-      o << "set title '" << column_names()[ch] << "'\nset ylabel '" << axis_label(ch, u) << "'\n"
-        << (ch == cZ ? "set yrange [*:*] reverse\n" : "") << "plot 'fit_" << c.trial << ".csv' every ::1 using 1:" << base
+      o << "set title " << gnuplot_quote(column_names()[ch]) << "\nset ylabel " << gnuplot_quote(axis_label(ch, u)) << "\n"
+        << (ch == cZ ? "set yrange [*:*] reverse\n" : "") << "plot " << gnuplot_path("fit_" + c.trial + ".csv") << " every ::1 using 1:" << base
         << " with points pt 7 ps 0.3 lc rgb '#909090', '' every ::1 using 1:" << base + 1
         << " with lines lw 1 lc rgb '#c03020', '' every ::1 using 1:" << base + 2 << " with lines lw 2.5 lc rgb '#2060a0'\n"
         << (ch == cZ ? "set yrange [*:*] noreverse\n" : "");

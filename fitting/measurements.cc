@@ -188,7 +188,7 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
   };
   std::vector<Part> parts;
   std::string cur, quoted;
-  bool has_quote = false;
+  bool has_quote = false, leading_sign = false;
   int sign = 1;
   auto mantissa = [&](const std::string& str) {  // "1.5e": a number waiting for its exponent's sign
     const std::string t = trim(str);
@@ -210,7 +210,9 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
       cur += '\x01';  // the quoted name's place
       i = end;
     } else if ((ch == '+' || ch == '-') && !mantissa(cur)) {
-      if (trim(cur).empty() && !has_quote && parts.empty()) {  // a leading sign
+      if (trim(cur).empty() && !has_quote && parts.empty()) {  // a leading sign, once
+        if (leading_sign) throw bad("two operators in a row");
+        leading_sign = true;
         sign = ch == '-' ? -sign : sign;
         continue;
       }
@@ -263,17 +265,13 @@ std::optional<Column> column_of(const std::string& name) {
 }
 
 Measurements load_measurements(const std::string& path, const MeasurementFormat& fmt) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path + ": cannot open file"});
-  if (provenance_enabled()) {
-    std::ifstream all(path, std::ios::binary);
-    std::stringstream content;
-    content << all.rdbuf();
-    provenance_note_file(path, content.str());
-  }
+  const std::string text = read_input_file(path);
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line)) throw InputError({path + ":1: empty file, expected a header line"});
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);  // UTF-8 byte order mark
+  if (const auto bad = first_invalid_utf8(line))  // the column names go into the reports (JSON)
+    throw InputError({path + ":1:" + std::to_string(*bad + 1) + ": the header has a byte that is not UTF-8; column names are UTF-8 text"});
   bool ok = true;
   const auto header = split(line, ok);
   ErrorList errors;

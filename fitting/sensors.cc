@@ -70,6 +70,13 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
       if (r.has("position")) {
         const auto pos = r.vector("position", 3);
         if (pos.size() == 3) cs.position = std::array<double, 3>{pos[0] * to_vehicle, pos[1] * to_vehicle, pos[2] * to_vehicle};
+        if (cs.position)
+          for (double x : *cs.position)
+            if (!(std::abs(x) <= vehicle.length)) {
+              r.error("position", "lies more than the vehicle's length (" + std::to_string(vehicle.length) +
+                                      ") from its origin; expected a point on the vehicle");
+              break;
+            }
         if (!(*c == cX || *c == cY || *c == cZ || *c == cU || *c == cV || *c == cW))
           r.error("position", "a sensor position applies to x y z and u v w only");
       }

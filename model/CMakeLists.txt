@@ -6,6 +6,7 @@ add_library(subsim_model
   input.cc
   maneuver.cc
   plot.cc
+  process.cc
   provenance.cc
   schedule.cc
   simulator.cc

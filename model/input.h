@@ -40,6 +40,18 @@ class ErrorList {
   std::vector<std::string> msgs_;
 };
 
+// Reads an input file whole: a regular file (or a link to one) of at most 1 GiB; a folder, a
+// device (/dev/zero), a pipe or a socket is refused before it is opened (a FIFO with no writer
+// would block for ever). Throws InputError naming the path. The path is noted as an input of
+// the run (inputs_read), and its content in the provenance record.
+std::string read_input_file(const std::string& path);
+// The same check without reading: throws InputError unless path is a readable regular file.
+void require_regular_file(const std::string& path);
+// Every file (and folder, for a fit folder) the run has read so far, as given: an output must
+// never replace one of them (atomic_file.h).
+void note_input(const std::string& path);
+std::vector<std::string> inputs_read();
+
 // Parses a YAML file; follows `extends: OTHER.yaml` (relative to the file) by deep-merging this
 // document over the other. Throws InputError on a syntax error (with line and column).
 YAML::Node load_yaml_file(const std::string& path);
@@ -114,5 +126,26 @@ std::string key_path(const std::string& parent, const std::string& key);
 // or a bare shipped name (no '/' and no '.'), else resolved against the file's folder.
 std::string path_relative_to(const std::string& file, const std::string& p);
 int line_of(const YAML::Node& n);  // 1-based, 0 if unknown
+
+// A YAML tree in one canonical text: mappings with their keys sorted, flow style, comments and
+// layout dropped; two files that load the same tree have the same text (a fitted vehicle's
+// identity in its fit's report).
+std::string canonical_yaml(const YAML::Node& node);
+
+// A comma-separated list of names ("YVU,NRU"; spaces around a name are dropped), read strictly:
+// an empty name (",", "a,,b", "a,") and a name given twice are errors naming `what`; an empty
+// list is an error unless allow_empty.
+std::vector<std::string> parse_name_list(const std::string& list, const std::string& what, bool allow_empty = false);
+
+// UTF-8: the length of the well-formed sequence that starts at byte i (1 to 4), or 0 where the
+// bytes there are not UTF-8 (overlong forms, surrogates and code points above U+10FFFF included).
+size_t utf8_sequence_length(const std::string& s, size_t i);
+// The offset of the first byte that is not UTF-8, if any.
+std::optional<size_t> first_invalid_utf8(const std::string& s);
+// Throws InputError "WHAT: byte N is not UTF-8 (...)" when text is not UTF-8: names, values and
+// paths are UTF-8 text throughout subsim (its reports are JSON).
+void require_utf8(const std::string& text, const std::string& what);
+// "FILE:LINE:COLUMN" of byte offset `at` in a file's text.
+std::string text_position(const std::string& file, const std::string& text, size_t at);
 
 }  // namespace subsim

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "model/math.h"
 #include "model/vehicle_io.h"
@@ -56,6 +57,7 @@ void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
   if (!a) return;
   Autopilot ap;
   ap.rate = a->positive("rate", 10.0);
+  if (ap.rate > 1000) a->error("rate", "expected at most 1000 Hz (a sample per millisecond), got " + std::to_string(ap.rate));
   const std::string aw = a->choice("anti_windup", {"clamp", "back_calculation", "none"}, "clamp");
   ap.anti_windup = aw == "none" ? AntiWindup::None : aw == "back_calculation" ? AntiWindup::BackCalculation : AntiWindup::Clamp;
   // One loop: target schedule (scaled), gains (scaled), output limit (scaled).
@@ -121,6 +123,22 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
   YAML::Node root = load_yaml_file(path);
   provenance_note_role("maneuver", path);
   ErrorList errors;
+  // A speed given by --set replaces the file's (u, u_kt and u_lengths_per_s exclude each
+  // other, and u_design_fraction goes with u_lengths_per_s only): `--set maneuver.initial.u_kt=8`
+  // runs every maneuver at 8 kt, whichever way its file states the speed.
+  const std::vector<std::string> speed_keys = {"u", "u_kt", "u_lengths_per_s", "u_design_fraction"};
+  std::optional<std::string> speed_set;
+  for (const auto& o : overrides)
+    if (o.document == "maneuver" && o.path.size() == 2 && o.path[0] == "initial" &&
+        std::find(speed_keys.begin(), speed_keys.end(), o.path[1]) != speed_keys.end())
+      speed_set = o.path[1];
+  if (speed_set && root["initial"] && root["initial"].IsMap()) {
+    YAML::Node in = root["initial"];
+    for (const auto& k : speed_keys)
+      if (k != *speed_set && !(*speed_set == "u_lengths_per_s" && k == "u_design_fraction") &&
+          !(*speed_set == "u_design_fraction" && k == "u_lengths_per_s"))
+        in.remove(k);
+  }
   apply_overrides(root, overrides, "maneuver", errors);
   errors.throw_if_any();
 
@@ -146,12 +164,20 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     const int given = in->has("u") + in->has("u_kt") + in->has("u_lengths_per_s");
     if (given > 1) in->error("u", "give only one of u, u_kt, u_lengths_per_s");
     if (in->has("u_kt")) s.u = in->number("u_kt") * vehicle.constants.knot;
-    if (in->has("u_lengths_per_s")) s.u = in->number("u_lengths_per_s") * vehicle.length;
+    if (in->has("u_lengths_per_s")) {
+      const double l = in->number("u_lengths_per_s");
+      if (!(l >= 0 && l <= 5))
+        in->error("u_lengths_per_s", "expected 0 to 5 vehicle lengths per second ahead (for a run astern give u), got " +
+                                         std::to_string(l));
+      s.u = l * vehicle.length;
+    }
     // A fraction of the vehicle's design speed; with u_lengths_per_s beside it, that is the
     // speed of a vehicle that states no design speed.
     if (in->has("u_design_fraction")) {
       const double f = in->number("u_design_fraction");
-      if (in->has("u") || in->has("u_kt"))
+      if (!(f >= 0 && f <= 3))
+        in->error("u_design_fraction", "expected 0 to 3 times the design speed, got " + std::to_string(f));
+      else if (in->has("u") || in->has("u_kt"))
         in->error("u_design_fraction", "give u_design_fraction alone or with u_lengths_per_s, not with u or u_kt");
       else if (vehicle.design_speed > 0)
         s.u = f * vehicle.design_speed;

@@ -17,6 +17,15 @@ const char* plot_extension(PlotFormat f);                             // "png", 
 // The script for format f: the pngcairo terminal becomes svg, every `.png` output `.svg`.
 std::string plot_script_for(const std::string& png_script, PlotFormat f);
 
+// Text as a gnuplot string literal, for every name, title, label and file name a script holds:
+// single quotes (gnuplot expands neither backquotes nor @macros in them) with each ' doubled; a
+// newline becomes a "\n" joined by `.`; other control bytes and bytes that are not UTF-8 become
+// `?`. Such a literal is data to gnuplot whatever the text (docs/cli.md, "What subsim never does").
+std::string gnuplot_quote(const std::string& text);
+// A file name as a gnuplot literal: as gnuplot_quote, and a relative name is written ./NAME, so that
+// gnuplot cannot take it for a command (`<cmd`, `|cmd`), standard input (`-`) or a pseudo-file (`+`).
+std::string gnuplot_path(const std::string& path);
+
 // "heading psi (deg)", "depth z (m)": a channel's axis label with its unit in the vehicle's system.
 std::string axis_label(Column c, Units u);
 // The same with words before the unit: axis_label(cPsi, u, " - nominal") is "heading psi - nominal (deg)".

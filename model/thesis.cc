@@ -350,42 +350,42 @@ std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases, Units u)
   // Columns by position in the CSV (1-based).
   auto col = [](Column c) { return std::to_string(static_cast<int>(c) + 1); };
   const std::string speed = column_units(u)[cU];
+  auto q = [](const std::string& text) { return gnuplot_quote(text); };
   for (const auto& c : cases) {
-    const std::string r = c.maneuver + "_revised.csv", a = c.maneuver + "_augmented.csv";
+    const std::string r = gnuplot_path(c.maneuver + "_revised.csv"), a = gnuplot_path(c.maneuver + "_augmented.csv");
     const bool vertical = c.maneuver == "buoyant_rise" || c.maneuver == "heavy_sink";
     auto both = [&](Column k, const std::string& what) {
-      return "'" + r + "' every ::1 using 1:" + col(k) + " with lines lw 2 title '" + what + " revised', '" + a +
-             "' every ::1 using 1:" + col(k) + " with linespoints pi 20 title '" + what + " augmented'";
+      return r + " every ::1 using 1:" + col(k) + " with lines lw 2 title " + q(what + " revised") + ", " + a +
+             " every ::1 using 1:" + col(k) + " with linespoints pi 20 title " + q(what + " augmented");
     };
     auto xy = [&](Column x, Column y) {
-      return "'" + r + "' every ::1 using " + col(x) + ":" + col(y) + " with lines lw 2 title 'revised', '" + a +
-             "' every ::1 using " + col(x) + ":" + col(y) + " with linespoints pi 20 title 'augmented'";
+      return r + " every ::1 using " + col(x) + ":" + col(y) + " with lines lw 2 title 'revised', " + a +
+             " every ::1 using " + col(x) + ":" + col(y) + " with linespoints pi 20 title 'augmented'";
     };
-    o << "set output '" << c.maneuver << ".png.tmp'\n"
-      << "set multiplot layout 2," << (vertical ? 3 : 4) << " title '" << c.maneuver
-      << ": revised (lines) and augmented (points)'\n";
+    o << "set output " << gnuplot_path(c.maneuver + ".png") << "\n"
+      << "set multiplot layout 2," << (vertical ? 3 : 4) << " title " << q(c.maneuver + ": revised (lines) and augmented (points)")
+      << "\n";
     // The path at equal scale: depth against forward travel, or the track.
     if (vertical)
-      o << "set title 'depth and forward travel (equal scale)'\nset size ratio -1\nset xlabel '" << axis_label(cX, u)
-        << "'\nset ylabel '" << axis_label(cZ, u) << "'\nset yrange [*:*] reverse\nplot " << xy(cX, cZ)
+      o << "set title 'depth and forward travel (equal scale)'\nset size ratio -1\nset xlabel " << q(axis_label(cX, u))
+        << "\nset ylabel " << q(axis_label(cZ, u)) << "\nset yrange [*:*] reverse\nplot " << xy(cX, cZ)
         << "\nset yrange [*:*] noreverse\n";
     else
-      o << "set title 'track (equal scale)'\nset size ratio -1\nset xlabel '" << axis_label(cY, u) << "'\nset ylabel '"
-        << axis_label(cX, u) << "'\nplot " << xy(cY, cX) << "\n";
-    o << "set size noratio\nset xlabel '" << axis_label(cT, u) << "'\n"
+      o << "set title 'track (equal scale)'\nset size ratio -1\nset xlabel " << q(axis_label(cY, u)) << "\nset ylabel "
+        << q(axis_label(cX, u)) << "\nplot " << xy(cY, cX) << "\n";
+    o << "set size noratio\nset xlabel " << q(axis_label(cT, u)) << "\n"
       << "set title 'angles'\nset ylabel 'angle (deg)'\nplot " << both(cTheta, "theta") << ", " << both(cPhi, "phi")
       << (vertical ? ", " + both(cAlpha, "alpha") : std::string()) << "\n";
     if (!vertical)  // on its own panel: a turn's heading runs to hundreds of degrees
-      o << "set title 'heading (unwrapped)'\nset ylabel '" << axis_label(cPsi, u) << "'\nplot " << both(cPsi, "psi") << "\n";
-    o << "set title 'speeds'\nset ylabel 'velocity (" << speed << ")'\nplot " << both(cU, "u") << ", "
+      o << "set title 'heading (unwrapped)'\nset ylabel " << q(axis_label(cPsi, u)) << "\nplot " << both(cPsi, "psi") << "\n";
+    o << "set title 'speeds'\nset ylabel " << q("velocity (" + speed + ")") << "\nplot " << both(cU, "u") << ", "
       << both(vertical ? cW : cV, vertical ? "w" : "v") << "\n"
-      << "set title 'race velocity at the rudders'\nset ylabel 'race velocity (" << speed << ")'\nplot " << both(cCr, "c_r")
+      << "set title 'race velocity at the rudders'\nset ylabel " << q("race velocity (" + speed + ")") << "\nplot " << both(cCr, "c_r")
       << ", " << both(cCr0, "c_r0") << "\n"
       << "set title 'effective rudder angle'\nset ylabel 'angle (deg)'\nplot " << both(cDre, "dre") << ", " << both(cDr, "dr")
       << "\n"
       << "set title 'high-angle fraction'\nset ylabel 'UPFRAC (0 to 1)'\nset yrange [-0.05:1.05]\nplot " << both(cUpfrac, "upfrac")
-      << "\nset yrange [*:*]\nunset multiplot\nset output\n"
-      << "system('mv " << c.maneuver << ".png.tmp " << c.maneuver << ".png')\n";
+      << "\nset yrange [*:*]\nunset multiplot\nset output\n";
   }
   return o.str();
 }

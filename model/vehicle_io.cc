@@ -48,6 +48,16 @@ void read_mass(MapReader& top, Vehicle& v) {
     v.ixy = in->number("ixy", 0.0);
     v.iyz = in->number("iyz", 0.0);
     v.ixz = in->number("ixz", 0.0);
+    // A body's inertia tensor (products I_xy = Σ m x y, docs/files.md) is positive definite and
+    // its principal moments obey the triangle inequality: no mass distribution gives another.
+    const double a = v.ixx, b = v.iyy, c = v.izz, d = v.ixy, e = v.iyz, f = v.ixz;
+    const double m2 = a * b - d * d, m3 = a * (b * c - e * e) - d * (d * c - e * f) + f * (d * e - b * f);
+    if (std::isfinite(m3) && !(m2 > 0 && m3 > 0))
+      in->error("ixx", "the inertia tensor is not positive definite (with its products ixy, iyz, ixz): no body has it");
+    else if (std::isfinite(m3) && d == 0 && e == 0 && f == 0 &&
+             (a > (b + c) * (1 + 1e-9) || b > (a + c) * (1 + 1e-9) || c > (a + b) * (1 + 1e-9)))
+      in->error("ixx", "each moment of inertia must be at most the sum of the other two (ixx " + std::to_string(a) +
+                           ", iyy " + std::to_string(b) + ", izz " + std::to_string(c) + "): no body has these");
     in->finish();
   }
   m->finish();
@@ -277,9 +287,17 @@ void read_actuators(MapReader& top, Actuators& act) {
   for (const auto& k : actuator_keys(act)) {
     auto r = a->map(k.name);
     if (!r) continue;
-    if (r->has("max")) k.limits->max = r->positive("max") * k.unit;
+    const bool surface = k.limits != &act.shaft;
+    if (r->has("max")) {
+      k.limits->max = r->positive("max") * k.unit;
+      if (surface && k.limits->max > 90.0 * kDegToRad)
+        r->error("max", "a control surface turns at most 90 deg either way, got " + round_trip_text(k.limits->max / k.unit));
+    }
     if (r->has("rate")) k.limits->rate = r->positive("rate") * k.unit;
-    if (r->has("lag")) k.limits->lag = r->positive("lag");
+    if (r->has("lag")) {
+      k.limits->lag = r->positive("lag");
+      if (k.limits->lag > 1e3) r->error("lag", "expected a time constant of at most 1000 s");
+    }
     r->finish();
   }
   a->finish();
@@ -484,8 +502,18 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
   v.units = top.choice("units", {"fss", "si"}) == "si" ? Units::SI : Units::FootSlugSecond;
   read_constants(top, v);
   v.length = top.positive("length");
+  if (v.length > 0 && !(v.length >= 1e-3 && v.length <= 1e4))
+    top.error("length", "expected 0.001 to 10000 (the vehicle's length in m or ft), got " + round_trip_text(v.length));
   if (top.has("design_speed")) v.design_speed = top.positive("design_speed");
   read_mass(top, v);
+  if (v.length >= 1e-3 && v.length <= 1e4)
+    for (const auto& [key, r] : {std::pair<const char*, const std::array<double, 3>*>{"cg", &v.cg}, {"cb", &v.cb}})
+      for (double x : *r)
+        if (!(std::abs(x) <= v.length)) {
+          top.error("mass", std::string("mass.") + key + ": " + round_trip_text(x) +
+                                " lies more than a vehicle length from the origin; expected a point inside the vehicle");
+          break;
+        }
   read_hull(top, v);
   read_propulsion(top, v);
   read_race(top, v);

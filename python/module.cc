@@ -12,6 +12,7 @@
 #include <atomic>
 #include <csignal>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -36,34 +37,54 @@ using namespace subsim;
 
 namespace {
 
-// ---- Ctrl-C: a SIGINT handler that only sets a flag, installed for the length of a long call
-// (from the main thread, where Python's own handler lives), the previous one put back after.
+// ---- Ctrl-C: while a long call runs (on the main thread or on any other), SIGINT goes to a
+// handler that sets a flag the simulator polls, and then passes the signal on to the handler
+// that was there before (Python's), so that the main thread also sees KeyboardInterrupt. The
+// handler is installed by the first long call and put back by the last one to end.
+// While a call on the main thread runs, that call raises KeyboardInterrupt itself and the
+// signal is not passed on (it would be raised twice).
 std::atomic<bool> g_sigint{false};
-extern "C" void on_sigint(int) { g_sigint.store(true); }
+std::atomic<int> g_main_calls{0};
+struct sigaction g_previous {};
+std::mutex g_guard_mu;
+int g_guards = 0;
+
+std::thread::id& main_thread_id() {
+  static std::thread::id id;
+  return id;
+}
+
+extern "C" void on_sigint(int sig) {
+  g_sigint.store(true);
+  const auto prev = g_previous.sa_handler;
+  if (g_main_calls.load() == 0 && !(g_previous.sa_flags & SA_SIGINFO) && prev != SIG_DFL && prev != SIG_IGN && prev != nullptr)
+    prev(sig);
+}
 
 class SigintGuard {
  public:
-  SigintGuard() {
-    g_sigint.store(false);
-    if (PyGILState_Check() && std::this_thread::get_id() == main_thread()) {
+  SigintGuard() : main_(std::this_thread::get_id() == main_thread_id()) {
+    std::lock_guard<std::mutex> lk(g_guard_mu);
+    if (main_) ++g_main_calls;
+    if (g_guards++ == 0) {
+      g_sigint.store(false);
       struct sigaction sa {};
       sa.sa_handler = on_sigint;
       sigemptyset(&sa.sa_mask);
-      installed_ = sigaction(SIGINT, &sa, &old_) == 0;
+      if (sigaction(SIGINT, &sa, &g_previous) != 0) g_previous = {};
     }
   }
   ~SigintGuard() {
-    if (installed_) sigaction(SIGINT, &old_, nullptr);
+    std::lock_guard<std::mutex> lk(g_guard_mu);
+    if (main_) --g_main_calls;
+    if (--g_guards == 0) sigaction(SIGINT, &g_previous, nullptr);
   }
-  static std::thread::id& main_thread() {
-    static std::thread::id id;
-    return id;
-  }
+  SigintGuard(const SigintGuard&) = delete;
+  SigintGuard& operator=(const SigintGuard&) = delete;
   static bool tripped() { return g_sigint.load(std::memory_order_relaxed); }
 
  private:
-  struct sigaction old_ {};
-  bool installed_ = false;
+  bool main_;
 };
 
 std::function<bool()> interrupt_poll() { return [] { return SigintGuard::tripped(); }; }
@@ -264,6 +285,12 @@ py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std
   for (const auto& f : free) {
     FreeCoefficient c;
     c.name = f["name"].cast<std::string>();
+    for (const auto& kv : f) {
+      const std::string k = py::str(kv.first);
+      if (k != "name" && k != "initial" && k != "lower" && k != "upper" && k != "prior_mean" && k != "prior_sigma")
+        throw py::value_error("free[" + c.name + "]: unknown key '" + k +
+                              "' (expected initial, lower, upper, prior_mean, prior_sigma)");
+    }
     auto opt = [&](const char* k) -> std::optional<double> {
       if (!f.contains(k) || f[k].is_none()) return std::nullopt;
       return f[k].cast<double>();
@@ -435,7 +462,7 @@ std::string input_error_text(const InputError& e) {
 
 PYBIND11_MODULE(_core, mod) {
   mod.doc() = "subsim native core (use the subsim package, docs/python.md)";
-  SigintGuard::main_thread() = std::this_thread::get_id();
+  main_thread_id() = std::this_thread::get_id();
   static py::exception<DivergenceError> divergence(mod, "DivergenceError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {

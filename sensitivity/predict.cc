@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "model/input.h"
+#include "model/provenance.h"
 #include "sensitivity/sweep_internal.h"
 
 namespace subsim {
@@ -114,19 +115,22 @@ FitPosterior load_fit_posterior(const std::string& where) {
   std::error_code ec;
   const bool is_dir = fs::is_directory(where, ec);
   post.report_path = is_dir ? (fs::path(where) / "report.json").string() : where;
-  std::ifstream in(post.report_path, std::ios::binary);
-  if (!in)
-    throw InputError({post.report_path + ": cannot be read (--fit expects the output folder of `subsim fit`, "
-                      "with its report.json and fitted_vehicle.yaml)"});
-  std::stringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  try {
+    text = read_input_file(post.report_path);
+  } catch (const InputError& e) {
+    throw InputError({e.messages().front() + " (--fit expects the output folder of `subsim fit`, with its report.json and "
+                      "fitted_vehicle.yaml)"});
+  }
   Json j;
   try {
-    j = Json::parse(ss.str());
+    j = Json::parse(text);
   } catch (const Json::exception& e) {
     throw InputError({post.report_path + ": not valid JSON: " + e.what()});
   }
   const ReportReader rr{post.report_path};
+  if (!j.is_object() || !j.contains("schema") || !j["schema"].is_string() || j["schema"].get<std::string>() != "subsim-fit/1")
+    rr.fail("schema", "expected \"subsim-fit/1\", got " + (j.is_object() && j.contains("schema") ? j["schema"].dump() : std::string("none")));
   if (j.is_object() && j.contains("model")) {
     const std::string m = rr.text(j["model"], "model");
     if (m != "revised" && m != "augmented") rr.fail("model", "expected revised or augmented, got `" + m + "`");
@@ -135,8 +139,10 @@ FitPosterior load_fit_posterior(const std::string& where) {
   const Json& gf = rr.at(j, "goodness_of_fit", "goodness_of_fit");
   post.misfit = rr.text(rr.at(gf, "verdict", "goodness_of_fit.verdict"), "goodness_of_fit.verdict") == "misfit";
   post.inflation = rr.number(rr.at(gf, "sigma_inflation", "goodness_of_fit.sigma_inflation"), "goodness_of_fit.sigma_inflation");
-  if (!(post.inflation >= 1) || !std::isfinite(post.inflation))
-    rr.fail("goodness_of_fit.sigma_inflation", "expected a finite number >= 1");
+  // sqrt of the cost per residual: 1e3 already says the model explains almost nothing, and
+  // beyond 1e6 its square (it multiplies the covariance) leaves the range of the bands.
+  if (!(post.inflation >= 1) || !(post.inflation <= 1e6))
+    rr.fail("goodness_of_fit.sigma_inflation", "expected a number from 1 to 1e6, got " + gf["sigma_inflation"].dump());
   if (!post.misfit) post.inflation = 1;
   const Json& cs = rr.at(j, "coefficients", "coefficients");
   if (!cs.is_array() || cs.empty()) rr.fail("coefficients", "expected a non-empty list");
@@ -181,12 +187,30 @@ FitPosterior load_fit_posterior(const std::string& where) {
       t.coefficient = rr.text(rr.at(ties[k], "name", p + ".name"), p + ".name");
       t.leader = rr.text(rr.at(ties[k], "leader", p + ".leader"), p + ".leader");
       t.factor = rr.number(rr.at(ties[k], "factor", p + ".factor"), p + ".factor");
+      if (!std::isfinite(t.factor)) rr.fail(p + ".factor", "expected a finite number");
+      if (t.coefficient == t.leader) rr.fail(p, "`" + t.coefficient + "` is tied to itself");
       post.ties.push_back(t);
     }
+    // A leader is free: no tie may lead to another tied coefficient (a chain or a cycle).
+    for (const auto& a : post.ties)
+      for (const auto& b : post.ties)
+        if (a.leader == b.coefficient)
+          rr.fail("tied", "`" + a.coefficient + "` is tied to `" + a.leader + "`, which is itself tied to `" + b.leader +
+                              "`; a tie's leader must be a free coefficient");
   }
   post.vehicle_path = (fs::path(post.report_path).parent_path() / "fitted_vehicle.yaml").string();
   if (!fs::is_regular_file(post.vehicle_path, ec))
     throw InputError({post.vehicle_path + ": missing (the fitted vehicle that `subsim fit` writes beside report.json)"});
+  // The fitted vehicle must be the fit's, whole: its canonical form against the report's record.
+  const Json& fv = rr.at(j, "fitted_vehicle", "fitted_vehicle");
+  const std::string want = rr.text(rr.at(fv, "canonical_sha1", "fitted_vehicle.canonical_sha1"), "fitted_vehicle.canonical_sha1");
+  const std::string have = sha1_hex(canonical_yaml(load_yaml_file(post.vehicle_path)));
+  if (have != want)
+    throw InputError({post.vehicle_path + ": is not the vehicle this fit wrote (its content differs from the one " +
+                      post.report_path + " records: canonical SHA-1 " + have + " against " + want +
+                      "); predict carries a fit's uncertainty only with the fitted vehicle as the fit left it: "
+                      "rerun the fit, or change the vehicle with --set (not of a fitted coefficient)"});
+  note_input(fs::path(post.report_path).parent_path().string());
   return post;
 }
 

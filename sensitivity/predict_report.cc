@@ -252,13 +252,15 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
          "# shaded with its median, linearised dashed) and metrics.png (histograms of the metrics, with the\n"
          "# linearised Gaussian)\n"
          "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10' noenhanced\nset output 'bands.png'\n"
-         "set multiplot layout 3,2 title '"
-      << r.maneuver << ": " << r.vehicle << ", " << r.samples
-      << " draws from the fit: the 5-95 % band as the deviation from the nominal run'\nset grid\nset key below\n";
+         "set multiplot layout 3,2 title "
+      << gnuplot_quote(r.maneuver + ": " + r.vehicle + ", " + std::to_string(r.samples) +
+                       " draws from the fit: the 5-95 % band as the deviation from the nominal run")
+      << "\nset grid\nset key below\n";
     for (const Column c : {cPsi, cR, cZ, cTheta, cPhi, cU}) {
       const int k = col(c);
       auto dev = [&](int colno) { return "($" + std::to_string(colno) + "-$" + std::to_string(k) + ")"; };
-      o << "set xlabel '" << axis_label(cT, r.units) << "'\nset ylabel '" << axis_label(c, r.units, " - nominal") << "'\n"
+      o << "set xlabel " << gnuplot_quote(axis_label(cT, r.units)) << "\nset ylabel "
+        << gnuplot_quote(axis_label(c, r.units, " - nominal")) << "\n"
         << "plot 'bands.csv' every ::1 using 1:" << dev(k + 1) << ":" << dev(k + 3)
         << " with filledcurves lc rgb '#a0c0e8' title '5-95 % (Monte Carlo)', \\\n"
         << "     '' every ::1 using 1:" << dev(k + 2) << " with lines lc rgb '#2060a0' title 'median', \\\n"
@@ -273,7 +275,7 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
         << "set multiplot layout " << rows << "," << cols << " title 'metrics over the draws'\nset ylabel 'number of runs'\n";
       for (size_t k = 0; k < n; ++k) {
         const auto& d = r.metrics[k];
-        o << "set xlabel '" << metric_axis_label(metric_table()[static_cast<int>(d.metric)]) << "'\n"
+        o << "set xlabel " << gnuplot_quote(metric_axis_label(metric_table()[static_cast<int>(d.metric)])) << "\n"
           << "plot 'histograms.dat' index " << k << " using 1:2 with boxes lc rgb '#a0c0e8' title 'Monte Carlo', \\\n"
           << "     '' index " << k << " using 1:3 with lines lw 2 lc rgb '#c03020' title 'linearised'\n";
       }

@@ -256,17 +256,17 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
           else
             d << r.params[p].name << " " << g(r.local[k][p], 8) << " 0\n";
         }
-        gp << "set output '" << name << ".png'\nset title '" << r.maneuver << ": " << metric_axis_label(mi) << ", "
-           << method_name(r.method) << "'\nset xlabel '"
-           << (r.method == SensMethod::Oat
-                   ? "change of " + metric_axis_label(mi) + " at -" + g(r.percent) + " % / +" + g(r.percent) + " % of the coefficient"
-                   : "d " + metric_axis_label(mi) + " / d ln c (per 100 % change of the coefficient)")
-           << "'\nset ylabel 'coefficient'\nset ytics nomirror\nset style fill solid 0.6\n"
-           << "plot '" << name << ".dat' using (($2<0)?$2/2:$2/2):0:(($2<0)?$2:0):(($2<0)?0:$2):($0-0.35):($0+0.35):ytic(1) with boxxyerror title '"
-           << (r.method == SensMethod::Oat ? "-" + g(r.percent) + " %" : std::string("d/d ln c")) << "'";
+        gp << "set output " << gnuplot_path(name + ".png") << "\nset title "
+           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", " + method_name(r.method)) << "\nset xlabel "
+           << gnuplot_quote(r.method == SensMethod::Oat
+                                ? "change of " + metric_axis_label(mi) + " at -" + g(r.percent) + " % / +" + g(r.percent) + " % of the coefficient"
+                                : "d " + metric_axis_label(mi) + " / d ln c (per 100 % change of the coefficient)")
+           << "\nset ylabel 'coefficient'\nset ytics nomirror\nset style fill solid 0.6\n"
+           << "plot " << gnuplot_path(name + ".dat") << " using (($2<0)?$2/2:$2/2):0:(($2<0)?$2:0):(($2<0)?0:$2):($0-0.35):($0+0.35):ytic(1) with boxxyerror title "
+           << gnuplot_quote(r.method == SensMethod::Oat ? "-" + g(r.percent) + " %" : std::string("d/d ln c"));
         if (r.method == SensMethod::Oat)
-          gp << ", '' using ($3/2):0:(($3<0)?$3:0):(($3<0)?0:$3):($0-0.35):($0+0.35) with boxxyerror title '+"
-             << g(r.percent) << " %'";
+          gp << ", '' using ($3/2):0:(($3<0)?$3:0):(($3<0)?0:$3):($0-0.35):($0+0.35) with boxxyerror title "
+             << gnuplot_quote("+" + g(r.percent) + " %");
         gp << "\nunset ytics\nset ytics\n";
         break;
       case SensMethod::Morris:
@@ -276,10 +276,12 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
           d << r.params[p].name << " " << g(r.morris[k].mu_star[p], 8) << " " << g(r.morris[k].sigma[p], 8) << " "
             << g(r.morris[k].mu[p], 8) << "\n";
         }
-        gp << "set output '" << name << ".png'\nset title '" << r.maneuver << ": " << metric_axis_label(mi)
-           << ", Morris elementary effects'\nset xlabel 'mu* (mean |effect|" << (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi))
-           << ")'\nset ylabel 'sigma (spread of the effects" << (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) << ")'\n"
-           << "plot '" << name << ".dat' using 2:3 with points pt 7 notitle, '' using 2:3:1 with labels offset 1,0.6 left notitle\n";
+        gp << "set output " << gnuplot_path(name + ".png") << "\nset title "
+           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", Morris elementary effects") << "\nset xlabel "
+           << gnuplot_quote("mu* (mean |effect|" + (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) + ")")
+           << "\nset ylabel "
+           << gnuplot_quote("sigma (spread of the effects" + (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) + ")")
+           << "\nplot " << gnuplot_path(name + ".dat") << " using 2:3 with points pt 7 notitle, '' using 2:3:1 with labels offset 1,0.6 left notitle\n";
         break;
       case SensMethod::Sobol:
         d << "# coefficient S1 S1_lo S1_hi ST ST_lo ST_hi\n";
@@ -289,10 +291,10 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
           d << r.params[p].name << " " << g(s.s1[p], 6) << " " << g(s.s1_lo[p], 6) << " " << g(s.s1_hi[p], 6) << " "
             << g(s.st[p], 6) << " " << g(s.st_lo[p], 6) << " " << g(s.st_hi[p], 6) << "\n";
         }
-        gp << "set output '" << name << ".png'\nset title '" << r.maneuver << ": " << metric_axis_label(mi)
-           << ", Sobol indices'\nset xlabel 'coefficient'\nset ylabel 'Sobol index (share of the variance, 0 to 1)'\nset yrange [0:*]\nset style data histogram\n"
+        gp << "set output " << gnuplot_path(name + ".png") << "\nset title "
+           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", Sobol indices") << "\nset xlabel 'coefficient'\nset ylabel 'Sobol index (share of the variance, 0 to 1)'\nset yrange [0:*]\nset style data histogram\n"
               "set style histogram errorbars gap 2 lw 1\nset style fill solid 0.6\nset xtics rotate by -45\n"
-           << "plot '" << name << ".dat' using 2:3:4:xtic(1) title 'S1', '' using 5:6:7 title 'ST'\n"
+           << "plot " << gnuplot_path(name + ".dat") << " using 2:3:4:xtic(1) title 'S1', '' using 5:6:7 title 'ST'\n"
               "set yrange [*:*]\nset xtics norotate\nunset style data\n";
         break;
     }
@@ -319,12 +321,13 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
     size_t q = 0;
     while (q + 1 < r.local_channels.size() && r.local_channels[q] != ch) ++q;
     const auto idx = ranking(r, 0);
-    gp << "set output 'local_series.png'\nset datafile separator ','\nset key below\nset title '" << r.maneuver
-       << ": d " << column_names()[ch] << " / d ln c'\nset xlabel '" << axis_label(cT, r.units) << "'\nset ylabel 'd "
-       << axis_label(ch, r.units) << " / d ln c'\nset yrange [*:*] noreverse\nplot ";
+    gp << "set output 'local_series.png'\nset datafile separator ','\nset key below\nset title "
+       << gnuplot_quote(r.maneuver + ": d " + column_names()[ch] + " / d ln c") << "\nset xlabel "
+       << gnuplot_quote(axis_label(cT, r.units)) << "\nset ylabel " << gnuplot_quote("d " + axis_label(ch, r.units) + " / d ln c")
+       << "\nset yrange [*:*] noreverse\nplot ";
     for (size_t n = 0; n < idx.size() && n < 5; ++n)
       gp << (n ? ", " : "") << "'local_series.csv' every ::1 using 1:" << 2 + idx[n] * r.local_channels.size() + q
-         << " with lines lw 2 title '" << r.params[idx[n]].name << "'";
+         << " with lines lw 2 title " << gnuplot_quote(r.params[idx[n]].name);
     gp << "\nset datafile separator whitespace\n";
   }
   files["plots.gp"] = gp.str();

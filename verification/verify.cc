@@ -1,4 +1,5 @@
 #include "verification/verify.h"
+#include "model/plot.h"
 #include "model/version.h"
 
 #include <ceres/jet.h>
@@ -357,21 +358,19 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     title[sp] = '\n';
     at = sp;
   }
-  std::string quoted;
-  for (char ch : title) quoted += ch == '\n' ? std::string("\\n") : ch == '"' ? std::string("'") : std::string(1, ch);
   rep.plots_gp =
       "set terminal pngcairo size 900,700 noenhanced\nset logscale xy\nset grid\nset key below\n"
-      "set output 'convergence.png.tmp'\nset title \"RK4 against the CVODES reference\\n" + quoted + "\"\n"
-      "set xlabel 'time step dt (s)'\nset ylabel 'largest position error (" + len + ")'\n"
+      "set output 'convergence.png'\nset title " + gnuplot_quote("RK4 against the CVODES reference\n" + title) + "\n"
+      "set xlabel 'time step dt (s)'\nset ylabel " + gnuplot_quote("largest position error (" + len + ")") + "\n"
       "plot 'convergence.dat' using 1:2 with linespoints lw 2 pt 7 title 'RK4', "
       "(x/" + g(vs.dts.empty() ? 1.0 : vs.dts.back()) + ")**4*" + g(errs.empty() || !std::isfinite(errs.back()) ? 1.0 : errs.back()) +
       " with lines dt 2 title 'slope 4 (through the smallest step)'\n"
-      "set output\nsystem('mv convergence.png.tmp convergence.png')\n"
-      "set output 'work_precision.png.tmp'\nset title 'work against precision'\n"
-      "set xlabel 'largest position error (" + len + ")'\nset ylabel 'CPU time per run (s)'\n"
+      "set output\n"
+      "set output 'work_precision.png'\nset title 'work against precision'\n"
+      "set xlabel " + gnuplot_quote("largest position error (" + len + ")") + "\nset ylabel 'CPU time per run (s)'\n"
       "plot 'work_precision.dat' index 0 using 4:3 with linespoints lw 2 title 'RK4 (dt)', "
       "'' index 1 using 4:3 with linespoints lw 2 title 'CVODES BDF (rtol)'\n"
-      "set output\nsystem('mv work_precision.png.tmp work_precision.png')\n";
+      "set output\n";
   rep.markdown = md.str();
   return rep;
 }

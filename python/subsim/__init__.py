@@ -198,6 +198,9 @@ def estimate(geometry, out):
 def load_maneuver(name_or_path, vehicle, overrides=None):
     """A shipped maneuver by name ("turning_circle") or a maneuver file, for this vehicle.
     ``overrides`` as load_vehicle's, on the maneuver ({"duration": 30})."""
+    if not isinstance(vehicle, Vehicle):
+        raise TypeError("load_maneuver: vehicle: expected a subsim.Vehicle (subsim.load_vehicle(...)), got %r"
+                        % (vehicle,))
     return Maneuver(_core.load_maneuver(_os.fspath(name_or_path), vehicle._core,
                                         _override_list(overrides, "maneuver")))
 
@@ -444,6 +447,11 @@ def _trial_data_path(data, tmpdir, k):
         arr = _np.column_stack([_np.asarray(data[c], dtype=float) for c in data])
     else:
         raise TypeError("trial data: expected a CSV path, a Trajectory, a DataFrame or a {column: array} dict")
+    arr = _np.asarray(arr, dtype=float)
+    if _np.isinf(arr).any():  # NaN is a missing sample; an infinity is no measurement at all
+        i, j = _np.argwhere(_np.isinf(arr))[0]
+        raise ValueError("trial data: column %r, row %d is %r; a missing sample is NaN, a measurement finite"
+                         % (cols[j], i, arr[i, j]))
     path = _os.path.join(tmpdir, "trial%d.csv" % k)
     _write_csv(path, cols, arr)
     return path

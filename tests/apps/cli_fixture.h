@@ -32,6 +32,19 @@ inline std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// A previous report of `command` in folder d, as subsim leaves one: its files and the marker
+// that lists them (a folder subsim may replace).
+inline void write_previous_report(const fs::path& d, const std::string& command,
+                                  std::initializer_list<std::pair<std::string, std::string>> files) {
+  fs::create_directories(d);
+  std::string list;
+  for (const auto& [name, text] : files) {
+    std::ofstream(d / name) << text;
+    list += (list.empty() ? "\"" : ", \"") + name + "\"";
+  }
+  std::ofstream(d / ".subsim-report") << "{\"command\": \"" << command << "\", \"files\": [" << list << "]}\n";
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {

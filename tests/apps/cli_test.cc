@@ -95,9 +95,9 @@ TEST_F(Cli, DescribeJson) {
 TEST_F(Cli, DesignSpeedFraction) {
   expect_rejected("simulate --vehicle nps_auv2 --maneuver " + data("design_fraction_maneuver.yaml"),
                   {"design_fraction_maneuver.yaml", "u_design_fraction", "nps_auv2.yaml", "has no design_speed"});
-  expect_rejected("simulate --vehicle remus100 --maneuver " + data("ok_maneuver.yaml") +
-                      " --set maneuver.initial.u_design_fraction=1",
-                  {"u_design_fraction", "not with u or u_kt"});
+  const fs::path both = dir_ / "both.yaml";
+  std::ofstream(both) << "extends: " << data("ok_maneuver.yaml") << "\ninitial: {u_kt: 5, u_design_fraction: 1}\n";
+  expect_rejected("simulate --vehicle remus100 --maneuver " + both.string(), {"u_design_fraction", "not with u or u_kt"});
   const auto r = run("simulate --vehicle remus100 --maneuver " + data("design_fraction_maneuver.yaml") +
                      " --out " + out().string());
   ASSERT_EQ(r.code, 0) << r.err;
@@ -276,8 +276,7 @@ TEST_F(Cli, InterruptDuringAWriteKeepsTheOldFileAndNoTemporary) {
 
 TEST_F(Cli, InterruptingALongRunLeavesTheOldReports) {
   const fs::path d = dir_ / "sens";
-  fs::create_directories(d);
-  std::ofstream(d / "report.json") << "{\"old\": true}\n";
+  write_previous_report(d, "sensitivity", {{"report.json", "{\"old\": true}\n"}});
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {

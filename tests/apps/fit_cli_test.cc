@@ -282,11 +282,13 @@ TEST_F(FitCli, AFitsFolderPredictsANewManeuver) {
   // Bad inputs.
   const Result none = run("predict --fit " + (dir_ / "nowhere").string() + " --maneuver zigzag20 --out " + (dir_ / "x").string());
   EXPECT_EQ(none.code, 2);
-  EXPECT_NE(none.err.find("nowhere: cannot be read (--fit expects the output folder of `subsim fit`"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("nowhere: cannot open file"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("(--fit expects the output folder of `subsim fit`"), std::string::npos) << none.err;
   const Result few = run(base + " --samples 1 --out " + (dir_ / "x").string());
   EXPECT_EQ(few.code, 2);
   EXPECT_NE(few.err.find("--samples"), std::string::npos) << few.err;
-  std::ofstream(dir_ / "fit" / "report.json") << "{\"goodness_of_fit\": {\"verdict\": \"consistent\", \"sigma_inflation\": 1}, \"coefficients\": 3}";
+  std::ofstream(dir_ / "fit" / "report.json")
+      << "{\"schema\": \"subsim-fit/1\", \"goodness_of_fit\": {\"verdict\": \"consistent\", \"sigma_inflation\": 1}, \"coefficients\": 3}";
   const Result broken = run(base + " --out " + (dir_ / "x").string());
   EXPECT_EQ(broken.code, 2);
   EXPECT_NE(broken.err.find("key `coefficients`: expected a non-empty list"), std::string::npos) << broken.err;

@@ -145,15 +145,12 @@ TEST_F(Unattended, AFailedReportLeavesNoFolder) {
 // report whole; a successful run leaves only its own files (no stale .dat or .png).
 TEST_F(Unattended, ReportFoldersAreReplacedWhole) {
   const fs::path d = dir_ / "report";
-  fs::create_directories(d);
-  write(d / "report.json", "{\"old\": true}\n");
-  write(d / "report.md", "old\n");
-  write(d / "stale_metric.dat", "old\n");
+  write_previous_report(d, "sensitivity", {{"report.json", "{\"old\": true}\n"}, {"report.md", "old\n"}, {"stale_metric.dat", "old\n"}});
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     subsim::testing_hooks::before_report_commit = [] { std::raise(SIGKILL); };
-    subsim::ReportDir rd(d.string());
+    subsim::ReportDir rd(d.string(), "sensitivity");
     rd.begin();
     rd.write("report.json", "{\"new\": true}\n");
     rd.write("report.md", "new\n");
