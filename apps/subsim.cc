@@ -779,7 +779,7 @@ int cmd_fit(int argc, char** argv) {
   for (const auto& e : cfg.set) header.push_back("--set " + e + " applied.");
   const std::string fitted = fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header);
   // The fitted vehicle's identity, checked by predict (an edited file is not the fit).
-  report["fitted_vehicle"] = {{"file", "fitted_vehicle.yaml"}, {"canonical_sha1", sha1_hex(canonical_yaml(YAML::Load(fitted)))}};
+  report["fitted_vehicle"] = fitted_vehicle_record(fitted);
   rd.write("report.json", report.dump(2) + "\n");
   rd.write("report.md", md);
   rd.write("fitted_vehicle.yaml", fitted);

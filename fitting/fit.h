@@ -332,6 +332,9 @@ std::string verdict_line(const FitResult& r);
 
 // report.json (schema in docs/fitting.md) and report.md.
 nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v);
+// report.json's `fitted_vehicle`: the file name and the SHA-1 of the fitted vehicle's canonical
+// form (canonical_yaml), by which predict refuses a fitted_vehicle.yaml that is not the fit's.
+nlohmann::ordered_json fitted_vehicle_record(const std::string& fitted_vehicle_text);
 std::string fit_report_markdown(const FitResult& r, const Vehicle& v);
 // Sections for the multistart and cross-validation, added to the report when they were run.
 nlohmann::ordered_json multistart_json(const Multistart& m);

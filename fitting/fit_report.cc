@@ -3,7 +3,12 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
+#include <yaml-cpp/yaml.h>
+
+#include "model/input.h"
+#include "model/provenance.h"
 #include "model/version.h"
 #include "fitting/fit.h"
 
@@ -40,6 +45,16 @@ std::string verdict_line(const FitResult& r) {
                              "the σ below are also given inflated by %.3g, and even those assume the model's structure is right.",
                 r.goodness.cost_per_residual, r.goodness.inflation);
   return b;
+}
+
+nlohmann::ordered_json fitted_vehicle_record(const std::string& text) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::logic_error(std::string("fitted vehicle: not YAML: ") + e.what());
+  }
+  return {{"file", "fitted_vehicle.yaml"}, {"canonical_sha1", sha1_hex(canonical_yaml(n))}};
 }
 
 nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {

@@ -175,9 +175,11 @@ FitSettings twin_settings(const Vehicle& truth) {
 
 // Writes the fit's report.json and fitted_vehicle.yaml as `subsim fit` does.
 void write_fit_dir(const std::filesystem::path& dir, const Vehicle& v, const FitSettings& s, const FitResult& r) {
-  std::ofstream(dir / "report.json") << fit_report_json(r, v).dump(2) << "\n";
-  std::ofstream(dir / "fitted_vehicle.yaml")
-      << fitted_vehicle_yaml(test::vehicle_path("nps_auv2"), {}, v, fitted_values(r, s), {"test"});
+  const std::string fitted = fitted_vehicle_yaml(test::vehicle_path("nps_auv2"), {}, v, fitted_values(r, s), {"test"});
+  auto report = fit_report_json(r, v);
+  report["fitted_vehicle"] = fitted_vehicle_record(fitted);
+  std::ofstream(dir / "report.json") << report.dump(2) << "\n";
+  std::ofstream(dir / "fitted_vehicle.yaml") << fitted;
 }
 
 TEST(Predict, ReadsTheFitsReportAndRefusesAVehicleThatIsNotItsOwn) {
@@ -216,7 +218,7 @@ TEST(Predict, ReadsTheFitsReportAndRefusesAVehicleThatIsNotItsOwn) {
     EXPECT_NE(e.messages().front().find("report.json: key `covariance`: missing"), std::string::npos) << e.messages().front();
   }
   // A misfit's covariance is inflated by the square of its σ inflation.
-  j = nlohmann::json::parse(fit_report_json(r, truth).dump());
+  j["covariance"] = nlohmann::json::parse(fit_report_json(r, truth).dump())["covariance"];
   j["goodness_of_fit"]["verdict"] = "misfit";
   j["goodness_of_fit"]["sigma_inflation"] = 3.0;
   std::ofstream(dir.p / "report.json") << j.dump();
