@@ -181,18 +181,20 @@ void canonical_into(const YAML::Node& n, std::string& out) {
   };
   switch (n.Type()) {
     case YAML::NodeType::Map: {
-      std::vector<std::pair<std::string, YAML::Node>> items;
+      // Key and value as text before sorting (a YAML::Node's assignment writes through to the
+      // node it refers to: sorting nodes would rewrite the tree).
+      std::vector<std::pair<std::string, std::string>> items;
       for (auto it = n.begin(); it != n.end(); ++it) {
-        std::string k;
+        std::string k, v;
         canonical_into(it->first, k);
-        items.emplace_back(k, it->second);
+        canonical_into(it->second, v);
+        items.emplace_back(std::move(k), std::move(v));
       }
-      std::sort(items.begin(), items.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::sort(items.begin(), items.end());
       out += '{';
       for (size_t i = 0; i < items.size(); ++i) {
         if (i) out += ',';
-        out += items[i].first + ':';
-        canonical_into(items[i].second, out);
+        out += items[i].first + ':' + items[i].second;
       }
       out += '}';
       break;

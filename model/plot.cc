@@ -75,8 +75,8 @@ std::string gnuplot_quote(const std::string& text) {
     } else if (c < 0x20 || c == 0x7f) {
       out += '?';
       ++i;
-    } else if (c == '\'') {
-      out += "''";
+    } else if (c == '\'') {  // joined in as "'" (gnuplot's doubled '' fails at a string's start)
+      out += "'.\"'\".'";
       ++i;
     } else {
       out.append(text, i, n);

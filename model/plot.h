@@ -18,9 +18,9 @@ const char* plot_extension(PlotFormat f);                             // "png", 
 std::string plot_script_for(const std::string& png_script, PlotFormat f);
 
 // Text as a gnuplot string literal, for every name, title, label and file name a script holds:
-// single quotes (gnuplot expands neither backquotes nor @macros in them) with each ' doubled; a
-// newline becomes a "\n" joined by `.`; other control bytes and bytes that are not UTF-8 become
-// `?`. Such a literal is data to gnuplot whatever the text (docs/cli.md, "What subsim never does").
+// single quotes (gnuplot expands neither backquotes nor @macros in them); a ' and a newline are
+// joined in as the double-quoted "'" and "\n" (`.`, gnuplot's concatenation); other control bytes
+// and bytes that are not UTF-8 become `?`. Such a literal is data to gnuplot whatever the text (docs/cli.md, "What subsim never does").
 std::string gnuplot_quote(const std::string& text);
 // A file name as a gnuplot literal: as gnuplot_quote, and a relative name is written ./NAME, so that
 // gnuplot cannot take it for a command (`<cmd`, `|cmd`), standard input (`-`) or a pseudo-file (`+`).

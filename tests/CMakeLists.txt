@@ -38,6 +38,8 @@ subsim_test(fit_cli_test apps/fit_cli_test.cc)
 add_dependencies(fit_cli_test subsim)
 subsim_test(unattended_test apps/unattended_test.cc)
 add_dependencies(unattended_test subsim)
+subsim_test(hostile_test apps/hostile_test.cc)
+add_dependencies(hostile_test subsim)
 
 # The installed package used by an outside project (not under the sanitizers: the consumer links
 # the instrumented libraries without their runtime).
