@@ -1020,6 +1020,7 @@ int subsim_run(int argc, char** argv) {
     return argc < 2 ? kExitBadInput : 0;
   }
   const std::string cmd = argv[1];
+  forget_inputs();  // a run of its own (the option fuzzer runs many in one process)
   for (int i = 1; i < argc; ++i)
     if (const auto bad = first_invalid_utf8(argv[i])) {
       std::cerr << "error: argument " << i << ": byte " << *bad + 1

@@ -106,6 +106,11 @@ void note_input(const std::string& path) {
   g_inputs.push_back(path);
 }
 
+void forget_inputs() {
+  std::lock_guard<std::mutex> lk(g_inputs_mu);
+  g_inputs.clear();
+}
+
 std::vector<std::string> inputs_read() {
   std::lock_guard<std::mutex> lk(g_inputs_mu);
   return g_inputs;

@@ -51,6 +51,8 @@ void require_regular_file(const std::string& path);
 // never replace one of them (atomic_file.h).
 void note_input(const std::string& path);
 std::vector<std::string> inputs_read();
+// Starts a new run's list (a program that runs several, like the Python module, per call).
+void forget_inputs();
 
 // Parses a YAML file; follows `extends: OTHER.yaml` (relative to the file) by deep-merging this
 // document over the other. Throws InputError on a syntax error (with line and column).

@@ -480,7 +480,9 @@ PYBIND11_MODULE(_core, mod) {
 
   mod.def("version", [] { return subsim_version(); });
   mod.def("estimate", [](const std::string& geometry, const std::string& out) {
+    forget_inputs();  // this call's inputs only: the output may not replace the geometry it reads
     const Geometry g = load_geometry(resolve_geometry(geometry));
+    check_output_file(out);
     const Estimates e = estimate_coefficients(g);
     write_file_atomic(out, estimated_vehicle_yaml(g, e));
     std::vector<std::tuple<std::string, double, double, std::string, double, std::string>> rows;

@@ -12,7 +12,7 @@ secs=${1:-60}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(fuzz_vehicle fuzz_geometry fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report fuzz_cli)
+  targets=(fuzz_vehicle fuzz_geometry fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report fuzz_gnuplot_quote fuzz_output_guard fuzz_cli)
 fi
 if [ ! -f build-san/CMakeCache.txt ]; then
   CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo \

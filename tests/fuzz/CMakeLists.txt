@@ -8,7 +8,7 @@ function(subsim_fuzz name)
   target_compile_definitions(${name} PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
 endfunction()
 
-foreach(t fuzz_vehicle fuzz_geometry fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report)
+foreach(t fuzz_vehicle fuzz_geometry fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report fuzz_gnuplot_quote fuzz_output_guard)
   subsim_fuzz(${t})
 endforeach()
 
