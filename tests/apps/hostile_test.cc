@@ -64,10 +64,13 @@ class Hostile : public Cli {
     EXPECT_EQ(r.code, 2) << r.err;
     for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
   }
-  // No file named X anywhere the commands could have made it.
+  // No file named X or Y anywhere the commands could have made it (gnuplot runs in the report
+  // folder, so a command it ran leaves its file there).
   void expect_no_command_ran() {
-    EXPECT_FALSE(fs::exists(dir_ / "X")) << "a command in a name ran";
-    EXPECT_FALSE(fs::exists(dir_ / "Y")) << "a command in a path ran";
+    for (auto it = fs::recursive_directory_iterator(dir_); it != fs::recursive_directory_iterator(); ++it) {
+      const std::string n = it->path().filename().string();
+      EXPECT_TRUE(n != "X" && n != "Y") << "a command in a name or path ran: " << it->path();
+    }
   }
   // A maneuver file whose name (and file name) tries to run `touch X`.
   fs::path hostile_maneuver() {
