@@ -41,6 +41,12 @@ add_dependencies(unattended_test subsim)
 subsim_test(hostile_test apps/hostile_test.cc)
 add_dependencies(hostile_test subsim)
 
+# Every `spec §N`, `reference_data.md §N` and `AMBIG-NN` in the tree resolves in docs/spec/.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Docs.CitationsResolve COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_citations.py ${PROJECT_SOURCE_DIR})
+endif()
+
 # The installed package used by an outside project (not under the sanitizers: the consumer links
 # the instrumented libraries without their runtime).
 if(NOT SUBSIM_SANITIZE)

@@ -1,4 +1,4 @@
-# REMUS 100's geometry as Prestero (2001) gives it (../../../shared/data/reference_data.md §1.2):
+# REMUS 100's geometry as Prestero (2001) gives it (docs/spec/reference_data.md §1.2):
 # the Myring hull of Table 2.1, the fins of Table 2.2 and Fig. 2-3 (with the section ends of T6),
 # the mass properties of Table 2.3, and his constant thrust and torque at 1500 rpm (Table C.9).
 # `subsim estimate --geometry remus100` turns it into a vehicle file; docs/estimation.md compares

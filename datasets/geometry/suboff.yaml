@@ -1,5 +1,5 @@
 # DARPA SUBOFF (DTRC model 5470) from its geometry, to compare the estimates with Roddy's (1990)
-# captive-model derivatives (docs/estimation.md). Sources, via ../../../shared/data/reference_data.md §4:
+# captive-model derivatives (docs/estimation.md). Sources, via docs/spec/reference_data.md §4:
 # - hull: Groves, Huang & Chang 1989 (DTRC/SHD-1298-01) equations for the bow, parallel middle
 #   body, afterbody and cap (R_max = 0.8333333 ft), sampled at the stations below and converted
 #   to metres (they agree with Roddy's Table 2 offsets to 5 digits; tests/estimation);

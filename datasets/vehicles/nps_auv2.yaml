@@ -3,7 +3,7 @@
 # Source: A. J. Healey and D. Lienard, "Multivariable sliding mode control for autonomous diving
 # and steering of unmanned underwater vehicles", IEEE J. Oceanic Eng. 18(3):327-339, 1993, as
 # transcribed in Fossen's MSS toolbox (CRAFT/AUV/models/npsauv.m, rev. 2025-06-05; original
-# VESSELS/npsauv.m by T. Lauvdal 1994). Transcription: ../../shared/data/reference_data.md §2.
+# VESSELS/npsauv.m by T. Lauvdal 1994). Transcription: docs/spec/reference_data.md §2.
 # Values marked "H&L" are from that table, in the published sign convention.
 #
 # Conversions made here (docs/vehicles.md):

@@ -4,7 +4,7 @@
 #
 # Source: T. Prestero, "Verification of a six-degree of freedom simulation model for the REMUS
 # autonomous underwater vehicle", MS thesis, MIT/WHOI 2001, via the public transcriptions listed
-# in ../../shared/data/reference_data.md §1 (T1-T6). Dimensional SI values as transcribed are
+# in docs/spec/reference_data.md §1 (T1-T6). Dimensional SI values as transcribed are
 # given beside each prime. Conversion: prime = value / (rho/2 L^k) with rho = 1030 kg/m^3,
 # L = 1.33 m and k by the rule of docs/model.md (2 for forces, 3 for moments, +1 per rate factor,
 # +1 for a linear and +2 for an angular acceleration).
