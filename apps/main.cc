@@ -1,4 +1,4 @@
-// The `subsim` executable: the command line of apps/subsim.cc (docs/cli.md).
+// The `subsim` executable: the command line of apps/cli.cc and apps/cmd_*.cc (docs/cli.md).
 int subsim_main(int argc, char** argv);
 
 int main(int argc, char** argv) { return subsim_main(argc, argv); }

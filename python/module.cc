@@ -452,10 +452,26 @@ py::dict sensitivity_py(const PyVehicle& v, const PyManeuver& m, const std::stri
   return d;
 }
 
+// The messages as Python text: a byte that is not UTF-8 (a path given as bytes) shown as \xNN,
+// so that the error is the ValueError it is and not a UnicodeDecodeError.
 std::string input_error_text(const InputError& e) {
   std::string s;
   for (const auto& m : e.messages()) s += (s.empty() ? "" : "\n") + m;
-  return s.empty() ? e.what() : s;
+  if (s.empty()) s = e.what();
+  std::string out;
+  for (size_t i = 0; i < s.size();) {
+    const size_t n = utf8_sequence_length(s, i);
+    if (n == 0) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", static_cast<unsigned char>(s[i]));
+      out += hex;
+      ++i;
+    } else {
+      out.append(s, i, n);
+      i += n;
+    }
+  }
+  return out;
 }
 
 }  // namespace

@@ -38,6 +38,19 @@ __version__ = _core.version()
 DivergenceError = _core.DivergenceError
 
 
+def _path(p):
+    """A path for the native core: str, or bytes and PathLike that are UTF-8 (subsim reads paths
+    as UTF-8 text, as the command line does)."""
+    p = _os.fspath(p)
+    if isinstance(p, bytes):
+        try:
+            return p.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise ValueError("path %r: byte %d is not UTF-8; subsim reads names, values and paths as UTF-8 text"
+                             % (p, e.start + 1)) from None
+    return p
+
+
 def _find_installed_datasets():
     # An installed package (cmake --install, the .deb) has _layout.py naming the datasets folder
     # relative to itself; in the build tree the library's own source-tree default stands.
@@ -182,7 +195,7 @@ class Maneuver:
 def load_vehicle(name_or_path, overrides=None):
     """A shipped vehicle by name ("nps_auv2") or a vehicle file. ``overrides``: --set strings
     ("vehicle.coefficients.YVU=-0.1") or a {path: value} dict ({"coefficients.YVU": -0.1})."""
-    return Vehicle(_core.load_vehicle(_os.fspath(name_or_path), _override_list(overrides, "vehicle")))
+    return Vehicle(_core.load_vehicle(_path(name_or_path), _override_list(overrides, "vehicle")))
 
 
 def estimate(geometry, out):
@@ -190,7 +203,7 @@ def estimate(geometry, out):
     vehicle file ``out`` from the geometry file (or shipped name) and returns (vehicle,
     estimates, not_estimated); estimates is {coefficient: (prime, dimensional, method, sigma,
     sigma_source)}, sigma the prior σ on the prime (the method's error, docs/estimation.md)."""
-    rows, missing = _core.estimate(_os.fspath(geometry), _os.fspath(out))
+    rows, missing = _core.estimate(_path(geometry), _path(out))
     v = load_vehicle(out)
     return v, {n: (p, d, m, s, src) for n, p, d, m, s, src in rows}, list(missing)
 
@@ -201,7 +214,7 @@ def load_maneuver(name_or_path, vehicle, overrides=None):
     if not isinstance(vehicle, Vehicle):
         raise TypeError("load_maneuver: vehicle: expected a subsim.Vehicle (subsim.load_vehicle(...)), got %r"
                         % (vehicle,))
-    return Maneuver(_core.load_maneuver(_os.fspath(name_or_path), vehicle._core,
+    return Maneuver(_core.load_maneuver(_path(name_or_path), vehicle._core,
                                         _override_list(overrides, "maneuver")))
 
 
@@ -264,14 +277,14 @@ class Trajectory(_Mapping):
         sidecar PATH.schema.json (units, meanings, provenance), as the command line writes."""
         cols = columns or self.columns
         units = self.source.get("units", "si" if self.units.get("x") == "m" else "fss")
-        schema = _json.loads(_core.table_schema(_os.fspath(path), ",".join(cols) + "\n", units,
+        schema = _json.loads(_core.table_schema(_path(path), ",".join(cols) + "\n", units,
                                                 self.source.get("title", "subsim trajectory")))
         schema["provenance"] = _provenance(self.source)
-        _write_text(_os.fspath(path) + ".schema.json", _json.dumps(schema, indent=2) + "\n")
+        _write_text(_path(path) + ".schema.json", _json.dumps(schema, indent=2) + "\n")
         try:
             _write_csv(path, cols, _np.column_stack([self[c] for c in cols]))
         except BaseException:
-            _os.unlink(_os.fspath(path) + ".schema.json")
+            _os.unlink(_path(path) + ".schema.json")
             raise
 
     def __repr__(self):
@@ -310,7 +323,7 @@ def _write_text(path, text):
 
 def _write_csv(path, columns, data):
     # Atomically: a temporary file in the same folder, renamed into place.
-    path = _os.fspath(path)
+    path = _path(path)
     d = _os.path.dirname(_os.path.abspath(path))
     fd, tmp = _tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=".csv")
     try:
@@ -435,7 +448,7 @@ class FitResult:
 
 def _trial_data_path(data, tmpdir, k):
     if isinstance(data, (str, bytes, _os.PathLike)):
-        return _os.fspath(data)
+        return _path(data)
     # In-memory data: a Trajectory, a pandas DataFrame or a {column: array} dict, written to a
     # temporary CSV that the log reader reads as it would a file.
     if isinstance(data, Trajectory):
@@ -488,9 +501,9 @@ def fit(vehicle, trials, free, sensors=None, priors_from=None, sigma=None, model
             if isinstance(man, Maneuver):
                 man_set += man.overrides
                 man = man.file
-            spec.append((_os.fspath(man), _trial_data_path(data, tmp, k)))
-        d = _core.fit(vehicle._core, spec, free_list, sensors=None if sensors is None else _os.fspath(sensors),
-                      priors_from=None if priors_from is None else _os.fspath(priors_from),
+            spec.append((_path(man), _trial_data_path(data, tmp, k)))
+        d = _core.fit(vehicle._core, spec, free_list, sensors=None if sensors is None else _path(sensors),
+                      priors_from=None if priors_from is None else _path(priors_from),
                       sigma=dict(sigma or {}), model=model, loss=loss, loss_scale=float(loss_scale),
                       max_iterations=max_iterations, duration=duration,
                       maps=["%s=%s" % kv for kv in (maps or {}).items()], time_zero_first=time_zero == "first",

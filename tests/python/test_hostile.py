@@ -107,3 +107,8 @@ def test_text_that_is_not_utf8_is_a_value_error(tmp_path):
                   + b"\xff\xfe\"\n")
     with pytest.raises(ValueError, match="not UTF-8"):
         subsim.load_vehicle(str(f))
+
+
+def test_a_path_that_is_not_utf8_is_a_value_error(tmp_path):
+    with pytest.raises(ValueError, match="not UTF-8"):
+        subsim.load_vehicle(os.fsencode(str(tmp_path)) + b"/\xff.yaml")
