@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.20)
 project(subsim VERSION 0.1.0 LANGUAGES CXX)
 
@@ -154,7 +155,7 @@ foreach(_dir vehicles maneuvers sensors trials fits studies geometry)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/${_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/subsim/datasets)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 include(CMakePackageConfigHelpers)
 install(EXPORT subsimModelTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
 install(EXPORT subsimTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The command line: its code in a library (the executable and the option fuzzer share it), one
 # file per command (apps/cmd_NAME.cc) over the shared parts of apps/cli.h.
 add_library(subsim_cli STATIC cli.cc cmd_simulate.cc cmd_plot.cc cmd_estimate.cc cmd_list.cc cmd_describe.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The command line's shared parts: option parsing, exit codes, overrides, tables and report
 // folders, the gnuplot step; and one entry per command, each in its own file apps/cmd_NAME.cc
 // (docs/cli.md). The commands are thin: they read options, call the library, and report.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim describe`: mass properties, stability indices and tuned autopilot gains of a vehicle.
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim estimate`: a vehicle file from a geometry file (docs/estimation.md).
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim fit`: coefficients from trials, with the goodness-of-fit verdict (docs/fitting.md).
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim vehicles` and `subsim maneuvers`: the shipped files with their descriptions.
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim plot CSV...`: the trajectory figure of each simulate CSV, beside it (docs/cli.md).
 #include "apps/cli.h"
 

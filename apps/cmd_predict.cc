@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim predict`: a fit's uncertainty carried to a new maneuver (docs/fitting.md).
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim sensitivity`: coefficients ranked by how much they move a maneuver (docs/sensitivity.md).
 #include "apps/cli.h"
 

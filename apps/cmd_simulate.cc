@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim simulate`: a vehicle through a maneuver, the trajectory as CSV (docs/cli.md).
 #include "apps/cli.h"
 

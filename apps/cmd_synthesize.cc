@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim synthesize`: a synthetic trial, the simulator sampled by a sensor model (docs/fitting.md).
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim thesis-report`: the thesis maneuvers in both models, their claims and mode differences (docs/thesis.md).
 #include "apps/cli.h"
 

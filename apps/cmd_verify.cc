@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim verify`: RK4 against CVODES, the derivative paths and invariants (docs/verification.md).
 #include "apps/cli.h"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_library(subsim_datasets catalog.cc)
 add_library(subsim::datasets ALIAS subsim_datasets)
 target_include_directories(subsim_datasets PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The shipped datasets: where they are and what they hold (`subsim vehicles`, `subsim maneuvers`).
 #pragma once
 

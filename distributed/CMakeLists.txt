@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs dealt out over MPI ranks (docs/scaling.md): built with Open MPI when it is found and
 # SUBSIM_MPI is on; otherwise a single rank.
 add_library(subsim_distributed distributed.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Runs spread over MPI ranks (docs/scaling.md): a study's runs, a multistart's starts and a
 // prediction's draws are dealt out by index (run i on rank i mod size), each rank computes its
 // own with its threads, and the results are gathered to every rank in index order, so that the

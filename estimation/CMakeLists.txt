@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Vehicles from their geometry (`subsim estimate`, docs/estimation.md): the geometry file and the
 # semi-empirical methods that turn it into a vehicle file.
 add_library(subsim_estimation geometry.cc estimate.cc bseries.cc)

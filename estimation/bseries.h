@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The Wageningen B-series open-water polynomials (Oosterveld & van Oossanen 1975, regression of
 // Bernitsas, Ray & Kinley 1981, Re = 2e6): K_T and K_Q of a propeller from its blade count Z,
 // expanded area ratio A_E/A_0 and pitch ratio P/D, first quadrant (J >= 0). Valid for

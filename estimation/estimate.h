@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Coefficients from a vehicle's geometry by the semi-empirical methods Prestero (2001) applied
 // to REMUS 100 (docs/estimation.md): strip-theory added mass with the fin-body sections, the
 // equivalent ellipsoid's axial added mass, the Kirchhoff cross terms, Hoerner's body lift and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A vehicle's geometry file (docs/estimation.md): the hull (a Myring profile or offsets), a
 // cruciform fin set, the mass properties and what the geometry cannot say (the propulsion block,
 // copied into the vehicle). Loaded strictly, with file, line and key in every error.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The residual blocks of a fit: one per trial (single shooting) or per segment (multiple
 // shooting), and the priors. Each integrates once per evaluation (for the Jacobian, a Jet run per chunk of 12, 8 or 4 coefficients, jet_plan in fit_internal.h)
 // and applies the robust loss per sample.

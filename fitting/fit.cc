@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fit itself: the Ceres problem of every trial (or segment), priors and bounds, the solve,
 // then covariance, identifiability and goodness of fit at the estimate.
 #include "fitting/fit.h"

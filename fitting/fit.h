@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Coefficient identification by output-error least squares (Ceres), with the full simulator as
 // the forward model and exact Jacobians by ceres::Jet through RK4.
 //

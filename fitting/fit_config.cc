@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "fitting/fit_config.h"
 
 #include <algorithm>

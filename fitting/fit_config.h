@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A fit file (`subsim fit --config fit.yaml`): every option of a fit, so that it can be rerun
 // exactly. Paths are relative to the fit file; vehicle, maneuver and sensor names may be shipped
 // names. Loaded strictly (unknown keys are errors, with file, line and key path). The parsers

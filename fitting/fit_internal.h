@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The pieces of a fit that its parts share (not installed API): a trial's samples and their
 // mapping to output rows, the free set, the per-sample prediction and residual, the residual
 // blocks. One place for each: trial_setup.cc, costs.cc, identifiability.cc, fit.cc.

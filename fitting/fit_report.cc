@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fit's report: report.json (schema in docs/fitting.md) and report.md, with the verdict on
 // the goodness of fit first, then the coefficients, what the data determine, the residuals.
 #include <cmath>

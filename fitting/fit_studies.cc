@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Around a fit: the fitted and starting vehicles, measured/initial/fitted curves and their plots,
 // multistart from a Latin hypercube, and leave-one-trial-out cross-validation.
 #include <algorithm>

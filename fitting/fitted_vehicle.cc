@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fitted vehicle file, written from the vehicle's own YAML tree (extends merged, --set
 // applied) so that it loads back to exactly the vehicle the fit ended with.
 #include <yaml-cpp/yaml.h>

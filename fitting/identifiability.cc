@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What the data determine: the covariance from the SVD of the whitened, scaled Jacobian, with
 // one rule for blind directions; the combinations of blind coefficients that are determined;
 // and the goodness of fit.

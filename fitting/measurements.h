@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Trial measurements: a time column and any subset of the simulator's output channels, at their
 // own sample times, with missing samples (NaN or empty). Read from logs that do not use subsim's
 // names or units through column mappings (`psi=heading_deg`, `z:ft=depth_ft`,

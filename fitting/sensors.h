@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sensor models for synthetic trials (`subsim synthesize`): per channel a sample rate, white
 // noise σ, a constant bias and a dropout probability. Deterministic for a seed on any platform
 // (std::mt19937_64 and a Box-Muller transform written here, not std::normal_distribution,

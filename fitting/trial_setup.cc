@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A trial's set-up for a fit, in one place: the inputs that drive it, the simulated span and the
 // mapping of its sample times to output rows, the start taken from the log, the free set and
 // the trial's own parameters.

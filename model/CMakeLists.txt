@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_library(subsim_model
   atomic_file.cc
   autopilot.cc

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Actuators: a control surface or the shaft between its command and the water (docs/files.md,
 // "actuators"). Each has an optional maximum (the command is clamped to ±max), a rate limit and
 // a first-order lag:

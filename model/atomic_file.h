@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Atomic output files: every file subsim writes goes through here. The content is written to
 // a temporary file in the same directory, flushed, and renamed over the target, so a reader (or
 // an interrupted run) sees either the old file, or none, or the whole new one.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The autopilot tuning rule (docs/maneuvers.md, "Tuning rule").
 #include "model/autopilot.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The sampled autopilot of a maneuver (docs/maneuvers.md): at every sample time t_k = k/rate it
 // reads the state and sets the held commands of the loops it has, which then pass through the
 // actuators (actuator.h) until the next sample.
@@ -23,7 +24,7 @@
 #include <string>
 
 #include "model/dynamics.h"
-#include "model/input.h"
+#include "model/errors.h"
 #include "model/maneuver.h"
 #include "model/vehicle.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Crossflow and zero speed (spec §4): the constant-C_D strip integral of the Revised model, the
 // local-C_D(Re) zero-speed integral and the blending of the two by LOFRAC/UPFRAC (§4.6).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The forward model ẋ = f(t, x, p, controls): Revised Standard Submarine Equations of Motion
 // (Feldman 1979; spec §2–5, §12), templated on the scalar so that double and ceres::Jet run
 // the same code.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Template definitions of Dynamics<T>; included by dynamics.h. Dynamics<double> is
 // instantiated once in dynamics.cc.
 //

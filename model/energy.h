@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Mechanical energy of the vehicle and the fluid it carries (docs/model.md, "Passivity"):
 //   E = ½ νᵀ M ν + U,
 // with M the rigid-body mass matrix plus the symmetric part of the added mass, and U the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Hydrostatics (spec §2.4): weight and buoyancy, with their moments about the origin.
 //
 // Part of the force model: definitions of Dynamics<T> members, included by model/dynamics_impl.h

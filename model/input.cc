@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "model/input.h"
 
 #include "model/provenance.h"
@@ -19,12 +20,6 @@
 
 namespace subsim {
 namespace {
-
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? "\n" : "") + v[i];
-  return s;
-}
 
 // Deep merge of `over` onto `base`, in place in `over`: its own nodes (and their line marks)
 // are kept; keys only the base has are linked in (they keep the base file's line marks).
@@ -158,9 +153,6 @@ std::string read_input_file(const std::string& path) {
   provenance_note_file(path, text);
   return text;
 }
-
-InputError::InputError(std::vector<std::string> messages)
-    : std::runtime_error(join(messages)), messages_(std::move(messages)) {}
 
 int line_of(const YAML::Node& n) {
   if (!n.IsDefined()) return 0;

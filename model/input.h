@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Strict YAML input: error collection with file, key path and line; a reader that marks every
 // key it consumes so that unknown keys are errors; `--set PATH=VALUE` overrides; `extends:`.
 //
@@ -8,6 +9,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "model/errors.h"
+
 #include <functional>
 #include <initializer_list>
 #include <map>
@@ -17,28 +20,6 @@
 #include <vector>
 
 namespace subsim {
-
-// A bad-input error: one or more messages, each naming file, key path and line.
-class InputError : public std::runtime_error {
- public:
-  explicit InputError(std::vector<std::string> messages);
-  const std::vector<std::string>& messages() const { return messages_; }
-
- private:
-  std::vector<std::string> messages_;
-};
-
-class ErrorList {
- public:
-  void add(std::string msg) { msgs_.push_back(std::move(msg)); }
-  bool empty() const { return msgs_.empty(); }
-  void throw_if_any() const {
-    if (!msgs_.empty()) throw InputError(msgs_);
-  }
-
- private:
-  std::vector<std::string> msgs_;
-};
 
 // Reads an input file whole: a regular file (or a link to one) of at most 1 GiB; a folder, a
 // device (/dev/zero), a pipe or a socket is refused before it is opened (a FIFO with no writer

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "model/maneuver.h"
 
 #include "model/provenance.h"
@@ -117,6 +118,8 @@ std::vector<double> Maneuver::breakpoints() const {
           b.end());
   return b;
 }
+
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle) { return load_maneuver(path, vehicle, {}); }
 
 Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
                        const std::vector<Override>& overrides) {
@@ -321,12 +324,11 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     c->finish();
   }
 
-  if (top.has("options")) {
-    m.options = YAML::Clone(top.node("options"));
-    ModelOptions scratch;
-    MapReader o(m.options, path, "options", errors);
-    read_model_options(o, scratch);
-    o.finish();
+  if (auto o = top.map("options")) {  // typed here, once: the simulator reads no YAML
+    read_model_options(*o, m.options.values);
+    for (const auto& k : model_option_keys())
+      if (o->has(k)) m.options.given.push_back(k);
+    o->finish();
   }
   if (m.dt > m.duration) top.error("dt", "the time step exceeds the duration");
   top.finish();
@@ -336,12 +338,7 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
 
 ModelOptions effective_options(const Vehicle& v, const Maneuver& m) {
   ModelOptions o = v.options;
-  if (m.options && m.options.IsMap()) {
-    ErrorList errors;
-    MapReader r(m.options, m.file, "options", errors);
-    read_model_options(r, o);
-    errors.throw_if_any();
-  }
+  m.options.apply_to(o);
   return o;
 }
 

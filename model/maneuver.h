@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A maneuver: initial state, control schedules, buoyancy steps, events, run settings
 // (docs/files.md). Angles in the file are degrees; here they are radians.
 #pragma once
@@ -7,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "model/input.h"
+#include "model/errors.h"
 #include "model/schedule.h"
 #include "model/vehicle.h"
 
@@ -86,16 +87,17 @@ struct Maneuver {
   // bow planes, 4 the rpm.
   std::array<bool, 5> logged{};
   std::optional<ModelKind> model;  // a default for `simulate --model`
-  // Flags set by the maneuver, applied over the vehicle's (read by read_model_options).
-  YAML::Node options;
+  // Flags set by the maneuver (its `options:`), applied over the vehicle's.
+  ModelOptionsOverlay options;
   // All times at which an input is discontinuous in value or slope (the integrators stop there).
   std::vector<double> breakpoints() const;
 };
 
 // Throws InputError listing every problem found. The vehicle is needed to place buoyancy
 // steps given "at: cg" and as fractions of the weight.
-Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
-                       const std::vector<Override>& overrides = {});
+struct Override;  // model/input.h: a --set override
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle);
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const std::vector<Override>& overrides);
 
 // Vehicle options with the maneuver's `options:` applied over them.
 ModelOptions effective_options(const Vehicle& v, const Maneuver& m);

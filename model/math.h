@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Singular points of the model (spec §9.6), collected in one place.
 //
 // Every function here is templated on the scalar so that `double` and `ceres::Jet` run the same

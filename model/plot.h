@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Figures: every gnuplot script subsim writes is composed for pngcairo and `.png`; plot_script_for
 // turns one into SVG (`--plot-format svg`). Axis labels carry units (axis_label), tracks are drawn
 // at equal scale, headings on their own panel, legends outside the data (docs/figures.md).

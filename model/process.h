@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Running another program (gnuplot) without a shell: the program is looked up on PATH and
 // started with an argument vector (fork and execve; it ends when this process does, killed or not), in a folder of its own choosing, so that no
 // name, path or title is ever read as shell syntax (docs/cli.md, "What subsim never does").

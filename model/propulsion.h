@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Propulsion (spec §5): RIHSIM open-water tables, shaft dynamics and EHP drag; the command-speed
 // F_xp model; Healey's η model; constant-coefficient thrusters.
 //

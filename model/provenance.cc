@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "model/provenance.h"
 
 #include <boost/uuid/detail/sha1.hpp>

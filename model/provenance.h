@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Where a run's outputs come from: the command line and its options, subsim's version, and every
 // file it read (path, size, SHA-1 of the content), with the vehicle and maneuver named. The
 // command line turns the record on; the loaders note what they read; the sidecar of every table

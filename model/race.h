@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Propeller race at the control surfaces (spec §6) and the effective angles of attack (§7.1–7.2).
 #pragma once
 

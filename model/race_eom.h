@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Race and effective angles (spec §6, §7): the propeller race at the control surfaces, the
 // effective angles of attack with stall, and the race EOM that replaces the Revised EOM's
 // control terms in the augmented model; the race-corrected stability indices (§12).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Revised hydrodynamics (spec §3.3, §3.4): the Revised Standard / 2510 polynomial DRHS and the
 // zero-speed fin terms ZRHS, from one table of active terms and the monomials they need.
 //

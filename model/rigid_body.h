@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Rigid body and mass matrix (spec §2.2, §2.3): the 6×6 matrix A of the left-hand side (rigid
 // body plus added mass) and the rigid-body velocity terms moved to the right-hand side.
 //

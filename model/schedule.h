@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Time schedules of control inputs (spec §9.3): piecewise linear in time, held constant
 // outside the table, with steps allowed (two rows at the same time: the value jumps there and
 // the schedule is right-continuous).

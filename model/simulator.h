@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Running a maneuver: the fixed-step RK4 integrators of both modes (spec §9, §13), control
 // schedules, buoyancy steps, the zig-zag event, divergence detection and the output table.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Template definitions of simulate<T>(); included by simulator.h.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Piecewise-linear tables (spec §9.5, SRCHTAB1/2): strictly increasing nodes, linear
 // interpolation, clamped outside the table (AMBIG-52). Nodes are constant data (double); the
 // query may be any scalar, so Jets flow through the interpolation weights.

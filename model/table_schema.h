@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The sidecar of every CSV subsim writes, `NAME.csv.schema.json`: a Frictionless tabular data
 // resource (docs/files.md) whose Table Schema gives each column's name, type, unit and meaning,
 // with the run's provenance (provenance.h). Columns are recognised by name: the output channels,

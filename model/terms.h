@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The coefficient table: every hydrodynamic coefficient the model knows, with the equation it
 // enters, its monomial, its length exponent for the prime conversion (spec §1.4) and its group.
 //

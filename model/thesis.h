@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The thesis maneuvers reproduced (spec §10): the five runs in both models, the behavioural
 // claims of the thesis measured on them, and the listing-mode differences. Used by
 // `subsim thesis-report` and by the tests of the claims (which assert on the same measurements).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Element-wise kernels of the strip integrals (model/vector_math.h). The clones are AVX-512F,
 // AVX2 and the default (SSE2); none of them contracts, since the kernels hold a single operation.
 #include "model/vector_math.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Element-wise kernels of the hull's strip integrals, compiled for several x86-64 instruction
 // sets and chosen when the library loads (function multi-versioning), so that the portable build
 // uses the machine's widest vectors where the strip loops spend their time. Each kernel is an

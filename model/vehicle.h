@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The constant vehicle model: everything read from a vehicle file, converted once to the
 // dimensional form the equations use (spec §1.4). Built by load_vehicle(); never changed by a
 // run. Per-run data (state, held values, outputs) live in the simulator.
@@ -70,6 +71,16 @@ struct ModelOptions {
   bool vortex_listing_quirks = false;        // AMBIG-31: the listing's arm and end correction
   bool ki_times_u = true;                    // AMBIG-27: K_i u v_FW (Feldman) or K_i v_FW
 };
+
+// Options a maneuver sets over its vehicle's (`options:` in a maneuver file): the values read,
+// and the file keys given (model_option_keys() names them); apply_to copies the given ones.
+struct ModelOptionsOverlay {
+  ModelOptions values;
+  std::vector<std::string> given;
+  void apply_to(ModelOptions& o) const;
+};
+// Every key of an `options:` mapping, in the order the files document them.
+const std::vector<std::string>& model_option_keys();
 
 struct HullStation {
   double x;  // body x (positive forward), ascending

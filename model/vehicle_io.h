@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Loading a vehicle file (docs/files.md): strict, every error collected with file, key path and
 // line, overrides applied before validation.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // subsim's version (the CMake project version), for `--version` and the reports.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sail trailing-vortex model (spec §8), off by default.
 //
 // Vorticity proportional to the sail crossflow v_FW = v + x_FW r − z_FW p is shed at the sail

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Python module `subsim` (docs/python.md): the native part _core (pybind11) and the package
 # around it, laid out in the build tree as build/python/subsim (PYTHONPATH=build/python) and
 # installed under SUBSIM_PYTHON_INSTALL_DIR (Debian's lib/python3/dist-packages by default).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // subsim._core: the Python module's native part (pybind11). The package's __init__.py builds the
 // documented API (docs/python.md) on these functions; everything here calls the same library
 // functions as the command line, so that a script gets the CLI's numbers.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Every citation of the specification in the tree resolves (ctest: Docs.CitationsResolve).
 
 The code and the docs cite docs/spec/model.md as `spec §N` or `spec §N.M`, its ambiguity

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs every shipped output with two subsim executables and compares them byte for byte: a
 # change that should not change behaviour (a refactoring) must leave every output as it was.
 #

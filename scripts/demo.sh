@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the dependencies, builds in Release and runs the demo on the shipped data: the thesis
 # maneuvers in both models (subsim thesis-report: claims, figures, listing differences), the
 # integrator verification on one of them, a fit of 12 coefficients to synthetic trials and its

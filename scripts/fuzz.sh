@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs every libFuzzer target (tests/fuzz) for SECONDS each (default 60), seeded from the
 # committed corpora (tests/fuzz/corpus/TARGET, made from the shipped datasets). New inputs go to
 # build-san/fuzz/corpus/TARGET, crashes to build-san/fuzz/crashes/TARGET/. Prints executions per

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the Debian packages subsim builds and runs with; installs only what is missing.
 # Usage: scripts/install_deps.sh            (needs root or sudo; apt-get)
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Makes datasets/trials/nps_auv2_foreign_log.csv: a synthetic NPS AUV II zig-zag rewritten as a
 vehicle's own log would be (docs/fitting.md, "Fitting a real log"). SYNTHETIC DATA.
 

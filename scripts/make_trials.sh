@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Regenerates the synthetic trials of datasets/trials/ (deterministic: fixed seeds). Each trial is
 # the truth vehicle's run sampled by the shipped sensor suite; the commands are the record of how
 # each file was made. Usage: scripts/make_trials.sh [path/to/subsim]

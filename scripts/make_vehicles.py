@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Builds the generated vehicle files of datasets/vehicles/ from the public data.
 
     python3 scripts/make_vehicles.py [--subsim build/apps/subsim]

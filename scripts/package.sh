@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the dependencies, builds (Release) and makes the Debian package build/subsim_VERSION_ARCH.deb
 # (`sudo apt install ./build/subsim_*.deb` installs it with its dependencies).
 set -euo pipefail

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Draws every trajectory CSV in a folder with `subsim plot` (track at equal scale, depth, roll and
 # pitch, heading, velocities, control surfaces; axes in the CSV's units, from its sidecar).
 # Usage: scripts/plot.sh DIR [--plot-format svg]

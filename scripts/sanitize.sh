@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer (clang), in
 # build-san/; the same build holds the libFuzzer targets (scripts/fuzz.sh). Any sanitizer report
 # fails the test that triggered it.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The sensitivity study of docs/sensitivity.md: rankings for the thesis maneuvers on
 uuv_representative (both models) and for the turning circle and zig-zag on nps_auv2.
 

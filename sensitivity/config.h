@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A sensitivity file (`subsim sensitivity --config study.yaml`): every option of a study, so that
 // it can be rerun exactly. Paths are relative to the file; vehicle and maneuver may be shipped
 // names. Loaded strictly (unknown keys are errors, with file, line and key path).

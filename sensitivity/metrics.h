@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Maneuver metrics: the numbers engineers read off a trajectory (docs/sensitivity.md defines
 // each). Templated on the scalar so that `sensitivity --method local` differentiates them
 // exactly with ceres::Jet: crossing times, extremes and the execute point are interpolated between

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim predict`: a fit's uncertainty carried to a maneuver the fit never saw
 // (docs/fitting.md, "From a fit to a prediction").
 //

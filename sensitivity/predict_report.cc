@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The prediction's report (report.json, report.md) and its data and plot files (docs/fitting.md,
 // "From a fit to a prediction", says how to read them).
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reports of a sensitivity study: report.json (schema in docs/sensitivity.md), report.md and the
 // plot data. Nothing here depends on timing or the thread count, so reruns give identical files.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The global methods on their own, independent of the simulator: Morris elementary effects and
 // Sobol indices by Saltelli sampling, over a model given as a function of a point in the unit
 // cube. The tests run them on functions with known indices (Ishigami, linear models); the

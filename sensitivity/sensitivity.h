@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim sensitivity`: how much each coefficient moves a maneuver (docs/sensitivity.md).
 //
 // Four methods on the same parameters and metrics:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to the sensitivity library: what `sensitivity` and `predict` share besides
 // parallel_for — the progress line and the Jet sweep that differentiates a maneuver's
 // trajectory by chosen parameters, kJetChunk parameters per simulation.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 include(GoogleTest)
 find_package(Threads REQUIRED)
 
@@ -22,6 +23,7 @@ subsim_test(convergence_test model/convergence_test.cc)
 subsim_test(derivatives_test model/derivatives_test.cc)
 subsim_test(vortex_test model/vortex_test.cc)
 subsim_test(control_test model/control_test.cc)
+subsim_test(options_test model/options_test.cc)
 subsim_test(thesis_test model/thesis_test.cc)
 subsim_test(cvodes_test model/cvodes_test.cc)
 subsim_test(estimate_test estimation/estimate_test.cc)
@@ -45,6 +47,7 @@ add_dependencies(hostile_test subsim)
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME Docs.CitationsResolve COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_citations.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME Docs.LicenceHeaders COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_licence_headers.py ${PROJECT_SOURCE_DIR})
 endif()
 
 # The installed package used by an outside project (not under the sanitizers: the consumer links

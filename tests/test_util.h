@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Helpers shared by the tests: shipped file paths and small vehicle edits.
 #pragma once
 

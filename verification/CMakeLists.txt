@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The second integrator and the verification of the first: SUNDIALS CVODES (with its forward
 # sensitivities) and `subsim verify` (RK4 against CVODES, derivatives three ways, invariants).
 add_library(subsim_verification cvodes.cc verify.cc)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "verification/cvodes.h"
 
 #include <ceres/jet.h>

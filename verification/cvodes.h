@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SUNDIALS CVODES as a second integrator of the consistent-mode ODE, with forward
 // sensitivities with respect to any coefficients (docs/verification.md).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "verification/verify.h"
 #include "model/plot.h"
 #include "model/version.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim verify`: evidence that a trajectory and its derivatives are the solution of the model,
 // not artefacts of the step size (docs/verification.md).
 #pragma once

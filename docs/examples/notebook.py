@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """A twin fitted and checked from Python (docs/python.md): NPS AUV II's yaw derivatives fitted to
 its shipped 20/20 zig-zag log from a start 25 % off, then the fitted vehicle predicting a turning
 circle it never saw. Draws measured, starting and fitted heading, and the predicted track, to

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """subsim: submarine and UUV maneuvering (Revised Standard 6-DOF equations) from Python.
 
 The same simulator, fit and sensitivity engine as the ``subsim`` command line, with the same

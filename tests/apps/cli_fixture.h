@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fixture of the command-line tests: runs the `subsim` binary in a fresh folder per test,
 // captures its exit code, stdout and stderr, and checks bad inputs (exit code, message, no
 // output file left behind).

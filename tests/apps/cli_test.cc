@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // End-to-end tests of the `subsim` command line: the good path, and one test per bad-input case
 // (each must exit with code 2, or 3 for a run that diverges, name the file and key path or the
 // time and state, and leave no output file behind, nor touch an existing one).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `subsim fit` on logs as a vehicle writes them, end to end: a foreign log (other names and
 // units, wrapped heading, its own clock, spikes, missing rows, a current, the rudder as two
 // fins) fitted through --map, --huber and --current; the multistart's best start reported; bad

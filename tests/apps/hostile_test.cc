@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A hostile or careless user: names and paths that try to run commands, outputs that would
 // destroy inputs, interrupts at the worst moment, bytes that are not text, files that are not
 // files, arguments that mean nothing. Each case here once ran a command, lost data, hung,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Unattended runs that never crash, hang or mislead: each case here once crashed, hung, was
 // accepted silently, or failed late or with the wrong exit code. Exit codes: 2 bad input,
 // 3 a diverged run, 4 a fit that did not converge, 5 a misfit under --strict.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Benchmark of the fit (not a timed test): 12 coefficients of NPS AUV II on 3 synthetic trials of
 // 60 s (the shipped sensor suite, seed 11), from starts up to ±30 % off; target ≤ 10 s wall.
 // The same fit with Ceres's central-difference Jacobian instead of Jets, for the ratio of time

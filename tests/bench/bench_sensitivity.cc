@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Benchmark of a Sobol study (not a timed test): 20 coefficients of uuv_representative on the
 // ±15° turn (60 s, augmented model), N = 512 base samples: 512 (20 + 2) = 11,264 runs. Target
 // ≤ 60 s wall on 2 cores and a 2-thread speed-up ≥ 1.8 over 1 thread. Run with

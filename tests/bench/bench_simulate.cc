@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Benchmarks of the forward model (not timed tests): a 100 s maneuver at Δt = 0.05 s (2000 RK4
 // steps) on uuv_representative (51 hull stations), consistent mode, with double and with Jets
 // of 4 to 16 coefficients (the widths a fit's Jacobian uses), and the scaling of the cost with

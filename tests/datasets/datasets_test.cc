@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The shipped datasets: every vehicle and maneuver loads, every pair runs to the end with
 // finite values in both modes, and the published figures the files were built from come back.
 #include "datasets/catalog.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Vehicles from their geometry: the methods against closed forms, REMUS 100's estimates against
 // the coefficients Prestero (2001) computed with the same methods (reference_data.md §1.3, the
 // chapter-4 values where two sets circulate), and the written vehicle file.

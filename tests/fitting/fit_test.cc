@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Coefficient identification: a noise-free twin experiment recovers the truth, Ceres's gradient
 // checker accepts the trial residual block's Jacobian, a coefficient the data cannot see gets a
 // huge σ, and the fitted vehicle file differs from the input only in the fitted values.

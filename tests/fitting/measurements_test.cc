@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Trial measurements: the CSV reader with its column mapping and errors, and the sensor model of
 // `subsim synthesize` (exact sampling, noise statistics, dropouts, determinism).
 #include "fitting/measurements.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Fits on logs the toolkit did not write itself: wrapped angles, outliers, time spans, a water
 // current, sensors off the origin, blind and undetermined coefficients, misfits, a fitted vehicle
 // that reloads to the fit's own vehicle. Each test is a regression test of a way a fit used to

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # libFuzzer targets, one per loader (scripts/fuzz.sh runs them; corpora in tests/fuzz/corpus).
 function(subsim_fuzz name)
   add_executable(${name} ${name}.cc)

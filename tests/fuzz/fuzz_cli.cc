@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the command line's option parsing. The input is argv, one argument per line
 // (at most 24, each at most 256 bytes). Each command parses and checks its options and inputs
 // (files, shipped names, values, output paths) and stops before its work (subsim_parse_only).

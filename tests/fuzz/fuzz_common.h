@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared by the libFuzzer targets: each loader reads a path, so the input is written to a file
 // first; an InputError is the clear error the loader owes bad input, anything else is a bug
 // (the target aborts, and libFuzzer keeps the input).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the fit file loader.
 #include "fitting/fit_config.h"
 #include "fuzz_common.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the reader of a fit's report.json that `subsim predict` takes (the fitted
 // vehicle it then looks for beside the report is missing here, which is a clear error too).
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the geometry loader and the estimates made from it (subsim estimate): a
 // geometry that loads either gives finite coefficients and a vehicle file that loads, or an
 // InputError.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the one quoting function of every gnuplot script (model/plot.h). Whatever
 // the bytes, the literal is gnuplot data: single-quoted pieces (no quote inside, so no backquote
 // or @macro is ever expanded) joined by `.` to the double-quoted "'" and "\n" only, with no

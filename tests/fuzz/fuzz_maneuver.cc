@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the maneuver YAML loader, against the shipped NPS AUV II; a maneuver that
 // loads is also run for a moment, which must end or report a divergence.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the output-folder guard (model/atomic_file.h, ReportDir). Each input picks,
 // in a scratch tree of folders, files, links and previous reports, the run's inputs, the report
 // folder, the command and --force; the report is then written and committed when the guard lets

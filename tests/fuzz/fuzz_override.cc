@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the `--set DOC.PATH=VALUE` parser, and applying the override to a shipped
 // vehicle (which must then load or fail with an InputError).
 #include "fuzz_common.h"

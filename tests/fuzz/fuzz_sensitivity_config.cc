@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the sensitivity study file loader.
 #include "fuzz_common.h"
 #include "sensitivity/config.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the trial measurement CSV reader, with column mappings: leading lines
 // `#map CHANNEL[:UNIT]=EXPR` are parsed as mappings (parse_mapping) and the rest is the CSV.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target: the vehicle YAML loader (with `extends:` resolved next to the scratch file).
 #include <cmath>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Inputs the fuzzers (tests/fuzz, scripts/fuzz.sh) found to break a loader, kept as regression
 // tests named after what they found. Each must now be a clear InputError naming file and line.
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The installed package, as a consumer sees it: `cmake --install` into a fresh prefix puts the
 # executable, libraries, headers under include/subsim/, datasets and the CMake package there; the
 # installed subsim finds its datasets beside itself; an outside project builds against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Actuators and autopilots. The actuator's closed-form response against a fine numerical
 // integration of its ODE (every phase: ramp, tracking, lag, and their switches); a rate-limited
 // step reaching its angle at exactly the rate through the simulator; a clamped table; Jets

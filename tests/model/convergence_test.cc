@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // RK4 in the consistent mode converges at fourth order on a smooth maneuver (spec §13): the
 // observed order from successive halvings of Δt, against a fine-step reference.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CVODES as a second integrator (SUNDIALS 6.4): RK4 converges to it at fourth order, the two
 // agree at small steps, the flips of a zig-zag happen at the same times, and the forward
 // sensitivities agree with Jets through RK4 and with finite differences.

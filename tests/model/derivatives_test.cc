@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Derivatives of a trajectory with respect to coefficients: ceres::Jet through the whole model
 // and RK4 agree with central finite differences (spec §2 of the simulator issue).
 #include <ceres/jet.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Unit and property tests of the building blocks: rotations, mass matrix, Simpson weights, the
 // crossflow integral on a cylinder, tables and schedules.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Passivity of the consistent mode (docs/model.md, "Passivity"): with the propulsor stopped, the
 // controls at zero, the star terms zero and the sail vortex off, the mechanical energy
 // E = ½ νᵀ M ν + U never increases along a trajectory, beyond the integrator's error. A property

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Physics against closed forms and invariants (spec §10.6): small-amplitude roll and pitch
 // periods at zero speed, the steady roll angle that balances the propeller torque, energy and
 // momentum of the torque-free rigid body, NPS AUV II's steady surge speed.

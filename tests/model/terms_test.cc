@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The coefficient table: names unique, every length exponent follows the rule of spec §1.4, and
 // the prime conversion applies it.
 #include "model/terms.h"

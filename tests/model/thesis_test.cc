@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The thesis's behavioural claims (spec §10.1–10.5), measured on uuv_representative by the same
 // code as `subsim thesis-report`, and the component checks of spec §10.6.
 //
@@ -182,7 +183,8 @@ TEST(Components, RevisedAndAugmentedAgreeWithoutRaceTerms) {
   const auto rev = simulate(v, m, s);
   s.model = ModelKind::Augmented;
   Maneuver m2 = m;
-  m2.options = YAML::Load("{crosopt: 2}");
+  m2.options.values.crosopt = CrossflowOption::Revised, m2.options.values.crosopt_set = true;
+  m2.options.given = {"crosopt"};
   const auto aug = simulate(v, m2, s);
   for (size_t i = 0; i < rev.rows.size(); ++i)
     for (int c : {cX, cY, cZ, cU, cV, cPsi, cPhi})

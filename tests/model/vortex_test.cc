@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sail vortex (spec §8): the delayed integrals against closed forms, and both delay
 // implementations (consistent-mode history, listing-mode delay line) against each other.
 #include "model/vortex.h"

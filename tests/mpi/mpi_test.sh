@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs over MPI ranks (docs/scaling.md), one check per call:
 #   mpi_test.sh SUBSIM DATASETS CHECK     CHECK: sensitivity | multistart | predict | faults
 # Each study is run as one process and under `mpirun -np 2` and `-np 3` (2 threads per process

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # The Debian package: `cpack -G DEB` builds it from the install; apt resolves its Depends against
 # this Debian system (a simulated install: every dependency is a package apt knows); dpkg -i
 # installs it into a fresh root, where the installed subsim lists the shipped vehicles from

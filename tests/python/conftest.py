@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Fixtures of the Python module's tests: the subsim executable the numbers are compared with
 (SUBSIM_EXE, set by ctest), and a helper that runs it."""
 import csv

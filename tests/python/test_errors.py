@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Bad input is a Python exception with the command line's message; a diverged run is a
 DivergenceError; a refused change leaves the vehicle as it was."""
 import pytest

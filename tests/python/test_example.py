@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """docs/examples/notebook.py runs, recovers the twin within 3 σ and draws its figure."""
 import os
 import re

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every figure type renders, in PNG and SVG (--plot-format svg), with axis labels that carry units,
 tracks at equal scale, headings on their own panel, and legends outside the data. The labels are
 read from the gnuplot script and found again in the rendered SVG."""

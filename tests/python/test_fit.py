@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """fit() against `subsim fit`, its fitted vehicle against a fresh simulation, and a twin fitted
 from in-memory data."""
 import numpy as np

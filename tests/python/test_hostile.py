@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The Python module against a hostile or careless caller: what the command line refuses, the
 module refuses with the same rules (one validation path); Ctrl-C reaches a call on a worker
 thread; text that is not UTF-8 is a ValueError, not a UnicodeDecodeError."""

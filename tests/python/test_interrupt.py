@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Long calls release the GIL (another thread runs meanwhile) and end in KeyboardInterrupt on
 Ctrl-C, promptly, in a sweep on two workers and in a fit."""
 import os

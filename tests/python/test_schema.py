@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Every CSV the command line writes has a sidecar NAME.csv.schema.json: a Frictionless tabular
 data resource whose fields are the CSV's columns, each with a type, a unit where it has one and a
 meaning, and the run's provenance (version, command line, options, every input file with its

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """sensitivity() against `subsim sensitivity`, and the same numbers for any thread count."""
 import numpy as np
 import pytest

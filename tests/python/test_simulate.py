@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The module's vehicles, maneuvers and runs against the command line's, and its derivatives
 against central differences."""
 import os

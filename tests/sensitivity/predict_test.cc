@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // `predict`: a fit's uncertainty carried to a new maneuver. With a tiny covariance the
 // Monte-Carlo spread equals the linearised one (J Σ Jᵀ from the Jets), sample by sample; the
 // result does not depend on the thread count; ties move with their leader; the fit's report and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sensitivity methods against known answers: Sobol and Morris on functions with closed-form
 // indices, the metrics on trajectories with closed-form values, `local` against central
 // differences through the simulator, rankings known by construction, thread-count independence,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A project outside subsim that uses its installed package (tests/install/install_test.sh).
 cmake_minimum_required(VERSION 3.20)
 project(subsim_consumer LANGUAGES CXX)

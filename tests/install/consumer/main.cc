@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Simulates a vehicle through a maneuver (files given on the command line) with the installed
 // library and prints the last row's t, x, y, z, psi as the CLI's CSV holds them.
 #include <subsim/model/maneuver.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A consumer of subsim::model alone: configured with Ceres, SUNDIALS, Boost and Threads made
 # unfindable (CMAKE_DISABLE_FIND_PACKAGE_*), so that it proves it needs none of them.
 cmake_minimum_required(VERSION 3.20)
