@@ -26,16 +26,7 @@ int cmd_estimate(int argc, char** argv) {
   const Estimates e = estimate_coefficients(g);
   const std::string text = estimated_vehicle_yaml(g, e);
   // The file must load as a vehicle before it replaces anything.
-  const std::string check = out + ".check.tmp";
-  write_file_atomic(check, text);
-  try {
-    load_vehicle(check);
-  } catch (...) {
-    std::remove(check.c_str());
-    throw;
-  }
-  std::remove(check.c_str());
-  write_file_atomic(out, text);
+  write_file_atomic(out, text, [](const std::string& written) { load_vehicle(written); });
   std::printf("estimate %s: %zu coefficients from the geometry to %s (hull volume %.6g, fin lift slope %.3g /rad)\n",
               g.name.c_str(), e.coefficients.size(), out.c_str(), e.volume, e.lift_slope);
   for (const auto& n : e.propeller_notes) std::printf("  propeller: %s\n", n.c_str());

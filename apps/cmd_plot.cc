@@ -83,23 +83,27 @@ int cmd_plot(int argc, char** argv) {
   if (subsim_parse_only) return 0;
   for (const auto& j : jobs) {
     // gnuplot draws into a temporary beside the image, renamed over it when it has drawn.
-    const std::filesystem::path img(j.image);
-    const std::string tmp = (img.parent_path() / ("." + img.filename().string() + ".tmp." + std::to_string(::getpid()))).string();
+    const std::string tmp = temporary_name(j.image, plot_extension(fmt));
     std::string script = j.script;
     const std::string out_line = "set output " + gnuplot_path(j.image) + "\n";
     const size_t at = script.find(out_line);
     if (at == std::string::npos) throw std::runtime_error("plot: the script has no output line");
     script.replace(at, out_line.size(), "set output " + gnuplot_path(tmp) + "\n");
     remove_stale_temporaries(j.image);
+    note_temporary(tmp);
     const auto why = run_gnuplot_script("", "", script);
     if (why) {
       std::remove(tmp.c_str());
+      forget_temporary();
       throw InputError({"plot: " + *why + " (drawing " + j.csv + ")"});
     }
     if (std::rename(tmp.c_str(), j.image.c_str()) != 0) {
+      const int err = errno;
       std::remove(tmp.c_str());
-      throw OutputError({j.image + ": cannot write the figure: " + std::strerror(errno)});
+      forget_temporary();
+      throw OutputError({j.image + ": cannot write the figure: " + std::strerror(err)});
     }
+    forget_temporary();
     std::printf("%s\n", j.image.c_str());
   }
   return 0;

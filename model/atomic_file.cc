@@ -38,6 +38,8 @@ char g_temporary[4096];
 std::atomic<bool> g_writing{false};
 char g_report_tmp[4096];
 std::atomic<bool> g_report_active{false};
+char g_other_tmp[4096];
+std::atomic<bool> g_other_active{false};
 std::atomic<int> g_child{0};
 
 // Removes a folder of files (a report's temporary: subsim and gnuplot write only files there)
@@ -76,6 +78,7 @@ extern "C" void on_interrupt(int sig) {
   }
   if (g_writing.load()) ::unlink(g_temporary);
   if (g_report_active.load()) remove_flat_folder(g_report_tmp);
+  if (g_other_active.load()) ::unlink(g_other_tmp);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
@@ -89,6 +92,15 @@ void remove_temporaries_on_interrupt() {
 }
 
 void set_running_child(int pid) { g_child.store(pid); }
+
+void note_temporary(const std::string& path) {
+  if (path.size() >= sizeof g_other_tmp) return;
+  g_other_active = false;
+  std::memcpy(g_other_tmp, path.c_str(), path.size() + 1);
+  g_other_active = true;
+}
+
+void forget_temporary() { g_other_active = false; }
 
 const char* const kReportMarker = ".subsim-report";
 
@@ -173,7 +185,17 @@ bool g_writes = true;
 void set_writes_enabled(bool on) { g_writes = on; }
 bool writes_enabled() { return g_writes; }
 
-void write_file_atomic(const std::string& path_in, const std::string& content) {
+std::string temporary_name(const std::string& path, const std::string& suffix) {
+  const fs::path p(path);
+  return (p.parent_path() / (temporary_prefix(p.filename().string()) + suffix)).string();
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  write_file_atomic(path, content, nullptr);
+}
+
+void write_file_atomic(const std::string& path_in, const std::string& content,
+                       const std::function<void(const std::string& temporary)>& check) {
   if (!g_writes) return;
   if (path_in.empty()) throw OutputError({"--out: expected a file name, got an empty string"});
   const std::string path = through_links(path_in).string();
@@ -224,6 +246,15 @@ void write_file_atomic(const std::string& path_in, const std::string& content) {
     throw OutputError({path + ": close failed: " + errno_text()});
   }
   ::chmod(tmpl.c_str(), 0644);
+  if (check) {
+    try {
+      check(tmpl);
+    } catch (...) {
+      ::unlink(tmpl.c_str());
+      g_writing = false;
+      throw;
+    }
+  }
   if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
     const std::string msg = path + ": rename failed: " + errno_text();
     ::unlink(tmpl.c_str());

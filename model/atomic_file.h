@@ -4,6 +4,7 @@
 // an interrupted run) sees either the old file, or none, or the whole new one.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include "model/input.h"
@@ -20,6 +21,18 @@ class OutputError : public InputError {
 // Throws OutputError naming the path on any I/O failure (the temporary is removed). A path that
 // is a symbolic link is written through: the file it points to is replaced, the link kept.
 void write_file_atomic(const std::string& path, const std::string& content);
+// The same, with `check` called on the complete temporary file before it replaces the target: a
+// check that throws leaves the target as it was and no temporary (`estimate` loads the vehicle
+// file it writes before the file is in place).
+void write_file_atomic(const std::string& path, const std::string& content,
+                       const std::function<void(const std::string& temporary)>& check);
+
+// A temporary file that another program writes (gnuplot's image, renamed into place by the
+// caller): removed by the interrupt handler if a signal ends the run before forget_temporary.
+// Name it .NAME.tmp.PID.SUFFIX (temporary_name) so that a killed run's is cleaned up later.
+void note_temporary(const std::string& path);
+void forget_temporary();
+std::string temporary_name(const std::string& path, const std::string& suffix);
 
 // Off on every MPI rank but rank 0 (docs/scaling.md): the same run on every rank writes its
 // files once. With writes off, write_file_atomic and ReportDir's begin, write and commit do

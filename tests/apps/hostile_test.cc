@@ -356,6 +356,43 @@ TEST_F(Hostile, AnInterruptDuringPlottingEndsTheRunAndLeavesNoTemporary) {
   EXPECT_EQ(left, 1);
 }
 
+TEST_F(Hostile, AnInterruptedPlotLeavesNoTemporaryImage) {
+  // A stand-in gnuplot that makes the image file the script names, then draws for 30 s.
+  const fs::path bin = dir_ / "bin";
+  fs::create_directories(bin);
+  write(bin / "gnuplot", "#!/bin/sh\nwhile read l; do case \"$l\" in \"set output '\"*) f=${l#set output \\'}; f=${f%\\'}; : > \"$f\";; "
+                         "esac; done\necho $$ > " + (dir_ / "gnuplot.pid").string() + "\nexec sleep 30\n");
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  ASSERT_EQ(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--out", "x.csv"}).code, 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("PATH", (bin.string() + ":" + std::getenv("PATH")).c_str(), 1);
+    if (chdir(dir_.c_str()) != 0) _exit(126);
+    execl(SUBSIM_BINARY, SUBSIM_BINARY, "plot", "x.csv", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 600 && !fs::exists(dir_ / "gnuplot.pid"); ++i) usleep(50 * 1000);
+  ASSERT_TRUE(fs::exists(dir_ / "gnuplot.pid")) << "gnuplot never started";
+  bool made = false;
+  for (const auto& e : fs::directory_iterator(dir_)) made |= e.path().filename().string().find("x.png.tmp") != std::string::npos;
+  EXPECT_TRUE(made) << "the stand-in made no temporary image";
+  kill(pid, SIGINT);
+  int st = 0;
+  ASSERT_EQ(waitpid(pid, &st, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGINT) << st;
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  EXPECT_FALSE(fs::exists(dir_ / "x.png"));
+}
+
+TEST_F(Hostile, EstimateChecksItsVehicleWithoutAFileOfItsOwnName) {
+  write(dir_ / "e.yaml.check.tmp", "mine\n");  // a name the check once used and removed
+  const Result r = exec({"estimate", "--geometry", "remus100", "--out", "e.yaml"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(dir_ / "e.yaml.check.tmp"), "mine\n");
+  EXPECT_NE(slurp(dir_ / "e.yaml").find("coefficients:"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+}
+
 // ---- 9. Standard output that cannot be written; a datasets folder that is not there.
 
 TEST_F(Hostile, WriteErrorsOnStandardOutputAreErrors) {
