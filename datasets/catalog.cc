@@ -80,9 +80,14 @@ size_t distance(const std::string& a, const std::string& b) {
 
 std::string resolve(const std::string& arg, const std::string& sub) {
   std::error_code ec;  // a name too long for the file system is simply not a file
-  if (fs::exists(arg, ec)) return arg;
   const fs::path p = fs::path(datasets_dir()) / sub / (arg + ".yaml");
+  // A folder of that name (a report written with --out zigzag20) does not hide the shipped file.
+  if (fs::exists(arg, ec) && !fs::is_directory(arg, ec)) return arg;
   if (fs::exists(p, ec)) return p.string();
+  if (fs::is_directory(arg, ec))
+    throw InputError({"`" + arg + "`: is a folder; expected a " +
+                      std::string(sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : sub == "geometry" ? "geometry" : "sensor") +
+                      " file or a shipped name"});
   // Neither: say so, with the nearest shipped names.
   const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : sub == "geometry" ? "geometry file" : "sensor file";
   if (!fs::is_directory(fs::path(datasets_dir()) / sub, ec))

@@ -569,6 +569,17 @@ TEST_F(Hostile, MessagesNameOnlyCommandsAndFoldersThatExist) {
   EXPECT_EQ(r.err.find(".tmp"), std::string::npos) << r.err;
 }
 
+TEST_F(Hostile, AFolderDoesNotHideAShippedName) {
+  // docs/fitting.md's predict step writes --out zigzag20; the next step names the maneuver.
+  fs::create_directories(dir_ / "zigzag20");
+  const Result r = exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "5", "--out", "o.csv"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("zigzag20 on nps_auv2"), std::string::npos) << r.out;
+  fs::create_directories(dir_ / "my_maneuvers");
+  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "my_maneuvers", "--out", "o2.csv"}),
+               {"`my_maneuvers`: is a folder; expected a maneuver file or a shipped name"});
+}
+
 TEST_F(Hostile, TheDocumentedSpeedOverrideRunsOnEveryShippedManeuver) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(shipped("maneuvers"))) {

@@ -113,3 +113,13 @@ def test_text_that_is_not_utf8_is_a_value_error(tmp_path):
 def test_a_path_that_is_not_utf8_is_a_value_error(tmp_path):
     with pytest.raises(ValueError, match="not UTF-8"):
         subsim.load_vehicle(os.fsencode(str(tmp_path)) + b"/\xff.yaml")
+
+
+def test_a_folder_does_not_hide_a_shipped_name(tmp_path, monkeypatch, nps):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "zigzag20").mkdir()
+    m = subsim.load_maneuver("zigzag20", nps)
+    assert m is not None
+    (tmp_path / "mine").mkdir()
+    with pytest.raises(ValueError, match="is a folder"):
+        subsim.load_maneuver("mine", nps)
