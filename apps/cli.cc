@@ -255,7 +255,7 @@ int run_command(const std::string& cmd, int argc, char** argv) {
     if (cmd == "estimate") return cmd_estimate(argc - 1, argv + 1);
     if (cmd == "vehicles") return cmd_list(argc - 1, argv + 1, true);
     if (cmd == "maneuvers") return cmd_list(argc - 1, argv + 1, false);
-    std::cerr << "subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;
+    std::cerr << "error: subsim: unknown command `" << cmd << "`\n\n" << kTopHelp;
     return kExitBadInput;
   } catch (const HelpShown&) {
     return 0;
@@ -266,16 +266,16 @@ int run_command(const std::string& cmd, int argc, char** argv) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitDiverged;
   } catch (const Usage& e) {
-    std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
+    std::cerr << "error: subsim " << cmd << ": " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
+    std::cerr << "error: subsim " << cmd << ": " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::filesystem::filesystem_error& e) {  // a path given on the command line
-    std::cerr << "subsim " << cmd << ": " << e.what() << "\n";
+    std::cerr << "error: subsim " << cmd << ": " << e.what() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "subsim " << cmd << ": internal error: " << e.what() << "\n";
+    std::cerr << "error: subsim " << cmd << ": internal error: " << e.what() << "\n";
     return 1;
   }
 }

@@ -91,10 +91,13 @@ int cmd_predict(int argc, char** argv) {
   std::printf("predict %s with %s (%s model): %zu draws%s, %zu reached the end, in %.1f s on %d threads; report in %s/report.md\n",
               man.name.c_str(), veh.name.c_str(), r.model == ModelKind::Augmented ? "augmented" : "revised", r.samples,
               post.misfit ? " (sigma inflated: the fit is a misfit)" : "", r.runs_ok, secs, resolve_threads(s.threads), out.c_str());
-  for (const auto& m : r.metrics)
-    std::printf("  %-20s %.6g ± %.3g %s (5-95 %%: %.6g – %.6g; linearised ± %s)\n", metric_table()[static_cast<int>(m.metric)].name,
-                m.mean, m.sd, metric_table()[static_cast<int>(m.metric)].unit, m.p05, m.p95,
+  for (const auto& m : r.metrics) {
+    const std::string unit = metric_table()[static_cast<int>(m.metric)].unit;
+    const std::string shown = unit == "1" ? "" : " " + unit;  // a pure number has no unit to print
+    std::printf("  %-20s %.6g ± %.3g%s (5-95 %%: %.6g – %.6g; linearised ± %s)\n", metric_table()[static_cast<int>(m.metric)].name,
+                m.mean, m.sd, shown.c_str(), m.p05, m.p95,
                 std::isfinite(m.sd_linear) ? std::to_string(m.sd_linear).c_str() : "— (an error norm)");
+  }
   return 0;
 }
 

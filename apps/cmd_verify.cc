@@ -59,8 +59,9 @@ int cmd_verify(int argc, char** argv) {
               out.c_str());
   for (const auto& c : rep.json["rk4_convergence"])
     if (!c["error"].is_null())
-      std::printf("  RK4 dt %-7g error %-10.3g order %s\n", c["dt"].get<double>(),
-                  c["error"].get<double>(), c["order"].is_null() ? "" : std::to_string(c["order"].get<double>()).c_str());
+      std::printf("  RK4 dt %-7g error %-10.3g %s\n", c["dt"].get<double>(), c["error"].get<double>(),
+                  c["order"].is_null() ? "(the largest step: no order yet)"
+                                       : ("order " + std::to_string(c["order"].get<double>())).c_str());
   return 0;
 }
 
