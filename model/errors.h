@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The error of bad input: one or more messages, each naming the file, the line and the key path
 // (or the option) and what was expected. The command line maps it to exit code 2, the Python
 // module to ValueError. The physics throws it for settings it cannot run with; the loaders

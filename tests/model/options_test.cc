@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A maneuver's `options:` over its vehicle's: read once at load into a typed overlay
 // (ModelOptionsOverlay), applied by the simulator without reading YAML again. Every key the
 // reader takes is in model_option_keys() and copied by the overlay: a maneuver that sets all of
