@@ -88,7 +88,8 @@ std::string gnuplot_quote(const std::string& text) {
 }
 
 std::string gnuplot_path(const std::string& path) {
-  if (path.empty() || path[0] == '/' || path.rfind("./", 0) == 0) return gnuplot_quote(path);
+  // An empty name would be gnuplot's "the previous file": it becomes the folder ./, no file.
+  if (!path.empty() && (path[0] == '/' || path.rfind("./", 0) == 0)) return gnuplot_quote(path);
   return gnuplot_quote("./" + path);
 }
 

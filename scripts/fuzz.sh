@@ -34,7 +34,7 @@ for t in "${targets[@]}"; do
     echo "fuzz: $t: ${execs:-?} executions in $secs s, $cov, no crash"
   else
     echo "fuzz: $t FAILED (see $log; the input is in $crashes/):"
-    grep -E 'ERROR|fuzz:|SUMMARY|runtime error' "$log" | head -5
+    grep -E 'ERROR|fuzz:|SUMMARY|runtime error|No such file' "$log" | head -5 || true
     status=1
   fi
 done

@@ -152,6 +152,7 @@ TEST_F(Hostile, GnuplotQuoteIsDataToGnuplot) {
   EXPECT_EQ(subsim::gnuplot_path("|cmd"), "'./|cmd'");
   EXPECT_EQ(subsim::gnuplot_path("-"), "'./-'");
   EXPECT_EQ(subsim::gnuplot_path("/abs/x.csv"), "'/abs/x.csv'");
+  EXPECT_EQ(subsim::gnuplot_path(""), "'./'");  // not gnuplot's "the previous file"
 }
 
 // ---- 3. An output never destroys an input; a folder subsim did not make is not replaced.

@@ -60,6 +60,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (unsigned char c : q) check(c >= 0x20 && c != 0x7f, "no control byte in the literal");
   check(decode(q) == sanitized(text), "the literal reads back as the text");
   const std::string p = decode(subsim::gnuplot_path(text));
-  check(p.rfind("./", 0) == 0 || p[0] == '/', "a file name starts with ./ or /");
+  check(p.rfind("./", 0) == 0 || (!p.empty() && p[0] == '/'), "a file name starts with ./ or /");
   return 0;
 }

@@ -63,6 +63,14 @@ fs::path make_tree() {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using subsim::fuzz::check;
   if (size < 4) return 0;
+  // libFuzzer's own paths are relative to where it started: back there after each input.
+  static const fs::path started = fs::current_path();
+  struct Back {
+    ~Back() {
+      std::error_code ec;
+      fs::current_path(started, ec);
+    }
+  } back;
   const fs::path root = make_tree();
   std::vector<std::string> inputs;
   for (size_t k = 4; k < size && k < 7; ++k) inputs.push_back(kInputs[data[k] % kInputs.size()]);
