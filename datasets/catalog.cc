@@ -23,6 +23,18 @@ std::string& embedder_dir() {
 
 void set_datasets_dir(const std::string& dir) { embedder_dir() = dir; }
 
+namespace {
+std::string& installed_package_dir() {
+  static std::string dir;
+  return dir;
+}
+}  // namespace
+
+bool detail::register_installed_datasets(const char* dir) {
+  if (dir) installed_package_dir() = dir;
+  return true;
+}
+
 std::string datasets_dir() {
   if (const char* env = std::getenv("SUBSIM_DATASETS")) return env;
   if (!embedder_dir().empty()) return embedder_dir();
@@ -33,6 +45,8 @@ std::string datasets_dir() {
     const fs::path installed = (exe.parent_path() / SUBSIM_DATADIR_FROM_BIN).lexically_normal();
     if (fs::is_directory(installed / "vehicles", ec)) return installed.string();
   }
+  if (!installed_package_dir().empty() && fs::is_directory(fs::path(installed_package_dir()) / "vehicles", ec))
+    return installed_package_dir();
   return SUBSIM_DATASETS_DIR;  // the source tree this subsim was built from
 }
 

@@ -9,9 +9,25 @@ namespace subsim {
 
 // The datasets folder: $SUBSIM_DATASETS if set, else the folder a program embedding subsim set
 // (set_datasets_dir: the Python module names the one installed beside it), else an installed
-// subsim's share/subsim/datasets beside its bin/, else the source tree's datasets/.
+// subsim's share/subsim/datasets beside its bin/, else the installed package's (a program built
+// against it, below), else the source tree's datasets/.
 std::string datasets_dir();
 void set_datasets_dir(const std::string& dir);
+
+namespace detail {
+// The installed package's datasets folder. A program built against the installed CMake package
+// gets SUBSIM_INSTALLED_DATASETS from subsim::datasets (the package's own prefix, so that it
+// follows the installation wherever it is moved), and this header registers it when the program
+// starts: the installed library then finds its data without the build tree (docs/library.md).
+bool register_installed_datasets(const char* dir);
+}  // namespace detail
+
+#ifdef SUBSIM_INSTALLED_DATASETS
+namespace {
+[[maybe_unused]] const bool subsim_installed_datasets_registered =
+    subsim::detail::register_installed_datasets(SUBSIM_INSTALLED_DATASETS);
+}  // namespace
+#endif
 
 struct CatalogEntry {
   std::string name;         // file stem, e.g. "nps_auv2"

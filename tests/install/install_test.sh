@@ -43,6 +43,13 @@ if grep -riE "ceres|sundials|boost|glog" "$work"/model_only/CMakeFiles/consumer.
   echo "the model-only consumer links a dependency it should not need"; exit 1
 fi
 data=$prefix/share/subsim/datasets
+# The installed library finds the installed datasets, not the build tree's (which may be gone).
+found=$(unset SUBSIM_DATASETS; "$work/consumer/consumer_datasets")
+[[ $(realpath "$(head -1 <<<"$found")") == $(realpath "$data") ]] ||
+  { echo "the installed library's datasets_dir() is not the installed datasets: $found"; exit 1; }
+[[ $(realpath "$(tail -1 <<<"$found")") == $(realpath "$data/vehicles/nps_auv2.yaml") ]] ||
+  { echo "the installed library resolves nps_auv2 elsewhere: $found"; exit 1; }
+echo "installed library's datasets: $(head -1 <<<"$found")"
 mine=$("$work/consumer/consumer" "$data/vehicles/nps_auv2.yaml" "$data/maneuvers/turning_circle.yaml")
 (unset SUBSIM_DATASETS; "$prefix/bin/subsim" simulate --vehicle nps_auv2 --maneuver turning_circle --out "$work/tc.csv" > /dev/null)
 cli=$(tail -1 "$work/tc.csv" | cut -d, -f1-4,7)
