@@ -163,6 +163,12 @@ std::optional<std::string> run_gnuplot(const ReportDir& rd) {
 
 }  // namespace
 
+void add_report_options(po::options_description& d) {
+  d.add_options()
+      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
+      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+}
+
 void draw_and_commit(ReportDir& rd, const po::variables_map& vm, const char* who) {
   std::optional<std::string> note;
   if (!vm.count("no-plots")) note = run_gnuplot(rd);
@@ -202,12 +208,12 @@ int subsim_run(int argc, char** argv) {
   }
   const std::string cmd = argv[1];
   forget_inputs();  // a run of its own (the option fuzzer runs many in one process)
-  for (int i = 1; i < argc; ++i)
-    if (const auto bad = first_invalid_utf8(argv[i])) {
-      std::cerr << "error: argument " << i << ": byte " << *bad + 1
-                << " is not UTF-8; subsim reads names, values and paths as UTF-8 text\n";
-      return kExitBadInput;
-    }
+  try {
+    for (int i = 1; i < argc; ++i) require_utf8(argv[i], "argument " + std::to_string(i));
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   {
     std::string line = "subsim";
     for (int i = 1; i < argc; ++i) {

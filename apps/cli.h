@@ -65,6 +65,9 @@ void write_table(const std::string& path, const std::string& csv, Units units, c
 void write_table(ReportDir& rd, const std::string& name, const std::string& csv, Units units, const std::string& title);
 bool is_csv(const std::string& name);
 
+// --out and --force of a command that writes a report folder (ReportDir).
+void add_report_options(po::options_description& d);
+
 // Draws the report's figures with gnuplot unless --no-plots, puts the report in place, then
 // says what the drawing reported (naming the folder the report ends in).
 void draw_and_commit(ReportDir& rd, const po::variables_map& vm, const char* who);

@@ -59,9 +59,8 @@ void add_fit_options(po::options_description& d) {
       ("no-plots", "do not run gnuplot")
       ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
       ("verbose", "print Ceres's own table per iteration (on standard error)")
-      ("progress", "one line per iteration on stderr even when it is not a terminal")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
-      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+      ("progress", "one line per iteration on stderr even when it is not a terminal");
+  add_report_options(d);
 }
 
 // A fit file (--config) with the command line's options over it.

@@ -33,9 +33,8 @@ int cmd_predict(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE (not of a fitted coefficient)")
       ("progress", "show a progress bar on stderr even when it is not a terminal")
       ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
-      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
+  add_report_options(d);
   auto vm = parse("predict", d, argc, argv, "--fit FIT_DIR --maneuver M --out DIR [--samples N] [--seed S] [options]");
   PredictSettings s;
   const int n = vm["samples"].as<int>();

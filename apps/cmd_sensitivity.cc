@@ -42,9 +42,8 @@ int cmd_sensitivity(int argc, char** argv) {
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
       ("progress", "show a progress bar on stderr even when it is not a terminal")
       ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
-      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
+  add_report_options(d);
   auto vm = parse("sensitivity", d, argc, argv,
                   "(--config study.yaml | --vehicle V --maneuver M) --method oat|local|morris|sobol --out DIR [options]");
   SensConfig cfg;

@@ -19,9 +19,8 @@ int cmd_thesis_report(int argc, char** argv) {
       ("vehicle", po::value<std::string>()->default_value("uuv_representative"), "vehicle file or shipped name")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
       ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
-      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
+  add_report_options(d);
   auto vm = parse("thesis-report", d, argc, argv, "--out DIR [--vehicle V]");
   const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), vehicle_overrides_of(vm, "thesis-report"));
   const std::string out = vm["out"].as<std::string>();

@@ -26,9 +26,8 @@ int cmd_verify(int argc, char** argv) {
       ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
       ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
       ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
-      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
+  add_report_options(d);
   auto vm = parse("verify", d, argc, argv, "--vehicle V --maneuver M --out DIR [options]");
   const auto ov = overrides_of(vm);
   const Vehicle veh = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), ov);

@@ -207,7 +207,8 @@ void write_file_atomic(const std::string& path_in, const std::string& content,
       throw OutputError({path_in + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  remove_stale_temporaries(path);
+  // A report's own temporary folder is fresh (mkdtemp): no dead process left anything there.
+  if (!(g_report_active.load() && dir == fs::path(g_report_tmp))) remove_stale_temporaries(path);
   std::string tmpl = (dir / (temporary_prefix(target.filename().string()) + "XXXXXX")).string();
   if (tmpl.size() >= sizeof g_temporary) throw OutputError({path + ": path too long"});
   std::memcpy(g_temporary, tmpl.c_str(), tmpl.size() + 1);  // the name mkstemp will fill in
