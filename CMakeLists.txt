@@ -115,6 +115,8 @@ if(SUBSIM_MPI AND NOT SUBSIM_SANITIZE)
 endif()
 
 add_subdirectory(model)
+add_subdirectory(io)
+add_subdirectory(reports)
 add_subdirectory(distributed)
 add_subdirectory(verification)
 add_subdirectory(estimation)
@@ -128,26 +130,25 @@ endif()
 
 # ---- install: the executable, the libraries, their headers under include/subsim/, the datasets
 # under share/subsim/, the docs, and a CMake package (find_package(subsim CONFIG)) with targets
-# subsim::model, subsim::fitting, subsim::sensitivity, subsim::datasets (docs/library.md).
-# Two export sets: the model and the datasets need only Eigen, yaml-cpp and nlohmann-json
-# (subsimModelTargets.cmake); verification, fitting and sensitivity also Ceres, SUNDIALS, Boost and
-# Threads (subsimTargets.cmake), which the package config looks for only when they are asked for.
-foreach(_t subsim_model subsim_estimation subsim_verification subsim_fitting subsim_sensitivity subsim_datasets subsim_distributed)
+# subsim::model, subsim::io, subsim::reports, subsim::estimation, subsim::datasets,
+# subsim::verification, subsim::fitting, subsim::sensitivity (docs/library.md). Three export
+# sets, so that a consumer looks only for what its components need: the physics needs Eigen
+# alone (subsimModelTargets.cmake); files, reports, estimates and the datasets also yaml-cpp
+# and nlohmann-json (subsimIoTargets.cmake); verification, fitting and sensitivity also Ceres,
+# SUNDIALS, Boost and Threads (subsimTargets.cmake).
+foreach(_t subsim_model subsim_io subsim_reports subsim_estimation subsim_verification subsim_fitting subsim_sensitivity
+           subsim_datasets subsim_distributed)
   string(REPLACE "subsim_" "" _name ${_t})
   set_target_properties(${_t} PROPERTIES EXPORT_NAME ${_name})
 endforeach()
-install(TARGETS subsim_model subsim_estimation subsim_datasets subsim_warnings
-        EXPORT subsimModelTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS subsim_verification subsim_fitting subsim_sensitivity subsim_distributed
-        EXPORT subsimTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
+set(_subsim_lib_dest ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS subsim_model subsim_warnings EXPORT subsimModelTargets ${_subsim_lib_dest})
+install(TARGETS subsim_io subsim_reports subsim_estimation subsim_datasets EXPORT subsimIoTargets ${_subsim_lib_dest})
+install(TARGETS subsim_verification subsim_fitting subsim_sensitivity subsim_distributed EXPORT subsimTargets
+        ${_subsim_lib_dest})
 install(TARGETS subsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(_dir model estimation verification fitting sensitivity datasets distributed)
+foreach(_dir model io reports estimation verification fitting sensitivity datasets distributed)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/subsim/${_dir}
           FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
 endforeach()
@@ -158,6 +159,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 include(CMakePackageConfigHelpers)
 install(EXPORT subsimModelTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
+install(EXPORT subsimIoTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
 install(EXPORT subsimTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/subsimConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/subsimConfig.cmake

@@ -13,9 +13,9 @@
 #include <iostream>
 
 #include "distributed/distributed.h"
-#include "model/process.h"
-#include "model/provenance.h"
-#include "model/version.h"
+#include "reports/process.h"
+#include "io/provenance.h"
+#include "io/version.h"
 #include "sensitivity/metrics.h"
 
 namespace subsim::cli {

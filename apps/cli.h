@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "model/atomic_file.h"
-#include "model/input.h"
-#include "model/plot.h"
+#include "io/atomic_file.h"
+#include "io/input.h"
+#include "reports/plot.h"
 #include "model/simulator.h"
-#include "model/table_schema.h"
+#include "io/table_schema.h"
 
 // With it set, each command stops after its options and inputs are read and checked, before
 // its work (the option fuzzer, fuzz_cli).

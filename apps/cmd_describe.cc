@@ -10,7 +10,7 @@
 
 #include "datasets/catalog.h"
 #include "model/autopilot.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 namespace subsim::cli {
 

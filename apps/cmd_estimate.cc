@@ -9,7 +9,7 @@
 
 #include "datasets/catalog.h"
 #include "estimation/estimate.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 namespace subsim::cli {
 

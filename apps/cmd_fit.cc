@@ -13,7 +13,7 @@
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
-#include "model/provenance.h"
+#include "io/provenance.h"
 #include "model/terms.h"
 
 namespace subsim::cli {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "model/process.h"
-#include "model/provenance.h"
-#include "model/version.h"
+#include "reports/process.h"
+#include "io/provenance.h"
+#include "io/version.h"
 
 namespace subsim::cli {
 

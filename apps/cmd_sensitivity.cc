@@ -12,9 +12,10 @@
 
 #include "datasets/catalog.h"
 #include "model/maneuver.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "sensitivity/config.h"
 #include "sensitivity/sensitivity.h"
+#include "io/maneuver_io.h"
 
 namespace subsim::cli {
 

@@ -11,8 +11,10 @@
 
 #include "datasets/catalog.h"
 #include "model/maneuver.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "verification/cvodes.h"
+#include "io/maneuver_io.h"
+#include "io/trajectory_csv.h"
 
 namespace subsim::cli {
 

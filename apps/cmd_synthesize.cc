@@ -11,7 +11,8 @@
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
 #include "model/maneuver.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
+#include "io/maneuver_io.h"
 
 namespace subsim::cli {
 

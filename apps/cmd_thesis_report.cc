@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "datasets/catalog.h"
-#include "model/thesis.h"
-#include "model/vehicle_io.h"
+#include "reports/thesis.h"
+#include "io/vehicle_io.h"
+#include "io/trajectory_csv.h"
 
 namespace subsim::cli {
 

@@ -10,8 +10,9 @@
 #include "datasets/catalog.h"
 #include "model/maneuver.h"
 #include "model/terms.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "verification/verify.h"
+#include "io/maneuver_io.h"
 
 namespace subsim::cli {
 

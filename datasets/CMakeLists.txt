@@ -6,4 +6,4 @@ target_include_directories(subsim_datasets PUBLIC $<BUILD_INTERFACE:${PROJECT_SO
 # share/subsim/datasets beside its executable first (catalog.cc).
 target_compile_definitions(subsim_datasets PRIVATE SUBSIM_DATASETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                    SUBSIM_DATADIR_FROM_BIN="../${CMAKE_INSTALL_DATADIR}/subsim/datasets")
-target_link_libraries(subsim_datasets PUBLIC yaml-cpp subsim::model PRIVATE subsim::warnings)
+target_link_libraries(subsim_datasets PUBLIC subsim::io PRIVATE subsim::warnings)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "datasets/catalog.h"
 
-#include "model/input.h"
+#include "io/input.h"
 
 #include <yaml-cpp/yaml.h>
 

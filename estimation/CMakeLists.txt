@@ -4,4 +4,4 @@
 add_library(subsim_estimation geometry.cc estimate.cc bseries.cc)
 add_library(subsim::estimation ALIAS subsim_estimation)
 target_include_directories(subsim_estimation PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(subsim_estimation PUBLIC subsim::model yaml-cpp PRIVATE subsim::warnings)
+target_link_libraries(subsim_estimation PUBLIC subsim::io PRIVATE subsim::warnings)

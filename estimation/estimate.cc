@@ -8,10 +8,10 @@
 #include <sstream>
 #include <tuple>
 
-#include "model/input.h"
+#include "io/input.h"
 #include "model/math.h"
 #include "model/terms.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 namespace subsim {
 namespace {

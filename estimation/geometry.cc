@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "model/input.h"
+#include "io/input.h"
 #include "model/math.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 namespace subsim {
 

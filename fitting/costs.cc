@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "fitting/fit_internal.h"
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 

@@ -17,7 +17,7 @@
 #include <memory>
 
 #include "fitting/fit_internal.h"
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 namespace {

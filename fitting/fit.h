@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "fitting/measurements.h"
-#include "model/input.h"
+#include "io/input.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
 

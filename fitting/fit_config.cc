@@ -7,10 +7,11 @@
 
 #include "datasets/catalog.h"
 #include "fitting/sensors.h"
-#include "model/input.h"
-#include "model/vehicle_io.h"
+#include "io/input.h"
+#include "io/vehicle_io.h"
 #include <filesystem>
 #include "model/math.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -8,9 +8,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "model/input.h"
-#include "model/provenance.h"
-#include "model/version.h"
+#include "io/input.h"
+#include "io/provenance.h"
+#include "io/version.h"
 #include "fitting/fit.h"
 
 namespace subsim {

@@ -12,9 +12,9 @@
 #include "fitting/fit.h"
 
 #include "distributed/distributed.h"
-#include "model/plot.h"
+#include "reports/plot.h"
 #include "fitting/fit_internal.h"
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 namespace {

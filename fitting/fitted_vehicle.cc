@@ -8,8 +8,8 @@
 #include <map>
 
 #include "fitting/fit.h"
-#include "model/input.h"
-#include "model/vehicle_io.h"
+#include "io/input.h"
+#include "io/vehicle_io.h"
 
 namespace subsim {
 namespace {

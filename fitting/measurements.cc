@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fitting/measurements.h"
 
-#include "model/provenance.h"
+#include "io/provenance.h"
 
 #include <cerrno>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include <map>
 #include <sstream>
 
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 #include <set>
 
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 namespace {

@@ -7,7 +7,7 @@
 #include <cstdio>
 
 #include "fitting/fit_internal.h"
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 

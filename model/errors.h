@@ -2,7 +2,7 @@
 // The error of bad input: one or more messages, each naming the file, the line and the key path
 // (or the option) and what was expected. The command line maps it to exit code 2, the Python
 // module to ValueError. The physics throws it for settings it cannot run with; the loaders
-// (model/input.h) collect every problem they find in an ErrorList before throwing.
+// (io/input.h) collect every problem they find in an ErrorList before throwing.
 #pragma once
 
 #include <stdexcept>

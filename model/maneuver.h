@@ -93,12 +93,6 @@ struct Maneuver {
   std::vector<double> breakpoints() const;
 };
 
-// Throws InputError listing every problem found. The vehicle is needed to place buoyancy
-// steps given "at: cg" and as fractions of the weight.
-struct Override;  // model/input.h: a --set override
-Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle);
-Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const std::vector<Override>& overrides);
-
 // Vehicle options with the maneuver's `options:` applied over them.
 ModelOptions effective_options(const Vehicle& v, const Maneuver& m);
 

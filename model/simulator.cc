@@ -2,11 +2,7 @@
 #include "model/simulator.h"
 
 #include <cmath>
-
-#include <cstdio>
 #include <string>
-
-#include "model/atomic_file.h"
 
 namespace subsim {
 
@@ -72,27 +68,6 @@ void check_run(const Maneuver& m, const SimSettings& s) {
 
 Trajectory<double> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s) {
   return simulate<double>(v, m, s, v.dimensional);
-}
-
-std::string csv_text(const Trajectory<double>& tr) {
-  std::string out;
-  const auto& names = column_names();
-  for (int i = 0; i < kColumnCount; ++i) out += std::string(i ? "," : "") + names[i];
-  out += "\n";
-  char buf[64];
-  for (const auto& row : tr.rows) {
-    for (int i = 0; i < kColumnCount; ++i) {
-      std::snprintf(buf, sizeof buf, i == 0 ? "%.6f" : "%.9g", row[i]);
-      if (i) out += ",";
-      out += buf;
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-void write_csv(const std::string& path, const Trajectory<double>& tr) {
-  write_file_atomic(path, csv_text(tr));
 }
 
 }  // namespace subsim

@@ -101,10 +101,6 @@ std::vector<T> coefficients_as(const Vehicle& v) {
   return c;
 }
 
-// Writes the trajectory as CSV (atomically: a temporary file renamed into place).
-void write_csv(const std::string& path, const Trajectory<double>& tr);
-std::string csv_text(const Trajectory<double>& tr);
-
 extern template Trajectory<double> simulate<double>(const Vehicle&, const Maneuver&,
                                                     const SimSettings&,
                                                     const std::vector<double>&);

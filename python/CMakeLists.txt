@@ -5,7 +5,7 @@
 pybind11_add_module(subsim_python MODULE module.cc)
 set_target_properties(subsim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/subsim)
-target_link_libraries(subsim_python PRIVATE subsim::model subsim::estimation subsim::verification subsim::fitting subsim::sensitivity subsim::datasets
+target_link_libraries(subsim_python PRIVATE subsim::model subsim::io subsim::reports subsim::estimation subsim::verification subsim::fitting subsim::sensitivity subsim::datasets
                                             subsim::warnings)
 foreach(_f __init__.py)
   configure_file(subsim/${_f} ${PROJECT_BINARY_DIR}/python/subsim/${_f} COPYONLY)

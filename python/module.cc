@@ -21,17 +21,18 @@
 
 #include "datasets/catalog.h"
 #include "estimation/estimate.h"
-#include "model/atomic_file.h"
+#include "io/atomic_file.h"
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
 #include "verification/cvodes.h"
 #include "model/interrupt.h"
-#include "model/table_schema.h"
+#include "io/table_schema.h"
 #include "model/simulator.h"
-#include "model/version.h"
-#include "model/vehicle_io.h"
+#include "io/version.h"
+#include "io/vehicle_io.h"
 #include "sensitivity/sensitivity.h"
+#include "io/maneuver_io.h"
 
 namespace py = pybind11;
 using namespace subsim;

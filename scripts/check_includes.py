@@ -4,9 +4,8 @@
 docs/architecture.md).
 
 1. Each library folder includes only the folders below it (dependencies point down).
-2. In model/, the physics (every file but the I/O and report files named in IO) includes neither
-   yaml-cpp nor nlohmann-json nor an I/O file: the simulator reads no file format. The few
-   places that still do are listed in KNOWN, each with where it goes; a new one fails.
+2. model/, the physics, includes no file format library (yaml-cpp, nlohmann-json) and no Boost:
+   the simulator reads and writes no file, and builds with Eigen alone.
 
 Prints every include that breaks a rule, with its file and line, and exits 1 if there is one.
 
@@ -19,28 +18,22 @@ import sys
 root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
 
 # Who may include whom (a folder always includes itself).
+SHARED = {"model", "io", "reports", "datasets", "distributed"}
 BELOW = {
     "model": set(),
     "distributed": set(),
-    "datasets": {"model"},
-    "estimation": {"model"},
-    "verification": {"model"},
-    "fitting": {"model", "datasets", "distributed"},
-    "sensitivity": {"model", "distributed"},
-    "python": {"model", "datasets", "estimation", "verification", "fitting", "sensitivity", "distributed"},
-    "apps": {"model", "datasets", "estimation", "verification", "fitting", "sensitivity", "distributed"},
+    "io": {"model"},
+    "reports": {"model", "io"},
+    "datasets": {"model", "io"},
+    "estimation": {"model", "io"},
+    "verification": {"model", "io", "reports"},
+    "fitting": {"model", "io", "reports", "datasets", "distributed"},
+    "sensitivity": {"model", "io", "reports", "distributed"},
+    "python": SHARED | {"estimation", "verification", "fitting", "sensitivity"},
+    "apps": SHARED | {"estimation", "verification", "fitting", "sensitivity"},
 }
-# model/'s input, output and report files (the io/ and reports/ rooms to be).
-IO = {"input", "vehicle_io", "atomic_file", "provenance", "table_schema", "process", "plot", "thesis", "version",
-      "errors"}
-FORMATS = re.compile(r'#include\s*<(yaml-cpp|nlohmann)/')
+FORMATS = re.compile(r'#include\s*<(yaml-cpp|nlohmann|boost)/')
 SUBSIM = re.compile(r'#include\s*"([a-z_]+)/([a-z_0-9]+)\.h"')
-# Physics files that still touch I/O, and why: each is to move, not to grow.
-KNOWN = {
-    ("model/maneuver.cc", "model/provenance.h"): "the maneuver loader lives beside Maneuver::breakpoints",
-    ("model/maneuver.cc", "model/vehicle_io.h"): "the maneuver loader reads the vehicle's option keys",
-    ("model/simulator.cc", "model/atomic_file.h"): "write_csv, the trajectory writer",
-}
 
 bad = []
 checked = 0
@@ -52,8 +45,7 @@ for room in BELOW:
                 continue
             path = os.path.join(d, name)
             rel = os.path.relpath(path, root)
-            stem = os.path.splitext(name)[0]
-            physics = room == "model" and stem not in IO
+            physics = room == "model"
             with open(path, encoding="utf-8") as f:
                 for no, line in enumerate(f, 1):
                     m = SUBSIM.search(line)
@@ -62,12 +54,9 @@ for room in BELOW:
                         folder, header = m.group(1), m.group(2)
                         if folder in BELOW and folder != room and folder not in BELOW[room]:
                             bad.append("%s:%d: %s/ includes %s/%s.h, a room above it" % (rel, no, room, folder, header))
-                        if physics and folder == "model" and header in IO and header != "errors":
-                            if (rel, "model/%s.h" % header) not in KNOWN:
-                                bad.append("%s:%d: the physics includes model/%s.h, an I/O file" % (rel, no, header))
                     if physics and FORMATS.search(line):
                         checked += 1
-                        bad.append("%s:%d: the physics includes a file format library (%s)" % (rel, no, line.strip()))
+                        bad.append("%s:%d: the physics includes a file format library or Boost (%s)" % (rel, no, line.strip()))
 
 for b in bad:
     print(b)

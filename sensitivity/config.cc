@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 SensConfig load_sensitivity_config(const std::string& path) {

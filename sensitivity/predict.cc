@@ -14,8 +14,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/input.h"
-#include "model/provenance.h"
+#include "io/input.h"
+#include "io/provenance.h"
 #include "sensitivity/sweep_internal.h"
 
 namespace subsim {

@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <sstream>
 
-#include "model/version.h"
+#include "io/version.h"
 #include "sensitivity/predict.h"
 
-#include "model/plot.h"
+#include "reports/plot.h"
 
 namespace subsim {
 namespace {

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <sstream>
 
-#include "model/version.h"
+#include "io/version.h"
 #include "sensitivity/sensitivity.h"
 
-#include "model/plot.h"
+#include "reports/plot.h"
 
 namespace subsim {
 namespace {

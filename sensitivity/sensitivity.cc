@@ -7,7 +7,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "model/input.h"
+#include "io/input.h"
 #include "sensitivity/sweep_internal.h"
 
 namespace subsim {

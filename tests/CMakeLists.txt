@@ -6,7 +6,7 @@ find_package(Threads REQUIRED)
 function(subsim_test name)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE subsim::model subsim::verification subsim::estimation subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
+  target_link_libraries(${name} PRIVATE subsim::model subsim::io subsim::reports subsim::verification subsim::estimation subsim::fitting subsim::sensitivity subsim::datasets GTest::gtest_main
                                         Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(${name} PRIVATE
     SUBSIM_BINARY="$<TARGET_FILE:subsim>"
@@ -81,14 +81,14 @@ endif()
 if(SUBSIM_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_simulate bench/bench_simulate.cc)
-  target_link_libraries(bench_simulate PRIVATE subsim::model subsim::datasets benchmark::benchmark
+  target_link_libraries(bench_simulate PRIVATE subsim::model subsim::io subsim::datasets benchmark::benchmark
                                                Ceres::ceres SUNDIALS::cvodes Threads::Threads subsim::warnings)
   target_compile_definitions(bench_simulate PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
   add_executable(bench_fit bench/bench_fit.cc)
-  target_link_libraries(bench_fit PRIVATE subsim::model subsim::fitting benchmark::benchmark subsim::warnings)
+  target_link_libraries(bench_fit PRIVATE subsim::model subsim::io subsim::fitting benchmark::benchmark subsim::warnings)
   target_compile_definitions(bench_fit PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
   add_executable(bench_sensitivity bench/bench_sensitivity.cc)
-  target_link_libraries(bench_sensitivity PRIVATE subsim::model subsim::sensitivity benchmark::benchmark subsim::warnings)
+  target_link_libraries(bench_sensitivity PRIVATE subsim::model subsim::io subsim::sensitivity benchmark::benchmark subsim::warnings)
   target_compile_definitions(bench_sensitivity PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")
 endif()
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "model/simulator.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 namespace subsim::test {
 

@@ -4,4 +4,4 @@
 add_library(subsim_verification cvodes.cc verify.cc)
 add_library(subsim::verification ALIAS subsim_verification)
 target_include_directories(subsim_verification PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(subsim_verification PUBLIC subsim::model PRIVATE SUNDIALS::cvodes Ceres::ceres subsim::warnings)
+target_link_libraries(subsim_verification PUBLIC subsim::io PRIVATE subsim::reports SUNDIALS::cvodes Ceres::ceres subsim::warnings)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "verification/verify.h"
-#include "model/plot.h"
-#include "model/version.h"
+#include "reports/plot.h"
+#include "io/version.h"
 
 #include <ceres/jet.h>
 

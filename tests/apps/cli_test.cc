@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "model/atomic_file.h"
+#include "io/atomic_file.h"
 #include "test_util.h"
 #include "apps/cli_fixture.h"
 

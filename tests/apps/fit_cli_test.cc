@@ -16,7 +16,7 @@
 #include "apps/cli_fixture.h"
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 using namespace subsim_cli;
 

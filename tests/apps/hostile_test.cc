@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "apps/cli_fixture.h"
-#include "model/atomic_file.h"
-#include "model/plot.h"
-#include "model/process.h"
+#include "io/atomic_file.h"
+#include "reports/plot.h"
+#include "reports/process.h"
 #include "test_util.h"
 
 using namespace subsim_cli;

@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "apps/cli_fixture.h"
-#include "model/atomic_file.h"
+#include "io/atomic_file.h"
 #include "test_util.h"
 
 using namespace subsim_cli;

@@ -17,7 +17,8 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
+#include "io/maneuver_io.h"
 
 namespace {
 

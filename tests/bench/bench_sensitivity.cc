@@ -5,8 +5,9 @@
 // `--benchmark_filter=Sobol/2` alone for the target figure; the ratio is the two Real_Times.
 #include <benchmark/benchmark.h>
 
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "sensitivity/sensitivity.h"
+#include "io/maneuver_io.h"
 
 namespace {
 

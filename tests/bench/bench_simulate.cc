@@ -18,7 +18,8 @@
 
 #include "model/simulator.h"
 #include "model/table.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
+#include "io/maneuver_io.h"
 
 namespace {
 

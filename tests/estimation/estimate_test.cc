@@ -18,8 +18,8 @@
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "../fitting/fit_helpers.h"
-#include "model/input.h"
-#include "model/vehicle_io.h"
+#include "io/input.h"
+#include "io/vehicle_io.h"
 
 namespace subsim {
 namespace {

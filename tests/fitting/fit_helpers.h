@@ -8,8 +8,9 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim::test {
 

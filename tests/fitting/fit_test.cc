@@ -17,7 +17,7 @@
 
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
-#include "model/input.h"
+#include "io/input.h"
 #include "fit_helpers.h"
 #include "test_util.h"
 
@@ -430,6 +430,7 @@ TEST(Fit, LoggedAutopilotTargetsDriveTheLoop) {
 }  // namespace subsim
 
 #include "fitting/fit_config.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

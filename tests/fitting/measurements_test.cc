@@ -12,6 +12,7 @@
 
 #include "fitting/sensors.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -18,9 +18,10 @@
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
-#include "model/input.h"
+#include "io/input.h"
 #include "fit_helpers.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -3,7 +3,7 @@
 function(subsim_fuzz name)
   add_executable(${name} ${name}.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE subsim::model subsim::estimation subsim::fitting subsim::sensitivity subsim::warnings)
+  target_link_libraries(${name} PRIVATE subsim::model subsim::io subsim::reports subsim::estimation subsim::fitting subsim::sensitivity subsim::warnings)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE SUBSIM_DATASETS="${PROJECT_SOURCE_DIR}/datasets")

@@ -13,7 +13,7 @@
 #include <fstream>
 #include <string>
 
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim::fuzz {
 

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// libFuzzer target: the one quoting function of every gnuplot script (model/plot.h). Whatever
+// libFuzzer target: the one quoting function of every gnuplot script (reports/plot.h). Whatever
 // the bytes, the literal is gnuplot data: single-quoted pieces (no quote inside, so no backquote
 // or @macro is ever expanded) joined by `.` to the double-quoted "'" and "\n" only, with no
 // control byte and valid UTF-8; read back piece by piece it is the text, its control bytes and
 // non-UTF-8 bytes as `?`. A file name never reads as a command, standard input or a pseudo-file.
 #include "fuzz_common.h"
-#include "model/plot.h"
+#include "reports/plot.h"
 
 namespace {
 

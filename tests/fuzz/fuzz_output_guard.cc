@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// libFuzzer target: the output-folder guard (model/atomic_file.h, ReportDir). Each input picks,
+// libFuzzer target: the output-folder guard (io/atomic_file.h, ReportDir). Each input picks,
 // in a scratch tree of folders, files, links and previous reports, the run's inputs, the report
 // folder, the command and --force; the report is then written and committed when the guard lets
 // it. Whatever the choice: every input is still there with its content; without --force no file
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "fuzz_common.h"
-#include "model/atomic_file.h"
+#include "io/atomic_file.h"
 
 namespace fs = std::filesystem;
 

@@ -2,7 +2,7 @@
 // libFuzzer target: the `--set DOC.PATH=VALUE` parser, and applying the override to a shipped
 // vehicle (which must then load or fail with an InputError).
 #include "fuzz_common.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "fuzz_common.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string& p = subsim::fuzz::write_input(data, size, ".yaml");

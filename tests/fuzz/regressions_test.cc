@@ -7,10 +7,11 @@
 #include <fstream>
 
 #include "fitting/fit_config.h"
-#include "model/input.h"
+#include "io/input.h"
 #include "model/maneuver.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

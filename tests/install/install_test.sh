@@ -32,16 +32,29 @@ grep -q SUBSIM_DATASETS "$work/err.txt" || { echo "no hint about SUBSIM_DATASETS
 cmake -S "$consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" ||
   { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/consumer" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
-# The model alone, with Ceres, SUNDIALS, Boost and Threads out of reach: it configures, its link
-# line names none of them, and it gets the same numbers.
-cmake -S "$(dirname "$consumer")/model_only" -B "$work/model_only" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+# Files without the fitting stack (subsim::io), with Ceres, SUNDIALS, Boost and Threads out of
+# reach: it configures, its link line names none of them, and it gets the same numbers.
+cmake -S "$(dirname "$consumer")/io_only" -B "$work/io_only" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON \
-      -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON > "$work/mo_configure.log" 2>&1 ||
-  { echo "a model-only consumer does not configure without Ceres, SUNDIALS, Boost:"; cat "$work/mo_configure.log"; exit 1; }
-cmake --build "$work/model_only" -j2 > "$work/mo_build.log" 2>&1 || { cat "$work/mo_build.log"; exit 1; }
-if grep -riE "ceres|sundials|boost|glog" "$work"/model_only/CMakeFiles/consumer.dir/link.txt; then
-  echo "the model-only consumer links a dependency it should not need"; exit 1
+      -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON > "$work/io_configure.log" 2>&1 ||
+  { echo "an io consumer does not configure without Ceres, SUNDIALS, Boost:"; cat "$work/io_configure.log"; exit 1; }
+cmake --build "$work/io_only" -j2 > "$work/io_build.log" 2>&1 || { cat "$work/io_build.log"; exit 1; }
+if grep -riE "ceres|sundials|boost|glog" "$work"/io_only/CMakeFiles/consumer.dir/link.txt; then
+  echo "the io consumer links a dependency it should not need"; exit 1
 fi
+# The physics alone (subsim::model) with yaml-cpp and nlohmann-json out of reach as well: it
+# configures and links with Eigen only, and its coast-down meets the closed form.
+cmake -S "$(dirname "$consumer")/physics_only" -B "$work/physics_only" -DCMAKE_PREFIX_PATH="$prefix" \
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
+      -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON \
+      -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON > "$work/ph_configure.log" 2>&1 ||
+  { echo "a physics-only consumer does not configure with Eigen alone:"; cat "$work/ph_configure.log"; exit 1; }
+cmake --build "$work/physics_only" -j2 > "$work/ph_build.log" 2>&1 || { cat "$work/ph_build.log"; exit 1; }
+if grep -riE "yaml|json|ceres|sundials|boost|glog" "$work"/physics_only/CMakeFiles/consumer.dir/link.txt; then
+  echo "the physics-only consumer links a dependency it should not need"; exit 1
+fi
+ph=$("$work/physics_only/consumer") || { echo "the physics-only consumer's coast-down is off its closed form: $ph"; exit 1; }
+echo "physics-only consumer (Eigen alone): $ph"
 data=$prefix/share/subsim/datasets
 # The installed library finds the installed datasets, not the build tree's (which may be gone).
 found=$(unset SUBSIM_DATASETS; "$work/consumer/consumer_datasets")
@@ -53,9 +66,9 @@ echo "installed library's datasets: $(head -1 <<<"$found")"
 mine=$("$work/consumer/consumer" "$data/vehicles/nps_auv2.yaml" "$data/maneuvers/turning_circle.yaml")
 (unset SUBSIM_DATASETS; "$prefix/bin/subsim" simulate --vehicle nps_auv2 --maneuver turning_circle --out "$work/tc.csv" > /dev/null)
 cli=$(tail -1 "$work/tc.csv" | cut -d, -f1-4,7)
-only=$("$work/model_only/consumer" "$data/vehicles/nps_auv2.yaml" "$data/maneuvers/turning_circle.yaml")
-[[ $only == "$mine" ]] || { echo "model-only consumer: $only, full consumer: $mine"; exit 1; }
-echo "model-only consumer (no Ceres, SUNDIALS, Boost): $only"
+only=$("$work/io_only/consumer" "$data/vehicles/nps_auv2.yaml" "$data/maneuvers/turning_circle.yaml")
+[[ $only == "$mine" ]] || { echo "io consumer: $only, full consumer: $mine"; exit 1; }
+echo "io consumer (no Ceres, SUNDIALS, Boost): $only"
 echo "consumer: $mine"
 echo "CLI:      $cli"
 python3 - "$mine" "$cli" <<'PY'

@@ -18,8 +18,9 @@
 #include "verification/cvodes.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -12,6 +12,7 @@
 
 #include "verification/verify.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -8,6 +8,7 @@
 
 #include "model/simulator.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

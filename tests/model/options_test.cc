@@ -9,8 +9,9 @@
 #include <fstream>
 
 #include "model/maneuver.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace {
 

@@ -4,7 +4,7 @@
 //
 // A claim that holds is asserted. A claim that does not hold on this vehicle is not tuned to
 // pass: its test is reported as skipped with the measured numbers (docs/thesis.md says why).
-#include "model/thesis.h"
+#include "reports/thesis.h"
 
 #include <gtest/gtest.h>
 
@@ -14,6 +14,7 @@
 
 #include "model/race.h"
 #include "test_util.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -13,12 +13,13 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
-#include "model/input.h"
-#include "model/vehicle_io.h"
+#include "io/input.h"
+#include "io/vehicle_io.h"
 #include "sensitivity/predict.h"
 #include "sensitivity/sampling.h"
 #include "test_util.h"
 #include "fitting/fit_helpers.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

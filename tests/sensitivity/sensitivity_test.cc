@@ -8,11 +8,12 @@
 #include <cmath>
 
 #include "datasets/catalog.h"
-#include "model/input.h"
+#include "io/input.h"
 #include "model/maneuver.h"
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 #include "sensitivity/config.h"
 #include "sensitivity/sensitivity.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Simulates a vehicle through a maneuver (files given on the command line) with the installed
 // library and prints the last row's t, x, y, z, psi as the CLI's CSV holds them.
-#include <subsim/model/maneuver.h>
+#include <subsim/io/maneuver_io.h>
+#include <subsim/io/vehicle_io.h>
 #include <subsim/model/simulator.h>
-#include <subsim/model/vehicle_io.h>
 
 #include <cstdio>
 

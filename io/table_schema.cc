@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/table_schema.h"
+#include "io/table_schema.h"
 
 #include <array>
 #include <filesystem>
@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
-#include "model/provenance.h"
+#include "io/provenance.h"
 #include "model/simulator.h"
 #include "model/terms.h"
-#include "model/version.h"
+#include "io/version.h"
 
 namespace subsim {
 namespace {

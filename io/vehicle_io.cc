@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/vehicle_io.h"
+#include "io/vehicle_io.h"
 
-#include "model/provenance.h"
+#include "io/provenance.h"
 
 #include "model/race.h"
 

@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/plot.h"
+#include "reports/plot.h"
 
 #include <sstream>
 #include <string>
 
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 namespace {

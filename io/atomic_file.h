@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "model/input.h"
+#include "io/input.h"
 
 namespace subsim {
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/input.h"
+#include "io/input.h"
 
-#include "model/provenance.h"
+#include "io/provenance.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/thesis.h"
+#include "reports/thesis.h"
 
-#include "model/plot.h"
+#include "reports/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "model/maneuver.h"
+#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "model/input.h"
+#include "io/input.h"
 #include "model/vehicle.h"
 
 namespace subsim {

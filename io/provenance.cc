@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/provenance.h"
+#include "io/provenance.h"
 
 #include <boost/uuid/detail/sha1.hpp>
 
@@ -9,7 +9,7 @@
 #include <mutex>
 #include <vector>
 
-#include "model/version.h"
+#include "io/version.h"
 
 namespace subsim {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "model/version.h"
+#include "io/version.h"
 
 namespace subsim {
 
