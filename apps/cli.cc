@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "apps/cli.h"
 
-#include <unistd.h>
-
 #include <glog/logging.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -13,9 +12,9 @@
 #include <iostream>
 
 #include "distributed/distributed.h"
-#include "reports/process.h"
 #include "io/provenance.h"
 #include "io/version.h"
+#include "reports/process.h"
 #include "sensitivity/metrics.h"
 
 namespace subsim::cli {
@@ -44,13 +43,20 @@ nlohmann::ordered_json options_json(const std::string& cmd, const po::variables_
   j["command"] = cmd;
   for (const auto& [name, value] : vm) {
     const boost::any& a = value.value();
-    if (a.empty()) j[name] = true;  // a flag
-    else if (const auto* x = boost::any_cast<std::string>(&a)) j[name] = *x;
-    else if (const auto* x = boost::any_cast<double>(&a)) j[name] = *x;
-    else if (const auto* x = boost::any_cast<int>(&a)) j[name] = *x;
-    else if (const auto* x = boost::any_cast<std::uint64_t>(&a)) j[name] = *x;
-    else if (const auto* x = boost::any_cast<std::vector<std::string>>(&a)) j[name] = *x;
-    else j[name] = true;
+    if (a.empty())
+      j[name] = true;  // a flag
+    else if (const auto* x = boost::any_cast<std::string>(&a))
+      j[name] = *x;
+    else if (const auto* x = boost::any_cast<double>(&a))
+      j[name] = *x;
+    else if (const auto* x = boost::any_cast<int>(&a))
+      j[name] = *x;
+    else if (const auto* x = boost::any_cast<std::uint64_t>(&a))
+      j[name] = *x;
+    else if (const auto* x = boost::any_cast<std::vector<std::string>>(&a))
+      j[name] = *x;
+    else
+      j[name] = true;
   }
   return j;
 }
@@ -83,8 +89,8 @@ void write_table(ReportDir& rd, const std::string& name, const std::string& csv,
 
 bool is_csv(const std::string& name) { return name.size() > 4 && name.compare(name.size() - 4, 4, ".csv") == 0; }
 
-po::variables_map parse(const std::string& cmd, po::options_description& desc, int argc,
-                        char** argv, const char* synopsis) {
+po::variables_map parse(const std::string& cmd, po::options_description& desc, int argc, char** argv,
+                        const char* synopsis) {
   desc.add_options()("help,h", "show this help")("version", "print subsim's version");
   // Boost.Program_options writes its messages by replacing `%name%` placeholders with the
   // arguments, and loops for ever on an argument that holds a placeholder itself (found by
@@ -93,8 +99,7 @@ po::variables_map parse(const std::string& cmd, po::options_description& desc, i
     const std::string a = argv[i];
     for (size_t p = a.find('%'); p != std::string::npos; p = a.find('%', p + 1)) {
       const size_t q = a.find('%', p + 1);
-      if (q != std::string::npos && q > p + 1 &&
-          a.find_first_not_of("abcdefghijklmnopqrstuvwxyz_", p + 1) == q)
+      if (q != std::string::npos && q > p + 1 && a.find_first_not_of("abcdefghijklmnopqrstuvwxyz_", p + 1) == q)
         throw Usage("argument `" + a + "`: a %name% placeholder is not a valid value of any option");
     }
   }
@@ -102,7 +107,8 @@ po::variables_map parse(const std::string& cmd, po::options_description& desc, i
   try {
     const po::parsed_options parsed = po::command_line_parser(argc, argv).options(desc).run();
     for (const auto& w : po::collect_unrecognized(parsed.options, po::include_positional))
-      throw Usage("unexpected argument `" + w + "`: every " + cmd + " option is --NAME VALUE (see subsim " + cmd + " --help)");
+      throw Usage("unexpected argument `" + w + "`: every " + cmd + " option is --NAME VALUE (see subsim " + cmd +
+                  " --help)");
     // A seed is a count: "-1" would wrap to 2^64 - 1 in the unsigned option.
     for (const auto& o : parsed.options)
       if (o.string_key == "seed")
@@ -145,8 +151,7 @@ std::vector<Override> vehicle_overrides_of(const po::variables_map& vm, const st
 
 ModelKind model_kind(const po::variables_map& vm) {
   const auto m = vm["model"].as<std::string>();
-  if (m != "revised" && m != "augmented")
-    throw Usage("--model: expected revised or augmented, got `" + m + "`");
+  if (m != "revised" && m != "augmented") throw Usage("--model: expected revised or augmented, got `" + m + "`");
   return m == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
 }
 
@@ -164,9 +169,11 @@ std::optional<std::string> run_gnuplot(const ReportDir& rd) {
 }  // namespace
 
 void add_report_options(po::options_description& d) {
-  d.add_options()
-      ("out", po::value<std::string>()->required(), "output folder (created if missing; replaced whole when it holds a previous report of this command)")
-      ("force", "replace --out even when it is a folder that is not a previous report of this command (never one that holds an input)");
+  d.add_options()("out", po::value<std::string>()->required(),
+                  "output folder (created if missing; replaced whole when it holds a previous report of this command)")(
+      "force",
+      "replace --out even when it is a folder that is not a previous report of this command (never one that holds an "
+      "input)");
 }
 
 void draw_and_commit(ReportDir& rd, const po::variables_map& vm, const char* who) {
@@ -201,8 +208,7 @@ int subsim_run(int argc, char** argv) {
     std::cout << "subsim " << subsim_version() << "\n";
     return 0;
   }
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" ||
-      std::string(argv[1]) == "help") {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h" || std::string(argv[1]) == "help") {
     std::cout << kTopHelp;
     return argc < 2 ? kExitBadInput : 0;
   }
@@ -218,7 +224,10 @@ int subsim_run(int argc, char** argv) {
     std::string line = "subsim";
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_=./:,+@%") == std::string::npos;
+      const bool plain =
+          !a.empty() &&
+          a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_=./:,+@%") ==
+              std::string::npos;
       std::string quoted = "'";
       for (char ch : a) quoted += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
       line += " " + (plain ? a : quoted + "'");
@@ -238,8 +247,8 @@ int subsim_run(int argc, char** argv) {
   // What went to standard output must have arrived (a full disk, a closed pipe): say so, exit 2.
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
     const int err = errno;
-    std::cerr << "error: standard output: cannot write" << (err ? std::string(": ") + std::strerror(err) : std::string())
-              << "\n";
+    std::cerr << "error: standard output: cannot write"
+              << (err ? std::string(": ") + std::strerror(err) : std::string()) << "\n";
     return code == 0 ? kExitBadInput : code;
   }
   return code;

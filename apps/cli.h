@@ -13,9 +13,9 @@
 
 #include "io/atomic_file.h"
 #include "io/input.h"
-#include "reports/plot.h"
-#include "model/simulator.h"
 #include "io/table_schema.h"
+#include "model/simulator.h"
+#include "reports/plot.h"
 
 // With it set, each command stops after its options and inputs are read and checked, before
 // its work (the option fuzzer, fuzz_cli).
@@ -53,7 +53,7 @@ nlohmann::ordered_json options_json(const std::string& cmd, const po::variables_
 // The --set overrides; vehicle_overrides_of refuses a maneuver override (a command without one).
 std::vector<Override> overrides_of(const po::variables_map& vm);
 std::vector<Override> vehicle_overrides_of(const po::variables_map& vm, const std::string& cmd);
-ModelKind model_kind(const po::variables_map& vm);  // --model revised | augmented
+ModelKind model_kind(const po::variables_map& vm);    // --model revised | augmented
 PlotFormat plot_format(const po::variables_map& vm);  // --plot-format png | svg
 
 // A metric column of a report table (predict's samples.csv): its unit and meaning.

@@ -1,27 +1,26 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim describe`: mass properties, stability indices and tuned autopilot gains of a vehicle.
-#include "apps/cli.h"
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "datasets/catalog.h"
-#include "model/autopilot.h"
 #include "io/vehicle_io.h"
+#include "model/autopilot.h"
 
 namespace subsim::cli {
 
 int cmd_describe(int argc, char** argv) {
   po::options_description d("describe options");
-  d.add_options()
-      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")
-      ("set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")
-      ("json", "print JSON instead of text");
+  d.add_options()("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")(
+      "set", po::value<std::vector<std::string>>()->composing(), "override: vehicle.KEY.PATH=VALUE")(
+      "json", "print JSON instead of text");
   auto vm = parse("describe", d, argc, argv, "--vehicle V [--json]");
-  const Vehicle v = load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), vehicle_overrides_of(vm, "describe"));
+  const Vehicle v =
+      load_vehicle(resolve_vehicle(vm["vehicle"].as<std::string>()), vehicle_overrides_of(vm, "describe"));
   const auto si = stability_indices(v);
   const double disp_volume = v.buoyancy / (v.constants.rho * v.constants.g);
   nlohmann::ordered_json j;
@@ -62,11 +61,9 @@ int cmd_describe(int argc, char** argv) {
   std::printf("vehicle        %s (%s)\n", v.name.c_str(), v.file.c_str());
   std::printf("length         %.4f %s\n", v.length, L);
   std::printf("mass           %.6g %s\n", v.mass(), s ? "kg" : "slug");
-  std::printf("displacement   %.6g %s^3 (%.6g %s)\n", disp_volume, L, disp_volume * v.constants.rho,
-              s ? "kg" : "slug");
+  std::printf("displacement   %.6g %s^3 (%.6g %s)\n", disp_volume, L, disp_volume * v.constants.rho, s ? "kg" : "slug");
   std::printf("W - B          %.6g %s\n", v.weight - v.buoyancy, F);
-  std::printf("BG (x, y, z)   %.6g, %.6g, %.6g %s\n", v.cg[0] - v.cb[0], v.cg[1] - v.cb[1],
-              v.cg[2] - v.cb[2], L);
+  std::printf("BG (x, y, z)   %.6g, %.6g, %.6g %s\n", v.cg[0] - v.cb[0], v.cg[1] - v.cb[1], v.cg[2] - v.cb[2], L);
   std::printf("m'             %.6f\n", si.m_prime);
   std::printf("G_v (vertical) %.6f  (%s)\n", si.gv, si.gv > 0 ? "stable" : "unstable");
   std::printf("G_h (horizon.) %.6f  (%s)\n", si.gh, si.gh > 0 ? "stable" : "unstable");

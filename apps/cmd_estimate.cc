@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim estimate`: a vehicle file from a geometry file (docs/estimation.md).
-#include "apps/cli.h"
-
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "datasets/catalog.h"
 #include "estimation/estimate.h"
 #include "io/vehicle_io.h"
@@ -15,9 +14,9 @@ namespace subsim::cli {
 
 int cmd_estimate(int argc, char** argv) {
   po::options_description d("estimate options");
-  d.add_options()
-      ("geometry", po::value<std::string>()->required(), "geometry file or shipped name (datasets/geometry)")
-      ("out", po::value<std::string>()->required(), "the vehicle file to write");
+  d.add_options()("geometry", po::value<std::string>()->required(),
+                  "geometry file or shipped name (datasets/geometry)")("out", po::value<std::string>()->required(),
+                                                                       "the vehicle file to write");
   auto vm = parse("estimate", d, argc, argv, "--geometry G --out vehicle.yaml");
   const std::string out = vm["out"].as<std::string>();
   const Geometry g = load_geometry(resolve_geometry(vm["geometry"].as<std::string>()));

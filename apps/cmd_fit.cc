@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim fit`: coefficients from trials, with the goodness-of-fit verdict (docs/fitting.md).
-#include "apps/cli.h"
-
 #include <unistd.h>
 
 #include <chrono>
@@ -10,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
@@ -22,44 +21,51 @@ namespace {
 
 // The options of `subsim fit`: every key of a fit file, and what only the command line has.
 void add_fit_options(po::options_description& d) {
-  d.add_options()
-      ("config", po::value<std::string>(), "fit file with every option (docs/fitting.md); the options below override it")
-      ("vehicle", po::value<std::string>(), "vehicle file or shipped name (the starting values)")
-      ("trial", po::value<std::vector<std::string>>()->composing(),
-       "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable; added to the fit file's)")
-      ("map", po::value<std::vector<std::string>>()->composing(),
-       "CHANNEL[:UNIT]=EXPR: a channel (or t) of the --trial logs from their columns, e.g. psi=heading_deg, "
-       "z:ft=depth_ft, dr=0.5*upper+0.5*lower, t=time-1000 (repeatable)")
-      ("time-zero", po::value<std::string>(), "first: shift each --trial log's time so that its first row is t = 0")
-      ("clip", "leave out samples outside the simulated span instead of refusing them")
-      ("free", po::value<std::string>(), "comma-separated coefficients to fit (replaces the fit file's)")
-      ("sensors", po::value<std::string>(), "take each channel's σ and sensor position from this sensor file or shipped name")
-      ("priors-from", po::value<std::string>(),
-       "a Gaussian prior on each free coefficient from this vehicle file's `priors:` (subsim estimate's): mean its value, σ its method's error")
-      ("sigma", po::value<std::vector<std::string>>()->composing(),
-       "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1, or --sensors; repeatable)")
-      ("loss", po::value<std::string>(), "robust loss per sample: none | huber | cauchy | soft_l1 (threshold: --loss-scale)")
-      ("loss-scale", po::value<double>(), "the robust loss's threshold in σ (default 1.5)")
-      ("huber", po::value<double>(), "Huber loss per sample with this threshold in σ (= --loss huber --loss-scale H)")
-      ("model", po::value<std::string>(), "revised | augmented (default revised)")
-      ("max-iterations", po::value<int>(), "Ceres iterations (default 100)")
-      ("duration", po::value<double>(), "fit the first S seconds of every trial (default: each log's span)")
-      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE (added to the fit file's)")
-      ("tie", po::value<std::vector<std::string>>()->composing(),
-       "COEF=LEADER or COEF=FACTOR*LEADER: hold COEF at a multiple of the free LEADER (repeatable)")
-      ("bias", po::value<std::string>(), "comma-separated channels whose constant sensor bias is estimated per trial")
-      ("current", po::value<std::string>(), "water current estimated per trial: north,east or north,east,down")
-      ("initial-state", po::value<std::string>(), "comma-separated initial-state offsets estimated per trial (u v w p q r phi theta psi z)")
-      ("inputs", po::value<std::string>(), "logged channels that drive the simulation: dr,dss,dsp,db,rpm or none (default: the control-surface angles the trials have)")
-      ("segment", po::value<double>(), "multiple shooting: segments of S seconds, each from its own estimated start state")
-      ("multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the best")
-      ("seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")
-      ("cross-validate", "leave-one-trial-out prediction error per channel")
-      ("strict", "exit with code 5 when the goodness of fit is a misfit (code 4 when the fit did not converge)")
-      ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg")
-      ("verbose", "print Ceres's own table per iteration (on standard error)")
-      ("progress", "one line per iteration on stderr even when it is not a terminal");
+  d.add_options()("config", po::value<std::string>(),
+                  "fit file with every option (docs/fitting.md); the options below override it")(
+      "vehicle", po::value<std::string>(), "vehicle file or shipped name (the starting values)")(
+      "trial", po::value<std::vector<std::string>>()->composing(),
+      "MANEUVER=DATA.csv: a maneuver (file or shipped name) and its measurements (repeatable; added to the fit "
+      "file's)")("map", po::value<std::vector<std::string>>()->composing(),
+                 "CHANNEL[:UNIT]=EXPR: a channel (or t) of the --trial logs from their columns, e.g. psi=heading_deg, "
+                 "z:ft=depth_ft, dr=0.5*upper+0.5*lower, t=time-1000 (repeatable)")(
+      "time-zero", po::value<std::string>(), "first: shift each --trial log's time so that its first row is t = 0")(
+      "clip", "leave out samples outside the simulated span instead of refusing them")(
+      "free", po::value<std::string>(), "comma-separated coefficients to fit (replaces the fit file's)")(
+      "sensors", po::value<std::string>(),
+      "take each channel's σ and sensor position from this sensor file or shipped name")(
+      "priors-from", po::value<std::string>(),
+      "a Gaussian prior on each free coefficient from this vehicle file's `priors:` (subsim estimate's): mean its "
+      "value, σ its method's error")(
+      "sigma", po::value<std::vector<std::string>>()->composing(),
+      "CHANNEL=VALUE: measurement σ of a channel in its output unit (default 1, or --sensors; repeatable)")(
+      "loss", po::value<std::string>(),
+      "robust loss per sample: none | huber | cauchy | soft_l1 (threshold: --loss-scale)")(
+      "loss-scale", po::value<double>(), "the robust loss's threshold in σ (default 1.5)")(
+      "huber", po::value<double>(), "Huber loss per sample with this threshold in σ (= --loss huber --loss-scale H)")(
+      "model", po::value<std::string>(), "revised | augmented (default revised)")("max-iterations", po::value<int>(),
+                                                                                  "Ceres iterations (default 100)")(
+      "duration", po::value<double>(), "fit the first S seconds of every trial (default: each log's span)")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override: DOC.KEY.PATH=VALUE (added to the fit file's)")(
+      "tie", po::value<std::vector<std::string>>()->composing(),
+      "COEF=LEADER or COEF=FACTOR*LEADER: hold COEF at a multiple of the free LEADER (repeatable)")(
+      "bias", po::value<std::string>(), "comma-separated channels whose constant sensor bias is estimated per trial")(
+      "current", po::value<std::string>(), "water current estimated per trial: north,east or north,east,down")(
+      "initial-state", po::value<std::string>(),
+      "comma-separated initial-state offsets estimated per trial (u v w p q r phi theta psi z)")(
+      "inputs", po::value<std::string>(),
+      "logged channels that drive the simulation: dr,dss,dsp,db,rpm or none (default: the control-surface angles the "
+      "trials have)")("segment", po::value<double>(),
+                      "multiple shooting: segments of S seconds, each from its own estimated start state")(
+      "multistart", po::value<int>(), "also fit from N starts of a Latin hypercube inside the bounds; report the best")(
+      "seed", po::value<std::uint64_t>(), "seed of the multistart design (default 1)")(
+      "cross-validate", "leave-one-trial-out prediction error per channel")(
+      "strict", "exit with code 5 when the goodness of fit is a misfit (code 4 when the fit did not converge)")(
+      "no-plots", "do not run gnuplot")("plot-format", po::value<std::string>()->default_value("png"),
+                                        "figures as png | svg")(
+      "verbose", "print Ceres's own table per iteration (on standard error)")(
+      "progress", "one line per iteration on stderr even when it is not a terminal");
   add_report_options(d);
 }
 
@@ -73,7 +79,8 @@ FitConfig fit_config_of(const po::variables_map& vm) {
     for (const auto& e : vm["set"].as<std::vector<std::string>>()) cfg.set.push_back(e);
   MeasurementFormat cli_format;
   if (vm.count("map"))
-    for (const auto& e : vm["map"].as<std::vector<std::string>>()) cli_format.mappings.push_back(parse_mapping(e, "--map"));
+    for (const auto& e : vm["map"].as<std::vector<std::string>>())
+      cli_format.mappings.push_back(parse_mapping(e, "--map"));
   if (vm.count("time-zero")) {
     if (vm["time-zero"].as<std::string>() != "first") throw Usage("--time-zero: expected `first`");
     cli_format.time_zero_first = true;
@@ -106,7 +113,8 @@ FitConfig fit_config_of(const po::variables_map& vm) {
       char* end = nullptr;
       const std::string num = e.substr(eq + 1);
       const double v = std::strtod(num.c_str(), &end);
-      if (num.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) throw Usage("--sigma " + e + ": expected a positive value");
+      if (num.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v))
+        throw Usage("--sigma " + e + ": expected a positive value");
       if (std::find(given.begin(), given.end(), *c) != given.end())
         throw Usage("--sigma: `" + e.substr(0, eq) + "` is given twice; give each channel's σ once");
       given.push_back(*c);
@@ -116,7 +124,8 @@ FitConfig fit_config_of(const po::variables_map& vm) {
   if (vm.count("huber") && vm.count("loss")) throw Usage("give either --huber or --loss");
   if (vm.count("huber")) cfg.loss = parse_loss("huber", vm["huber"].as<double>(), "--huber");
   if (vm.count("loss"))
-    cfg.loss = parse_loss(vm["loss"].as<std::string>(), vm.count("loss-scale") ? vm["loss-scale"].as<double>() : 1.5, "--loss");
+    cfg.loss = parse_loss(vm["loss"].as<std::string>(), vm.count("loss-scale") ? vm["loss-scale"].as<double>() : 1.5,
+                          "--loss");
   else if (vm.count("loss-scale"))
     throw Usage("--loss-scale needs --loss");
   if (vm.count("max-iterations")) cfg.max_iterations = vm["max-iterations"].as<int>();
@@ -129,7 +138,8 @@ FitConfig fit_config_of(const po::variables_map& vm) {
     for (const auto& e : vm["tie"].as<std::vector<std::string>>()) cfg.ties.push_back(parse_tie(e, "--tie"));
   if (vm.count("bias")) cfg.bias = parse_channel_list(vm["bias"].as<std::string>(), "--bias");
   if (vm.count("current")) cfg.current = parse_current(vm["current"].as<std::string>(), "--current");
-  if (vm.count("initial-state")) cfg.initial_state = parse_initial_state(vm["initial-state"].as<std::string>(), "--initial-state");
+  if (vm.count("initial-state"))
+    cfg.initial_state = parse_initial_state(vm["initial-state"].as<std::string>(), "--initial-state");
   if (vm.count("inputs")) cfg.inputs = parse_inputs(vm["inputs"].as<std::string>(), "--inputs");
   if (vm.count("clip")) cfg.clip = true;
   if (vm.count("segment")) cfg.segment = vm["segment"].as<double>();
@@ -173,7 +183,8 @@ void print_fit(const FitResult& r, const std::string& out) {
 int cmd_fit(int argc, char** argv) {
   po::options_description d("fit options");
   add_fit_options(d);
-  auto vm = parse("fit", d, argc, argv, "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
+  auto vm = parse("fit", d, argc, argv,
+                  "(--config fit.yaml | --vehicle V --trial M=DATA.csv --free NAMES) --out DIR [options]");
   const FitConfig cfg = fit_config_of(vm);
   PreparedFit prep = prepare_fit(cfg);
   const std::string& vpath = prep.vehicle_path;
@@ -184,7 +195,8 @@ int cmd_fit(int argc, char** argv) {
   if (!prep.without_prior.empty()) {
     std::string names;
     for (const auto& n : prep.without_prior) names += (names.empty() ? "" : ", ") + n;
-    std::fprintf(stderr, "fit: note: %s has no prior for %s (fitted without one)\n", cfg.priors_from->c_str(), names.c_str());
+    std::fprintf(stderr, "fit: note: %s has no prior for %s (fitted without one)\n", cfg.priors_from->c_str(),
+                 names.c_str());
   }
   s.verbose = vm.count("verbose") > 0;
   s.progress = vm.count("progress") > 0 || isatty(fileno(stderr));
@@ -199,8 +211,9 @@ int cmd_fit(int argc, char** argv) {
   if (ms) {
     report["multistart"] = multistart_json(*ms);
     md += multistart_markdown(*ms);
-    std::printf("multistart: %zu fits, %zu distinct optima among the converged; reporting the best, start %zu (cost %.6g)\n",
-                ms->fits.size(), ms->distinct, ms->best, r.cost_final);
+    std::printf(
+        "multistart: %zu fits, %zu distinct optima among the converged; reporting the best, start %zu (cost %.6g)\n",
+        ms->fits.size(), ms->distinct, ms->best, r.cost_final);
   }
   if (cfg.cross_validate) {
     const auto cv = cross_validate(veh, trials, s, r);
@@ -214,9 +227,10 @@ int cmd_fit(int argc, char** argv) {
     write_table(rd, "fit_" + c.trial + ".csv", trial_curves_csv(c), veh.units,
                 "trial " + c.trial + ": measured, starting and fitted channels at the sample times (subsim fit)");
   rd.write("plots.gp", plot_script_for(fit_plots_gp(curves, veh.units), plot_format(vm)));
-  std::vector<std::string> header = {"Fitted vehicle: " + vpath + " with the estimates of the report.json beside this file.",
-                                     r.goodness.misfit ? "The fit is a MISFIT (report.md): use these values with care."
-                                                       : "Goodness of fit: consistent (report.md)."};
+  std::vector<std::string> header = {
+      "Fitted vehicle: " + vpath + " with the estimates of the report.json beside this file.",
+      r.goodness.misfit ? "The fit is a MISFIT (report.md): use these values with care."
+                        : "Goodness of fit: consistent (report.md)."};
   for (const auto& e : cfg.set) header.push_back("--set " + e + " applied.");
   const std::string fitted = fitted_vehicle_yaml(vpath, ov, veh, fitted_values(r, s), header);
   // The fitted vehicle's identity, checked by predict (an edited file is not the fit).

@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim vehicles` and `subsim maneuvers`: the shipped files with their descriptions.
-#include "apps/cli.h"
-
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "datasets/catalog.h"
 
 namespace subsim::cli {

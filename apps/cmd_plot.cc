@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim plot CSV...`: the trajectory figure of each simulate CSV, beside it (docs/cli.md).
-#include "apps/cli.h"
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -12,18 +10,19 @@
 #include <string>
 #include <vector>
 
-#include "reports/process.h"
+#include "apps/cli.h"
 #include "io/provenance.h"
 #include "io/version.h"
+#include "reports/process.h"
 
 namespace subsim::cli {
 
 int cmd_plot(int argc, char** argv) {
   po::options_description d("plot options");
-  d.add_options()
-      ("csv", po::value<std::vector<std::string>>()->composing(), "trajectory CSV (subsim simulate's; repeatable, or positional)")
-      ("units", po::value<std::string>(), "si | fss: the CSV's units when it has no sidecar (NAME.csv.schema.json)")
-      ("plot-format", po::value<std::string>()->default_value("png"), "png | svg");
+  d.add_options()("csv", po::value<std::vector<std::string>>()->composing(),
+                  "trajectory CSV (subsim simulate's; repeatable, or positional)")(
+      "units", po::value<std::string>(), "si | fss: the CSV's units when it has no sidecar (NAME.csv.schema.json)")(
+      "plot-format", po::value<std::string>()->default_value("png"), "png | svg");
   po::positional_options_description pos;
   pos.add("csv", -1);
   d.add_options()("help,h", "show this help")("version", "print subsim's version");
@@ -58,9 +57,11 @@ int cmd_plot(int argc, char** argv) {
   for (const auto& csv : vm["csv"].as<std::vector<std::string>>()) {
     std::istringstream in(read_input_file(csv));
     std::string header;
-    if (!std::getline(in, header)) throw InputError({csv + ": empty file; expected a trajectory CSV of subsim simulate"});
+    if (!std::getline(in, header))
+      throw InputError({csv + ": empty file; expected a trajectory CSV of subsim simulate"});
     if (header.rfind("t,x,y,z,phi,theta,psi,u,v,w", 0) != 0 || header.find("quat_norm") == std::string::npos)
-      throw InputError({csv + ":1: not a trajectory CSV of subsim simulate (its header starts t,x,y,z,phi,... and has quat_norm)"});
+      throw InputError(
+          {csv + ":1: not a trajectory CSV of subsim simulate (its header starts t,x,y,z,phi,... and has quat_norm)"});
     std::optional<Units> units = given;
     std::error_code ec;
     if (!units && std::filesystem::exists(csv + ".schema.json", ec)) {
@@ -70,10 +71,12 @@ int cmd_plot(int argc, char** argv) {
         const std::string u = j.at("units").get<std::string>();
         units = u.rfind("si", 0) == 0 ? Units::SI : Units::FootSlugSecond;
       } catch (const std::exception& e) {
-        throw InputError({csv + ".schema.json: expected a subsim table sidecar with `units` (" + std::string(e.what()) + ")"});
+        throw InputError(
+            {csv + ".schema.json: expected a subsim table sidecar with `units` (" + std::string(e.what()) + ")"});
       }
     }
-    if (!units) throw InputError({csv + ": no sidecar " + csv + ".schema.json to give the units; give --units si or fss"});
+    if (!units)
+      throw InputError({csv + ": no sidecar " + csv + ".schema.json to give the units; give --units si or fss"});
     const std::filesystem::path p(csv);
     const std::string image = (p.parent_path() / (p.stem().string() + "." + plot_extension(fmt))).string();
     const std::string png = (p.parent_path() / (p.stem().string() + ".png")).string();

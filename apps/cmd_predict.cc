@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim predict`: a fit's uncertainty carried to a new maneuver (docs/fitting.md).
-#include "apps/cli.h"
-
 #include <unistd.h>
 
 #include <chrono>
@@ -10,31 +8,33 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "datasets/catalog.h"
-#include "model/maneuver.h"
+#include "io/maneuver_io.h"
 #include "io/vehicle_io.h"
+#include "model/maneuver.h"
 #include "sensitivity/predict.h"
 #include "sensitivity/sensitivity.h"
-#include "io/maneuver_io.h"
 
 namespace subsim::cli {
 
 int cmd_predict(int argc, char** argv) {
   po::options_description d("predict options");
-  d.add_options()
-      ("fit", po::value<std::string>()->required(), "output folder of `subsim fit` (its report.json and fitted_vehicle.yaml)")
-      ("maneuver", po::value<std::string>()->required(), "maneuver file or shipped name to predict")
-      ("samples", po::value<int>()->default_value(200), "coefficient vectors drawn from the fit's Gaussian")
-      ("seed", po::value<std::uint64_t>()->default_value(1), "seed of the draws")
-      ("threads", po::value<int>(), "worker threads (default: every core); results do not depend on it")
-      ("model", po::value<std::string>(), "revised | augmented (default: the fit's)")
-      ("metrics", po::value<std::string>(), "comma-separated metrics (default: the maneuver kind's, docs/sensitivity.md)")
-      ("kind", po::value<std::string>(), "maneuver kind for the default metrics (default: inferred)")
-      ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
-      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE (not of a fitted coefficient)")
-      ("progress", "show a progress bar on stderr even when it is not a terminal")
-      ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
+  d.add_options()("fit", po::value<std::string>()->required(),
+                  "output folder of `subsim fit` (its report.json and fitted_vehicle.yaml)")(
+      "maneuver", po::value<std::string>()->required(), "maneuver file or shipped name to predict")(
+      "samples", po::value<int>()->default_value(200), "coefficient vectors drawn from the fit's Gaussian")(
+      "seed", po::value<std::uint64_t>()->default_value(1), "seed of the draws")(
+      "threads", po::value<int>(), "worker threads (default: every core); results do not depend on it")(
+      "model", po::value<std::string>(), "revised | augmented (default: the fit's)")(
+      "metrics", po::value<std::string>(),
+      "comma-separated metrics (default: the maneuver kind's, docs/sensitivity.md)")(
+      "kind", po::value<std::string>(), "maneuver kind for the default metrics (default: inferred)")(
+      "duration", po::value<double>(), "run length in s (default: the maneuver's)")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override: DOC.KEY.PATH=VALUE (not of a fitted coefficient)")(
+      "progress", "show a progress bar on stderr even when it is not a terminal")("no-plots", "do not run gnuplot")(
+      "plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
   add_report_options(d);
   auto vm = parse("predict", d, argc, argv, "--fit FIT_DIR --maneuver M --out DIR [--samples N] [--seed S] [options]");
   PredictSettings s;
@@ -47,7 +47,10 @@ int cmd_predict(int argc, char** argv) {
   if (vm.count("metrics")) s.metrics = parse_name_list(vm["metrics"].as<std::string>(), "--metrics");
   if (vm.count("kind")) {
     s.kind = kind_of_name(vm["kind"].as<std::string>());
-    if (!s.kind) throw Usage("--kind: expected turn, turn_reversal, zigzag, vertical_zigzag, depth_change, crashback, rise, sink, heading_change or generic");
+    if (!s.kind)
+      throw Usage(
+          "--kind: expected turn, turn_reversal, zigzag, vertical_zigzag, depth_change, crashback, rise, sink, "
+          "heading_change or generic");
   }
   if (vm.count("duration")) {
     const double t = vm["duration"].as<double>();
@@ -63,7 +66,8 @@ int cmd_predict(int argc, char** argv) {
   s.sim.model = vm.count("model") ? model_kind(vm) : post.model ? *post.model : man.model.value_or(ModelKind::Revised);
   if (!vm.count("model") && post.model && man.model && *man.model != *post.model)
     std::fprintf(stderr, "predict: the maneuver asks for the %s model; the fit's, %s, is used (--model overrides)\n",
-                 *man.model == ModelKind::Augmented ? "augmented" : "revised", *post.model == ModelKind::Augmented ? "augmented" : "revised");
+                 *man.model == ModelKind::Augmented ? "augmented" : "revised",
+                 *post.model == ModelKind::Augmented ? "augmented" : "revised");
   check_posterior(post, veh);
   const std::string out = vm["out"].as<std::string>();
   ReportDir rd(out, "predict", vm.count("force") > 0);
@@ -82,20 +86,23 @@ int cmd_predict(int argc, char** argv) {
   for (const auto& [name, text] : prediction_files(r)) {
     if (is_csv(name))
       write_table(rd, name, text, veh.units,
-                  man.name + " on " + veh.name + (name == "bands.csv" ? ": prediction bands" : ": Monte-Carlo samples") +
-                      " (subsim predict)");
+                  man.name + " on " + veh.name +
+                      (name == "bands.csv" ? ": prediction bands" : ": Monte-Carlo samples") + " (subsim predict)");
     else
       rd.write(name, name == "plots.gp" ? plot_script_for(text, plot_format(vm)) : text);
   }
   draw_and_commit(rd, vm, "predict");
-  std::printf("predict %s with %s (%s model): %zu draws%s, %zu reached the end, in %.1f s on %d threads; report in %s/report.md\n",
-              man.name.c_str(), veh.name.c_str(), r.model == ModelKind::Augmented ? "augmented" : "revised", r.samples,
-              post.misfit ? " (sigma inflated: the fit is a misfit)" : "", r.runs_ok, secs, resolve_threads(s.threads), out.c_str());
+  std::printf(
+      "predict %s with %s (%s model): %zu draws%s, %zu reached the end, in %.1f s on %d threads; report in "
+      "%s/report.md\n",
+      man.name.c_str(), veh.name.c_str(), r.model == ModelKind::Augmented ? "augmented" : "revised", r.samples,
+      post.misfit ? " (sigma inflated: the fit is a misfit)" : "", r.runs_ok, secs, resolve_threads(s.threads),
+      out.c_str());
   for (const auto& m : r.metrics) {
     const std::string unit = metric_table()[static_cast<int>(m.metric)].unit;
     const std::string shown = unit == "1" ? "" : " " + unit;  // a pure number has no unit to print
-    std::printf("  %-20s %.6g ± %.3g%s (5-95 %%: %.6g – %.6g; linearised ± %s)\n", metric_table()[static_cast<int>(m.metric)].name,
-                m.mean, m.sd, shown.c_str(), m.p05, m.p95,
+    std::printf("  %-20s %.6g ± %.3g%s (5-95 %%: %.6g – %.6g; linearised ± %s)\n",
+                metric_table()[static_cast<int>(m.metric)].name, m.mean, m.sd, shown.c_str(), m.p05, m.p95,
                 std::isfinite(m.sd_linear) ? std::to_string(m.sd_linear).c_str() : "— (an error norm)");
   }
   return 0;

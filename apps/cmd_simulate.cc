@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim simulate`: a vehicle through a maneuver, the trajectory as CSV (docs/cli.md).
-#include "apps/cli.h"
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -9,40 +7,38 @@
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "datasets/catalog.h"
-#include "model/maneuver.h"
-#include "io/vehicle_io.h"
-#include "verification/cvodes.h"
 #include "io/maneuver_io.h"
 #include "io/trajectory_csv.h"
+#include "io/vehicle_io.h"
+#include "model/maneuver.h"
+#include "verification/cvodes.h"
 
 namespace subsim::cli {
 
 int cmd_simulate(int argc, char** argv) {
   po::options_description d("simulate options");
-  d.add_options()
-      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")
-      ("maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")
-      ("model", po::value<std::string>(), "revised | augmented (default: the maneuver's, else revised)")
-      ("mode", po::value<std::string>()->default_value("consistent"), "consistent | listing")
-      ("dt", po::value<double>(), "RK4 step in s (default: the maneuver's, 0.05)")
-      ("output-dt", po::value<double>(), "output interval in s (default: the maneuver's)")
-      ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
-      ("integrator", po::value<std::string>()->default_value("rk4"), "rk4 | cvodes")
-      ("rtol", po::value<double>()->default_value(1e-8), "cvodes relative tolerance")
-      ("atol", po::value<double>()->default_value(1e-10), "cvodes absolute tolerance")
-      ("method", po::value<std::string>()->default_value("bdf"), "cvodes method: bdf | adams")
-      ("max-rows", po::value<double>(), "refuse a run of more output rows than this (default 2e6)")
-      ("set", po::value<std::vector<std::string>>()->composing(),
-       "override a scalar of either file: vehicle.KEY.PATH=VALUE or maneuver.KEY.PATH=VALUE (repeatable)")
-      ("out", po::value<std::string>()->required(), "output CSV file, or - for standard output");
+  d.add_options()("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")(
+      "maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")(
+      "model", po::value<std::string>(), "revised | augmented (default: the maneuver's, else revised)")(
+      "mode", po::value<std::string>()->default_value("consistent"), "consistent | listing")(
+      "dt", po::value<double>(), "RK4 step in s (default: the maneuver's, 0.05)")(
+      "output-dt", po::value<double>(), "output interval in s (default: the maneuver's)")(
+      "duration", po::value<double>(), "run length in s (default: the maneuver's)")(
+      "integrator", po::value<std::string>()->default_value("rk4"), "rk4 | cvodes")(
+      "rtol", po::value<double>()->default_value(1e-8), "cvodes relative tolerance")(
+      "atol", po::value<double>()->default_value(1e-10), "cvodes absolute tolerance")(
+      "method", po::value<std::string>()->default_value("bdf"), "cvodes method: bdf | adams")(
+      "max-rows", po::value<double>(), "refuse a run of more output rows than this (default 2e6)")(
+      "set", po::value<std::vector<std::string>>()->composing(),
+      "override a scalar of either file: vehicle.KEY.PATH=VALUE or maneuver.KEY.PATH=VALUE (repeatable)")(
+      "out", po::value<std::string>()->required(), "output CSV file, or - for standard output");
   auto vm = parse("simulate", d, argc, argv, "--vehicle V --maneuver M --out FILE.csv|- [options]");
   const auto integ = vm["integrator"].as<std::string>();
-  if (integ != "rk4" && integ != "cvodes")
-    throw Usage("--integrator: expected rk4 or cvodes, got `" + integ + "`");
+  if (integ != "rk4" && integ != "cvodes") throw Usage("--integrator: expected rk4 or cvodes, got `" + integ + "`");
   const auto method = vm["method"].as<std::string>();
-  if (method != "bdf" && method != "adams")
-    throw Usage("--method: expected bdf or adams, got `" + method + "`");
+  if (method != "bdf" && method != "adams") throw Usage("--method: expected bdf or adams, got `" + method + "`");
   CvodesSettings cs;
   cs.rtol = vm["rtol"].as<double>();
   cs.atol = vm["atol"].as<double>();
@@ -78,8 +74,7 @@ int cmd_simulate(int argc, char** argv) {
   check_run(man, s);
   if (subsim_parse_only) return 0;
   CvodesStats stats;
-  const Trajectory<double> tr = integ == "cvodes" ? simulate_cvodes(veh, man, s, cs, &stats)
-                                                  : simulate(veh, man, s);
+  const Trajectory<double> tr = integ == "cvodes" ? simulate_cvodes(veh, man, s, cs, &stats) : simulate(veh, man, s);
   // With --out - the CSV is standard output and the summary goes to standard error.
   FILE* info = to_stdout ? stderr : stdout;
   if (to_stdout) {
@@ -91,12 +86,11 @@ int cmd_simulate(int argc, char** argv) {
   }
   const auto& last = tr.rows.back();
   std::fprintf(info, "%s on %s (%s, %s): %zu rows to %s; end t=%.2f s x=%.2f y=%.2f z=%.2f psi=%.2f deg u=%.3f\n",
-              man.name.c_str(), veh.name.c_str(),
-              s.model == ModelKind::Augmented ? "augmented" : "revised", mode.c_str(), tr.rows.size(),
-              out.c_str(), last[cT], last[cX], last[cY], last[cZ], last[cPsi], last[cU]);
+               man.name.c_str(), veh.name.c_str(), s.model == ModelKind::Augmented ? "augmented" : "revised",
+               mode.c_str(), tr.rows.size(), out.c_str(), last[cT], last[cX], last[cY], last[cZ], last[cPsi], last[cU]);
   if (integ == "cvodes")
     std::fprintf(info, "cvodes (%s, rtol %g, atol %g): %ld steps, %ld rhs evaluations, %ld restarts, %ld roots\n",
-                method.c_str(), cs.rtol, cs.atol, stats.steps, stats.rhs_evals, stats.restarts, stats.roots);
+                 method.c_str(), cs.rtol, cs.atol, stats.steps, stats.rhs_evals, stats.restarts, stats.roots);
   return 0;
 }
 

@@ -1,33 +1,31 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `subsim verify`: RK4 against CVODES, the derivative paths and invariants (docs/verification.md).
-#include "apps/cli.h"
-
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "apps/cli.h"
 #include "datasets/catalog.h"
+#include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
 #include "model/maneuver.h"
 #include "model/terms.h"
-#include "io/vehicle_io.h"
 #include "verification/verify.h"
-#include "io/maneuver_io.h"
 
 namespace subsim::cli {
 
 int cmd_verify(int argc, char** argv) {
   po::options_description d("verify options");
-  d.add_options()
-      ("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")
-      ("maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")
-      ("model", po::value<std::string>()->default_value("revised"), "revised | augmented")
-      ("params", po::value<std::string>()->default_value("YVU,NRU,ZWU,MQU"),
-       "comma-separated coefficients for the sensitivity check (empty: skip it)")
-      ("duration", po::value<double>(), "run length in s (default: the maneuver's)")
-      ("set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")
-      ("no-plots", "do not run gnuplot")
-      ("plot-format", po::value<std::string>()->default_value("png"), "figures as png | svg");
+  d.add_options()("vehicle", po::value<std::string>()->required(), "vehicle file or shipped name")(
+      "maneuver", po::value<std::string>()->required(), "maneuver file or shipped name")(
+      "model", po::value<std::string>()->default_value("revised"), "revised | augmented")(
+      "params", po::value<std::string>()->default_value("YVU,NRU,ZWU,MQU"),
+      "comma-separated coefficients for the sensitivity check (empty: skip it)")(
+      "duration", po::value<double>(), "run length in s (default: the maneuver's)")(
+      "set", po::value<std::vector<std::string>>()->composing(), "override: DOC.KEY.PATH=VALUE")(
+      "no-plots", "do not run gnuplot")("plot-format", po::value<std::string>()->default_value("png"),
+                                        "figures as png | svg");
   add_report_options(d);
   auto vm = parse("verify", d, argc, argv, "--vehicle V --maneuver M --out DIR [options]");
   const auto ov = overrides_of(vm);
@@ -55,8 +53,7 @@ int cmd_verify(int argc, char** argv) {
   rd.write("work_precision.dat", rep.work_precision_dat);
   rd.write("plots.gp", plot_script_for(rep.plots_gp, plot_format(vm)));
   draw_and_commit(rd, vm, "verify");
-  std::printf("verify %s on %s: report in %s/report.md\n", man.name.c_str(), veh.name.c_str(),
-              out.c_str());
+  std::printf("verify %s on %s: report in %s/report.md\n", man.name.c_str(), veh.name.c_str(), out.c_str());
   for (const auto& c : rep.json["rk4_convergence"])
     if (!c["error"].is_null())
       std::printf("  RK4 dt %-7g error %-10.3g %s\n", c["dt"].get<double>(), c["error"].get<double>(),

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "datasets/catalog.h"
 
-#include "io/input.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -10,6 +8,8 @@
 #include <filesystem>
 #include <utility>
 #include <vector>
+
+#include "io/input.h"
 
 namespace subsim {
 namespace fs = std::filesystem;
@@ -49,8 +49,6 @@ std::string datasets_dir() {
     return installed_package_dir();
   return SUBSIM_DATASETS_DIR;  // the source tree this subsim was built from
 }
-
-
 
 namespace {
 
@@ -100,10 +98,16 @@ std::string resolve(const std::string& arg, const std::string& sub) {
   if (fs::exists(p, ec)) return p.string();
   if (fs::is_directory(arg, ec))
     throw InputError({"`" + arg + "`: is a folder; expected a " +
-                      std::string(sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : sub == "geometry" ? "geometry" : "sensor") +
+                      std::string(sub == "vehicles"    ? "vehicle"
+                                  : sub == "maneuvers" ? "maneuver"
+                                  : sub == "geometry"  ? "geometry"
+                                                       : "sensor") +
                       " file or a shipped name"});
   // Neither: say so, with the nearest shipped names.
-  const std::string kind = sub == "vehicles" ? "vehicle" : sub == "maneuvers" ? "maneuver" : sub == "geometry" ? "geometry file" : "sensor file";
+  const std::string kind = sub == "vehicles"    ? "vehicle"
+                           : sub == "maneuvers" ? "maneuver"
+                           : sub == "geometry"  ? "geometry file"
+                                                : "sensor file";
   if (!fs::is_directory(fs::path(datasets_dir()) / sub, ec))
     throw InputError({"`" + arg + "`: not a file, and the shipped datasets are not at " + datasets_dir() +
                       " (a moved or copied subsim: set SUBSIM_DATASETS to its datasets folder, or install it with "
@@ -114,8 +118,9 @@ std::string resolve(const std::string& arg, const std::string& sub) {
   std::string names;
   for (size_t i = 0; i < near.size() && i < 3; ++i) names += (i ? ", " : "") + near[i].second;
   // Only vehicles and maneuvers have a listing command; the others are named by their folder.
-  const std::string listed = sub == "vehicles" || sub == "maneuvers" ? "`subsim " + sub + "` lists them"
-                                                                     : "the files of " + (fs::path(datasets_dir()) / sub).string();
+  const std::string listed = sub == "vehicles" || sub == "maneuvers"
+                                 ? "`subsim " + sub + "` lists them"
+                                 : "the files of " + (fs::path(datasets_dir()) / sub).string();
   throw InputError({"`" + arg + "`: neither a file nor a shipped " + kind + " name" +
                     (names.empty() ? std::string() : " (nearest shipped: " + names + "; " + listed + ")")});
 }
@@ -129,9 +134,10 @@ std::vector<CatalogEntry> listing(const std::string& sub) {
   const fs::path dir = fs::path(datasets_dir()) / sub;
   if (!fs::is_directory(dir, ec)) {
     const char* env = std::getenv("SUBSIM_DATASETS");
-    throw InputError({dir.string() + ": no such folder; " +
-                      (env ? std::string("SUBSIM_DATASETS (") + env + ") must name a datasets folder with vehicles/ and maneuvers/"
-                           : std::string("the shipped datasets are missing (set SUBSIM_DATASETS to a datasets folder)"))});
+    throw InputError(
+        {dir.string() + ": no such folder; " +
+         (env ? std::string("SUBSIM_DATASETS (") + env + ") must name a datasets folder with vehicles/ and maneuvers/"
+              : std::string("the shipped datasets are missing (set SUBSIM_DATASETS to a datasets folder)"))});
   }
   return list(sub);
 }

@@ -60,8 +60,10 @@ void report_share(const char* what, size_t n) {
   counts[static_cast<size_t>(g_rank)] = {static_cast<double>(own)};
   gather_rows(counts, 1);
   if (g_rank != 0) return;
-  std::string line = std::string(what) + ": " + std::to_string(n) + " runs over " + std::to_string(g_size) + " MPI ranks:";
-  for (int r = 0; r < g_size; ++r) line += (r ? ", " : " ") + std::to_string(static_cast<long long>(counts[static_cast<size_t>(r)][0]));
+  std::string line =
+      std::string(what) + ": " + std::to_string(n) + " runs over " + std::to_string(g_size) + " MPI ranks:";
+  for (int r = 0; r < g_size; ++r)
+    line += (r ? ", " : " ") + std::to_string(static_cast<long long>(counts[static_cast<size_t>(r)][0]));
   std::fprintf(stderr, "%s\n", line.c_str());
 }
 
@@ -116,7 +118,8 @@ void gather_rows(std::vector<std::vector<double>>& rows, size_t width) {
   size_t at = 0;
   for (int r = 0; r < g_size; ++r)
     for (size_t i = static_cast<size_t>(r); i < rows.size(); i += static_cast<size_t>(g_size)) {
-      rows[i].assign(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + width));
+      rows[i].assign(all.begin() + static_cast<std::ptrdiff_t>(at),
+                     all.begin() + static_cast<std::ptrdiff_t>(at + width));
       at += width;
     }
 #else
@@ -140,7 +143,8 @@ void gather_strings(std::vector<std::string>& strings) {
   for (int r = 0; r < g_size; ++r)
     for (size_t i = static_cast<size_t>(r); i < strings.size(); i += static_cast<size_t>(g_size)) {
       const size_t len = static_cast<size_t>(all_lengths[li++]);
-      strings[i].assign(all_chars.begin() + static_cast<std::ptrdiff_t>(ci), all_chars.begin() + static_cast<std::ptrdiff_t>(ci + len));
+      strings[i].assign(all_chars.begin() + static_cast<std::ptrdiff_t>(ci),
+                        all_chars.begin() + static_cast<std::ptrdiff_t>(ci + len));
       ci += len;
     }
 #else
@@ -155,7 +159,8 @@ std::string agree(const std::string& my_error) {
   errors[static_cast<size_t>(g_rank)] = my_error;  // index r belongs to rank r
   gather_strings(errors);
   for (int r = 0; r < g_size; ++r)
-    if (!errors[static_cast<size_t>(r)].empty()) return "rank " + std::to_string(r) + ": " + errors[static_cast<size_t>(r)];
+    if (!errors[static_cast<size_t>(r)].empty())
+      return "rank " + std::to_string(r) + ": " + errors[static_cast<size_t>(r)];
   return std::string();
 #else
   return my_error;

@@ -9,9 +9,9 @@
 #include <tuple>
 
 #include "io/input.h"
+#include "io/vehicle_io.h"
 #include "model/math.h"
 #include "model/terms.h"
-#include "io/vehicle_io.h"
 
 namespace subsim {
 namespace {
@@ -35,7 +35,9 @@ double x_nose(const Geometry& g) { return g.origin_from_nose - g.offsets.front()
 // direction) count in sway and heave; the bow planes in heave only; the sail, a single fin, in
 // sway only, with half the two-fin section's excess over the circle, ½πρ(a − r²/a)².
 enum class Motion { Sway, Heave };
-double two_fin_section(double rho, double r, double a) { return kPi * rho * (a * a - r * r + std::pow(r, 4) / (a * a)); }
+double two_fin_section(double rho, double r, double a) {
+  return kPi * rho * (a * a - r * r + std::pow(r, 4) / (a * a));
+}
 bool in_section(const FinSet& f, double x) { return x >= f.x_aft && x <= f.x_fore; }
 
 double section_added_mass(const Geometry& g, double x, Motion m) {
@@ -76,30 +78,57 @@ double added_mass_moment(const Geometry& g, int k, Motion m) {
 // ellipsoid: m_a = k1 ρ (4/3) π (l/2) (d/2)².
 const std::vector<PriorRule>& prior_rules() {
   static const std::vector<PriorRule> rules = {
-      {"hull added mass (strip theory, zeroth moment)", {"YVDOT", "ZWDOT", "XWQ", "XVR", "YWP", "ZVP"}, 0.30,
+      {"hull added mass (strip theory, zeroth moment)",
+       {"YVDOT", "ZWDOT", "XWQ", "XVR", "YWP", "ZVP"},
+       0.30,
        "SUBOFF Zẇ' estimated 29 % above Roddy's (Config 1)"},
-      {"added mass, first moment (strip theory)", {"MWDOT", "ZQDOT", "NVDOT", "YRDOT", "XQQ", "XRR", "YPQ", "ZPR", "MVP", "NWP"}, 1.35,
-       "SUBOFF Mẇ' and Zq̇' are 2.0 and 2.3 times the estimates (Roddy Config 1): a difference of large fore and aft parts"},
-      {"added mass, second moment (strip theory)", {"MQDOT", "NRDOT", "MRP", "NPQ"}, 0.30,
+      {"added mass, first moment (strip theory)",
+       {"MWDOT", "ZQDOT", "NVDOT", "YRDOT", "XQQ", "XRR", "YPQ", "ZPR", "MVP", "NWP"},
+       1.35,
+       "SUBOFF Mẇ' and Zq̇' are 2.0 and 2.3 times the estimates (Roddy Config 1): a difference of large fore and aft "
+       "parts"},
+      {"added mass, second moment (strip theory)",
+       {"MQDOT", "NRDOT", "MRP", "NPQ"},
+       0.30,
        "SUBOFF Mq̇' estimated 36 % above Roddy's (26 % of the estimate)"},
-      {"axial added mass (Lamb's k1)", {"XUDOT"}, 0.30,
+      {"axial added mass (Lamb's k1)",
+       {"XUDOT"},
+       0.30,
        "not measured on SUBOFF; ASSUMED as the hull's transverse added mass (30 %)"},
       {"roll added mass (fins as a plate)", {"KPDOT"}, 1.0, "not measured; ASSUMED 100 %"},
-      {"body and fin lift (Hoerner, Whicker & Fehlner)", {"YVU", "ZWU"}, 0.50,
-       "SUBOFF Zw' estimated 82 % above Roddy's (45 % of the estimate), ring wing 1 in Roddy's and not in the estimate"},
-      {"lift moment with the Munk moment", {"MWU", "NVU"}, 0.55,
+      {"body and fin lift (Hoerner, Whicker & Fehlner)",
+       {"YVU", "ZWU"},
+       0.50,
+       "SUBOFF Zw' estimated 82 % above Roddy's (45 % of the estimate), ring wing 1 in Roddy's and not in the "
+       "estimate"},
+      {"lift moment with the Munk moment",
+       {"MWU", "NVU"},
+       0.55,
        "SUBOFF Mw' estimated 98 % above Roddy's (49 % of the estimate), ring wing in Roddy's only"},
-      {"rotary damping (added mass and fin lift)", {"YRU", "ZQU", "MQU", "NRU"}, 5.5,
+      {"rotary damping (added mass and fin lift)",
+       {"YRU", "ZQU", "MQU", "NRU"},
+       5.5,
        "SUBOFF Zq' and Mq' are 4.9 and 6.4 times the estimates (Roddy Config 1, with the ring wing: the hull's own "
        "rotary lift is not in these methods)"},
-      {"fin lift per deflection", {"YDR", "ZDSS", "ZDSP", "MDSS", "MDSP", "NDR", "ZDB", "MDB"}, 0.30,
+      {"fin lift per deflection",
+       {"YDR", "ZDSS", "ZDSP", "MDSS", "MDSP", "NDR", "ZDB", "MDB"},
+       0.30,
        "SUBOFF: Roddy's Zδs' and Mδs' are 27 % and 25 % (of the estimates) above them (Config 1)"},
-      {"crossflow drag (quadratic)", {"YVABV", "ZWABW", "MWABW", "NVABV", "YRABR", "ZQABQ", "MQABQ", "NRABR"}, 1.0,
+      {"crossflow drag (quadratic)",
+       {"YVABV", "ZWABW", "MWABW", "NVABV", "YRABR", "ZQABQ", "MQABQ", "NRABR"},
+       1.0,
        "not measured on SUBOFF; ASSUMED 100 % (the published REMUS sets differ from these by factors to 5)"},
-      {"the sail's roll couplings (its lift at its height)", {"YPU", "NPU", "KVU", "KRU", "KPU"}, 1.0,
+      {"the sail's roll couplings (its lift at its height)",
+       {"YPU", "NPU", "KVU", "KRU", "KPU"},
+       1.0,
        "not measured (SUBOFF's sail height is not among the public data here); ASSUMED 100 %"},
-      {"roll damping from the fins", {"KPABP"}, 1.0, "not measured; ASSUMED 100 % (Prestero's REMUS value is 1/6.6 of it)"},
-      {"axial drag (friction line and form factor)", {"XUABU"}, 0.20,
+      {"roll damping from the fins",
+       {"KPABP"},
+       1.0,
+       "not measured; ASSUMED 100 % (Prestero's REMUS value is 1/6.6 of it)"},
+      {"axial drag (friction line and form factor)",
+       {"XUABU"},
+       0.20,
        "SUBOFF at 5.93 kn: the ITTC 1957 line with the form factor within 0.4 % of Liu & Huang's towed bare hull, "
        "and 17 % below the fully appended model (sail and appendages are not in it)"},
   };
@@ -179,14 +208,16 @@ YAML::Node bseries_propulsion(const Geometry& g, double xuu, std::vector<std::st
   if (notes) {
     const double n_d = g.design_speed * (1 - w) / (js * D), eta0 = js * kt / (2 * kPi * kq);
     char b[240];
-    std::snprintf(b, sizeof b,
-                  "B%d-%.0f, P/D %.3g, D %.4g: self-propelled at J = %.4f (K_T %.4f, 10 K_Q %.4f, open-water efficiency "
-                  "%.3f), %.1f rpm at the design speed %.4g",
-                  p.series.blades, 100 * p.series.area_ratio, p.series.pitch_ratio, D, js, kt, 10 * kq, eta0, 60 * n_d,
-                  g.design_speed);
+    std::snprintf(
+        b, sizeof b,
+        "B%d-%.0f, P/D %.3g, D %.4g: self-propelled at J = %.4f (K_T %.4f, 10 K_Q %.4f, open-water efficiency "
+        "%.3f), %.1f rpm at the design speed %.4g",
+        p.series.blades, 100 * p.series.area_ratio, p.series.pitch_ratio, D, js, kt, 10 * kq, eta0, 60 * n_d,
+        g.design_speed);
     notes->push_back(b);
-    notes->push_back("open water: Wageningen B-series polynomials (Bernitsas et al. 1981, Re 2e6), first quadrant only "
-                     "(J from 0 to zero thrust); astern and crashback need the propeller's four-quadrant data");
+    notes->push_back(
+        "open water: Wageningen B-series polynomials (Bernitsas et al. 1981, Re 2e6), first quadrant only "
+        "(J from 0 to zero thrust); astern and crashback need the propeller's four-quadrant data");
   }
   return out;
 }
@@ -196,8 +227,8 @@ Estimates estimate_coefficients(const Geometry& g) {
   for (const auto& o : g.offsets)
     if (!(o[1] >= 0)) throw InputError({g.file + ": hull: a negative radius at " + std::to_string(o[0])});
   if (!(g.diameter > 0) || !(g.hull_length > g.diameter))
-    throw InputError({g.file + ": hull: expected a hull longer than its diameter (length " + std::to_string(g.hull_length) +
-                      ", diameter " + std::to_string(g.diameter) + ")"});
+    throw InputError({g.file + ": hull: expected a hull longer than its diameter (length " +
+                      std::to_string(g.hull_length) + ", diameter " + std::to_string(g.diameter) + ")"});
   const double r_fin = std::max(g.radius_at(g.fins.x_fore), g.radius_at(g.fins.x_aft));
   if (!(g.fins.span >= r_fin))
     throw InputError({g.file + ": fins.span: the fin tip (" + std::to_string(g.fins.span) +
@@ -242,7 +273,8 @@ Estimates estimate_coefficients(const Geometry& g) {
   add("YRDOT", "Yṙ", Yrd, strip + ", first moment");
   add("MQDOT", "Mq̇", Mqd, strip + ", second moment");
   add("NRDOT", "Nṙ", Nrd, strip + ", second moment");
-  add("KPDOT", "Kṗ", Kpd, "fins as a flat plate in roll, -(2/π) ρ a⁴ (x_fore − x_aft) (Blevins 1979; Prestero 2001 eq. 3.30)");
+  add("KPDOT", "Kṗ", Kpd,
+      "fins as a flat plate in roll, -(2/π) ρ a⁴ (x_fore − x_aft) (Blevins 1979; Prestero 2001 eq. 3.30)");
   // ---- the Kirchhoff cross terms of those added masses (Prestero 2001 eq. 3.33-3.35)
   const std::string kirch = "added-mass cross term (Kirchhoff; Prestero 2001 eq. 3.34)";
   add("XWQ", "Xwq", Zwd, kirch);
@@ -259,7 +291,7 @@ Estimates estimate_coefficients(const Geometry& g) {
   add("NPQ", "Npq", -(Kpd - Mqd), kirch);
   // ---- body lift (Hoerner 1965, as Prestero 2001 eq. 3.40-3.44) and the Munk moment
   const double cydb = 0.003 * (l / d) * 180.0 / kPi;  // per rad
-  const double x_cp = g.origin_from_nose - 0.65 * l;   // centre of pressure 0.65 l aft of the nose
+  const double x_cp = g.origin_from_nose - 0.65 * l;  // centre of pressure 0.65 l aft of the nose
   const double Yuvl = -q * d * d * cydb, Muwl = -q * d * d * cydb * x_cp;
   // ---- fin lift (lifting line with the hull-fin slope; Prestero 2001 eq. 3.58-3.65)
   const double cla = fin_lift_slope(fin);
@@ -271,7 +303,8 @@ Estimates estimate_coefficients(const Geometry& g) {
   const bool x_tail = fin.layout == FinSet::Layout::X;
   const double Fc = x_tail ? std::sqrt(2.0) * F : F;
   const std::string lift = "fin lift: ½ρ c_Lα S_fin" + std::string(fin.effectiveness != 1.0 ? " × effectiveness" : "") +
-                           ", c_Lα " + (fin.lift_slope > 0 ? "given" : "from the aspect ratio (Whicker & Fehlner 1958)") +
+                           ", c_Lα " +
+                           (fin.lift_slope > 0 ? "given" : "from the aspect ratio (Whicker & Fehlner 1958)") +
                            (x_tail ? "; X tail: √2 × the pair's (each fin deflects δr + δs)" : "");
   add("YDR", "Yuuδr", Fc, lift);
   add("ZDSS", "Zuuδs/2", -Fc / 2, lift + "; half per plane");
@@ -295,7 +328,8 @@ Estimates estimate_coefficients(const Geometry& g) {
     add("ZDB", "Zuuδb", -Fb, bl);
     add("MDB", "Muuδb", Fb * xbp, bl);
   }
-  const std::string sail_txt = g.sail_present ? " + sail lift" : "", bow_txt = g.bow_planes_present ? " + bow-plane lift" : "";
+  const std::string sail_txt = g.sail_present ? " + sail lift" : "",
+                    bow_txt = g.bow_planes_present ? " + bow-plane lift" : "";
   const std::string munk = "added mass (Munk) + body lift (Hoerner) + fin lift";
   add("YVU", "Yuv", Yuvl - F - Fs, "body lift (Hoerner c_ydβ = 0.003 l/d per deg) + fin lift" + sail_txt);
   add("ZWU", "Zuw", Yuvl - F - Fb, "body lift (Hoerner c_ydβ = 0.003 l/d per deg) + fin lift" + bow_txt);
@@ -317,7 +351,7 @@ Estimates estimate_coefficients(const Geometry& g) {
   // An X tail's four fins meet a sway or heave velocity at 45°: 4 · cos³45° = √2/2 of the pair's.
   const double cdc = g.hull_crossflow_cd,
                fd = 2 * q * fin.area * fin.crossflow_cd * (x_tail ? std::sqrt(0.5) : 1.0);  // the fin pair
-  const double fds = g.sail_present ? q * g.sail.area * g.sail.crossflow_cd : 0.0;              // the sail, in sway
+  const double fds = g.sail_present ? q * g.sail.area * g.sail.crossflow_cd : 0.0;          // the sail, in sway
   const double fdb = g.bow_planes_present ? 2 * q * g.bow_planes.area * g.bow_planes.crossflow_cd : 0.0;  // in heave
   auto hull = [&](const std::function<double(double)>& w) {
     return integrate([&](double x) { return 2 * g.radius_at(x) * w(x); }, xt, xb, 2000);
@@ -331,8 +365,10 @@ Estimates estimate_coefficients(const Geometry& g) {
   add("NVABV", "Nvv", -q * cdc * hull([](double x) { return x; }) - fd * xf - fds * xs, cf + ", first moment");
   add("YRABR", "Yrr", -q * cdc * hull(x_ax) - fd * x_ax(xf) - fds * x_ax(xs), cf + ", x|x| moment");
   add("ZQABQ", "Zqq", q * cdc * hull(x_ax) + fd * x_ax(xf) + fdb * x_ax(xbp), cf + ", x|x| moment");
-  add("MQABQ", "Mqq", -q * cdc * hull(x2_ax) - fd * std::pow(std::abs(xf), 3) - fdb * std::pow(std::abs(xbp), 3), cf + ", x²|x| moment");
-  add("NRABR", "Nrr", -q * cdc * hull(x2_ax) - fd * std::pow(std::abs(xf), 3) - fds * std::pow(std::abs(xs), 3), cf + ", x²|x| moment");
+  add("MQABQ", "Mqq", -q * cdc * hull(x2_ax) - fd * std::pow(std::abs(xf), 3) - fdb * std::pow(std::abs(xbp), 3),
+      cf + ", x²|x| moment");
+  add("NRABR", "Nrr", -q * cdc * hull(x2_ax) - fd * std::pow(std::abs(xf), 3) - fds * std::pow(std::abs(xs), 3),
+      cf + ", x²|x| moment");
   add("KPABP", "Kpp", -fd * std::pow(fin.span, 3) - fdb * std::pow(g.bow_planes_present ? g.bow_planes.span : 0.0, 3),
       "fin crossflow drag at the tip radius (Prestero 2001 eq. 3.19)" + bow_txt);
   // ---- axial drag: a friction line with Hoerner's form factor 1 + 60 (d/l)³ + 0.0025 l/d
@@ -349,8 +385,9 @@ Estimates estimate_coefficients(const Geometry& g) {
     const double cf = ittc1957_cf(re);
     cd = cf * e.wetted_area / e.frontal_area * form;
     char b[160];
-    std::snprintf(b, sizeof b, "ITTC 1957 friction line C_F %.4g at Re %.3g on the wetted area, with Hoerner's form factor %.4f",
-                  cf, re, form);
+    std::snprintf(b, sizeof b,
+                  "ITTC 1957 friction line C_F %.4g at Re %.3g on the wetted area, with Hoerner's form factor %.4f", cf,
+                  re, form);
     axial = b;
   }
   add("XUABU", "Xuu", -q * cd * e.frontal_area, axial);
@@ -382,8 +419,8 @@ Estimates estimate_coefficients(const Geometry& g) {
   }
   for (const auto& c : e.coefficients)
     if (!std::isfinite(c.prime) || !std::isfinite(c.dimensional))
-      throw InputError({g.file + ": the geometry's numbers are out of range: the estimate of " + c.name + " (" + c.symbol +
-                        ") is not a finite number"});
+      throw InputError({g.file + ": the geometry's numbers are out of range: the estimate of " + c.name + " (" +
+                        c.symbol + ") is not a finite number"});
   // Required terms (docs/files.md) these methods do not give: 0, named.
   std::string zero;
   for (const auto& t : term_table()) {
@@ -435,8 +472,8 @@ std::string estimated_vehicle_yaml(const Geometry& g, const Estimates& e) {
     << (g.ixy != 0 || g.iyz != 0 || g.ixz != 0
             ? "    ixy: " + num(g.ixy) + "\n    iyz: " + num(g.iyz) + "\n    ixz: " + num(g.ixz) + "\n"
             : std::string())
-    << "geometry:\n  x_stern: " << num(g.fins.x_post) << "   # the fin post\n  x_forward: "
-    << num(g.origin_from_nose) << "   # the nose\n"
+    << "geometry:\n  x_stern: " << num(g.fins.x_post) << "   # the fin post\n  x_forward: " << num(g.origin_from_nose)
+    << "   # the nose\n"
     << "hull:\n  # " << g.offsets.size() << " stations: [distance aft of the nose, r, r]; volume " << num(e.volume)
     << ", planform area " << num(e.planform_area) << ", wetted area " << num(e.wetted_area) << "\n  offsets:\n";
   for (const auto& s : g.offsets) o << "    - [" << num(s[0]) << ", " << num(s[1]) << ", " << num(s[1]) << "]\n";
@@ -456,8 +493,8 @@ std::string estimated_vehicle_yaml(const Geometry& g, const Estimates& e) {
     if (!have) o << "  " << t.name << ": 0.0   # not estimated: " << t.doc << "\n";
   }
   for (const auto& c : e.coefficients)
-    o << "  " << c.name << ": " << num(c.prime) << "   # " << c.symbol << " = " << num(c.dimensional) << ": " << c.method
-      << "\n";
+    o << "  " << c.name << ": " << num(c.prime) << "   # " << c.symbol << " = " << num(c.dimensional) << ": "
+      << c.method << "\n";
   // The priors: σ on each estimate's prime, the method's error (`subsim fit --priors-from`).
   auto quoted = [](const std::string& t) {
     std::string q = "\"";

@@ -14,11 +14,11 @@
 namespace subsim {
 
 struct CoefficientEstimate {
-  std::string name;      // subsim's coefficient (YVU, ...)
-  std::string symbol;    // the dimensional quantity in Prestero's notation (Yuv, ...)
+  std::string name;        // subsim's coefficient (YVU, ...)
+  std::string symbol;      // the dimensional quantity in Prestero's notation (Yuv, ...)
   double dimensional = 0;  // SI or fss, as the geometry's units
   double prime = 0;        // dimensional / ((ρ/2) l^k)
-  std::string method;    // how, with its source
+  std::string method;      // how, with its source
   // The prior: σ = sigma_fraction · |prime|, the method's error where it was measured
   // (docs/estimation.md), with where that figure comes from.
   double sigma_fraction = 0;
@@ -43,7 +43,7 @@ struct Estimates {
   std::vector<std::string> not_estimated;
   std::string zero_required;  // comma-separated required terms the methods do not give (written as 0)
   double volume = 0, frontal_area = 0, planform_area = 0, wetted_area = 0;  // of the hull
-  double lift_slope = 0;  // the fins' dC_L/dα used
+  double lift_slope = 0;                                                    // the fins' dC_L/dα used
   // The propulsion block written: the geometry's own, or the B-series propeller's rihsim block
   // (open water from the polynomials, self propulsion from the estimated resistance), and the
   // race areas of the fins in the propeller's disc (with a propeller).

@@ -6,8 +6,8 @@
 #include <limits>
 
 #include "io/input.h"
-#include "model/math.h"
 #include "io/vehicle_io.h"
+#include "model/math.h"
 
 namespace subsim {
 
@@ -174,7 +174,8 @@ Geometry load_geometry(const std::string& path) {
   if (auto f = top.map("fins", true)) {
     read_fin_set(*f, g.fins, "x_post");
     surface_on_hull(*f, g.fins, "x_post");
-    if (f->has("layout")) g.fins.layout = f->choice("layout", {"cross", "x"}) == "x" ? FinSet::Layout::X : FinSet::Layout::Cross;
+    if (f->has("layout"))
+      g.fins.layout = f->choice("layout", {"cross", "x"}) == "x" ? FinSet::Layout::X : FinSet::Layout::Cross;
     f->finish();
   }
   if (auto s = top.map("sail")) {
@@ -198,7 +199,8 @@ Geometry load_geometry(const std::string& path) {
       for (const char* k : {"weight", "cg", "inertia"})
         if (m->has(k)) m->error(k, "give the mass as `parts:` or as weight, cg and inertia, not both");
       YAML::Node parts = m->node("parts");
-      if (!parts.IsSequence() || parts.size() == 0) m->error("parts", "expected a non-empty list of point, cylinder or tube masses");
+      if (!parts.IsSequence() || parts.size() == 0)
+        m->error("parts", "expected a non-empty list of point, cylinder or tube masses");
       for (size_t i = 0; parts.IsSequence() && i < parts.size(); ++i) {
         MapReader pr(parts[i], path, key_path(m->path(), "parts") + "[" + std::to_string(i) + "]", errors);
         MassPart p;
@@ -208,7 +210,8 @@ Geometry load_geometry(const std::string& path) {
           pr.error("mass", "more than 5 times the mass of the water the hull's bounding cylinder displaces");
         const bool point = pr.has("at"), cyl = pr.has("cylinder"), tube = pr.has("tube");
         if (int(point) + int(cyl) + int(tube) != 1) {
-          pr.error("mass", "give one of `at: [x, y, z]` (a point), `cylinder:` or `tube:` ({x_fore, x_aft, radius, y, z})");
+          pr.error("mass",
+                   "give one of `at: [x, y, z]` (a point), `cylinder:` or `tube:` ({x_fore, x_aft, radius, y, z})");
         } else if (point) {
           const auto at = pr.vector("at", 3);
           if (at.size() == 3) p.at = {at[0], at[1], at[2]};
@@ -228,8 +231,10 @@ Geometry load_geometry(const std::string& path) {
     } else {
       g.weight = m->positive("weight");
       if (weight_bound > 0 && g.weight > weight_bound)
-        m->error("weight", std::to_string(g.weight) + " is more than 5 times the weight of the water the hull's bounding "
-                           "cylinder displaces (" + std::to_string(weight_bound / 5) + "); expected a vehicle's weight");
+        m->error("weight", std::to_string(g.weight) +
+                               " is more than 5 times the weight of the water the hull's bounding "
+                               "cylinder displaces (" +
+                               std::to_string(weight_bound / 5) + "); expected a vehicle's weight");
       const auto cg = m->vector("cg", 3);
       if (cg.size() == 3) g.cg = {cg[0], cg[1], cg[2]};
       if (auto in = m->map("inertia", true)) {
@@ -270,14 +275,18 @@ Geometry load_geometry(const std::string& path) {
     if (pr.shaft_efficiency > 1) p->error("shaft_efficiency", "expected 0 < η_s <= 1");
     pr.shaft_inertia = p->positive("shaft_inertia");
     p->finish();
-    if (top.has("propulsion")) top.error("propeller", "give `propeller:` (a B-series propeller) or `propulsion:` (copied), not both");
-    if (!(g.design_speed > 0)) top.error("design_speed", "a `propeller:` needs the design speed (its self-propulsion table spans 0 to twice it)");
+    if (top.has("propulsion"))
+      top.error("propeller", "give `propeller:` (a B-series propeller) or `propulsion:` (copied), not both");
+    if (!(g.design_speed > 0))
+      top.error("design_speed",
+                "a `propeller:` needs the design speed (its self-propulsion table spans 0 to twice it)");
   }
   read_actuators(top, g.actuators);  // the vehicle file's own rules (units, positive values, keys)
   if (!g.propeller.present) {
     g.propulsion = top.node("propulsion");
     if (!g.propulsion.IsDefined() || !g.propulsion.IsMap())
-      top.error("propulsion", "expected the vehicle file's propulsion block (docs/files.md), copied as it is, or a `propeller:`");
+      top.error("propulsion",
+                "expected the vehicle file's propulsion block (docs/files.md), copied as it is, or a `propeller:`");
   }
   top.finish();
   errors.throw_if_any();

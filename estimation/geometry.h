@@ -4,11 +4,11 @@
 // copied into the vehicle). Loaded strictly, with file, line and key in every error.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <array>
 #include <string>
 #include <vector>
-
-#include <yaml-cpp/yaml.h>
 
 #include "estimation/bseries.h"
 #include "model/vehicle.h"
@@ -25,14 +25,14 @@ struct MyringHull {
 // description of a sail (one surface on top) and a bow-plane pair.
 struct FinSet {
   enum class Layout { Cross, X } layout = Layout::Cross;
-  double span = 0;         // a_fin: the fin tip's height above the centreline
-  double area = 0;         // planform area of one fin
-  double x_post = 0;       // the fins' axis of rotation (from the origin, positive forward)
+  double span = 0;               // a_fin: the fin tip's height above the centreline
+  double area = 0;               // planform area of one fin
+  double x_post = 0;             // the fins' axis of rotation (from the origin, positive forward)
   double x_fore = 0, x_aft = 0;  // the fin section's ends (from the origin)
-  double lift_slope = 0;   // dC_L/dα per rad; 0: from the effective aspect ratio
-  double aspect_ratio = 0; // effective aspect ratio (for the lift slope)
-  double crossflow_cd = 0.56;  // the fin's crossflow drag coefficient (Hoerner)
-  double effectiveness = 1.0;  // multiplies the fin lift (Prestero's 0.902 for REMUS's fins)
+  double lift_slope = 0;         // dC_L/dα per rad; 0: from the effective aspect ratio
+  double aspect_ratio = 0;       // effective aspect ratio (for the lift slope)
+  double crossflow_cd = 0.56;    // the fin's crossflow drag coefficient (Hoerner)
+  double effectiveness = 1.0;    // multiplies the fin lift (Prestero's 0.902 for REMUS's fins)
 };
 
 // A B-series propeller (docs/estimation.md): written as the vehicle's rihsim propulsion, its
@@ -40,7 +40,7 @@ struct FinSet {
 // resistance.
 struct PropellerGeometry {
   bool present = false;
-  double x = 0;                 // from the origin
+  double x = 0;  // from the origin
   double diameter = 0;
   BSeries series;
   double wake_fraction = 0, thrust_deduction = 0;
@@ -52,7 +52,7 @@ struct MassPart {
   enum class Kind { Point, Cylinder, Tube } kind = Kind::Point;
   std::string name;
   double mass = 0;
-  std::array<double, 3> at{};     // a point's position; a cylinder's (y, z) in at[1], at[2]
+  std::array<double, 3> at{};  // a point's position; a cylinder's (y, z) in at[1], at[2]
   double x_fore = 0, x_aft = 0, radius = 0;
 };
 

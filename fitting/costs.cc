@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The residual blocks of a fit: one per trial (single shooting) or per segment (multiple
-// shooting), and the priors. Each integrates once per evaluation (for the Jacobian, a Jet run per chunk of 12, 8 or 4 coefficients, jet_plan in fit_internal.h)
-// and applies the robust loss per sample.
+// shooting), and the priors. Each integrates once per evaluation (for the Jacobian, a Jet run per chunk of 12, 8 or 4
+// coefficients, jet_plan in fit_internal.h) and applies the robust loss per sample.
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -14,10 +14,14 @@ namespace subsim {
 
 const char* loss_name(LossKind k) {
   switch (k) {
-    case LossKind::None: return "none";
-    case LossKind::Huber: return "huber";
-    case LossKind::Cauchy: return "cauchy";
-    case LossKind::SoftL1: return "soft_l1";
+    case LossKind::None:
+      return "none";
+    case LossKind::Huber:
+      return "huber";
+    case LossKind::Cauchy:
+      return "cauchy";
+    case LossKind::SoftL1:
+      return "soft_l1";
   }
   return "none";
 }
@@ -31,10 +35,14 @@ std::optional<LossKind> loss_of(const std::string& name) {
 double RobustLoss::rho(double r) const {
   const double s = r * r, a = scale, a2 = a * a;
   switch (kind) {
-    case LossKind::None: return s;
-    case LossKind::Huber: return s <= a2 ? s : 2 * a * std::abs(r) - a2;
-    case LossKind::Cauchy: return a2 * std::log1p(s / a2);
-    case LossKind::SoftL1: return 2 * a2 * (std::sqrt(1 + s / a2) - 1);
+    case LossKind::None:
+      return s;
+    case LossKind::Huber:
+      return s <= a2 ? s : 2 * a * std::abs(r) - a2;
+    case LossKind::Cauchy:
+      return a2 * std::log1p(s / a2);
+    case LossKind::SoftL1:
+      return 2 * a2 * (std::sqrt(1 + s / a2) - 1);
   }
   return s;
 }
@@ -65,10 +73,17 @@ void RobustLoss::apply(double r, double& rt, double& drt) const {
   }
   double d1 = 1;  // ρ'(s)
   switch (kind) {
-    case LossKind::Huber: d1 = s <= a2 ? 1.0 : scale / std::abs(r); break;
-    case LossKind::Cauchy: d1 = 1.0 / (1 + s / a2); break;
-    case LossKind::SoftL1: d1 = 1.0 / std::sqrt(1 + s / a2); break;
-    case LossKind::None: break;
+    case LossKind::Huber:
+      d1 = s <= a2 ? 1.0 : scale / std::abs(r);
+      break;
+    case LossKind::Cauchy:
+      d1 = 1.0 / (1 + s / a2);
+      break;
+    case LossKind::SoftL1:
+      d1 = 1.0 / std::sqrt(1 + s / a2);
+      break;
+    case LossKind::None:
+      break;
   }
   const double root = std::sqrt(rho_s);
   rt = std::copysign(root, r);
@@ -95,16 +110,26 @@ std::optional<StateOffset> state_offset_of(const std::string& name) {
 
 const char* state_offset_name(StateOffset s) {
   switch (s) {
-    case StateOffset::U: return "u";
-    case StateOffset::V: return "v";
-    case StateOffset::W: return "w";
-    case StateOffset::P: return "p";
-    case StateOffset::Q: return "q";
-    case StateOffset::R: return "r";
-    case StateOffset::Phi: return "phi";
-    case StateOffset::Theta: return "theta";
-    case StateOffset::Psi: return "psi";
-    case StateOffset::Z: return "z";
+    case StateOffset::U:
+      return "u";
+    case StateOffset::V:
+      return "v";
+    case StateOffset::W:
+      return "w";
+    case StateOffset::P:
+      return "p";
+    case StateOffset::Q:
+      return "q";
+    case StateOffset::R:
+      return "r";
+    case StateOffset::Phi:
+      return "phi";
+    case StateOffset::Theta:
+      return "theta";
+    case StateOffset::Psi:
+      return "psi";
+    case StateOffset::Z:
+      return "z";
   }
   return "u";
 }
@@ -117,24 +142,40 @@ namespace {
 
 double offset_unit(StateOffset s) {  // output unit → the maneuver's internal unit
   switch (s) {
-    case StateOffset::P: case StateOffset::Q: case StateOffset::R:
-    case StateOffset::Phi: case StateOffset::Theta: case StateOffset::Psi: return M_PI / 180;
-    default: return 1.0;
+    case StateOffset::P:
+    case StateOffset::Q:
+    case StateOffset::R:
+    case StateOffset::Phi:
+    case StateOffset::Theta:
+    case StateOffset::Psi:
+      return M_PI / 180;
+    default:
+      return 1.0;
   }
 }
 
 double& state_of(InitialState& st, StateOffset s) {
   switch (s) {
-    case StateOffset::U: return st.u;
-    case StateOffset::V: return st.v;
-    case StateOffset::W: return st.w;
-    case StateOffset::P: return st.p;
-    case StateOffset::Q: return st.q;
-    case StateOffset::R: return st.r;
-    case StateOffset::Phi: return st.phi;
-    case StateOffset::Theta: return st.theta;
-    case StateOffset::Psi: return st.psi;
-    case StateOffset::Z: return st.z;
+    case StateOffset::U:
+      return st.u;
+    case StateOffset::V:
+      return st.v;
+    case StateOffset::W:
+      return st.w;
+    case StateOffset::P:
+      return st.p;
+    case StateOffset::Q:
+      return st.q;
+    case StateOffset::R:
+      return st.r;
+    case StateOffset::Phi:
+      return st.phi;
+    case StateOffset::Theta:
+      return st.theta;
+    case StateOffset::Psi:
+      return st.psi;
+    case StateOffset::Z:
+      return st.z;
   }
   return st.u;
 }
@@ -216,8 +257,12 @@ class TrialCost : public ceres::CostFunction {
 
   static double offset_step(StateOffset s) {  // in output units
     switch (s) {
-      case StateOffset::U: case StateOffset::V: case StateOffset::W: return 1e-5;
-      default: return 1e-4;  // z, deg, deg/s
+      case StateOffset::U:
+      case StateOffset::V:
+      case StateOffset::W:
+        return 1e-5;
+      default:
+        return 1e-4;  // z, deg, deg/s
     }
   }
 
@@ -341,10 +386,17 @@ class SegmentCost : public ceres::CostFunction {
  public:
   // blocks: coefficients; the start state (unless the first segment); the next segment's start
   // (unless the last). Residuals: the samples, then kSegState continuity defects (not the last).
-  SegmentCost(const Vehicle& v, Maneuver m, SimSettings sim, std::vector<Sample> samples, FreeSet fs,
-              bool has_start, bool has_next, std::array<double, kSegState> sigma_c, RobustLoss loss)
-      : v_(v), m_(std::move(m)), sim_(std::move(sim)), samples_(std::move(samples)), fs_(std::move(fs)),
-        has_start_(has_start), has_next_(has_next), sigma_c_(sigma_c), loss_(loss) {
+  SegmentCost(const Vehicle& v, Maneuver m, SimSettings sim, std::vector<Sample> samples, FreeSet fs, bool has_start,
+              bool has_next, std::array<double, kSegState> sigma_c, RobustLoss loss)
+      : v_(v),
+        m_(std::move(m)),
+        sim_(std::move(sim)),
+        samples_(std::move(samples)),
+        fs_(std::move(fs)),
+        has_start_(has_start),
+        has_next_(has_next),
+        sigma_c_(sigma_c),
+        loss_(loss) {
     set_num_residuals(static_cast<int>(samples_.size() + (has_next_ ? kSegState : 0)));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(fs_.ids.size()));
     if (has_start_) mutable_parameter_block_sizes()->push_back(kSegState);

@@ -3,18 +3,15 @@
 // then covariance, identifiability and goodness of fit at the estimate.
 #include "fitting/fit.h"
 
-#include <unistd.h>
-
-#include <cstdio>
-#include <iostream>
-#include <optional>
-
 #include <ceres/ceres.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <memory>
+#include <optional>
 
 #include "fitting/fit_internal.h"
 #include "io/input.h"
@@ -44,7 +41,6 @@ class StdoutToStderr {
 };
 
 }  // namespace
-
 
 using namespace fit_detail;
 
@@ -115,8 +111,9 @@ class FitRun {
     for (size_t j = 0; j < n_; ++j) x_.push_back(start[j] * pscale_[j] / fs_.scale[j]);
     shooting_ = s.segment > 0;
     if (shooting_ && (!s.bias_channels.empty() || !s.initial_offsets.empty() || !s.current.empty()))
-      throw InputError({"fit: multiple shooting estimates every segment's start state; it does not combine with "
-                        "--bias, --initial-state or --current"});
+      throw InputError(
+          {"fit: multiple shooting estimates every segment's start state; it does not combine with "
+           "--bias, --initial-state or --current"});
     if (shooting_ && s.numeric_jacobian) throw InputError({"fit: multiple shooting needs the Jet Jacobians"});
   }
 
@@ -151,7 +148,8 @@ class FitRun {
       add_segments(t, ts);
       return;
     }
-    ceres::CostFunction* cf = s_.numeric_jacobian ? numeric_trial_cost(tc, n_, ts.samples.size()) : as_cost_function(tc);
+    ceres::CostFunction* cf =
+        s_.numeric_jacobian ? numeric_trial_cost(tc, n_, ts.samples.size()) : as_cost_function(tc);
     if (trial_extra_count(*tc) > 0)
       problem_.AddResidualBlock(cf, nullptr, x_.data(), eblocks_.back()->data());
     else
@@ -163,8 +161,10 @@ class FitRun {
   void add_segments(const FitTrial& t, const TrialSetup& ts) {
     const Maneuver& man = ts.maneuver;
     if (man.zigzag)
-      throw InputError({"fit: trial `" + t.name + "`: multiple shooting cannot restart an automatic zig-zag "
-                        "mid-run; log the rudder (dr), or the stern planes for a vertical zig-zag, so that it drives the trial"});
+      throw InputError(
+          {"fit: trial `" + t.name +
+           "`: multiple shooting cannot restart an automatic zig-zag "
+           "mid-run; log the rudder (dr), or the stern planes for a vertical zig-zag, so that it drives the trial"});
     const double T = *ts.sim.duration;
     std::vector<double> bounds = {0.0};
     while (bounds.back() + 1.5 * s_.segment < T) bounds.push_back(bounds.back() + s_.segment);
@@ -199,10 +199,12 @@ class FitRun {
       for (auto& smp : mine) {
         const double tt = smp.t - a;
         smp.row = tt <= 1e-9 ? 0
-                             : 1 + static_cast<size_t>(std::lower_bound(sim.output_times.begin(), sim.output_times.end(),
-                                                                        tt - 1e-9) - sim.output_times.begin());
+                             : 1 + static_cast<size_t>(
+                                       std::lower_bound(sim.output_times.begin(), sim.output_times.end(), tt - 1e-9) -
+                                       sim.output_times.begin());
       }
-      SegmentCost* sc = make_segment_cost(v_, shifted(man, a, b - a), sim, mine, fs_, j > 0, j + 1 < S, sigma_c, s_.loss);
+      SegmentCost* sc =
+          make_segment_cost(v_, shifted(man, a, b - a), sim, mine, fs_, j > 0, j + 1 < S, sigma_c, s_.loss);
       segments_.push_back(sc);
       std::vector<double*> pb = {x_.data()};
       if (j > 0) pb.push_back(sblocks_[first_block + j - 1]->data());
@@ -219,7 +221,8 @@ class FitRun {
   // The next segment's start: each measured state component from its sample nearest the
   // boundary b; the others from where this segment ends with the starting coefficients (or,
   // if that diverges, from this segment's start).
-  void start_of_next(const SegmentCost& sc, const TrialSetup& ts, const double* start, double b, std::vector<double>& nb) {
+  void start_of_next(const SegmentCost& sc, const TrialSetup& ts, const double* start, double b,
+                     std::vector<double>& nb) {
     std::array<double, kSegState> end{};
     bool ok = false;
     try {
@@ -228,8 +231,19 @@ class FitRun {
     }
     const InitialState& i0 = ts.maneuver.initial;
     const double d = 180 / M_PI;
-    const std::array<double, kSegState> at_start = {i0.u, i0.v, i0.w, i0.p * d, i0.q * d, i0.r * d, i0.x, i0.y, i0.z,
-                                                    i0.phi * d, i0.theta * d, i0.psi * d, i0.rpm.value_or(0.0)};
+    const std::array<double, kSegState> at_start = {i0.u,
+                                                    i0.v,
+                                                    i0.w,
+                                                    i0.p * d,
+                                                    i0.q * d,
+                                                    i0.r * d,
+                                                    i0.x,
+                                                    i0.y,
+                                                    i0.z,
+                                                    i0.phi * d,
+                                                    i0.theta * d,
+                                                    i0.psi * d,
+                                                    i0.rpm.value_or(0.0)};
     for (int i = 0; i < kSegState; ++i) {
       nb[i] = ok ? end[i] : (start ? start[i] : at_start[i]);
       double best = 0.5 * s_.segment;
@@ -264,13 +278,14 @@ class FitRun {
       try {
         if (!trial_residuals(*costs_[k], x_.data(), eblocks_[k]->data(), robust.data(), plain.data())) {
           if (refuse)
-            throw StartDivergesError({"fit: trial `" + trials_[k].name + "` gives non-finite values at the starting coefficients"});
+            throw StartDivergesError(
+                {"fit: trial `" + trials_[k].name + "` gives non-finite values at the starting coefficients"});
           continue;
         }
       } catch (const DivergenceError& d) {
         if (refuse)
-          throw StartDivergesError({"fit: trial `" + trials_[k].name + "` diverges at the starting coefficients (" + d.what() +
-                                    "); start closer to a stable vehicle"});
+          throw StartDivergesError({"fit: trial `" + trials_[k].name + "` diverges at the starting coefficients (" +
+                                    d.what() + "); start closer to a stable vehicle"});
         continue;
       }
       std::map<Column, std::pair<double, size_t>> acc;
@@ -297,7 +312,8 @@ class FitRun {
     // One line per iteration on stderr: cost, step, trust region, time.
     struct Progress : ceres::IterationCallback {
       ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
-        std::fprintf(stderr, "fit: iteration %3d  cost %-12.6g  Δcost %-11.3g  |step| %-10.3g  radius %-9.3g  %s  %.2f s\n",
+        std::fprintf(stderr,
+                     "fit: iteration %3d  cost %-12.6g  Δcost %-11.3g  |step| %-10.3g  radius %-9.3g  %s  %.2f s\n",
                      it.iteration, it.cost, it.cost_change, it.step_norm, it.trust_region_radius,
                      it.step_is_successful ? "accepted" : "rejected", it.cumulative_time_in_seconds);
         return ceres::SOLVER_CONTINUE;
@@ -353,7 +369,8 @@ class FitRun {
       res_.estimate.push_back(x_[j] * a);
       const auto& f = s_.free[j];
       const double tol = 1e-9 * std::max(1.0, std::abs(x_[j]));
-      res_.at_bound.push_back((f.lower && std::abs(x_[j] - *f.lower / a) < tol) || (f.upper && std::abs(x_[j] - *f.upper / a) < tol));
+      res_.at_bound.push_back((f.lower && std::abs(x_[j] - *f.lower / a) < tol) ||
+                              (f.upper && std::abs(x_[j] - *f.upper / a) < tol));
     }
     for (size_t i = 0; i < s_.ties.size(); ++i) {
       const auto& f = fs_.followers[i];
@@ -441,7 +458,7 @@ class FitRun {
   std::vector<TrialSetup> setups_;
   std::vector<TrialExtras> extras_;
   std::vector<std::unique_ptr<std::vector<double>>> eblocks_;  // one per trial (possibly empty); never moved
-  std::vector<TrialCost*> costs_;                               // owned by the problem, or by unowned_
+  std::vector<TrialCost*> costs_;                              // owned by the problem, or by unowned_
   std::vector<std::unique_ptr<ceres::CostFunction>> unowned_;  // with multiple shooting: residual passes only
   std::vector<std::unique_ptr<std::vector<double>>> sblocks_;  // segment start states
   std::vector<std::string> sblock_names_;

@@ -30,8 +30,8 @@ namespace subsim {
 struct FreeCoefficient {
   std::string name;
   int id = -1;
-  std::optional<double> initial;             // prime; default: the vehicle's value
-  std::optional<double> lower, upper;        // primes
+  std::optional<double> initial;                  // prime; default: the vehicle's value
+  std::optional<double> lower, upper;             // primes
   std::optional<double> prior_mean, prior_sigma;  // primes
   std::string prior_source;  // where the prior comes from (a --priors-from file's method), for the report
 };
@@ -86,8 +86,8 @@ struct FitSettings {
   RobustLoss loss;                 // per sample; default least squares
   int max_iterations = 100;
   SimSettings sim;
-  bool verbose = false;   // Ceres's own per-iteration table on stdout
-  bool progress = false;  // one line per iteration on stderr (cost, step, time)
+  bool verbose = false;           // Ceres's own per-iteration table on stdout
+  bool progress = false;          // one line per iteration on stderr (cost, step, time)
   bool numeric_jacobian = false;  // central differences by Ceres instead of Jets (benchmarks)
   std::vector<Tie> ties;
   // Per trial: a constant sensor bias on each of these channels (measured = true + bias), and
@@ -136,11 +136,11 @@ struct ChannelRms {
 // What a fit made of one trial's log: its span, the samples counted, where the start came from.
 struct TrialSummary {
   std::string trial;
-  double log_first = 0, log_last = 0;  // the log's first and last sample times, s
-  double duration = 0;                 // the simulated span [0, duration], s
-  size_t samples = 0;                  // residuals (fitted channels, non-missing, in span)
-  size_t missing = 0;                  // missing samples of fitted channels in span
-  size_t clipped = 0;                  // samples of fitted channels outside the span (--clip, --duration)
+  double log_first = 0, log_last = 0;         // the log's first and last sample times, s
+  double duration = 0;                        // the simulated span [0, duration], s
+  size_t samples = 0;                         // residuals (fitted channels, non-missing, in span)
+  size_t missing = 0;                         // missing samples of fitted channels in span
+  size_t clipped = 0;                         // samples of fitted channels outside the span (--clip, --duration)
   std::vector<std::string> initial_from_log;  // e.g. "psi = 137.2 deg (log, t = 0)"
 };
 
@@ -208,9 +208,9 @@ struct FitResult {
   std::vector<ChannelRms> rms;
   size_t residuals = 0, skipped_samples = 0, clipped_samples = 0;
   std::vector<TrialSummary> trials;
-  int failed_evaluations = 0;  // trial points where the simulation diverged (Ceres was told)
-  size_t shooting_segments = 0;  // with multiple shooting: segments over all trials
-  double max_defect = 0;         // largest continuity defect at the end, in its σ (1/100 of the channel's)
+  int failed_evaluations = 0;           // trial points where the simulation diverged (Ceres was told)
+  size_t shooting_segments = 0;         // with multiple shooting: segments over all trials
+  double max_defect = 0;                // largest continuity defect at the end, in its σ (1/100 of the channel's)
   std::vector<std::string> tied_names;  // the tied coefficients and their fitted primes
   std::vector<double> tied_values;
   std::vector<std::string> tied_leaders;  // prime(tied) = factor · prime(leader)
@@ -235,8 +235,7 @@ class StartDivergesError : public InputError {
 
 // Throws InputError for an unknown coefficient, a channel the trial lacks, or an empty fit;
 // StartDivergesError when a trial diverges at the start.
-FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials,
-                           const FitSettings& s);
+FitResult fit_coefficients(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s);
 
 // The vehicle with a fit's estimates (and tied values) in place, or with the fit's starting
 // values (the ties applied to them).
@@ -262,12 +261,12 @@ std::string fit_plots_gp(const std::vector<TrialCurves>& c, Units u);
 struct Multistart {
   std::vector<std::vector<double>> starts;  // primes
   std::vector<FitResult> fits;
-  size_t best = 0;                   // lowest final cost among the converged
-  std::vector<size_t> optimum;       // per fit: the index of its distinct optimum (by cost)
-  size_t distinct = 0;               // distinct local optima among the converged fits
+  size_t best = 0;              // lowest final cost among the converged
+  std::vector<size_t> optimum;  // per fit: the index of its distinct optimum (by cost)
+  size_t distinct = 0;          // distinct local optima among the converged fits
 };
-Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
-                          int starts, std::uint64_t seed);
+Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s, int starts,
+                          std::uint64_t seed);
 
 // The fit as asked for: from its own start, or (multistart > 0) the best of fit_multistart, whose
 // start then becomes s.free's initial values so that the curves begin from it; *ms receives the
@@ -286,8 +285,8 @@ struct CrossValidation {
   double rms_predicted = 0;  // the trial predicted by the fit to the other trials
   bool converged = false;    // the fit to the other trials
 };
-std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<FitTrial>& trials,
-                                            const FitSettings& s, const FitResult& all);
+std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
+                                            const FitResult& all);
 
 // The residual block of one trial as the fit builds it (for the gradient checker), and the
 // scaled parameters x of the vehicle's current values (x_j = c_j/|c_j|, so ±1).

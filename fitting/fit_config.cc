@@ -4,20 +4,22 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "datasets/catalog.h"
 #include "fitting/sensors.h"
 #include "io/input.h"
-#include "io/vehicle_io.h"
-#include <filesystem>
-#include "model/math.h"
 #include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
+#include "model/math.h"
 
 namespace subsim {
 namespace {
 
 // The lists of the fit options (bias, inputs, initial_state, current): strict (parse_name_list).
-std::vector<std::string> split_commas(const std::string& s, const std::string& what) { return parse_name_list(s, what); }
+std::vector<std::string> split_commas(const std::string& s, const std::string& what) {
+  return parse_name_list(s, what);
+}
 
 const char* const kInitialKeys[] = {"u", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"};
 
@@ -25,7 +27,8 @@ const char* const kInitialKeys[] = {"u", "v", "w", "p", "q", "r", "x", "y", "z",
 
 Tie parse_tie(const std::string& e, const std::string& what) {
   const auto eq = e.find('=');
-  if (eq == std::string::npos) throw InputError({what + ": expected COEF=LEADER or COEF=FACTOR*LEADER, got `" + e + "`"});
+  if (eq == std::string::npos)
+    throw InputError({what + ": expected COEF=LEADER or COEF=FACTOR*LEADER, got `" + e + "`"});
   Tie t;
   t.coefficient = e.substr(0, eq);
   std::string rhs = e.substr(eq + 1);
@@ -34,7 +37,8 @@ Tie parse_tie(const std::string& e, const std::string& what) {
     char* end = nullptr;
     const std::string f = rhs.substr(0, star);
     t.factor = std::strtod(f.c_str(), &end);
-    if (f.empty() || *end != '\0' || !std::isfinite(t.factor)) throw InputError({what + " " + e + ": FACTOR is not a number"});
+    if (f.empty() || *end != '\0' || !std::isfinite(t.factor))
+      throw InputError({what + " " + e + ": FACTOR is not a number"});
     rhs = rhs.substr(star + 1);
   }
   t.leader = rhs;
@@ -79,7 +83,8 @@ std::vector<CurrentAxis> parse_current(const std::string& list, const std::strin
   std::vector<CurrentAxis> out;
   for (const auto& n : split_commas(list, what)) {
     const CurrentAxis a = n == "north" ? CurrentAxis::North : n == "east" ? CurrentAxis::East : CurrentAxis::Down;
-    if (n != "north" && n != "east" && n != "down") throw InputError({what + ": `" + n + "` is not one of north east down"});
+    if (n != "north" && n != "east" && n != "down")
+      throw InputError({what + ": `" + n + "` is not one of north east down"});
     if (std::find(out.begin(), out.end(), a) != out.end()) throw InputError({what + ": `" + n + "` given twice"});
     out.push_back(a);
   }
@@ -99,19 +104,32 @@ void apply_initial(Maneuver& m, const std::map<std::string, double>& initial) {
   for (const auto& [k, v] : initial) {
     auto& s = m.initial;
     const double d = kDegToRad;
-    if (k == "u") s.u = v;
-    else if (k == "v") s.v = v;
-    else if (k == "w") s.w = v;
-    else if (k == "p") s.p = v * d;
-    else if (k == "q") s.q = v * d;
-    else if (k == "r") s.r = v * d;
-    else if (k == "x") s.x = v;
-    else if (k == "y") s.y = v;
-    else if (k == "z") s.z = v;
-    else if (k == "phi") s.phi = v * d;
-    else if (k == "theta") s.theta = v * d;
-    else if (k == "psi") s.psi = v * d;
-    else if (k == "rpm") s.rpm = v;
+    if (k == "u")
+      s.u = v;
+    else if (k == "v")
+      s.v = v;
+    else if (k == "w")
+      s.w = v;
+    else if (k == "p")
+      s.p = v * d;
+    else if (k == "q")
+      s.q = v * d;
+    else if (k == "r")
+      s.r = v * d;
+    else if (k == "x")
+      s.x = v;
+    else if (k == "y")
+      s.y = v;
+    else if (k == "z")
+      s.z = v;
+    else if (k == "phi")
+      s.phi = v * d;
+    else if (k == "theta")
+      s.theta = v * d;
+    else if (k == "psi")
+      s.psi = v * d;
+    else if (k == "rpm")
+      s.rpm = v;
     if (std::find(m.initial_keys.begin(), m.initial_keys.end(), k) == m.initial_keys.end()) m.initial_keys.push_back(k);
   }
 }
@@ -128,14 +146,16 @@ FitConfig load_fit_config(const std::string& path) {
     if (!l.IsSequence()) top.error("set", "expected a list of overrides like `vehicle.coefficients.NDR=-0.02`");
     for (size_t i = 0; l.IsSequence() && i < l.size(); ++i) {
       if (!l[i].IsScalar()) {
-        errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) + "]: expected DOC.KEY.PATH=VALUE");
+        errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) +
+                   "]: expected DOC.KEY.PATH=VALUE");
         continue;
       }
       try {
         parse_override(l[i].Scalar());
         c.set.push_back(l[i].Scalar());
       } catch (const InputError& e) {
-        for (const auto& m : e.messages()) errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) + "]: " + m);
+        for (const auto& m : e.messages())
+          errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) + "]: " + m);
       }
     }
   }
@@ -208,7 +228,8 @@ FitConfig load_fit_config(const std::string& path) {
           m.finish();
         }
         if (!term_id(f.name))
-          errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": unknown coefficient `" + f.name + "`");
+          errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": unknown coefficient `" + f.name +
+                     "`");
         if (f.lower && f.upper && !(*f.lower < *f.upper))
           errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": lower must be below upper");
         c.free.push_back(f);
@@ -255,8 +276,10 @@ FitConfig load_fit_config(const std::string& path) {
                   const auto col = column_of(ch);
                   ColumnMapping map;
                   map.text = ch + "=" + key;
-                  if (!col) cm.error("channel", "not a subsim output channel: `" + ch + "`");
-                  else map.channel = *col;
+                  if (!col)
+                    cm.error("channel", "not a subsim output channel: `" + ch + "`");
+                  else
+                    map.channel = *col;
                   map.terms = {{cm.number("scale", 1.0), key}};
                   map.offset = cm.number("offset", 0.0);
                   if (cm.has("unit")) map.unit = cm.string("unit");
@@ -291,7 +314,8 @@ FitConfig load_fit_config(const std::string& path) {
       t.factor = m.number("factor", 1.0);
       for (const std::string* n : {&t.coefficient, &t.leader})
         if (!term_id(*n))
-          errors.add(path + ":" + std::to_string(line_of(ts[i])) + ": ties[" + std::to_string(i) + "]: unknown coefficient `" + *n + "`");
+          errors.add(path + ":" + std::to_string(line_of(ts[i])) + ": ties[" + std::to_string(i) +
+                     "]: unknown coefficient `" + *n + "`");
       m.finish();
       c.ties.push_back(t);
     }
@@ -345,7 +369,8 @@ FitConfig load_fit_config(const std::string& path) {
 }
 
 std::vector<std::string> apply_priors(const Vehicle& pv, std::vector<FreeCoefficient>& free) {
-  if (pv.priors.empty()) throw InputError({"priors_from: " + pv.file + " has no `priors:` (subsim estimate writes them)"});
+  if (pv.priors.empty())
+    throw InputError({"priors_from: " + pv.file + " has no `priors:` (subsim estimate writes them)"});
   std::vector<std::string> without;
   for (auto& f : free) {
     if (f.prior_mean && f.prior_sigma) continue;
@@ -397,11 +422,15 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
       }
       if (std::find(seen.begin(), seen.end(), c.name) != seen.end()) errs.add(w + "named twice");
       seen.push_back(c.name);
-      for (const auto& [key, x] : {std::pair<const char*, std::optional<double>>{"initial", c.initial}, {"lower", c.lower},
-                                   {"upper", c.upper}, {"prior mean", c.prior_mean}, {"prior sigma", c.prior_sigma}})
+      for (const auto& [key, x] : {std::pair<const char*, std::optional<double>>{"initial", c.initial},
+                                   {"lower", c.lower},
+                                   {"upper", c.upper},
+                                   {"prior mean", c.prior_mean},
+                                   {"prior sigma", c.prior_sigma}})
         if (x && !std::isfinite(*x)) errs.add(w + key + ": expected a finite number");
       if (c.lower && c.upper && !(*c.lower < *c.upper))
-        errs.add(w + "lower (" + round_trip_text(*c.lower) + ") must be below upper (" + round_trip_text(*c.upper) + ")");
+        errs.add(w + "lower (" + round_trip_text(*c.lower) + ") must be below upper (" + round_trip_text(*c.upper) +
+                 ")");
       const double x0 = c.initial.value_or(veh.prime[*term_id(c.name)]);
       if ((c.lower && x0 < *c.lower) || (c.upper && x0 > *c.upper))
         errs.add(w + "the start " + round_trip_text(x0) + (c.initial ? "" : " (the vehicle's value)") +
@@ -431,7 +460,8 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
   }
   for (const auto& [c, pos] : cfg.sensor_positions) s.sensor_position[c] = pos;
   for (const auto& [c, v] : cfg.sigma) {
-    if (!(v > 0) || !std::isfinite(v)) bad(std::string("sigma of ") + column_names()[c] + ": expected a positive value");
+    if (!(v > 0) || !std::isfinite(v))
+      bad(std::string("sigma of ") + column_names()[c] + ": expected a positive value");
     s.sigma[c] = v;
   }
   if (cfg.loss) s.loss = *cfg.loss;

@@ -26,8 +26,8 @@ struct FitTrialSpec {
 struct FitConfig {
   std::string file;
   std::string vehicle;
-  std::vector<std::string> set;        // overrides, as `--set` takes them
-  std::optional<std::string> sensors;  // σ and sensor positions
+  std::vector<std::string> set;            // overrides, as `--set` takes them
+  std::optional<std::string> sensors;      // σ and sensor positions
   std::optional<std::string> priors_from;  // a vehicle file with `priors:` (subsim estimate's)
   std::optional<ModelKind> model;
   std::optional<double> duration;
@@ -75,7 +75,7 @@ std::vector<std::string> apply_priors(const Vehicle& priors, std::vector<FreeCoe
 // List options, each throwing InputError that names `what` (the option or key) and the entry:
 Tie parse_tie(const std::string& text, const std::string& what);  // COEF=LEADER, COEF=FACTOR*LEADER
 std::vector<Column> parse_channel_list(const std::string& list, const std::string& what);  // bias
-std::vector<Column> parse_inputs(const std::string& list, const std::string& what);  // dr,dss,dsp,db,rpm or none
+std::vector<Column> parse_inputs(const std::string& list, const std::string& what);        // dr,dss,dsp,db,rpm or none
 std::vector<StateOffset> parse_initial_state(const std::string& list, const std::string& what);
 std::vector<CurrentAxis> parse_current(const std::string& list, const std::string& what);  // north,east[,down]
 RobustLoss parse_loss(const std::string& name, double scale, const std::string& what);

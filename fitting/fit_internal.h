@@ -7,7 +7,6 @@
 #include <ceres/jet.h>
 
 #include <Eigen/Core>
-
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -41,9 +40,12 @@ std::vector<JetChunk> jet_plan(size_t n);
 template <typename F>
 auto with_jet_width(int width, F&& f) {
   switch (width) {
-    case 4: return f(std::integral_constant<int, 4>{});
-    case 8: return f(std::integral_constant<int, 8>{});
-    default: return f(std::integral_constant<int, 12>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 8:
+      return f(std::integral_constant<int, 8>{});
+    default:
+      return f(std::integral_constant<int, 12>{});
   }
 }
 
@@ -57,8 +59,7 @@ auto with_jet_width(int width, F&& f) {
 // algebra, which then faulted in fresh pages (bench_fit: 45.5k against 29.7k page faults;
 // docs/testing.md).
 template <typename J>
-decltype(auto) jet_run(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                       const std::vector<J>& coefficients) {
+decltype(auto) jet_run(const Vehicle& v, const Maneuver& m, const SimSettings& s, const std::vector<J>& coefficients) {
   if constexpr (alignof(J) > alignof(std::max_align_t)) {
     thread_local Trajectory<J> tr;
     simulate_into(tr, v, m, s, coefficients);
@@ -70,11 +71,11 @@ decltype(auto) jet_run(const Vehicle& v, const Maneuver& m, const SimSettings& s
 
 // One measured value of a fitted channel.
 struct Sample {
-  size_t row;       // output row of the simulation (0: t = 0)
+  size_t row;  // output row of the simulation (0: t = 0)
   Column channel;
   double measured;
   double sigma;
-  double t;         // s
+  double t;                                         // s
   const std::array<double, 3>* position = nullptr;  // sensor position, or at the origin
 };
 
@@ -165,9 +166,8 @@ ceres::CostFunction* numeric_trial_cost(TrialCost* c, size_t n, size_t residuals
 constexpr int kSegState = 13;  // u v w p q r x y z phi theta psi rpm, in output units
 extern const Column kSegColumns[kSegState];
 class SegmentCost;
-SegmentCost* make_segment_cost(const Vehicle& v, Maneuver m, SimSettings sim, std::vector<Sample> samples,
-                               FreeSet fs, bool has_start, bool has_next, std::array<double, kSegState> sigma_c,
-                               RobustLoss loss);
+SegmentCost* make_segment_cost(const Vehicle& v, Maneuver m, SimSettings sim, std::vector<Sample> samples, FreeSet fs,
+                               bool has_start, bool has_next, std::array<double, kSegState> sigma_c, RobustLoss loss);
 bool segment_end_state(const SegmentCost& c, const double* x, const double* start, std::array<double, kSegState>& out);
 int segment_failures(const SegmentCost& c);
 ceres::CostFunction* as_cost_function(SegmentCost* c);

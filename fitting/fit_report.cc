@@ -1,17 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The fit's report: report.json (schema in docs/fitting.md) and report.md, with the verdict on
 // the goodness of fit first, then the coefficients, what the data determine, the residuals.
+#include <yaml-cpp/yaml.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
-
+#include "fitting/fit.h"
 #include "io/input.h"
 #include "io/provenance.h"
 #include "io/version.h"
-#include "fitting/fit.h"
 
 namespace subsim {
 
@@ -24,8 +24,10 @@ std::string combination_text(const Combination& c) {
   char b[64];
   for (size_t k = 0; k < c.names.size(); ++k) {
     const double f = c.factors[k];
-    if (k) s += f < 0 ? " − " : " + ";
-    else if (f < 0) s += "−";
+    if (k)
+      s += f < 0 ? " − " : " + ";
+    else if (f < 0)
+      s += "−";
     if (std::abs(std::abs(f) - 1) > 1e-9) {
       std::snprintf(b, sizeof b, "%.4g·", std::abs(f));
       s += b;
@@ -38,12 +40,15 @@ std::string combination_text(const Combination& c) {
 std::string verdict_line(const FitResult& r) {
   char b[512];
   if (!r.goodness.misfit) {
-    std::snprintf(b, sizeof b, "Goodness of fit: consistent (cost per residual %.3g; every channel's RMS/σ ≤ 3 and "
-                               "residual autocorrelation ≤ 0.8).", r.goodness.cost_per_residual);
+    std::snprintf(b, sizeof b,
+                  "Goodness of fit: consistent (cost per residual %.3g; every channel's RMS/σ ≤ 3 and "
+                  "residual autocorrelation ≤ 0.8).",
+                  r.goodness.cost_per_residual);
     return b;
   }
-  std::snprintf(b, sizeof b, "MISFIT: the model does not describe these data within their σ (cost per residual %.3g); "
-                             "the σ below are also given inflated by %.3g, and even those assume the model's structure is right.",
+  std::snprintf(b, sizeof b,
+                "MISFIT: the model does not describe these data within their σ (cost per residual %.3g); "
+                "the σ below are also given inflated by %.3g, and even those assume the model's structure is right.",
                 r.goodness.cost_per_residual, r.goodness.inflation);
   return b;
 }
@@ -81,8 +86,11 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   gf["cost_per_residual"] = num(r.goodness.cost_per_residual);
   nlohmann::ordered_json ch = nlohmann::ordered_json::array();
   for (const auto& c : r.goodness.channels)
-    ch.push_back({{"trial", c.trial}, {"channel", column_names()[c.channel]}, {"samples", c.samples},
-                  {"rms_sigma", num(c.rms_sigma)}, {"autocorrelation", num(c.autocorrelation)}});
+    ch.push_back({{"trial", c.trial},
+                  {"channel", column_names()[c.channel]},
+                  {"samples", c.samples},
+                  {"rms_sigma", num(c.rms_sigma)},
+                  {"autocorrelation", num(c.autocorrelation)}});
   gf["channels"] = ch;
   gf["verdict"] = r.goodness.misfit ? "misfit" : "consistent";
   gf["reasons"] = r.goodness.reasons;
@@ -90,8 +98,13 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   j["goodness_of_fit"] = gf;
   nlohmann::ordered_json tr = nlohmann::ordered_json::array();
   for (const auto& t : r.trials)
-    tr.push_back({{"trial", t.trial}, {"log_first", t.log_first}, {"log_last", t.log_last}, {"duration", t.duration},
-                  {"samples", t.samples}, {"missing", t.missing}, {"clipped", t.clipped},
+    tr.push_back({{"trial", t.trial},
+                  {"log_first", t.log_first},
+                  {"log_last", t.log_last},
+                  {"duration", t.duration},
+                  {"samples", t.samples},
+                  {"missing", t.missing},
+                  {"clipped", t.clipped},
                   {"initial_from_log", t.initial_from_log}});
   j["trials"] = tr;
   j["covariance_ok"] = r.covariance_ok;
@@ -99,9 +112,12 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   if (r.shooting_segments) j["shooting"] = {{"segments", r.shooting_segments}, {"max_defect_sigma", num(r.max_defect)}};
   nlohmann::ordered_json cs = nlohmann::ordered_json::array();
   for (size_t k = 0; k < r.names.size(); ++k) {
-    nlohmann::ordered_json c = {{"name", r.names[k]}, {"initial", r.initial[k]}, {"estimate", r.estimate[k]},
-                                {"std_error", num(r.std_error[k])},
-                                {"ci95", {num(r.estimate[k] - 1.96 * r.std_error[k]), num(r.estimate[k] + 1.96 * r.std_error[k])}}};
+    nlohmann::ordered_json c = {
+        {"name", r.names[k]},
+        {"initial", r.initial[k]},
+        {"estimate", r.estimate[k]},
+        {"std_error", num(r.std_error[k])},
+        {"ci95", {num(r.estimate[k] - 1.96 * r.std_error[k]), num(r.estimate[k] + 1.96 * r.std_error[k])}}};
     if (r.goodness.misfit) c["std_error_inflated"] = num(r.std_error[k] * r.goodness.inflation);
     if (k < r.prior_sigma.size() && std::isfinite(r.prior_sigma[k])) {
       c["prior"] = {{"mean", r.prior_mean[k]}, {"sigma", r.prior_sigma[k]}};
@@ -116,11 +132,17 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   j["coefficients"] = cs;
   nlohmann::ordered_json comb = nlohmann::ordered_json::array();
   for (const auto& c : r.combinations)
-    comb.push_back({{"expression", combination_text(c)}, {"names", c.names}, {"factors", c.factors},
-                    {"value", num(c.value)}, {"std_error", num(c.std_error)}});
+    comb.push_back({{"expression", combination_text(c)},
+                    {"names", c.names},
+                    {"factors", c.factors},
+                    {"value", num(c.value)},
+                    {"std_error", num(c.std_error)}});
   j["combinations"] = comb;
   nlohmann::ordered_json ties = nlohmann::ordered_json::array();
-  for (size_t k = 0; k < r.tied_names.size(); ++k) ties.push_back({{"name", r.tied_names[k]}, {"value", r.tied_values[k]}, {"leader", r.tied_leaders[k]},
+  for (size_t k = 0; k < r.tied_names.size(); ++k)
+    ties.push_back({{"name", r.tied_names[k]},
+                    {"value", r.tied_values[k]},
+                    {"leader", r.tied_leaders[k]},
                     {"factor", r.tied_factors[k]}});
   j["tied"] = ties;
   nlohmann::ordered_json tp = nlohmann::ordered_json::array();
@@ -152,8 +174,11 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   j["collinearity_index"] = num(r.collinearity);
   nlohmann::ordered_json rms = nlohmann::ordered_json::array();
   for (const auto& e : r.rms)
-    rms.push_back({{"trial", e.trial}, {"channel", column_names()[e.channel]}, {"samples", e.samples},
-                   {"rms_before", e.before}, {"rms_after", e.after}});
+    rms.push_back({{"trial", e.trial},
+                   {"channel", column_names()[e.channel]},
+                   {"samples", e.samples},
+                   {"rms_before", e.before},
+                   {"rms_after", e.after}});
   j["rms"] = rms;
   return j;
 }
@@ -171,15 +196,17 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
     << r.termination << "), " << r.loss << ". Cost " << r.cost_initial << " → " << r.cost_final << " over "
     << r.residuals << " residuals (" << r.skipped_samples << " missing samples skipped, " << r.clipped_samples
     << " outside the simulated span left out).\n\n"
-    << (r.shooting_segments ? "Multiple shooting: " + std::to_string(r.shooting_segments) +
-                                  " segments; the largest continuity defect at the end is " + std::to_string(r.max_defect) +
-                                  " of its σ (1/100 of the channel's σ). The RMS below are of one simulation of each whole trial.\n\n"
-                            : std::string())
+    << (r.shooting_segments
+            ? "Multiple shooting: " + std::to_string(r.shooting_segments) +
+                  " segments; the largest continuity defect at the end is " + std::to_string(r.max_defect) +
+                  " of its σ (1/100 of the channel's σ). The RMS below are of one simulation of each whole trial.\n\n"
+            : std::string())
     << (r.failed_evaluations ? std::to_string(r.failed_evaluations) +
                                    " evaluations failed (the simulation diverged at those trial coefficients; "
                                    "Ceres was told so and shortened its step).\n\n"
                              : std::string());
-  o << "## Trials\n\n| trial | log span (s) | simulated (s) | samples | missing | left out | start from the log |\n|---|---|---|---|---|---|---|\n";
+  o << "## Trials\n\n| trial | log span (s) | simulated (s) | samples | missing | left out | start from the log "
+       "|\n|---|---|---|---|---|---|---|\n";
   for (const auto& t : r.trials) {
     std::string from;
     for (const auto& s : t.initial_from_log) from += (from.empty() ? "" : "; ") + s;
@@ -195,31 +222,36 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
     if (r.at_bound[k]) note += "at a bound; ";
     if (unidentifiable(r, k)) note += "**not determined** (σ ≥ |estimate|/2 or blind); not written as fitted";
     if (k < r.prior_sigma.size() && std::isfinite(r.prior_sigma[k])) {
-      std::snprintf(b, sizeof b, "%sprior %.6g ± %.3g (estimate %+.2f σ from it)", note.empty() ? "" : "; ", r.prior_mean[k],
-                    r.prior_sigma[k], (r.estimate[k] - r.prior_mean[k]) / r.prior_sigma[k]);
+      std::snprintf(b, sizeof b, "%sprior %.6g ± %.3g (estimate %+.2f σ from it)", note.empty() ? "" : "; ",
+                    r.prior_mean[k], r.prior_sigma[k], (r.estimate[k] - r.prior_mean[k]) / r.prior_sigma[k]);
       note += b;
     }
     const double s = r.std_error[k] * (r.goodness.misfit ? r.goodness.inflation : 1.0);
-    std::snprintf(b, sizeof b, "| %s | %.6g | %.8g | %.3g |", r.names[k].c_str(), r.initial[k], r.estimate[k], r.std_error[k]);
+    std::snprintf(b, sizeof b, "| %s | %.6g | %.8g | %.3g |", r.names[k].c_str(), r.initial[k], r.estimate[k],
+                  r.std_error[k]);
     o << b;
     if (r.goodness.misfit) {
       std::snprintf(b, sizeof b, " %.3g |", s);
       o << b;
     }
-    std::snprintf(b, sizeof b, " [%.6g, %.6g] | %s |\n", r.estimate[k] - 1.96 * s, r.estimate[k] + 1.96 * s, note.c_str());
+    std::snprintf(b, sizeof b, " [%.6g, %.6g] | %s |\n", r.estimate[k] - 1.96 * s, r.estimate[k] + 1.96 * s,
+                  note.c_str());
     o << b;
   }
   if (r.goodness.misfit) o << "\nThe 95 % interval uses the inflated σ.\n";
   for (size_t k = 0; k < r.tied_names.size(); ++k) {
-    std::snprintf(b, sizeof b, "%s%s = %.8g", k ? ", " : "\nTied (set from the free coefficients, not fitted themselves): ",
+    std::snprintf(b, sizeof b, "%s%s = %.8g",
+                  k ? ", " : "\nTied (set from the free coefficients, not fitted themselves): ",
                   r.tied_names[k].c_str(), r.tied_values[k]);
     o << b << (k + 1 == r.tied_names.size() ? ".\n" : "");
   }
   if (!r.trial_parameters.empty()) {
     o << "\n## Per-trial parameters\n\nSensor biases (measured = true + bias), water currents (earth axes, speed "
-         "units) and initial-state offsets from the maneuver's, in output units.\n\n| trial | parameter | estimate | std error |\n|---|---|---|---|\n";
+         "units) and initial-state offsets from the maneuver's, in output units.\n\n| trial | parameter | estimate | "
+         "std error |\n|---|---|---|---|\n";
     for (const auto& p : r.trial_parameters) {
-      std::snprintf(b, sizeof b, "| %s | %s | %.6g | %.3g |\n", p.trial.c_str(), p.name.c_str(), p.estimate, p.std_error);
+      std::snprintf(b, sizeof b, "| %s | %s | %.6g | %.3g |\n", p.trial.c_str(), p.name.c_str(), p.estimate,
+                    p.std_error);
       o << b;
     }
   }
@@ -256,14 +288,14 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
        "√ρ) and the lag-1 autocorrelation of the residual series: white noise gives RMS/σ ≈ 1 and "
        "autocorrelation ≈ 0.\n\n| trial | channel | samples | RMS/σ | autocorrelation |\n|---|---|---|---|---|\n";
   for (const auto& c : r.goodness.channels) {
-    std::snprintf(b, sizeof b, "| %s | %s | %zu | %.3g | %.3f |\n", c.trial.c_str(), column_names()[c.channel], c.samples,
-                  c.rms_sigma, c.autocorrelation);
+    std::snprintf(b, sizeof b, "| %s | %s | %zu | %.3g | %.3f |\n", c.trial.c_str(), column_names()[c.channel],
+                  c.samples, c.rms_sigma, c.autocorrelation);
     o << b;
   }
   o << "\n## Residuals\n\n| trial | channel | samples | RMS before | RMS after |\n|---|---|---|---|---|\n";
   for (const auto& e : r.rms) {
-    std::snprintf(b, sizeof b, "| %s | %s | %zu | %.4g | %.4g |\n", e.trial.c_str(), column_names()[e.channel], e.samples,
-                  e.before, e.after);
+    std::snprintf(b, sizeof b, "| %s | %s | %zu | %.4g | %.4g |\n", e.trial.c_str(), column_names()[e.channel],
+                  e.samples, e.before, e.after);
     o << b;
   }
   return o.str();

@@ -9,12 +9,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include "fitting/fit.h"
-
 #include "distributed/distributed.h"
-#include "reports/plot.h"
+#include "fitting/fit.h"
 #include "fitting/fit_internal.h"
 #include "io/input.h"
+#include "reports/plot.h"
 
 namespace subsim {
 namespace {
@@ -137,15 +136,19 @@ std::string fit_plots_gp(const std::vector<TrialCurves>& cs, Units u) {
     // The legend is the figure's title (a key in a panel would cover data).
     o << "set terminal pngcairo size " << 440 * cols << "," << 310 * rows + 40 << " noenhanced\n"
       << "set output " << gnuplot_path("fit_" + c.trial + ".png") << "\nset multiplot layout " << rows << "," << cols
-      << " title " << gnuplot_quote(c.trial + ": measured (grey points), start (red, thin), fitted (blue, thick)") << "\n"
+      << " title " << gnuplot_quote(c.trial + ": measured (grey points), start (red, thin), fitted (blue, thick)")
+      << "\n"
       << "set xlabel " << gnuplot_quote(axis_label(cT, u)) << "\n";
     for (size_t k = 0; k < n; ++k) {
       const size_t base = 2 + 3 * k;
       const Column ch = c.channels[k];
-      o << "set title " << gnuplot_quote(column_names()[ch]) << "\nset ylabel " << gnuplot_quote(axis_label(ch, u)) << "\n"
-        << (ch == cZ ? "set yrange [*:*] reverse\n" : "") << "plot " << gnuplot_path("fit_" + c.trial + ".csv") << " every ::1 using 1:" << base
+      o << "set title " << gnuplot_quote(column_names()[ch]) << "\nset ylabel " << gnuplot_quote(axis_label(ch, u))
+        << "\n"
+        << (ch == cZ ? "set yrange [*:*] reverse\n" : "") << "plot " << gnuplot_path("fit_" + c.trial + ".csv")
+        << " every ::1 using 1:" << base
         << " with points pt 7 ps 0.3 lc rgb '#909090', '' every ::1 using 1:" << base + 1
-        << " with lines lw 1 lc rgb '#c03020', '' every ::1 using 1:" << base + 2 << " with lines lw 2.5 lc rgb '#2060a0'\n"
+        << " with lines lw 1 lc rgb '#c03020', '' every ::1 using 1:" << base + 2
+        << " with lines lw 2.5 lc rgb '#2060a0'\n"
         << (ch == cZ ? "set yrange [*:*] noreverse\n" : "");
     }
     o << "unset multiplot\n";
@@ -164,8 +167,8 @@ FitResult run_fit(const Vehicle& v, const std::vector<FitTrial>& trials, FitSett
   return m.fits[m.best];
 }
 
-Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
-                          int starts, std::uint64_t seed) {
+Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s, int starts,
+                          std::uint64_t seed) {
   if (starts < 1) throw InputError({"fit: --multistart needs at least 1 start"});
   const size_t n = s.free.size();
   std::vector<double> lo(n), hi(n), p0(n);
@@ -275,8 +278,8 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
   for (size_t i = 0; i < ms.fits.size(); ++i)
     if (ms.fits[i].converged && (!any || ms.fits[i].cost_final < ms.fits[ms.best].cost_final)) ms.best = i, any = true;
   for (size_t i = 0; i < ms.fits.size() && !any; ++i)
-    if (std::isfinite(ms.fits[i].cost_final) && (!std::isfinite(ms.fits[ms.best].cost_final) ||
-                                                 ms.fits[i].cost_final < ms.fits[ms.best].cost_final))
+    if (std::isfinite(ms.fits[i].cost_final) &&
+        (!std::isfinite(ms.fits[ms.best].cost_final) || ms.fits[i].cost_final < ms.fits[ms.best].cost_final))
       ms.best = i;
   std::vector<size_t> reps;
   ms.optimum.assign(ms.fits.size(), static_cast<size_t>(-1));
@@ -287,8 +290,8 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
       const auto& b = ms.fits[reps[r]];
       bool same = std::abs(a.cost_final - b.cost_final) <= 1e-6 * std::max(1.0, std::abs(b.cost_final));
       for (size_t j = 0; j < n && same; ++j) {
-        const double tol = std::max(1e-3 * (std::isfinite(b.std_error[j]) ? b.std_error[j] : 0.0),
-                                    1e-6 * std::abs(b.estimate[j]));
+        const double tol =
+            std::max(1e-3 * (std::isfinite(b.std_error[j]) ? b.std_error[j] : 0.0), 1e-6 * std::abs(b.estimate[j]));
         same = std::abs(a.estimate[j] - b.estimate[j]) <= tol;
       }
       if (same) ms.optimum[i] = r;
@@ -300,8 +303,8 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
   return ms;
 }
 
-std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<FitTrial>& trials,
-                                            const FitSettings& s, const FitResult& all) {
+std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
+                                            const FitResult& all) {
   if (trials.size() < 2) throw InputError({"fit: --cross-validate needs at least 2 trials"});
   std::vector<CrossValidation> out;
   for (size_t k = 0; k < trials.size(); ++k) {
@@ -363,7 +366,8 @@ nlohmann::ordered_json multistart_json(const Multistart& m) {
 std::string multistart_markdown(const Multistart& m) {
   std::ostringstream o;
   const auto& names = m.fits.front().names;
-  o << "\n## Multistart\n\n" << m.fits.size() << " starts (the given start, then a Latin hypercube inside the "
+  o << "\n## Multistart\n\n"
+    << m.fits.size() << " starts (the given start, then a Latin hypercube inside the "
     << "bounds); " << m.distinct << " distinct local optim" << (m.distinct == 1 ? "um" : "a")
     << " among the converged fits. The report above (estimates, fitted vehicle, plots) is the best start's, start "
     << m.best << ".\n\n| start | converged | final cost | optimum |";
@@ -384,10 +388,14 @@ std::string multistart_markdown(const Multistart& m) {
 nlohmann::ordered_json cross_validation_json(const std::vector<CrossValidation>& cv) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
   for (const auto& c : cv)
-    a.push_back({{"left_out", c.trial}, {"channel", column_names()[c.channel]}, {"samples", c.samples},
-                 {"rms_in_fit", std::isfinite(c.rms_fit) ? nlohmann::ordered_json(c.rms_fit) : nlohmann::ordered_json()},
-                 {"rms_predicted", std::isfinite(c.rms_predicted) ? nlohmann::ordered_json(c.rms_predicted) : nlohmann::ordered_json()},
-                 {"fit_converged", c.converged}});
+    a.push_back(
+        {{"left_out", c.trial},
+         {"channel", column_names()[c.channel]},
+         {"samples", c.samples},
+         {"rms_in_fit", std::isfinite(c.rms_fit) ? nlohmann::ordered_json(c.rms_fit) : nlohmann::ordered_json()},
+         {"rms_predicted",
+          std::isfinite(c.rms_predicted) ? nlohmann::ordered_json(c.rms_predicted) : nlohmann::ordered_json()},
+         {"fit_converged", c.converged}});
   return a;
 }
 
@@ -395,10 +403,11 @@ std::string cross_validation_markdown(const std::vector<CrossValidation>& cv) {
   std::ostringstream o;
   o << "\n## Cross-validation (leave one trial out)\n\nEach trial predicted by a fit to the other trials, "
        "against its RMS in the fit to all of them. A predicted RMS far above the in-fit RMS means "
-       "the coefficients fit that trial but do not carry to it.\n\n| left out | channel | samples | RMS in fit | RMS predicted | ratio |\n|---|---|---|---|---|---|\n";
+       "the coefficients fit that trial but do not carry to it.\n\n| left out | channel | samples | RMS in fit | RMS "
+       "predicted | ratio |\n|---|---|---|---|---|---|\n";
   for (const auto& c : cv)
-    o << "| " << c.trial << (c.converged ? "" : " (fit did not converge)") << " | " << column_names()[c.channel] << " | "
-      << c.samples << " | " << g(c.rms_fit, 4) << " | " << g(c.rms_predicted, 4) << " | "
+    o << "| " << c.trial << (c.converged ? "" : " (fit did not converge)") << " | " << column_names()[c.channel]
+      << " | " << c.samples << " | " << g(c.rms_fit, 4) << " | " << g(c.rms_predicted, 4) << " | "
       << g(c.rms_predicted / c.rms_fit, 3) << " |\n";
   return o.str();
 }

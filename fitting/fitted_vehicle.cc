@@ -14,7 +14,8 @@
 namespace subsim {
 namespace {
 
-void emit(YAML::Emitter& e, const YAML::Node& n, const std::string& path, const std::map<std::string, std::string>& comments) {
+void emit(YAML::Emitter& e, const YAML::Node& n, const std::string& path,
+          const std::map<std::string, std::string>& comments) {
   switch (n.Type()) {
     case YAML::NodeType::Map:
       e << YAML::BeginMap;
@@ -36,8 +37,12 @@ void emit(YAML::Emitter& e, const YAML::Node& n, const std::string& path, const 
       e << YAML::EndSeq;
       break;
     }
-    case YAML::NodeType::Scalar: e << n.Scalar(); break;
-    default: e << YAML::Null; break;
+    case YAML::NodeType::Scalar:
+      e << n.Scalar();
+      break;
+    default:
+      e << YAML::Null;
+      break;
   }
 }
 
@@ -55,8 +60,8 @@ std::vector<FittedValue> fitted_values(const FitResult& r, const FitSettings& s)
     if (f.write)
       std::snprintf(b, sizeof b, "fitted: ± %.3g%s (report.json)", sig, r.goodness.misfit ? " inflated, MISFIT" : "");
     else
-      std::snprintf(b, sizeof b, "not determined by the fit (estimate %.6g ± %.3g); this value is the vehicle's", r.estimate[k],
-                    r.std_error[k]);
+      std::snprintf(b, sizeof b, "not determined by the fit (estimate %.6g ± %.3g); this value is the vehicle's",
+                    r.estimate[k], r.std_error[k]);
     f.comment = b;
     out.push_back(f);
   }
@@ -76,8 +81,9 @@ std::vector<FittedValue> fitted_values(const FitResult& r, const FitSettings& s)
   return out;
 }
 
-std::string fitted_vehicle_yaml(const std::string& vehicle_path, const std::vector<Override>& overrides, const Vehicle& v,
-                                const std::vector<FittedValue>& values, const std::vector<std::string>& header) {
+std::string fitted_vehicle_yaml(const std::string& vehicle_path, const std::vector<Override>& overrides,
+                                const Vehicle& v, const std::vector<FittedValue>& values,
+                                const std::vector<std::string>& header) {
   YAML::Node root = load_yaml_file(vehicle_path);
   ErrorList errors;
   apply_overrides(root, overrides, "vehicle", errors);

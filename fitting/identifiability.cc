@@ -163,7 +163,8 @@ GoodnessOfFit goodness_of_fit(const std::vector<ResidualSeries>& series, const R
   // The series are robust residuals: r̃² = ρ(r²).
   g.cost_per_residual = count ? total / static_cast<double>(count) / e : 0.0;
   if (g.cost_per_residual > 2) {
-    std::snprintf(b, sizeof b, "cost per residual %.3g (> 2: the residuals are larger than their σ)", g.cost_per_residual);
+    std::snprintf(b, sizeof b, "cost per residual %.3g (> 2: the residuals are larger than their σ)",
+                  g.cost_per_residual);
     g.reasons.insert(g.reasons.begin(), b);
   }
   g.misfit = !g.reasons.empty();

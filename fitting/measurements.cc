@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "fitting/measurements.h"
 
-#include "io/provenance.h"
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +10,7 @@
 #include <sstream>
 
 #include "io/input.h"
+#include "io/provenance.h"
 
 namespace subsim {
 namespace {
@@ -36,9 +35,12 @@ std::vector<std::string> split(const std::string& line, bool& ok) {
   for (size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
-      else if (c == '"') quoted = false;
-      else cur += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        cur += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        cur += c;
     } else if (c == '"' && cur.find_first_not_of(" \t") == std::string::npos) {
       quoted = true, was_quoted = true, cur.clear();
     } else if (c == ',') {
@@ -56,23 +58,51 @@ enum class Dim { Time, Length, Speed, Angle, Rate, Shaft, None };
 
 Dim dimension_of(Target t) {
   switch (t) {
-    case Target::Heading: case Target::Pitch: return Dim::Angle;
-    case Target::Depth: return Dim::Length;
-    case Target::Speed: return Dim::Speed;
+    case Target::Heading:
+    case Target::Pitch:
+      return Dim::Angle;
+    case Target::Depth:
+      return Dim::Length;
+    case Target::Speed:
+      return Dim::Speed;
   }
   return Dim::None;
 }
 
 Dim dimension_of(Column c) {
   switch (c) {
-    case cT: return Dim::Time;
-    case cX: case cY: case cZ: return Dim::Length;
-    case cU: case cV: case cW: case cSpeed: return Dim::Speed;
-    case cPhi: case cTheta: case cPsi: case cDr: case cDss: case cDsp: case cDb: case cAlpha: case cBeta:
-    case cDre: case cDsse: case cDspe: return Dim::Angle;
-    case cP: case cQ: case cR: return Dim::Rate;
-    case cRpm: return Dim::Shaft;
-    default: return Dim::None;
+    case cT:
+      return Dim::Time;
+    case cX:
+    case cY:
+    case cZ:
+      return Dim::Length;
+    case cU:
+    case cV:
+    case cW:
+    case cSpeed:
+      return Dim::Speed;
+    case cPhi:
+    case cTheta:
+    case cPsi:
+    case cDr:
+    case cDss:
+    case cDsp:
+    case cDb:
+    case cAlpha:
+    case cBeta:
+    case cDre:
+    case cDsse:
+    case cDspe:
+      return Dim::Angle;
+    case cP:
+    case cQ:
+    case cR:
+      return Dim::Rate;
+    case cRpm:
+      return Dim::Shaft;
+    default:
+      return Dim::None;
   }
 }
 
@@ -83,24 +113,31 @@ struct UnitDef {
 };
 constexpr double kRadDeg = 180.0 / 3.14159265358979323846;
 const UnitDef kUnits[] = {
-    {"s", Dim::Time, 1.0},          {"ms", Dim::Time, 1e-3},        {"min", Dim::Time, 60.0},
-    {"h", Dim::Time, 3600.0},       {"m", Dim::Length, 1.0},        {"ft", Dim::Length, 0.3048},
-    {"cm", Dim::Length, 0.01},      {"mm", Dim::Length, 1e-3},      {"km", Dim::Length, 1000.0},
-    {"m/s", Dim::Speed, 1.0},       {"ft/s", Dim::Speed, 0.3048},   {"kn", Dim::Speed, 1852.0 / 3600.0},
-    {"cm/s", Dim::Speed, 0.01},     {"km/h", Dim::Speed, 1.0 / 3.6}, {"deg", Dim::Angle, 1.0},
-    {"rad", Dim::Angle, kRadDeg},   {"deg/s", Dim::Rate, 1.0},      {"rad/s", Dim::Rate, kRadDeg},
-    {"rpm", Dim::Shaft, 1.0},       {"rps", Dim::Shaft, 60.0},      {"Hz", Dim::Shaft, 60.0},
+    {"s", Dim::Time, 1.0},        {"ms", Dim::Time, 1e-3},         {"min", Dim::Time, 60.0},
+    {"h", Dim::Time, 3600.0},     {"m", Dim::Length, 1.0},         {"ft", Dim::Length, 0.3048},
+    {"cm", Dim::Length, 0.01},    {"mm", Dim::Length, 1e-3},       {"km", Dim::Length, 1000.0},
+    {"m/s", Dim::Speed, 1.0},     {"ft/s", Dim::Speed, 0.3048},    {"kn", Dim::Speed, 1852.0 / 3600.0},
+    {"cm/s", Dim::Speed, 0.01},   {"km/h", Dim::Speed, 1.0 / 3.6}, {"deg", Dim::Angle, 1.0},
+    {"rad", Dim::Angle, kRadDeg}, {"deg/s", Dim::Rate, 1.0},       {"rad/s", Dim::Rate, kRadDeg},
+    {"rpm", Dim::Shaft, 1.0},     {"rps", Dim::Shaft, 60.0},       {"Hz", Dim::Shaft, 60.0},
 };
 
 const char* dim_name(Dim d) {
   switch (d) {
-    case Dim::Time: return "time (s ms min h)";
-    case Dim::Length: return "length (m ft cm mm km)";
-    case Dim::Speed: return "speed (m/s ft/s kn cm/s km/h)";
-    case Dim::Angle: return "angle (deg rad)";
-    case Dim::Rate: return "angular rate (deg/s rad/s)";
-    case Dim::Shaft: return "shaft speed (rpm rps Hz)";
-    default: return "no convertible unit";
+    case Dim::Time:
+      return "time (s ms min h)";
+    case Dim::Length:
+      return "length (m ft cm mm km)";
+    case Dim::Speed:
+      return "speed (m/s ft/s kn cm/s km/h)";
+    case Dim::Angle:
+      return "angle (deg rad)";
+    case Dim::Rate:
+      return "angular rate (deg/s rad/s)";
+    case Dim::Shaft:
+      return "shaft speed (rpm rps Hz)";
+    default:
+      return "no convertible unit";
   }
 }
 
@@ -122,7 +159,8 @@ double unit_factor_of(const std::string& unit, Dim d, const std::string& what, U
   for (const auto& k : kUnits)
     if (unit == k.name) u = &k;
   if (!u)
-    throw InputError({where + ": unknown unit `" + unit + "` (docs/files.md lists the units: s ms min h, m ft cm mm km, "
+    throw InputError({where + ": unknown unit `" + unit +
+                      "` (docs/files.md lists the units: s ms min h, m ft cm mm km, "
                       "m/s ft/s kn cm/s km/h, deg rad, deg/s rad/s, rpm rps Hz)"});
   if (u->dim != d)
     throw InputError({where + ": unit `" + unit + "` is not a unit of `" + what + "`, which takes " + dim_name(d)});
@@ -139,10 +177,14 @@ double unit_factor(const std::string& unit, Column channel, Units vehicle_units,
 
 const char* target_name(Target t) {
   switch (t) {
-    case Target::Heading: return "heading_cmd";
-    case Target::Depth: return "depth_cmd";
-    case Target::Pitch: return "pitch_cmd";
-    case Target::Speed: return "speed_cmd";
+    case Target::Heading:
+      return "heading_cmd";
+    case Target::Depth:
+      return "depth_cmd";
+    case Target::Pitch:
+      return "pitch_cmd";
+    case Target::Speed:
+      return "speed_cmd";
   }
   return "";
 }
@@ -176,7 +218,10 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
   }
   const auto c = column_of(lhs);
   m.target = target_of(lhs);
-  if (!c && !m.target) throw bad("`" + lhs + "` is not a subsim channel (docs/cli.md), an autopilot target (heading_cmd, depth_cmd, pitch_cmd, speed_cmd) or t");
+  if (!c && !m.target)
+    throw bad("`" + lhs +
+              "` is not a subsim channel (docs/cli.md), an autopilot target (heading_cmd, depth_cmd, pitch_cmd, "
+              "speed_cmd) or t");
   if (c) m.channel = *c;
   // Terms: split at + and - outside quotes that are not a number's exponent sign; a term is
   // [FACTOR*]COLUMN or a number. A column name in "double quotes" or `backticks` may hold any
@@ -197,7 +242,8 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
     return t.find_first_not_of("0123456789.") == t.size() - 1;
   };
   auto push = [&] {
-    if (trim(cur).empty() && !has_quote) throw bad(parts.empty() ? "the expression has no term" : "two operators in a row");
+    if (trim(cur).empty() && !has_quote)
+      throw bad(parts.empty() ? "the expression has no term" : "two operators in a row");
     parts.push_back({sign, trim(cur), has_quote, quoted});
     cur.clear(), quoted.clear(), has_quote = false;
   };
@@ -232,7 +278,8 @@ ColumnMapping parse_mapping(const std::string& text, const std::string& where) {
     auto column = [&](std::string c) {
       c = trim(c);
       if (c == "\x01") return part.column;
-      if (c.empty() || c.find_first_of("*/\x01") != std::string::npos) throw bad("cannot read the column of `" + p + "`");
+      if (c.empty() || c.find_first_of("*/\x01") != std::string::npos)
+        throw bad("cannot read the column of `" + p + "`");
       return c;
     };
     if (star == std::string::npos) {
@@ -271,8 +318,9 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
   std::string line;
   if (!std::getline(in, line)) throw InputError({path + ":1: empty file, expected a header line"});
   if (line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);  // UTF-8 byte order mark
-  if (const auto bad = first_invalid_utf8(line))  // the column names go into the reports (JSON)
-    throw InputError({path + ":1:" + std::to_string(*bad + 1) + ": the header has a byte that is not UTF-8; column names are UTF-8 text"});
+  if (const auto bad = first_invalid_utf8(line))                  // the column names go into the reports (JSON)
+    throw InputError({path + ":1:" + std::to_string(*bad + 1) +
+                      ": the header has a byte that is not UTF-8; column names are UTF-8 text"});
   bool ok = true;
   const auto header = split(line, ok);
   ErrorList errors;
@@ -335,9 +383,12 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
     mapped[key] = m.text;
     auto r = resolve(m);
     if (!r) continue;
-    if (m.target) targets.push_back(*r);
-    else if (m.channel == cT) time = *r;
-    else used.push_back(*r);
+    if (m.target)
+      targets.push_back(*r);
+    else if (m.channel == cT)
+      time = *r;
+    else
+      used.push_back(*r);
   }
   if (!time) {
     const auto it = index.find(fmt.time_column);
@@ -357,7 +408,8 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
       }
       const auto c = column_of(h);
       if (!c || *c == cT) {
-        errors.add(path + ":1: column `" + h + "`: not a subsim output channel (docs/cli.md), not an autopilot target "
+        errors.add(path + ":1: column `" + h +
+                   "`: not a subsim output channel (docs/cli.md), not an autopilot target "
                    "(heading_cmd, depth_cmd, pitch_cmd, speed_cmd), and no mapping given for it");
         continue;
       }
@@ -381,7 +433,8 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
       continue;
     }
     if (cells.size() != header.size()) {
-      errors.add(where + ": expected " + std::to_string(header.size()) + " columns, got " + std::to_string(cells.size()));
+      errors.add(where + ": expected " + std::to_string(header.size()) + " columns, got " +
+                 std::to_string(cells.size()));
       continue;
     }
     std::vector<double> raw(cells.size(), NAN);

@@ -25,12 +25,12 @@ const char* target_name(Target t);
 std::optional<Target> target_of(const std::string& name);
 
 struct Measurements {
-  std::vector<double> t;                 // strictly increasing, s
-  std::vector<Column> channels;          // output columns present
-  std::vector<std::vector<double>> values;  // [channel][sample]; NaN: no sample
-  std::vector<Target> targets;           // logged autopilot targets present
+  std::vector<double> t;                           // strictly increasing, s
+  std::vector<Column> channels;                    // output columns present
+  std::vector<std::vector<double>> values;         // [channel][sample]; NaN: no sample
+  std::vector<Target> targets;                     // logged autopilot targets present
   std::vector<std::vector<double>> target_values;  // [target][sample]; NaN: no sample
-  size_t missing() const;                // number of NaN samples (of the channels)
+  size_t missing() const;                          // number of NaN samples (of the channels)
 };
 
 // How columns of a log become one subsim channel (or the time, channel cT):
@@ -38,7 +38,7 @@ struct Measurements {
 // A sample is missing when any column of its sum is.
 struct ColumnMapping {
   Column channel = cT;
-  std::optional<Target> target;  // the mapping gives an autopilot target, not a channel
+  std::optional<Target> target;                       // the mapping gives an autopilot target, not a channel
   std::vector<std::pair<double, std::string>> terms;  // (factor, the log's column name)
   double offset = 0.0;
   std::string unit;  // the unit of the sum ("" : already the channel's output unit)
@@ -59,7 +59,7 @@ double unit_factor(const std::string& unit, Column channel, Units vehicle_units,
 
 struct MeasurementFormat {
   std::string time_column = "t";
-  double time_offset = 0.0;    // added to the log's time
+  double time_offset = 0.0;      // added to the log's time
   bool time_zero_first = false;  // shift the time so that the first row is t = 0
   // Empty: the columns named as subsim's channels are taken as they are. Otherwise only the
   // mapped channels are taken, and the other columns are ignored.

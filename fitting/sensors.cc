@@ -47,9 +47,8 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
   s.name = top.string("name");
   top.string("description", std::string());
   const std::string units = top.choice("units", {"si", "fss"});
-  const double to_vehicle = units == (vehicle.units == Units::SI ? "si" : "fss")
-                                ? 1.0
-                                : (vehicle.units == Units::SI ? 0.3048 : 1.0 / 0.3048);
+  const double to_vehicle =
+      units == (vehicle.units == Units::SI ? "si" : "fss") ? 1.0 : (vehicle.units == Units::SI ? 0.3048 : 1.0 / 0.3048);
   if (auto ch = top.map("channels", true)) {
     std::set<Column> seen;
     for (const std::string& key : ch->keys_consuming_all()) {
@@ -70,7 +69,8 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
       if (is_length_or_speed(*c)) cs.sigma *= to_vehicle, cs.bias *= to_vehicle;
       if (r.has("position")) {
         const auto pos = r.vector("position", 3);
-        if (pos.size() == 3) cs.position = std::array<double, 3>{pos[0] * to_vehicle, pos[1] * to_vehicle, pos[2] * to_vehicle};
+        if (pos.size() == 3)
+          cs.position = std::array<double, 3>{pos[0] * to_vehicle, pos[1] * to_vehicle, pos[2] * to_vehicle};
         if (cs.position)
           for (double x : *cs.position)
             if (!(std::abs(x) <= vehicle.length)) {
@@ -92,8 +92,8 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle) {
   return s;
 }
 
-Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                        const SensorModel& sensors, std::uint64_t seed) {
+Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& s, const SensorModel& sensors,
+                        std::uint64_t seed) {
   check_run(m, s);  // a finite, positive duration before the sample times are counted
   const double T = s.duration.value_or(m.duration);
   {
@@ -131,19 +131,21 @@ Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& 
     for (double t : times[k]) {
       while (row < tr.rows.size() && tr.rows[row][cT] < t - 1e-9) ++row;
       const size_t idx = static_cast<size_t>(std::lower_bound(out.t.begin(), out.t.end(), t - 1e-12) - out.t.begin());
-      const double n = noise();           // drawn for every sample, kept or not, so that a
+      const double n = noise();             // drawn for every sample, kept or not, so that a
       const double drop = noise.uniform();  // dropout does not shift the other samples' noise
       if (drop < c.dropout) continue;
-      out.values[k][idx] = observed_at_sensor(tr.rows[row], c.channel, c.position ? &*c.position : nullptr) + c.bias +
-                           c.sigma * n;
+      out.values[k][idx] =
+          observed_at_sensor(tr.rows[row], c.channel, c.position ? &*c.position : nullptr) + c.bias + c.sigma * n;
     }
   }
   // A closed-loop trial logs what its autopilot was told: the targets at every sample time
   // (exact, as a logged command is).
   if (m.autopilot) {
     const auto& ap = *m.autopilot;
-    const std::pair<Target, const std::optional<AutopilotLoop>*> loops[] = {
-        {Target::Heading, &ap.heading}, {Target::Depth, &ap.depth}, {Target::Pitch, &ap.pitch}, {Target::Speed, &ap.speed}};
+    const std::pair<Target, const std::optional<AutopilotLoop>*> loops[] = {{Target::Heading, &ap.heading},
+                                                                            {Target::Depth, &ap.depth},
+                                                                            {Target::Pitch, &ap.pitch},
+                                                                            {Target::Speed, &ap.speed}};
     for (const auto& [tg, loop] : loops) {
       if (!*loop || (*loop)->target.empty()) continue;
       const double unit = tg == Target::Heading || tg == Target::Pitch ? 180 / M_PI : 1.0;

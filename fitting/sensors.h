@@ -63,7 +63,7 @@ SensorModel load_sensors(const std::string& path, const Vehicle& vehicle);
 
 // Samples the trajectory of (vehicle, maneuver) with the sensors: the simulator is run with
 // output at every sample time (exact values, no interpolation), then noise, bias and dropouts.
-Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                        const SensorModel& sensors, std::uint64_t seed);
+Measurements synthesize(const Vehicle& v, const Maneuver& m, const SimSettings& s, const SensorModel& sensors,
+                        std::uint64_t seed);
 
 }  // namespace subsim

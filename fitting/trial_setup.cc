@@ -23,7 +23,8 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
   Maneuver m = t.maneuver;
   const auto& d = t.data;
   const auto inputs = input_channels(t, s);
-  const bool both_planes_logged = std::count(inputs.begin(), inputs.end(), cDss) + std::count(inputs.begin(), inputs.end(), cDsp) == 2;
+  const bool both_planes_logged =
+      std::count(inputs.begin(), inputs.end(), cDss) + std::count(inputs.begin(), inputs.end(), cDsp) == 2;
   for (Column c : inputs) {
     const size_t k = static_cast<size_t>(std::find(d.channels.begin(), d.channels.end(), c) - d.channels.begin());
     std::vector<double> ts, ys;
@@ -47,7 +48,8 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
         (c == cDss ? m.stern_starboard : m.stern_port) = sch;
         m.logged[c == cDss ? 1 : 2] = true;
         if (ap && ap->roll && !both_planes_logged)
-          throw InputError({"fit: trial `" + t.name + "`: the maneuver's roll loop moves the stern planes apart, so one "
+          throw InputError({"fit: trial `" + t.name +
+                            "`: the maneuver's roll loop moves the stern planes apart, so one "
                             "logged plane cannot stand for both; log dss and dsp (or neither)"});
         if (ap) ap->roll.reset();
         if ((ap && ap->pitch) || (m.zigzag && m.zigzag->vertical())) {
@@ -58,7 +60,9 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
           m.zigzag.reset();
         }
         break;
-      case cDb: m.bow = sch, m.logged[3] = true; break;
+      case cDb:
+        m.bow = sch, m.logged[3] = true;
+        break;
       case cRpm:
         m.motor = MotorCommand::Rpm;
         m.command = sch;
@@ -68,7 +72,8 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
         if (ap) ap->speed.reset();
         break;
       default:
-        throw InputError({std::string("fit: `") + column_names()[c] + "` cannot drive a simulation (inputs: dr dss dsp db rpm)"});
+        throw InputError(
+            {std::string("fit: `") + column_names()[c] + "` cannot drive a simulation (inputs: dr dss dsp db rpm)"});
     }
   }
   // Logged targets drive the loops that still fly the trial, held from each sample to the next
@@ -76,20 +81,23 @@ Maneuver driven_maneuver(const FitTrial& t, const FitSettings& s) {
   for (size_t k = 0; k < d.targets.size(); ++k) {
     const Target tg = d.targets[k];
     auto& ap = m.autopilot;
-    std::optional<AutopilotLoop>* loop = !ap ? nullptr
+    std::optional<AutopilotLoop>* loop = !ap                     ? nullptr
                                          : tg == Target::Heading ? &ap->heading
                                          : tg == Target::Depth   ? &ap->depth
                                          : tg == Target::Pitch   ? &ap->pitch
                                                                  : &ap->speed;
-    const bool replaced = (tg == Target::Heading && m.logged[0]) || ((tg == Target::Depth || tg == Target::Pitch) && m.logged[1]) ||
+    const bool replaced = (tg == Target::Heading && m.logged[0]) ||
+                          ((tg == Target::Depth || tg == Target::Pitch) && m.logged[1]) ||
                           (tg == Target::Speed && m.logged[4]);
     if (replaced) continue;
     if (!loop || !*loop)
-      throw InputError({"fit: trial `" + t.name + "`: the log has `" + target_name(tg) + "`, but the maneuver `" + m.name +
-                        "` has no autopilot " + std::string(target_name(tg)).substr(0, std::string(target_name(tg)).size() - 4) +
+      throw InputError({"fit: trial `" + t.name + "`: the log has `" + target_name(tg) + "`, but the maneuver `" +
+                        m.name + "` has no autopilot " +
+                        std::string(target_name(tg)).substr(0, std::string(target_name(tg)).size() - 4) +
                         " loop for it to drive (add one under autopilot:, or drop the column)"});
     if (tg == Target::Pitch && ap->depth)
-      throw InputError({"fit: trial `" + t.name + "`: the log has `pitch_cmd`, but the maneuver's pitch loop takes its "
+      throw InputError({"fit: trial `" + t.name +
+                        "`: the log has `pitch_cmd`, but the maneuver's pitch loop takes its "
                         "target from the depth loop; log depth_cmd instead"});
     const double unit = tg == Target::Heading || tg == Target::Pitch ? M_PI / 180 : 1.0;
     std::vector<double> ts, ys;  // a step at each change: the old value to here, the new one from here
@@ -142,7 +150,8 @@ void start_from_log(const FitTrial& t, const FitSettings& s, Maneuver& m, TrialS
     double unit;  // output unit → state unit
   };
   InitialState& st = m.initial;
-  const Item items[] = {{cPsi, "psi", &st.psi, M_PI / 180}, {cX, "x", &st.x, 1.0}, {cY, "y", &st.y, 1.0}, {cZ, "z", &st.z, 1.0}};
+  const Item items[] = {
+      {cPsi, "psi", &st.psi, M_PI / 180}, {cX, "x", &st.x, 1.0}, {cY, "y", &st.y, 1.0}, {cZ, "z", &st.z, 1.0}};
   for (const auto& it : items) {
     if (std::find(m.initial_keys.begin(), m.initial_keys.end(), it.key) != m.initial_keys.end()) continue;
     const auto ch = std::find(d.channels.begin(), d.channels.end(), it.c);
@@ -156,8 +165,10 @@ void start_from_log(const FitTrial& t, const FitSettings& s, Maneuver& m, TrialS
       const double cp = std::cos(st.psi), sp = std::sin(st.psi);
       double rate = 0;
       if (it.c == cPsi) rate = (sf / ct * st.q + cf / ct * st.r) / it.unit;
-      if (it.c == cX) rate = cp * ct * st.u + (cp * sth * sf - sp * cf) * st.v + (cp * sth * cf + sp * sf) * st.w + m.current[0];
-      if (it.c == cY) rate = sp * ct * st.u + (sp * sth * sf + cp * cf) * st.v + (sp * sth * cf - cp * sf) * st.w + m.current[1];
+      if (it.c == cX)
+        rate = cp * ct * st.u + (cp * sth * sf - sp * cf) * st.v + (cp * sth * cf + sp * sf) * st.w + m.current[0];
+      if (it.c == cY)
+        rate = sp * ct * st.u + (sp * sth * sf + cp * cf) * st.v + (sp * sth * cf - cp * sf) * st.w + m.current[1];
       if (it.c == cZ) rate = -sth * st.u + ct * sf * st.v + ct * cf * st.w + m.current[2];
       // The sensor reads the origin's value plus its offset R·r at the maneuver's attitude.
       std::array<double, kColumnCount> row{};
@@ -168,9 +179,9 @@ void start_from_log(const FitTrial& t, const FitSettings& s, Maneuver& m, TrialS
       const double diff = wrap_difference(logged - now, it.c);
       if (std::abs(diff) > 3 * sigma_of(s, it.c)) {
         *it.state = (it.c == cPsi ? now + diff : logged) * it.unit;
-        sum.initial_from_log.push_back(std::string(it.key) + " = " + num(*it.state / it.unit) +
-                                       (it.c == cPsi ? " deg" : "") + " from the log's sample at t = " + num(d.t[i], 4) +
-                                       " s (the maneuver's start was " + num(now) + ")");
+        sum.initial_from_log.push_back(
+            std::string(it.key) + " = " + num(*it.state / it.unit) + (it.c == cPsi ? " deg" : "") +
+            " from the log's sample at t = " + num(d.t[i], 4) + " s (the maneuver's start was " + num(now) + ")");
       }
       break;
     }
@@ -233,15 +244,17 @@ TrialSetup setup_trial(const FitTrial& t, const FitSettings& s) {
   const bool asked = s.sim.duration.has_value();
   if ((before > 0 || (after > 0 && !asked)) && !s.clip) {
     const size_t total = ts.samples.size() + sum.missing + before + after;
-    throw InputError({"fit: trial `" + t.name + "`: " + std::to_string(before + after) + " of " + std::to_string(total) +
-                      " samples lie outside the simulated span [0, " + num(T) + "] s (" + std::to_string(before) +
-                      " before t = 0, " + std::to_string(after) + " after; the log spans " + num(sum.log_first) + " to " +
-                      num(sum.log_last) + " s). Shift the log's time (--time-zero first, or map t=TIME-OFFSET), or "
+    throw InputError({"fit: trial `" + t.name + "`: " + std::to_string(before + after) + " of " +
+                      std::to_string(total) + " samples lie outside the simulated span [0, " + num(T) + "] s (" +
+                      std::to_string(before) + " before t = 0, " + std::to_string(after) + " after; the log spans " +
+                      num(sum.log_first) + " to " + num(sum.log_last) +
+                      " s). Shift the log's time (--time-zero first, or map t=TIME-OFFSET), or "
                       "pass --clip to leave them out"});
   }
   sum.clipped = before + after;
   sum.samples = ts.samples.size();
-  if (ts.samples.empty()) throw InputError({"fit: trial `" + t.name + "` has no samples of a fitted channel in [0, " + num(T) + "] s"});
+  if (ts.samples.empty())
+    throw InputError({"fit: trial `" + t.name + "` has no samples of a fitted channel in [0, " + num(T) + "] s"});
   ts.maneuver.duration = T;
   start_from_log(t, s, ts.maneuver, sum);
   return ts;
@@ -290,7 +303,8 @@ FreeSet free_set(const Vehicle& v, const FitSettings& s, const std::vector<doubl
     size_t leader = fs.ids.size();
     for (size_t j = 0; j < fs.ids.size(); ++j)
       if (fs.ids[j] == *lid) leader = j;
-    if (leader == fs.ids.size()) errs.add("fit: tie `" + t.coefficient + "`: its leader `" + t.leader + "` is not free");
+    if (leader == fs.ids.size())
+      errs.add("fit: tie `" + t.coefficient + "`: its leader `" + t.leader + "` is not free");
     for (int f : fs.ids)
       if (f == *id) errs.add("fit: tie `" + t.coefficient + "`: a tied coefficient cannot also be free");
     for (const auto& f : fs.followers)
@@ -321,7 +335,9 @@ TrialExtras trial_extras(const TrialSetup& ts, const FitSettings& s) {
     for (size_t r = 0; r < ts.samples.size(); ++r)
       if (ts.samples[r].channel == c) x.current_of[r] = idx, has = true;
     if (has) {
-      x.names.push_back(a == CurrentAxis::North ? "current_north" : a == CurrentAxis::East ? "current_east" : "current_down");
+      x.names.push_back(a == CurrentAxis::North  ? "current_north"
+                        : a == CurrentAxis::East ? "current_east"
+                                                 : "current_down");
       ++x.n_current;
     }
   }

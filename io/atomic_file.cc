@@ -11,15 +11,15 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace subsim {
@@ -155,7 +155,8 @@ void remove_stale_temporaries(const std::string& path) {
     const size_t a = head.size(), b = n.find('.', a);
     if (b == std::string::npos || b == a || n.find_first_not_of("0123456789", a) != b || b - a > 9) continue;
     const long pid = std::stol(n.substr(a, b - a));
-    if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to judge)
+    if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH)
+      continue;  // alive (or not ours to judge)
     std::error_code rm;
     fs::remove_all(it->path(), rm);
   }
@@ -167,14 +168,17 @@ void check_output_file(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(target, ec)) throw OutputError({path + ": is a folder; expected a file name"});
   if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
-    throw OutputError({path + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
+    throw OutputError(
+        {path + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   if (!fs::is_directory(dir, ec)) throw OutputError({path + ": the folder " + dir.string() + " does not exist"});
-  if (::access(dir.c_str(), W_OK | X_OK) != 0) throw OutputError({path + ": the folder " + dir.string() + " is not writable"});
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw OutputError({path + ": the folder " + dir.string() + " is not writable"});
   if (fs::exists(target, ec))
     for (const auto& in : inputs_read())
       if (fs::equivalent(target, in, ec))
-        throw OutputError({path + ": is " + in + ", an input of this run; subsim never writes over what it reads "
+        throw OutputError({path + ": is " + in +
+                           ", an input of this run; subsim never writes over what it reads "
                            "(choose another output file)"});
 }
 
@@ -204,7 +208,8 @@ void write_file_atomic(const std::string& path_in, const std::string& content,
     std::error_code ec;
     if (fs::is_directory(target, ec)) throw OutputError({path_in + ": is a folder; expected a file name"});
     if (fs::exists(target, ec) && !fs::is_regular_file(target, ec))
-      throw OutputError({path_in + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
+      throw OutputError(
+          {path_in + ": exists and is not a regular file (a device, a pipe or a socket); expected a file name"});
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   // A report's own temporary folder is fresh (mkdtemp): no dead process left anything there.
@@ -279,7 +284,8 @@ ReportDir::ReportDir(std::string target, std::string command, bool force)
   fs::path a = fs::absolute(target_).parent_path();
   while (!a.empty() && !fs::exists(a, ec)) a = a.parent_path();
   if (!fs::is_directory(a, ec)) throw OutputError({target + ": " + a.string() + " is not a folder"});
-  if (::access(a.c_str(), W_OK | X_OK) != 0) throw OutputError({target + ": the folder " + a.string() + " is not writable"});
+  if (::access(a.c_str(), W_OK | X_OK) != 0)
+    throw OutputError({target + ": the folder " + a.string() + " is not writable"});
   check_target();
 }
 
@@ -290,11 +296,12 @@ void ReportDir::check_target() const {
   const std::string cwd = canonical_text(fs::current_path(ec));
   if (is_within(cwd, t) || fs::absolute(target_).filename() == "..")
     throw OutputError({shown + ": is the current folder or holds it; a report folder is replaced whole, so --out "
-                              "must name a folder of its own (e.g. --out report)"});
+                               "must name a folder of its own (e.g. --out report)"});
   for (const auto& in : inputs_read())
     if (is_within(canonical_text(in), t))
-      throw OutputError({shown + ": holds " + in + ", an input of this run; a report folder is replaced whole, so it "
-                                "may not hold what the run reads (choose another --out)"});
+      throw OutputError({shown + ": holds " + in +
+                         ", an input of this run; a report folder is replaced whole, so it "
+                         "may not hold what the run reads (choose another --out)"});
   if (!fs::is_directory(target_, ec)) return;
   std::vector<std::string> held;
   for (fs::directory_iterator it(target_, ec), end; !ec && it != end; it.increment(ec))
@@ -302,8 +309,9 @@ void ReportDir::check_target() const {
   if (ec) throw OutputError({shown + ": cannot list the folder: " + ec.message()});
   if (held.empty() || force_) return;
   std::sort(held.begin(), held.end());
-  const std::string how = "; subsim replaces a report folder whole and never deletes a folder that is not its own "
-                          "report: choose a new --out, move this folder away, or give --force to replace it";
+  const std::string how =
+      "; subsim replaces a report folder whole and never deletes a folder that is not its own "
+      "report: choose a new --out, move this folder away, or give --force to replace it";
   std::string marker_text;
   try {  // read, not noted as an input (it is the old report's, about to be replaced)
     const std::string m = (fs::path(target_) / kReportMarker).string();
@@ -313,9 +321,9 @@ void ReportDir::check_target() const {
     ss << in.rdbuf();
     marker_text = ss.str();
   } catch (const InputError&) {
-    throw OutputError({shown + ": the folder exists and is not a subsim report (it has no " + std::string(kReportMarker) +
-                       " marker; it holds " + held.front() + (held.size() > 1 ? " and " + std::to_string(held.size() - 1) + " more" : "") +
-                       ")" + how});
+    throw OutputError({shown + ": the folder exists and is not a subsim report (it has no " +
+                       std::string(kReportMarker) + " marker; it holds " + held.front() +
+                       (held.size() > 1 ? " and " + std::to_string(held.size() - 1) + " more" : "") + ")" + how});
   }
   std::string cmd;
   std::set<std::string> listed;
@@ -327,10 +335,12 @@ void ReportDir::check_target() const {
     throw OutputError({shown + "/" + kReportMarker + ": not a subsim report marker" + how});
   }
   if (cmd != command_)
-    throw OutputError({shown + ": holds a previous `subsim " + cmd + "` report, not a `subsim " + command_ + "` one" + how});
+    throw OutputError(
+        {shown + ": holds a previous `subsim " + cmd + "` report, not a `subsim " + command_ + "` one" + how});
   for (const auto& h : held)
     if (h != kReportMarker && !listed.count(h))
-      throw OutputError({shown + ": holds " + h + ", which the previous `subsim " + cmd + "` report did not write" + how});
+      throw OutputError(
+          {shown + ": holds " + h + ", which the previous `subsim " + cmd + "` report did not write" + how});
 }
 
 ReportDir::~ReportDir() {
@@ -375,7 +385,8 @@ void ReportDir::commit() {
   if (testing_hooks::before_report_commit) testing_hooks::before_report_commit();
   std::error_code ec;
   if (!fs::exists(target_, ec)) {
-    if (std::rename(tmp_.c_str(), target_.c_str()) != 0) throw OutputError({target_ + ": rename failed: " + errno_text()});
+    if (std::rename(tmp_.c_str(), target_.c_str()) != 0)
+      throw OutputError({target_ + ": rename failed: " + errno_text()});
   } else if (::renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) == 0) {
     fs::remove_all(tmp_, ec);  // now the old report
   } else {

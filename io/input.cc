@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/input.h"
 
-#include "io/provenance.h"
-
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,10 +11,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <mutex>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
+
+#include "io/provenance.h"
 
 namespace subsim {
 namespace {
@@ -66,20 +66,20 @@ YAML::Node load_rec(const std::string& path, std::vector<std::string> chain) {
     std::string why = e.msg;
     if (why == "bad file") {  // yaml-cpp's words for a document nested deeper than it parses
       int depth = 0, deepest = 0;
-      for (char c : text) depth += c == '[' || c == '{' ? 1 : c == ']' || c == '}' ? -1 : 0, deepest = std::max(deepest, depth);
-      if (deepest > 500) why = "nested " + std::to_string(deepest) + " levels deep (lists or mappings); no subsim file nests more than 4";
+      for (char c : text)
+        depth += c == '[' || c == '{' ? 1 : c == ']' || c == '}' ? -1 : 0, deepest = std::max(deepest, depth);
+      if (deepest > 500)
+        why =
+            "nested " + std::to_string(deepest) + " levels deep (lists or mappings); no subsim file nests more than 4";
     }
     throw InputError({path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
                       ": malformed YAML: " + why});
   }
-  if (!doc.IsMap())
-    throw InputError({path + ": expected a YAML mapping at the top level"});
+  if (!doc.IsMap()) throw InputError({path + ": expected a YAML mapping at the top level"});
   if (doc["extends"]) {
     if (!doc["extends"].IsScalar())
-      throw InputError({path + ":" + std::to_string(line_of(doc["extends"])) +
-                        ": extends: expected a file name"});
-    std::filesystem::path base = std::filesystem::path(path).parent_path() /
-                                 doc["extends"].as<std::string>();
+      throw InputError({path + ":" + std::to_string(line_of(doc["extends"])) + ": extends: expected a file name"});
+    std::filesystem::path base = std::filesystem::path(path).parent_path() / doc["extends"].as<std::string>();
     YAML::Node parent = load_rec(base.string(), chain);
     doc.remove("extends");
     return merge(parent, doc);
@@ -117,7 +117,8 @@ void require_regular_file(const std::string& path) {
   if (::stat(path.c_str(), &st) != 0) throw InputError({path + ": cannot open file: " + std::strerror(errno)});
   if (S_ISDIR(st.st_mode)) throw InputError({path + ": is a folder; expected a file"});
   if (!S_ISREG(st.st_mode))
-    throw InputError({path + ": is not a regular file (a device, a pipe or a socket); subsim reads only regular files"});
+    throw InputError(
+        {path + ": is not a regular file (a device, a pipe or a socket); subsim reads only regular files"});
   if (st.st_size > (off_t{1} << 30))
     throw InputError({path + ": " + std::to_string(st.st_size) + " bytes; subsim reads input files of at most 1 GiB"});
 }
@@ -204,8 +205,12 @@ void canonical_into(const YAML::Node& n, std::string& out) {
       }
       out += ']';
       break;
-    case YAML::NodeType::Scalar: scalar(n.Scalar()); break;
-    default: out += "~"; break;
+    case YAML::NodeType::Scalar:
+      scalar(n.Scalar());
+      break;
+    default:
+      out += "~";
+      break;
   }
 }
 }  // namespace
@@ -254,7 +259,7 @@ size_t utf8_sequence_length(const std::string& s, size_t i) {
   }
   if (c >= 0xF0 && c <= 0xF4) {
     const unsigned c1 = at(i + 1);
-    if (c == 0xF0 && c1 < 0x90) return 0;  // overlong
+    if (c == 0xF0 && c1 < 0x90) return 0;   // overlong
     if (c == 0xF4 && c1 >= 0x90) return 0;  // above U+10FFFF
     return cont(i + 1) && cont(i + 2) && cont(i + 3) ? 4 : 0;
   }
@@ -311,16 +316,15 @@ Override parse_override(const std::string& text) {
   for (const auto& p : parts)
     if (p.empty()) throw InputError({"--set " + text + ": empty key in path"});
   if (parts.size() < 2 || (parts[0] != "vehicle" && parts[0] != "maneuver"))
-    throw InputError({"--set " + text +
-                      ": the path must start with `vehicle.` or `maneuver.` and name a key"});
+    throw InputError({"--set " + text + ": the path must start with `vehicle.` or `maneuver.` and name a key"});
   o.document = parts[0];
   o.path.assign(parts.begin() + 1, parts.end());
   if (o.value.empty()) throw InputError({"--set " + text + ": empty value"});
   return o;
 }
 
-void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
-                     const std::string& document, ErrorList& errors) {
+void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, const std::string& document,
+                     ErrorList& errors) {
   for (const auto& o : overrides) {
     if (o.document != document) continue;
     YAML::Node cur = root;
@@ -375,8 +379,7 @@ void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
   }
 }
 
-std::optional<double> read_finite(const YAML::Node& n, const std::string& where,
-                                  ErrorList& errs) {
+std::optional<double> read_finite(const YAML::Node& n, const std::string& where, ErrorList& errs) {
   if (!n.IsScalar()) {
     errs.add(where + ": expected a number");
     return std::nullopt;
@@ -415,8 +418,9 @@ MapReader::MapReader(YAML::Node node, std::string file, std::string path, ErrorL
     const int line = line_of(it->second) ? line_of(it->second) : line_of(it->first);
     if (const auto prev = line_.find(key); prev != line_.end()) {
       // YAML forbids it, and yaml-cpp would quietly keep the first value.
-      errors_->add(file_ + (line ? ":" + std::to_string(line) : "") + ": " + key_path(path_, key) + ": given twice (lines " +
-                   std::to_string(prev->second) + " and " + std::to_string(line) + "); a key may appear once");
+      errors_->add(file_ + (line ? ":" + std::to_string(line) : "") + ": " + key_path(path_, key) +
+                   ": given twice (lines " + std::to_string(prev->second) + " and " + std::to_string(line) +
+                   "); a key may appear once");
       continue;
     }
     used_[key] = false;
@@ -433,13 +437,10 @@ std::string MapReader::where(const std::string& key) const {
 
 std::string MapReader::where() const {
   const int line = line_of(node_);
-  return file_ + (line ? ":" + std::to_string(line) : "") + ": " +
-         (path_.empty() ? std::string("(top level)") : path_);
+  return file_ + (line ? ":" + std::to_string(line) : "") + ": " + (path_.empty() ? std::string("(top level)") : path_);
 }
 
-void MapReader::error(const std::string& key, const std::string& what) {
-  errors_->add(where(key) + ": " + what);
-}
+void MapReader::error(const std::string& key, const std::string& what) { errors_->add(where(key) + ": " + what); }
 
 bool MapReader::has(const std::string& key) const { return ok_ && node_[key].IsDefined(); }
 
@@ -540,8 +541,7 @@ std::vector<double> MapReader::vector(const std::string& key, size_t size) {
   std::vector<double> out(size, 0.0);
   if (!has(key)) {
     if (ok_)
-      errors_->add(where() + ": missing required key `" + key + "` (a list of " +
-                   std::to_string(size) + " numbers)");
+      errors_->add(where() + ": missing required key `" + key + "` (a list of " + std::to_string(size) + " numbers)");
     return out;
   }
   used_[key] = true;
@@ -557,13 +557,12 @@ std::vector<double> MapReader::vector(const std::string& key, size_t size) {
   return out;
 }
 
-std::vector<std::vector<double>> MapReader::rows(const std::string& key, size_t width,
-                                                 size_t min_rows, bool required) {
+std::vector<std::vector<double>> MapReader::rows(const std::string& key, size_t width, size_t min_rows, bool required) {
   std::vector<std::vector<double>> out;
   if (!has(key)) {
     if (required && ok_)
-      errors_->add(where() + ": missing required key `" + key + "` (a table of rows of " +
-                   std::to_string(width) + " numbers)");
+      errors_->add(where() + ": missing required key `" + key + "` (a table of rows of " + std::to_string(width) +
+                   " numbers)");
     return out;
   }
   used_[key] = true;
@@ -573,15 +572,14 @@ std::vector<std::vector<double>> MapReader::rows(const std::string& key, size_t 
     return out;
   }
   if (n.size() < min_rows) {
-    error(key, "expected at least " + std::to_string(min_rows) + " rows, got " +
-                   std::to_string(n.size()));
+    error(key, "expected at least " + std::to_string(min_rows) + " rows, got " + std::to_string(n.size()));
     return out;
   }
   bool bad = false;
   for (size_t i = 0; i < n.size(); ++i) {
     const YAML::Node r = n[i];
-    const std::string w = file_ + ":" + std::to_string(line_of(r)) + ": " + key_path(path_, key) +
-                          "[" + std::to_string(i) + "]";
+    const std::string w =
+        file_ + ":" + std::to_string(line_of(r)) + ": " + key_path(path_, key) + "[" + std::to_string(i) + "]";
     if (!r.IsSequence() || r.size() != width) {
       errors_->add(w + ": expected a row of " + std::to_string(width) + " numbers");
       bad = true;

@@ -9,8 +9,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "model/errors.h"
-
 #include <functional>
 #include <initializer_list>
 #include <map>
@@ -18,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "model/errors.h"
 
 namespace subsim {
 
@@ -51,8 +51,8 @@ Override parse_override(const std::string& text);
 // Applies the overrides of `document` to `root`. Keys that do not exist are created (the
 // validator then rejects them, with "unknown key", if the schema does not know them); a path
 // through a scalar, or a sequence index out of range, is an error.
-void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides,
-                     const std::string& document, ErrorList& errors);
+void apply_overrides(YAML::Node& root, const std::vector<Override>& overrides, const std::string& document,
+                     ErrorList& errors);
 
 // Reads one YAML mapping strictly.
 class MapReader {
@@ -73,8 +73,7 @@ class MapReader {
                      std::optional<std::string> fallback = std::nullopt);
   std::vector<double> vector(const std::string& key, size_t size);  // fixed size
   // A table: a sequence of rows of `width` numbers. min_rows rows at least.
-  std::vector<std::vector<double>> rows(const std::string& key, size_t width, size_t min_rows,
-                                        bool required = true);
+  std::vector<std::vector<double>> rows(const std::string& key, size_t width, size_t min_rows, bool required = true);
   // A nested mapping (nullopt if absent and not required).
   std::optional<MapReader> map(const std::string& key, bool required = false);
   // Every key of this mapping, each marked as consumed; for open-ended maps (coefficients).

@@ -57,9 +57,12 @@ void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
   if (!a) return;
   Autopilot ap;
   ap.rate = a->positive("rate", 10.0);
-  if (ap.rate > 1000) a->error("rate", "expected at most 1000 Hz (a sample per millisecond), got " + std::to_string(ap.rate));
+  if (ap.rate > 1000)
+    a->error("rate", "expected at most 1000 Hz (a sample per millisecond), got " + std::to_string(ap.rate));
   const std::string aw = a->choice("anti_windup", {"clamp", "back_calculation", "none"}, "clamp");
-  ap.anti_windup = aw == "none" ? AntiWindup::None : aw == "back_calculation" ? AntiWindup::BackCalculation : AntiWindup::Clamp;
+  ap.anti_windup = aw == "none"               ? AntiWindup::None
+                   : aw == "back_calculation" ? AntiWindup::BackCalculation
+                                              : AntiWindup::Clamp;
   // One loop: target schedule (scaled), gains (scaled), output limit (scaled).
   auto loop = [&](const char* key, double target_unit, double gain_unit, const char* limit_key, double limit_unit,
                   bool target_required) -> std::optional<AutopilotLoop> {
@@ -107,8 +110,7 @@ void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
 
 Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle) { return load_maneuver(path, vehicle, {}); }
 
-Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
-                       const std::vector<Override>& overrides) {
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const std::vector<Override>& overrides) {
   YAML::Node root = load_yaml_file(path);
   provenance_note_role("maneuver", path);
   ErrorList errors;
@@ -140,12 +142,12 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
   m.dt = top.positive("dt", 0.05);
   m.output_dt = top.positive("output_dt", 0.5);
   if (top.has("model"))
-    m.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented
-                                                                          : ModelKind::Revised;
+    m.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
 
   if (auto in = top.map("initial", true)) {
     auto& s = m.initial;
-    for (const char* k : {"u", "u_kt", "u_lengths_per_s", "u_design_fraction", "v", "w", "p", "q", "r", "x", "y", "z", "phi", "theta", "psi", "rpm"})
+    for (const char* k : {"u", "u_kt", "u_lengths_per_s", "u_design_fraction", "v", "w", "p", "q", "r", "x", "y", "z",
+                          "phi", "theta", "psi", "rpm"})
       if (in->has(k)) m.initial_keys.push_back(k);
     s.u = in->number("u", 0.0);
     // Forward speed in knots or in vehicle lengths per second, for maneuvers shared by vehicles
@@ -156,8 +158,9 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     if (in->has("u_lengths_per_s")) {
       const double l = in->number("u_lengths_per_s");
       if (!(l >= 0 && l <= 5))
-        in->error("u_lengths_per_s", "expected 0 to 5 vehicle lengths per second ahead (for a run astern give u), got " +
-                                         std::to_string(l));
+        in->error(
+            "u_lengths_per_s",
+            "expected 0 to 5 vehicle lengths per second ahead (for a run astern give u), got " + std::to_string(l));
       s.u = l * vehicle.length;
     }
     // A fraction of the vehicle's design speed; with u_lengths_per_s beside it, that is the
@@ -171,8 +174,8 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
       else if (vehicle.design_speed > 0)
         s.u = f * vehicle.design_speed;
       else if (!in->has("u_lengths_per_s"))
-        in->error("u_design_fraction", "the vehicle (" + vehicle.file +
-                                           ") has no design_speed; add u_lengths_per_s as the fallback");
+        in->error("u_design_fraction",
+                  "the vehicle (" + vehicle.file + ") has no design_speed; add u_lengths_per_s as the fallback");
     }
     s.v = in->number("v", 0.0);
     s.w = in->number("w", 0.0);
@@ -210,8 +213,7 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
   }
 
   if (auto p = top.map("propulsion")) {
-    const std::string cmd =
-        p->choice("command", {"torque", "power", "rpm", "rpm_ratio", "speed"}, "rpm");
+    const std::string cmd = p->choice("command", {"torque", "power", "rpm", "rpm_ratio", "speed"}, "rpm");
     m.motor = cmd == "torque"  ? MotorCommand::Torque
               : cmd == "power" ? MotorCommand::Power
               : cmd == "speed" ? MotorCommand::Speed
@@ -220,8 +222,7 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     m.rpm_ratio = cmd == "rpm_ratio";
     if (m.command.empty() && m.motor != MotorCommand::Rpm)
       p->error("table", "a " + cmd + " command needs a table [[t, value], ...]");
-    if (m.rpm_ratio && m.command.empty())
-      p->error("table", "an rpm_ratio command needs a table [[t, ratio], ...]");
+    if (m.rpm_ratio && m.command.empty()) p->error("table", "an rpm_ratio command needs a table [[t, ratio], ...]");
     p->finish();
     const auto kind = vehicle.propulsion.kind;
     if (m.motor != MotorCommand::Rpm && kind != PropulsionKind::Rihsim) {
@@ -281,9 +282,11 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
           z.angle = e.number(surface) * kDegToRad;
           z.check = e.positive(vertical ? "pitch" : "heading") * kDegToRad;
           z.start = e.number("start", 0.0);
-          if (z.angle == 0) e.error(surface, std::string("the zig-zag ") + (vertical ? "plane" : "rudder") + " angle must not be 0");
+          if (z.angle == 0)
+            e.error(surface, std::string("the zig-zag ") + (vertical ? "plane" : "rudder") + " angle must not be 0");
           if (vertical && z.check >= 0.5 * kPi) e.error("pitch", "the check pitch must be below 90 degrees");
-          if (!vertical && !m.rudder.empty()) e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
+          if (!vertical && !m.rudder.empty())
+            e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
           if (vertical && (!m.stern_starboard.empty() || !m.stern_port.empty()))
             e.error("type", "a vertical_zigzag event drives the stern planes; remove controls.stern_planes");
           m.zigzag = z;
@@ -298,9 +301,12 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle,
     const auto& ap = *m.autopilot;
     const bool zz_h = m.zigzag && !m.zigzag->vertical(), zz_v = m.zigzag && m.zigzag->vertical();
     if (ap.heading && (!m.rudder.empty() || zz_h))
-      errors.add(top.where("autopilot") + ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
+      errors.add(top.where("autopilot") +
+                 ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
     if ((ap.pitch || ap.roll) && (!m.stern_starboard.empty() || !m.stern_port.empty() || zz_v))
-      errors.add(top.where("autopilot") + ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any vertical_zigzag event (the roll loop drives them too)");
+      errors.add(top.where("autopilot") +
+                 ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any "
+                 "vertical_zigzag event (the roll loop drives them too)");
     if (ap.speed && (!m.command.empty() || m.motor != MotorCommand::Rpm))
       errors.add(top.where("autopilot") + ": the speed autopilot drives the rpm; remove the propulsion table");
   }

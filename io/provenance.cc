@@ -2,7 +2,6 @@
 #include "io/provenance.h"
 
 #include <boost/uuid/detail/sha1.hpp>
-
 #include <cstdio>
 #include <filesystem>
 #include <map>

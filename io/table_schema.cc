@@ -8,39 +8,62 @@
 #include <vector>
 
 #include "io/provenance.h"
+#include "io/version.h"
 #include "model/simulator.h"
 #include "model/terms.h"
-#include "io/version.h"
 
 namespace subsim {
 namespace {
 
 // The meaning of each output column (docs/cli.md has the same table).
 const std::array<const char*, kColumnCount>& column_meanings() {
-  static const std::array<const char*, kColumnCount> m = {
-      "time",
-      "earth position north", "earth position east", "depth (earth z, positive down)",
-      "roll angle phi (Euler Z-Y-X)", "pitch angle theta (Euler Z-Y-X)",
-      "heading psi (Euler Z-Y-X; unwrapped in the consistent mode)",
-      "body surge velocity u", "body sway velocity v", "body heave velocity w",
-      "body roll rate p", "body pitch rate q", "body yaw rate r",
-      "shaft speed",
-      "rudder angle", "starboard stern-plane angle", "port stern-plane angle", "bow-plane angle",
-      "angle of attack atan2(w, u)", "sideslip angle asin(-v/U)", "speed U = sqrt(u^2+v^2+w^2)",
-      "propeller thrust (with thrust deduction)", "resistance (EHP table or the eta model's drag)",
-      "propulsion force in X, F_xp = thrust - drag", "propeller torque",
-      "propeller loading ratio eta", "multiplier of the eta terms (eta - 1, or Healey's epsilon)",
-      "weight of the Revised Standard hydrodynamics (LOFRAC)", "weight of the zero-speed hydrodynamics (UPFRAC)",
-      "W - B, weight minus buoyancy (buoyancy steps included)",
-      "crossflow force Y", "crossflow force Z", "crossflow moment M", "crossflow moment N",
-      "total right-hand side of the Z equation", "total right-hand side of the M equation",
-      "propeller-race velocity at the rudders (signed)", "propeller-race velocity at the stern planes (signed)",
-      "steady race velocity at the rudders c_r0", "steady race velocity at the stern planes c_s0",
-      "far-field induced velocity u_ainf",
-      "effective angle of attack of the rudder", "effective angle of attack of the starboard stern plane",
-      "effective angle of attack of the port stern plane",
-      "race-corrected vertical stability index G_v(t)", "race-corrected horizontal stability index G_h(t)",
-      "norm of the attitude quaternion (1 in the listing mode)"};
+  static const std::array<const char*, kColumnCount> m = {"time",
+                                                          "earth position north",
+                                                          "earth position east",
+                                                          "depth (earth z, positive down)",
+                                                          "roll angle phi (Euler Z-Y-X)",
+                                                          "pitch angle theta (Euler Z-Y-X)",
+                                                          "heading psi (Euler Z-Y-X; unwrapped in the consistent mode)",
+                                                          "body surge velocity u",
+                                                          "body sway velocity v",
+                                                          "body heave velocity w",
+                                                          "body roll rate p",
+                                                          "body pitch rate q",
+                                                          "body yaw rate r",
+                                                          "shaft speed",
+                                                          "rudder angle",
+                                                          "starboard stern-plane angle",
+                                                          "port stern-plane angle",
+                                                          "bow-plane angle",
+                                                          "angle of attack atan2(w, u)",
+                                                          "sideslip angle asin(-v/U)",
+                                                          "speed U = sqrt(u^2+v^2+w^2)",
+                                                          "propeller thrust (with thrust deduction)",
+                                                          "resistance (EHP table or the eta model's drag)",
+                                                          "propulsion force in X, F_xp = thrust - drag",
+                                                          "propeller torque",
+                                                          "propeller loading ratio eta",
+                                                          "multiplier of the eta terms (eta - 1, or Healey's epsilon)",
+                                                          "weight of the Revised Standard hydrodynamics (LOFRAC)",
+                                                          "weight of the zero-speed hydrodynamics (UPFRAC)",
+                                                          "W - B, weight minus buoyancy (buoyancy steps included)",
+                                                          "crossflow force Y",
+                                                          "crossflow force Z",
+                                                          "crossflow moment M",
+                                                          "crossflow moment N",
+                                                          "total right-hand side of the Z equation",
+                                                          "total right-hand side of the M equation",
+                                                          "propeller-race velocity at the rudders (signed)",
+                                                          "propeller-race velocity at the stern planes (signed)",
+                                                          "steady race velocity at the rudders c_r0",
+                                                          "steady race velocity at the stern planes c_s0",
+                                                          "far-field induced velocity u_ainf",
+                                                          "effective angle of attack of the rudder",
+                                                          "effective angle of attack of the starboard stern plane",
+                                                          "effective angle of attack of the port stern plane",
+                                                          "race-corrected vertical stability index G_v(t)",
+                                                          "race-corrected horizontal stability index G_h(t)",
+                                                          "norm of the attitude quaternion (1 in the listing mode)"};
   return m;
 }
 
@@ -71,8 +94,10 @@ std::vector<std::string> header_fields(const std::string& csv) {
   std::vector<std::string> out;
   std::string cur;
   for (char c : line) {
-    if (c == ',') out.push_back(cur), cur.clear();
-    else cur += c;
+    if (c == ',')
+      out.push_back(cur), cur.clear();
+    else
+      cur += c;
   }
   out.push_back(cur);
   return out;
@@ -84,9 +109,10 @@ std::optional<FieldInfo> describe_field(const std::string& name, Units units, co
   const auto& unit = column_units(units);
   if (const auto c = channel_index(name)) return FieldInfo{"number", unit[*c], column_meanings()[*c]};
   // The logged autopilot targets (fitting/measurements.h, Target).
-  for (const auto& [target, c] : {std::pair{"heading_cmd", cPsi}, {"depth_cmd", cZ}, {"pitch_cmd", cTheta},
-                                  {"speed_cmd", cU}})
-    if (name == target) return FieldInfo{"number", unit[c], std::string("autopilot target: commanded ") + column_meanings()[c]};
+  for (const auto& [target, c] :
+       {std::pair{"heading_cmd", cPsi}, {"depth_cmd", cZ}, {"pitch_cmd", cTheta}, {"speed_cmd", cU}})
+    if (name == target)
+      return FieldInfo{"number", unit[c], std::string("autopilot target: commanded ") + column_meanings()[c]};
   // CHANNEL_SUFFIX, the longest suffix first (linear_p05 before p05).
   for (const auto& [suf, what] : suffixes()) {
     const std::string s = std::string("_") + suf;
@@ -114,8 +140,8 @@ std::optional<FieldInfo> describe_field(const std::string& name, Units units, co
                            ": the change of " + column_meanings()[*c] + " per unit relative change of the coefficient"};
   }
   if (const auto id = term_id(name))
-    return FieldInfo{"number", "", "coefficient " + name + " (prime, as in the vehicle file): " +
-                                       std::string(term_table()[*id].doc)};
+    return FieldInfo{"number", "",
+                     "coefficient " + name + " (prime, as in the vehicle file): " + std::string(term_table()[*id].doc)};
   if (name == "sample") return FieldInfo{"integer", "", "sample number"};
   if (name == "status") return FieldInfo{"string", "", "ok, or diverged (the run left the model's range)"};
   if (extra)

@@ -24,8 +24,6 @@ std::string csv_text(const Trajectory<double>& tr) {
   return out;
 }
 
-void write_csv(const std::string& path, const Trajectory<double>& tr) {
-  write_file_atomic(path, csv_text(tr));
-}
+void write_csv(const std::string& path, const Trajectory<double>& tr) { write_file_atomic(path, csv_text(tr)); }
 
 }  // namespace subsim

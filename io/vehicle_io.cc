@@ -1,17 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "io/vehicle_io.h"
 
-#include "io/provenance.h"
-
-#include "model/race.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <type_traits>
 #include <numeric>
+#include <type_traits>
+
+#include "io/provenance.h"
+#include "model/race.h"
 
 namespace subsim {
 
@@ -19,7 +18,8 @@ void read_pid_gains(MapReader& r, PidGains& g, double unit) {
   g.kp = r.number("kp", 0.0) * unit;
   g.ki = r.number("ki", 0.0) * unit;
   g.kd = r.number("kd", 0.0) * unit;
-  if (g.kp < 0 || g.ki < 0 || g.kd < 0) r.error("kp", "gains must be >= 0 (the sign comes from the vehicle's control derivatives)");
+  if (g.kp < 0 || g.ki < 0 || g.kd < 0)
+    r.error("kp", "gains must be >= 0 (the sign comes from the vehicle's control derivatives)");
 }
 
 namespace {
@@ -77,9 +77,8 @@ void read_hull(MapReader& top, Vehicle& v) {
   // XOFF_in: distance aft of the forward perpendicular, strictly increasing (spec §4.1).
   for (size_t i = 0; i < rows.size(); ++i) {
     if (i > 0 && !(rows[i][0] > rows[i - 1][0])) {
-      h->error("offsets", "hull offsets out of order: row " + std::to_string(i) +
-                              " (distance aft of FP " + std::to_string(rows[i][0]) +
-                              ") is not aft of row " + std::to_string(i - 1));
+      h->error("offsets", "hull offsets out of order: row " + std::to_string(i) + " (distance aft of FP " +
+                              std::to_string(rows[i][0]) + ") is not aft of row " + std::to_string(i - 1));
       rows.clear();
       break;
     }
@@ -108,8 +107,7 @@ void read_hull(MapReader& top, Vehicle& v) {
   h->finish();
 }
 
-Table1D make_table(MapReader& r, const std::string& key, std::vector<double> x,
-                   std::vector<double> y) {
+Table1D make_table(MapReader& r, const std::string& key, std::vector<double> x, std::vector<double> y) {
   try {
     return Table1D(std::move(x), std::move(y));
   } catch (const std::exception& e) {
@@ -130,7 +128,9 @@ void read_rihsim(MapReader& p, Vehicle& v) {
   // Open water: rows [J, KT, 10·KQ] (AMBIG-21: KQ tabulated times ten). J = -0.0 means bollard
   // astern (JB = -1).
   auto ow = p.rows("open_water", 3, 2);
-  struct Node { double jb, j, kt, kq; };
+  struct Node {
+    double jb, j, kt, kq;
+  };
   std::vector<Node> nodes;
   for (auto& row : ow) {
     const double j = row[0];
@@ -292,7 +292,8 @@ void read_actuators(MapReader& top, Actuators& act) {
     if (r->has("max")) {
       k.limits->max = r->positive("max") * k.unit;
       if (surface && k.limits->max > 90.0 * kDegToRad)
-        r->error("max", "a control surface turns at most 90 deg either way, got " + round_trip_text(k.limits->max / k.unit));
+        r->error("max",
+                 "a control surface turns at most 90 deg either way, got " + round_trip_text(k.limits->max / k.unit));
     }
     if (r->has("rate")) k.limits->rate = r->positive("rate") * k.unit;
     if (r->has("lag")) {
@@ -395,8 +396,8 @@ void read_coefficients(MapReader& top, Vehicle& v) {
   for (int i = 0; i < n; ++i) {
     const auto& t = term_table()[i];
     if (t.required && !v.given[i])
-      top.errors().add(c->where() + ": missing required coefficient `" + std::string(t.name) +
-                       "` (" + std::string(t.doc) + ")");
+      top.errors().add(c->where() + ": missing required coefficient `" + std::string(t.name) + "` (" +
+                       std::string(t.doc) + ")");
   }
 }
 
@@ -454,19 +455,15 @@ void read_model_options(MapReader& r, ModelOptions& o) {
     o.passive = r.boolean("passive", o.passive);
     o.passive_set = true;
   }
-  if (r.has("eff_angle"))
-    o.eff_angle_principal = r.choice("eff_angle", {"atan2", "principal"}) == "principal";
+  if (r.has("eff_angle")) o.eff_angle_principal = r.choice("eff_angle", {"atan2", "principal"}) == "principal";
   o.fin_sign_auto = r.boolean("fin_sign_auto", o.fin_sign_auto);
   o.reversed_cubic = r.boolean("reversed_cubic", o.reversed_cubic);
-  if (r.has("c0_rps"))
-    o.c0_steady_at_speed = r.choice("c0_rps", {"current", "steady_at_speed"}) == "steady_at_speed";
+  if (r.has("c0_rps")) o.c0_steady_at_speed = r.choice("c0_rps", {"current", "steady_at_speed"}) == "steady_at_speed";
   o.listing_stage1_lag = r.boolean("listing_stage1_lag", o.listing_stage1_lag);
   if (r.has("alpha_rule"))
-    o.alpha_rule = r.choice("alpha_rule", {"robust", "listing"}) == "listing" ? AlphaRule::Listing
-                                                                              : AlphaRule::Robust;
+    o.alpha_rule = r.choice("alpha_rule", {"robust", "listing"}) == "listing" ? AlphaRule::Listing : AlphaRule::Robust;
   if (r.has("eta_rule"))
-    o.eta_rule = r.choice("eta_rule", {"signed", "listing"}) == "listing" ? EtaRule::Listing
-                                                                          : EtaRule::Signed;
+    o.eta_rule = r.choice("eta_rule", {"signed", "listing"}) == "listing" ? EtaRule::Listing : EtaRule::Signed;
   if (r.has("prop_torque_sign")) {
     const double s = r.number("prop_torque_sign");
     if (s != 1.0 && s != -1.0) r.error("prop_torque_sign", "expected +1 or -1");
@@ -481,8 +478,7 @@ void read_model_options(MapReader& r, ModelOptions& o) {
   }
   if (r.has("vortex_mode")) {
     const std::string m = r.choice("vortex_mode", {"off", "fixed_end", "peel_off"});
-    o.vortex_mode = m == "off" ? VortexMode::Off : m == "fixed_end" ? VortexMode::FixedEnd
-                                                                    : VortexMode::PeelOff;
+    o.vortex_mode = m == "off" ? VortexMode::Off : m == "fixed_end" ? VortexMode::FixedEnd : VortexMode::PeelOff;
   }
   o.vortex_listing_quirks = r.boolean("vortex_listing_quirks", o.vortex_listing_quirks);
   o.ki_times_u = r.boolean("ki_times_u", o.ki_times_u);
@@ -511,8 +507,9 @@ Vehicle load_vehicle(const std::string& path, const std::vector<Override>& overr
     for (const auto& [key, r] : {std::pair<const char*, const std::array<double, 3>*>{"cg", &v.cg}, {"cb", &v.cb}})
       for (double x : *r)
         if (!(std::abs(x) <= v.length)) {
-          top.error("mass", std::string("mass.") + key + ": " + round_trip_text(x) +
-                                " lies more than a vehicle length from the origin; expected a point inside the vehicle");
+          top.error("mass",
+                    std::string("mass.") + key + ": " + round_trip_text(x) +
+                        " lies more than a vehicle length from the origin; expected a point inside the vehicle");
           break;
         }
   read_hull(top, v);

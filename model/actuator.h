@@ -28,7 +28,7 @@ namespace subsim {
 struct ActuatorLimits {
   double max = std::numeric_limits<double>::infinity();   // rad (surfaces) or rpm (shaft)
   double rate = std::numeric_limits<double>::infinity();  // rad/s or rpm/s
-  double lag = 0;                                          // s
+  double lag = 0;                                         // s
   bool limited() const { return std::isfinite(max) || std::isfinite(rate) || lag > 0; }
   bool dynamic() const { return std::isfinite(rate) || lag > 0; }  // δ differs from the clamped command
 };
@@ -106,7 +106,9 @@ class ActuatorSegment {
   // δ at time t in the phase in force at t (right-continuous), and in the phase in force just
   // before t (left-continuous: where a new command starts from).
   template <typename S>
-  S operator()(const S& t) const { return at(phase_at(value_of(t)), t); }
+  S operator()(const S& t) const {
+    return at(phase_at(value_of(t)), t);
+  }
   template <typename S>
   S left(const S& t) const {
     int k = 0;
@@ -119,8 +121,10 @@ class ActuatorSegment {
   S at(int k, const S& t) const {
     const Phase& p = ph_[std::min(std::max(k, 0), n_ - 1)];
     switch (p.kind) {
-      case kRamp: return S(p.d) + (t - S(p.start)) * (p.sigma * R_);
-      case kTrack: return S(c0_) + (t - S(t0_)) * s_;
+      case kRamp:
+        return S(p.d) + (t - S(p.start)) * (p.sigma * R_);
+      case kTrack:
+        return S(c0_) + (t - S(t0_)) * s_;
       default: {
         using std::exp;
         const S e = S(s_ * tau_) + (S(p.e) - S(s_ * tau_)) * exp(-(t - S(p.start)) / tau_);
@@ -139,10 +143,10 @@ class ActuatorSegment {
   enum Kind { kRamp, kTrack, kLag };
   struct Phase {
     Kind kind = kTrack;
-    T start{0.0};  // time the phase starts
-    T d{0.0};      // δ there
-    T e{0.0};      // c − δ there
-    int sigma = 0; // ramp direction
+    T start{0.0};   // time the phase starts
+    T d{0.0};       // δ there
+    T e{0.0};       // c − δ there
+    int sigma = 0;  // ramp direction
   };
   // A phase that would start within the integrators' stop resolution (1e-9 s) of the previous
   // one replaces it (the integrators could not stop between them; δ moves by at most R·1e-9).

@@ -73,7 +73,8 @@ class AutopilotController {
     }
     if (ap_.pitch) {
       g_pitch_ = gains(ap_.pitch, v.autopilot_gains.pitch, rule.pitch, "pitch");
-      if (mds == 0) errs.add(m.file + ": autopilot.pitch: the vehicle's stern planes have no pitch moment (MDSS + MDSP = 0)");
+      if (mds == 0)
+        errs.add(m.file + ": autopilot.pitch: the vehicle's stern planes have no pitch moment (MDSS + MDSP = 0)");
       d_stern_ = mds >= 0 ? 1.0 : -1.0;
       lim_stern_ = limit_of(ap_.pitch->limit, v.actuators.stern.max, 30.0 * kDegToRad);
     }
@@ -81,7 +82,8 @@ class AutopilotController {
       g_roll_ = gains(ap_.roll, v.autopilot_gains.roll, rule.roll, "roll");
       const double kd = v.coefficient("KDSS") - v.coefficient("KDSP");
       if (kd == 0)
-        errs.add(m.file + ": autopilot.roll: the vehicle's stern planes have no differential roll moment (KDSS − KDSP = 0)");
+        errs.add(m.file +
+                 ": autopilot.roll: the vehicle's stern planes have no differential roll moment (KDSS − KDSP = 0)");
       d_roll_ = kd >= 0 ? 1.0 : -1.0;
       lim_roll_ = limit_of(ap_.roll->limit, v.actuators.stern.max, 10.0 * kDegToRad);
     }
@@ -141,7 +143,8 @@ class AutopilotController {
     if (ap_.pitch) {
       const T thetadot = x[kQ] * cp - x[kR] * sp;
       // δs = d_s·(kp e + I − kd θ̇ − kw w): an optional heave-velocity feedback inside the saturation.
-      o.stern = T(d_stern_) * pid(g_pitch_, i_pitch_, *theta_ref - e[1], thetadot, lim_stern_, Ts, T(ap_.pitch->kw) * x[kW]);
+      o.stern =
+          T(d_stern_) * pid(g_pitch_, i_pitch_, *theta_ref - e[1], thetadot, lim_stern_, Ts, T(ap_.pitch->kw) * x[kW]);
     }
     if (ap_.roll) {
       const T phidot = x[kP] + (x[kQ] * sp + x[kR] * cp) * tan(e[1]);
@@ -151,7 +154,7 @@ class AutopilotController {
       const double uref = ap_.speed->target(t);
       const double ff = rpm_of_speed_(uref);
       PidGains g = g_speed_;
-      g.kd = 0;  // a PI loop (u̇ is not measured)
+      g.kd = 0;                                              // a PI loop (u̇ is not measured)
       const double lo = -lim_rpm_ - ff, hi = lim_rpm_ - ff;  // the limit is on the rpm itself
       o.rpm = T(ff) + pid_asym(g, i_speed_, T(uref) - x[kU], T(0.0), lo, hi, Ts);
     }
@@ -175,7 +178,9 @@ class AutopilotController {
     const T us = uv > hi ? T(hi) : uv < lo ? T(lo) : u;
     if (g.ki > 0) {
       switch (ap_.anti_windup) {
-        case AntiWindup::None: integ += T(g.ki * Ts) * e; break;
+        case AntiWindup::None:
+          integ += T(g.ki * Ts) * e;
+          break;
         case AntiWindup::Clamp: {
           // The integrator moves only as far as the output stays within [lo, hi] on the side
           // it is pushed to: none while the output is at or past that limit, part of the step

@@ -40,12 +40,9 @@ void Dynamics<T>::init_crossflow() {
   zw_.assign(cx_.size(), 0.0);
   if (cx_.size() >= 2) {
     const size_t n = cx_.size();
-    const double xa = std::max(v.propulsion.kind == PropulsionKind::None ? cx_.front()
-                                                                         : v.propulsion.x_prop,
-                               cx_.front());
-    const double xb = std::max(std::min(cx_.back() - 0.5 * v.hull[n / 2 - (n >= 2 ? 1 : 0)].b,
-                                        cx_.back()),
-                               xa);
+    const double xa =
+        std::max(v.propulsion.kind == PropulsionKind::None ? cx_.front() : v.propulsion.x_prop, cx_.front());
+    const double xb = std::max(std::min(cx_.back() - 0.5 * v.hull[n / 2 - (n >= 2 ? 1 : 0)].b, cx_.back()), xa);
     size_t ia = 0, ib = n - 1;
     while (ia < n && cx_[ia] < xa) ++ia;
     while (ib > 0 && cx_[ib] > xb) --ib;
@@ -76,8 +73,7 @@ void Dynamics<T>::init_crossflow() {
 
 // §4.6 blending, §4.3/§4.4 crossflow, §6 race: the hydrodynamic state of one evaluation.
 template <typename T>
-Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop,
-                          bool with_race_log) const {
+Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop, bool with_race_log) const {
   Aero<T> a;
   if (opt_.crosopt == CrossflowOption::Blended) {
     // |α| and |β| (§1.1) as scalars, so that the fractions carry derivatives.
@@ -116,16 +112,14 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
     const auto& pr = veh_->propulsion.rihsim;
     T n_c0 = prop.rps;
     if (opt_.c0_steady_at_speed) n_c0 = T(steady_rps(value_of(nu[0])));
-    a.race = race_velocities(race_c_, coef_[kfwd_], coef_[krev_], prop.va, pr.diameter, prop.ktt,
-                             prop.s_adv, n_c0);
+    a.race = race_velocities(race_c_, coef_[kfwd_], coef_[krev_], prop.va, pr.diameter, prop.ktt, prop.s_adv, n_c0);
     a.has_race = true;
   }
   return a;
 }
 
 template <typename T>
-std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero,
-                                        bool revised) const {
+std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero, bool revised) const {
   std::array<T, 6> out;
   for (auto& x : out) x = T(0.0);
   if (zero)
@@ -146,9 +140,9 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu, std::array<T
     constexpr size_t kBlock = 64;
     double ucb[kBlock];
     double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0;
-    const double *X = cx_.data(), *WH = cwh_.data(), *WB = cwb_.data(), *WXB = cwxb_.data(),
-                 *WXH = cwxh_.data(), *ZW = zw_.data(), *ZRE = zre_.data(), *ZWH = zwh_.data(),
-                 *ZWB = zwb_.data(), *ZWXB = zwxb_.data(), *ZWXH = zwxh_.data();
+    const double *X = cx_.data(), *WH = cwh_.data(), *WB = cwb_.data(), *WXB = cwxb_.data(), *WXH = cwxh_.data(),
+                 *ZW = zw_.data(), *ZRE = zre_.data(), *ZWH = zwh_.data(), *ZWB = zwb_.data(), *ZWXB = zwxb_.data(),
+                 *ZWXH = zwxh_.data();
     for (size_t i0 = 0; i0 < cx_.size(); i0 += kBlock) {
       const size_t i1 = std::min(cx_.size(), i0 + kBlock);
       for (size_t i = i0; i < i1; ++i) {
@@ -228,14 +222,10 @@ std::array<T, 6> Dynamics<T>::crossflow(const std::array<T, 6>& nu, std::array<T
         // The revised sums, unrolled (c·x·x weights precomputed): sy, sz, sm, sn.
         const double h = cwh_[i], xh = cwxh_[i], xxh = cwxxh_[i];
         const double b = cwb_[i], xb = cwxb_[i], xxb = cwxxb_[i];
-        s[0] += h * vu, d[0][0] += h * fv, d[0][1] += h * fw, d[0][2] -= xh * fw,
-            d[0][3] += xh * fv;
-        s[1] += b * wu, d[1][0] += b * fw, d[1][1] += b * gw, d[1][2] -= xb * gw,
-            d[1][3] += xb * fw;
-        s[2] += xb * wu, d[2][0] += xb * fw, d[2][1] += xb * gw, d[2][2] -= xxb * gw,
-            d[2][3] += xxb * fw;
-        s[3] += xh * vu, d[3][0] += xh * fv, d[3][1] += xh * fw, d[3][2] -= xxh * fw,
-            d[3][3] += xxh * fv;
+        s[0] += h * vu, d[0][0] += h * fv, d[0][1] += h * fw, d[0][2] -= xh * fw, d[0][3] += xh * fv;
+        s[1] += b * wu, d[1][0] += b * fw, d[1][1] += b * gw, d[1][2] -= xb * gw, d[1][3] += xb * fw;
+        s[2] += xb * wu, d[2][0] += xb * fw, d[2][1] += xb * gw, d[2][2] -= xxb * gw, d[2][3] += xxb * fw;
+        s[3] += xh * vu, d[3][0] += xh * fv, d[3][1] += xh * fw, d[3][2] -= xxh * fw, d[3][3] += xxh * fv;
         if (zero && zw_[i] != 0.0) {
           const double re = uc * zd_[i] / nu_k;
           double slope;

@@ -25,8 +25,8 @@
 
 #include "model/maneuver.h"
 #include "model/math.h"
-#include "model/terms.h"
 #include "model/race.h"
+#include "model/terms.h"
 #include "model/vehicle.h"
 #include "model/vortex.h"
 
@@ -109,18 +109,32 @@ template <typename T>
 struct Products {
   T uu, uv, uw, up, uq, ur, vv, vw, vp, vq, vr, ww, wp, wq, wr, pp, pq, pr, qq, qr, rr;
   explicit Products(const std::array<T, 6>& n)
-      : uu(n[0] * n[0]), uv(n[0] * n[1]), uw(n[0] * n[2]), up(n[0] * n[3]), uq(n[0] * n[4]),
-        ur(n[0] * n[5]), vv(n[1] * n[1]), vw(n[1] * n[2]), vp(n[1] * n[3]), vq(n[1] * n[4]),
-        vr(n[1] * n[5]), ww(n[2] * n[2]), wp(n[2] * n[3]), wq(n[2] * n[4]), wr(n[2] * n[5]),
-        pp(n[3] * n[3]), pq(n[3] * n[4]), pr(n[3] * n[5]), qq(n[4] * n[4]), qr(n[4] * n[5]),
+      : uu(n[0] * n[0]),
+        uv(n[0] * n[1]),
+        uw(n[0] * n[2]),
+        up(n[0] * n[3]),
+        uq(n[0] * n[4]),
+        ur(n[0] * n[5]),
+        vv(n[1] * n[1]),
+        vw(n[1] * n[2]),
+        vp(n[1] * n[3]),
+        vq(n[1] * n[4]),
+        vr(n[1] * n[5]),
+        ww(n[2] * n[2]),
+        wp(n[2] * n[3]),
+        wq(n[2] * n[4]),
+        wr(n[2] * n[5]),
+        pp(n[3] * n[3]),
+        pq(n[3] * n[4]),
+        pr(n[3] * n[5]),
+        qq(n[4] * n[4]),
+        qr(n[4] * n[5]),
         rr(n[5] * n[5]) {}
 };
 
 // Consistent-mode state: body velocities, earth position, unit quaternion (scalar first), shaft.
 // kDist is the distance travelled along body x, ∫u dt (the sail vortex's delay coordinate).
-enum StateIndex : int {
-  kU = 0, kV, kW, kP, kQ, kR, kXe, kYe, kZe, kQ0, kQ1, kQ2, kQ3, kRps, kDist, kStateSize
-};
+enum StateIndex : int { kU = 0, kV, kW, kP, kQ, kR, kXe, kYe, kZe, kQ0, kQ1, kQ2, kQ3, kRps, kDist, kStateSize };
 
 template <typename T>
 using State = std::array<T, kStateSize>;
@@ -137,9 +151,8 @@ class Dynamics {
 
   // Consistent mode: the whole ODE.
   // `vortex` is the shed-vorticity history (nullptr when the sail vortex is off).
-  void derivative(const T& t, const State<T>& x, const ControlInputs<T>& c,
-                  const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag,
-                  const VortexHistory<T>* vortex = nullptr) const;
+  void derivative(const T& t, const State<T>& x, const ControlInputs<T>& c, const BuoyancyState& b, State<T>& dx,
+                  Diagnostics<T>* diag, const VortexHistory<T>* vortex = nullptr) const;
   bool vortex_on() const { return vortex_on_; }
   // α, β and U by the rules of spec §1.1 and the options (blending, diagnostics, vortex).
   FlowAngles<T> flow_angles(const std::array<T, 6>& nu) const;
@@ -150,23 +163,19 @@ class Dynamics {
   // Forces and moments on the body, given velocities nu = (u,v,w,p,q,r), the gravity direction in
   // body axes gb = R^T e_z, the controls and the propulsion and crossflow already evaluated.
   void body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb, const ControlInputs<T>& c,
-                const BuoyancyState& b, const PropulsionOut<T>& prop, const Aero<T>& aero,
-                std::array<T, 6>& rhs, const VortexOut<T>* vort = nullptr,
-                EffectiveAngles<T>* eff_out = nullptr) const;
+                const BuoyancyState& b, const PropulsionOut<T>& prop, const Aero<T>& aero, std::array<T, 6>& rhs,
+                const VortexOut<T>* vort = nullptr, EffectiveAngles<T>* eff_out = nullptr) const;
   // Crossflow (revised, zero-speed or blended), blending fractions and race for one state.
   // The race is computed when the race model is on, or for the log (`with_race_log`).
-  Aero<T> aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop,
-               bool with_race_log = false) const;
+  Aero<T> aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop, bool with_race_log = false) const;
   // Race-corrected stability indices G_v, G_h at the given race (spec §12).
   std::pair<T, T> race_indices(const std::array<T, 6>& nu, const RaceOut<T>& race) const;
   bool race_on() const { return opt_.race_model; }
-  PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state,
-                              const T& command) const;
+  PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state, const T& command) const;
   // Constant-C_D crossflow (§4.3) and, when `zero` is given, the zero-speed local-C_D(Re)
   // integral between x_t and x_b (§4.4) from the same station loop.
   // `revised = false` skips the constant-C_D sums (their weight LOFRAC is 0).
-  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr,
-                             bool revised = true) const;
+  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr, bool revised = true) const;
   void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
   void diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const;
   // Motor torque Q_m for the torque and power commands at shaft speed rps (rev/s).
@@ -189,14 +198,12 @@ class Dynamics {
   // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.
   // fd gets the hull's own forces (the passive mode limits their power), fc the control and
   // star terms; outside the passive mode everything goes to fd.
-  void polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
-                  const T& eta_factor, const T& lofrac, const T& upfrac, std::array<T, 6>& fd,
-                  std::array<T, 6>& fc) const;
+  void polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c, const T& eta_factor,
+                  const T& lofrac, const T& upfrac, std::array<T, 6>& fd, std::array<T, 6>& fc) const;
   std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
   void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch, double* power_out) const;
-  void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r,
-                   std::array<T, 6>& f, EffectiveAngles<T>* eff_out,
-                   std::array<T, 6>* f0 = nullptr) const;
+  void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r, std::array<T, 6>& f,
+                   EffectiveAngles<T>* eff_out, std::array<T, 6>* f0 = nullptr) const;
   void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
                  std::array<T, kMonoCount>& m) const;
   PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;
@@ -239,8 +246,7 @@ class Dynamics {
 
 // Rotation body -> earth from a (not necessarily unit) quaternion, scalar first.
 template <typename T>
-void rotation_from_quaternion(const T& q0, const T& q1, const T& q2, const T& q3,
-                              Eigen::Matrix<T, 3, 3>& R) {
+void rotation_from_quaternion(const T& q0, const T& q1, const T& q2, const T& q3, Eigen::Matrix<T, 3, 3>& R) {
   using std::sqrt;
   const T inv = 1.0 / sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3);
   const T a = q0 * inv, b = q1 * inv, c = q2 * inv, d = q3 * inv;
@@ -260,8 +266,7 @@ template <typename T>
 void rotation_from_euler(const T& phi, const T& theta, const T& psi, Eigen::Matrix<T, 3, 3>& R) {
   using std::cos;
   using std::sin;
-  const T c4 = cos(phi), s4 = sin(phi), c5 = cos(theta), s5 = sin(theta), c6 = cos(psi),
-          s6 = sin(psi);
+  const T c4 = cos(phi), s4 = sin(phi), c5 = cos(theta), s5 = sin(theta), c6 = cos(psi), s6 = sin(psi);
   R(0, 0) = c5 * c6;
   R(0, 1) = -c4 * s6 + s4 * s5 * c6;
   R(0, 2) = s4 * s6 + c4 * s5 * c6;
@@ -277,8 +282,8 @@ template <typename T>
 std::array<T, 4> quaternion_from_euler(const T& phi, const T& theta, const T& psi) {
   using std::cos;
   using std::sin;
-  const T cr = cos(phi / 2.0), sr = sin(phi / 2.0), cp = cos(theta / 2.0), sp = sin(theta / 2.0),
-          cy = cos(psi / 2.0), sy = sin(psi / 2.0);
+  const T cr = cos(phi / 2.0), sr = sin(phi / 2.0), cp = cos(theta / 2.0), sp = sin(theta / 2.0), cy = cos(psi / 2.0),
+          sy = sin(psi / 2.0);
   return {cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
           cr * cp * sy - sr * sp * cy};
 }

@@ -44,8 +44,7 @@ bool has_derivative(const T& x) {
 namespace subsim {
 
 template <typename T>
-Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> coef,
-                      MotorCommand motor)
+Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> coef, MotorCommand motor)
     : veh_(&v), opt_(opt), coef_(std::move(coef)), motor_(motor), mass_(v.mass()) {
   if (static_cast<int>(coef_.size()) != term_count())
     throw std::logic_error("Dynamics: coefficient vector has the wrong size");
@@ -59,11 +58,9 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
 }
 
 template <typename T>
-void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb,
-                           const ControlInputs<T>& c, const BuoyancyState& b,
-                           const PropulsionOut<T>& prop, const Aero<T>& aero,
-                           std::array<T, 6>& rhs, const VortexOut<T>* vort,
-                           EffectiveAngles<T>* eff_out) const {
+void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& gb, const ControlInputs<T>& c,
+                           const BuoyancyState& b, const PropulsionOut<T>& prop, const Aero<T>& aero,
+                           std::array<T, 6>& rhs, const VortexOut<T>* vort, EffectiveAngles<T>* eff_out) const {
   const Products<T> P(nu);
   rigid_body(P, rhs);
   hydrostatics(gb, b, rhs);
@@ -98,8 +95,7 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
 // changes. The force is continuous where P changes sign but has a kink there; `branch` 0 or 1
 // holds the choice fixed (an integrator that stops at the sign changes, docs/model.md).
 template <typename T>
-void Dynamics<T>::limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch,
-                              double* power_out) const {
+void Dynamics<T>::limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch, double* power_out) const {
   T pw = nu[0] * fd[0];
   for (int i = 1; i < 6; ++i) pw += nu[i] * fd[i];
   if (power_out) *power_out = value_of(pw);
@@ -132,8 +128,7 @@ FlowAngles<T> Dynamics<T>::flow_angles(const std::array<T, 6>& nu) const {
   } else if (std::abs(value_of(w)) > 1e-11 && std::abs(value_of(u)) > 0.01) {
     f.alpha = atan2_s(w, ux);
   }
-  if (std::abs(value_of(v)) > 1e-21 && value_of(f.speed) > 0.01)
-    f.beta = asin(clamp_s(T(-v / f.speed), -1.0, 1.0));
+  if (std::abs(value_of(v)) > 1e-21 && value_of(f.speed) > 0.01) f.beta = asin(clamp_s(T(-v / f.speed), -1.0, 1.0));
   return f;
 }
 
@@ -166,9 +161,8 @@ void Dynamics<T>::diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>&
 }
 
 template <typename T>
-void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<T>& c,
-                             const BuoyancyState& b, State<T>& dx, Diagnostics<T>* diag,
-                             const VortexHistory<T>* vortex) const {
+void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<T>& c, const BuoyancyState& b,
+                             State<T>& dx, Diagnostics<T>* diag, const VortexHistory<T>* vortex) const {
   (void)t;
   const std::array<T, 6> nu = {x[kU], x[kV], x[kW], x[kP], x[kQ], x[kR]};
   Eigen::Matrix<T, 3, 3> R;
@@ -179,8 +173,7 @@ void Dynamics<T>::derivative(const T& t, const State<T>& x, const ControlInputs<
   std::array<T, 6> rhs;
   VortexOut<T> vort;
   const bool use_vortex = vortex_on_ && vortex != nullptr;
-  if (use_vortex)
-    vort = vortex_consistent(veh_->sail, opt_.vortex_mode, nu, value_of(x[kDist]), beta_abs(nu), *vortex);
+  if (use_vortex) vort = vortex_consistent(veh_->sail, opt_.vortex_mode, nu, value_of(x[kDist]), beta_abs(nu), *vortex);
   EffectiveAngles<T> eff;
   body_rhs(nu, gb, c, b, prop, ae, rhs, use_vortex ? &vort : nullptr, diag ? &eff : nullptr);
   std::array<T, 6> acc;

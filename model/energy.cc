@@ -39,12 +39,11 @@ Eigen::Matrix<double, 6, 6> energy_mass_matrix(const Vehicle& v) {
   return rigid_body_mass_matrix(v) + 0.5 * (ma + ma.transpose());
 }
 
-double mechanical_energy(const Vehicle& v, const std::array<double, 6>& nu, double z, double phi,
-                         double theta, double buoyancy, const std::array<double, 3>& moment) {
+double mechanical_energy(const Vehicle& v, const std::array<double, 6>& nu, double z, double phi, double theta,
+                         double buoyancy, const std::array<double, 3>& moment) {
   const Eigen::Map<const Eigen::Matrix<double, 6, 1>> n(nu.data());
   const double kinetic = 0.5 * n.dot(energy_mass_matrix(v) * n);
-  const double gb[3] = {-std::sin(theta), std::cos(theta) * std::sin(phi),
-                        std::cos(theta) * std::cos(phi)};
+  const double gb[3] = {-std::sin(theta), std::cos(theta) * std::sin(phi), std::cos(theta) * std::cos(phi)};
   double arm = 0;
   for (int i = 0; i < 3; ++i) arm += gb[i] * (v.weight * v.cg[i] - moment[i]);
   return kinetic - (v.weight - buoyancy) * z - arm;

@@ -26,7 +26,7 @@ Eigen::Matrix<double, 6, 6> added_mass_matrix(const Vehicle& v);
 
 // E for the body velocities nu = (u, v, w, p, q, r), depth z and Euler angles (φ, θ) with
 // buoyancy `b` (B and Σ r_i B_i).
-double mechanical_energy(const Vehicle& v, const std::array<double, 6>& nu, double z, double phi,
-                         double theta, double buoyancy, const std::array<double, 3>& moment);
+double mechanical_energy(const Vehicle& v, const std::array<double, 6>& nu, double z, double phi, double theta,
+                         double buoyancy, const std::array<double, 3>& moment);
 
 }  // namespace subsim

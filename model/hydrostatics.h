@@ -10,8 +10,7 @@ namespace subsim {
 
 // §2.4: hydrostatics, with the gravity direction gb = (−sθ, cθ sφ, cθ cφ) in body axes.
 template <typename T>
-void Dynamics<T>::hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b,
-                               std::array<T, 6>& f) const {
+void Dynamics<T>::hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const {
   const Vehicle& v = *veh_;
   const double wmb = v.weight - b.b;
   const double ax = v.cg[0] * v.weight - b.moment[0];

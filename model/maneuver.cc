@@ -13,8 +13,7 @@ std::vector<double> Maneuver::breakpoints() const {
   if (zigzag) b.push_back(zigzag->start);
   std::sort(b.begin(), b.end());
   b.erase(std::unique(b.begin(), b.end()), b.end());
-  b.erase(std::remove_if(b.begin(), b.end(), [&](double t) { return t <= 0 || t >= duration; }),
-          b.end());
+  b.erase(std::remove_if(b.begin(), b.end(), [&](double t) { return t <= 0 || t >= duration; }), b.end());
   return b;
 }
 

@@ -17,11 +17,11 @@ namespace subsim {
 enum class MotorCommand { Torque = 1, Power = 2, Rpm = 3, Speed = 4 };  // PROPOPT 1..4
 
 struct InitialState {
-  double u = 0, v = 0, w = 0;    // speed units
-  double p = 0, q = 0, r = 0;    // rad/s
-  double x = 0, y = 0, z = 0;    // earth, z down
+  double u = 0, v = 0, w = 0;          // speed units
+  double p = 0, q = 0, r = 0;          // rad/s
+  double x = 0, y = 0, z = 0;          // earth, z down
   double phi = 0, theta = 0, psi = 0;  // rad
-  std::optional<double> rpm;     // nullopt: steady rpm at the initial speed
+  std::optional<double> rpm;           // nullopt: steady rpm at the initial speed
 };
 
 // A step change of buoyancy (spec §10): B += delta at time t, acting at `at` (body coordinates).
@@ -50,11 +50,11 @@ struct ZigZag {
 // sampled at `rate` and held between samples.
 enum class AntiWindup { None, Clamp, BackCalculation };
 struct AutopilotLoop {
-  Schedule target;  // rad (heading, pitch), length units (depth), speed units (speed)
+  Schedule target;                // rad (heading, pitch), length units (depth), speed units (speed)
   std::optional<PidGains> gains;  // nullopt: the vehicle's autopilot_gains
-  double limit = 0;  // output saturation (0: the default, docs/maneuvers.md)
-  double prefilter = 0;  // depth loop: time constant of a first-order filter on the target, s (0: none)
-  double kw = 0;         // pitch loop: heave-velocity feedback, rad of plane per speed unit of w
+  double limit = 0;               // output saturation (0: the default, docs/maneuvers.md)
+  double prefilter = 0;           // depth loop: time constant of a first-order filter on the target, s (0: none)
+  double kw = 0;                  // pitch loop: heave-velocity feedback, rad of plane per speed unit of w
 };
 struct Autopilot {
   double rate = 10;  // Hz
@@ -77,7 +77,7 @@ struct Maneuver {
   std::array<double, 3> current{};
   Schedule rudder, stern_starboard, stern_port, bow;  // rad
   MotorCommand motor = MotorCommand::Rpm;
-  Schedule command;  // torque, power, rpm or speed, per `motor`; empty: hold the initial rpm
+  Schedule command;        // torque, power, rpm or speed, per `motor`; empty: hold the initial rpm
   bool rpm_ratio = false;  // rpm command given as a multiple of the initial rpm
   std::vector<BuoyancyStep> buoyancy_steps;
   std::optional<ZigZag> zigzag;

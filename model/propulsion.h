@@ -11,8 +11,7 @@ namespace subsim {
 
 // §5.4: RIHSIM propulsion, evaluated from the given state (consistent mode: every stage).
 template <typename T>
-PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& rps_state,
-                                          const T& command) const {
+PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
   using std::sin;
   using std::sqrt;
   const Vehicle& veh = *veh_;
@@ -28,8 +27,7 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
   // sin β_p with β_p = atan2(√(v_p²+w_p²), u), 0 unless u > 0.01; only needed when the wake or
   // the thrust deduction depend on it.
   T sin_bp(0.0);
-  if (value_of(u) > 0.01 && (pr.wake_beta != 0.0 || pr.thrust_beta != 0.0))
-    sin_bp = sin(atan2_s(hypot_s(vp, wp), u));
+  if (value_of(u) > 0.01 && (pr.wake_beta != 0.0 || pr.thrust_beta != 0.0)) sin_bp = sin(atan2_s(hypot_s(vp, wp), u));
   const T wake = (1.0 - pr.wake) + pr.wake_beta * sin_bp;
   const T thst = (1.0 - pr.thrust_deduction) + pr.thrust_beta * sin_bp;
   const T va = wake * u;
@@ -76,8 +74,7 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
   o.fxp = o.thrust - o.drag;
   // Shaft dynamics (torque and power motors): d(rps)/dt = (η_s Q_m − Q_p)/(2π I_DT).
   if (motor_ == MotorCommand::Torque || motor_ == MotorCommand::Power)
-    o.rps_dot = (pr.shaft_efficiency * motor_torque(command, n) - o.qprop) /
-                (2.0 * kPi * pr.shaft_inertia);
+    o.rps_dot = (pr.shaft_efficiency * motor_torque(command, n) - o.qprop) / (2.0 * kPi * pr.shaft_inertia);
   // η = ±u_c/u with u_c the steady speed at |rpm| (AMBIG-18); 0 for |u| <= 0.01.
   const T rpm = 60.0 * n;
   if (std::abs(value_of(u)) > 0.01 && !pr.speed_of_rpm.empty()) {
@@ -99,8 +96,7 @@ T Dynamics<T>::motor_torque(const T& command, const T& n) const {
 }
 
 template <typename T>
-PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rps_state,
-                                         const T& command) const {
+PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
   using std::log10;
   using std::sqrt;
   const Vehicle& veh = *veh_;
@@ -125,8 +121,7 @@ PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rp
       const double e = value_of(o.eta);
       const int i = e >= pr.fxp_div[0] ? 0 : e >= pr.fxp_div[1] ? 1 : e >= pr.fxp_div[2] ? 2 : 3;
       const double r2 = 0.5 * veh.constants.rho * veh.length * veh.length;
-      o.fxp = r2 * ((pr.fxp_a[i] + dx) * u * u + pr.fxp_b[i] * cf * u * uc +
-                    pr.fxp_c[i] * cf * cf * uc * uc);
+      o.fxp = r2 * ((pr.fxp_a[i] + dx) * u * u + pr.fxp_b[i] * cf * u * uc + pr.fxp_c[i] * cf * cf * uc * uc);
       o.thrust = o.fxp;
       o.eta_factor = opt_.eta_c_factor ? T(cf * o.eta - 1.0) : T(o.eta - 1.0);  // AMBIG-19
       return o;

@@ -15,12 +15,10 @@ namespace subsim {
 // (positive upstream of the disk). k(x') + k(−x') = 1 at every node.
 inline const Table1D& savart_k_table() {
   static const Table1D t(
-      {-4.0, -3.0, -2.5, -2.0, -1.5, -1.0, -0.9, -0.8, -0.7, -0.6, -0.5, -0.4, -0.3, -0.2, -0.1,
-       0.0,  0.1,  0.2,  0.3,  0.4,  0.5,  0.6,  0.7,  0.8,  0.9,  1.0,  1.5,  2.0,  2.5,  3.0,
-       4.0},
-      {1.000, 0.988, 0.973, 0.955, 0.926, 0.882, 0.875, 0.863, 0.847, 0.824, 0.804,
-       0.776, 0.733, 0.682, 0.604, 0.500, 0.396, 0.318, 0.267, 0.224, 0.196, 0.176,
-       0.153, 0.137, 0.125, 0.118, 0.074, 0.045, 0.027, 0.012, 0.000});
+      {-4.0, -3.0, -2.5, -2.0, -1.5, -1.0, -0.9, -0.8, -0.7, -0.6, -0.5, -0.4, -0.3, -0.2, -0.1, 0.0,
+       0.1,  0.2,  0.3,  0.4,  0.5,  0.6,  0.7,  0.8,  0.9,  1.0,  1.5,  2.0,  2.5,  3.0,  4.0},
+      {1.000, 0.988, 0.973, 0.955, 0.926, 0.882, 0.875, 0.863, 0.847, 0.824, 0.804, 0.776, 0.733, 0.682, 0.604, 0.500,
+       0.396, 0.318, 0.267, 0.224, 0.196, 0.176, 0.153, 0.137, 0.125, 0.118, 0.074, 0.045, 0.027, 0.012, 0.000});
   return t;
 }
 
@@ -36,14 +34,14 @@ struct RaceOut {
 
 struct RaceConstants {
   double racet3 = 0, racet4 = 1, racet5 = 0, racet6 = 1;  // in-race and out-of-race fractions
-  double ktss = 0;                                         // steady-state K_T (§5.3)
+  double ktss = 0;                                        // steady-state K_T (§5.3)
 };
 
 // §6.3: race at the surfaces from V_a, D, the β-form thrust coefficient KTT(JB) and
 // S = V_a² + (nD)² (K_T·(nD)² = KTT·S, finite at n = 0); n_c0 is the shaft speed (rps) of c0.
 template <typename T>
-RaceOut<T> race_velocities(const RaceConstants& rc, const T& k_forward, const T& k_reversed,
-                           const T& va, double D, const T& ktt, const T& s, const T& n_c0) {
+RaceOut<T> race_velocities(const RaceConstants& rc, const T& k_forward, const T& k_reversed, const T& va, double D,
+                           const T& ktt, const T& s, const T& n_c0) {
   using std::sqrt;
   RaceOut<T> o;
   o.va = va;
@@ -86,10 +84,9 @@ T limit_effective_angle(const T& e, const T& c, const T& lim_ahead, const T& lim
 // (0.70 rad, the coefficient DELIM) with the race ahead (c > 0) and ±lim_reversed (0.43 rad,
 // DELIMR) reversed. `principal` uses atan(crossflow/c) (AMBIG-14).
 template <typename T>
-T effective_angle(const T& delta, const T& crossflow, const T& c, double sigma, bool principal,
-                  const T& lim_ahead, const T& lim_reversed) {
-  return limit_effective_angle(T(delta - race_flow_angle(crossflow, c, sigma, principal)), c,
-                               lim_ahead, lim_reversed);
+T effective_angle(const T& delta, const T& crossflow, const T& c, double sigma, bool principal, const T& lim_ahead,
+                  const T& lim_reversed) {
+  return limit_effective_angle(T(delta - race_flow_angle(crossflow, c, sigma, principal)), c, lim_ahead, lim_reversed);
 }
 
 }  // namespace subsim

@@ -36,8 +36,7 @@ void Dynamics<T>::init_race() {
   has_race_ = v.propulsion.kind == PropulsionKind::Rihsim && v.race.present;
   if (has_race_) {
     const auto& g = v.race;
-    race_c_.racet3 = (g.rudder_in_race_top + g.rudder_in_race_bottom) /
-                     (g.rudder_area_top + g.rudder_area_bottom);
+    race_c_.racet3 = (g.rudder_in_race_top + g.rudder_in_race_bottom) / (g.rudder_area_top + g.rudder_area_bottom);
     race_c_.racet4 = 0.5 * ((g.rudder_area_top - g.rudder_in_race_top) / g.rudder_area_top +
                             (g.rudder_area_bottom - g.rudder_in_race_bottom) / g.rudder_area_bottom);
     race_c_.racet5 = g.stern_in_race / g.stern_area;
@@ -49,9 +48,9 @@ void Dynamics<T>::init_race() {
     }
   }
   if (opt_.race_model && !has_race_)
-    throw std::invalid_argument(
-        v.file + ": the propeller-race model needs rihsim propulsion (K_T curves) and a race: "
-                 "section; for the zero-speed crossflow alone set options.race_model: off");
+    throw std::invalid_argument(v.file +
+                                ": the propeller-race model needs rihsim propulsion (K_T curves) and a race: "
+                                "section; for the zero-speed crossflow alone set options.race_model: off");
   if (opt_.race_model && motor_ == MotorCommand::Speed)
     throw std::invalid_argument(
         "the propeller-race model cannot run with the command-speed propulsion (PROPOPT 4 "
@@ -61,9 +60,8 @@ void Dynamics<T>::init_race() {
 // §7: effective angles and the race EOM (listing form, with the AMBIG-03/04 fixes and the σ
 // signs of AMBIG-17).
 template <typename T>
-void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c,
-                              const RaceOut<T>& rc, std::array<T, 6>& f,
-                              EffectiveAngles<T>* eff_out, std::array<T, 6>* f0) const {
+void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& rc,
+                              std::array<T, 6>& f, EffectiveAngles<T>* eff_out, std::array<T, 6>* f0) const {
   const T &v = nu[1], &w = nu[2], &q = nu[4], &r = nu[5];
   const double xs = veh_->x_stern;
   const T vs = v + xs * r, ws = w - xs * q;
@@ -85,23 +83,22 @@ void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>
   const T rud = sigma_r_ * (rc.cr - rc.cr0) * (-v - xs * r);
   // Stern planes: (c_s − c_s0)(x_s q − w) + δ c_s², the cubic on δ_se.
   const T pl = sigma_s_ * (rc.cs - rc.cs0) * (xs * q - w);
-  auto add = [&](const T& dr, const T& dss, const T& dsp, const EffectiveAngles<T>& ea,
-                 std::array<T, 6>& out) {
+  auto add = [&](const T& dr, const T& dss, const T& dsp, const EffectiveAngles<T>& ea, std::array<T, 6>& out) {
     const T dre3 = ea.dre * ea.dre * ea.dre * cr2;
     out[1] += C[ydre_] * (rud + dr * cr2) + C[rev_r ? ydre3r_ : ydre3_] * dre3;
     out[5] += C[ndre_] * (rud + dr * cr2) + C[rev_r ? ndre3r_ : ndre3_] * dre3;
     out[3] += C[kdre_] * (rud + dr * cr2) + C[kdre3_] * dre3;
     const T ss3 = ea.dsse * ea.dsse * ea.dsse * cs2, sp3 = ea.dspe * ea.dspe * ea.dspe * cs2;
     const T ss = pl + dss * cs2, sp = pl + dsp * cs2;
-    out[2] += C[zdsse_] * ss + C[zdspe_] * sp + C[rev_s ? zdsse3r_ : zdsse3_] * ss3 +
-              C[rev_s ? zdspe3r_ : zdspe3_] * sp3;
-    out[4] += C[mdsse_] * ss + C[mdspe_] * sp + C[rev_s ? mdsse3r_ : mdsse3_] * ss3 +
-              C[rev_s ? mdspe3r_ : mdspe3_] * sp3;
-    out[3] += C[kdsse_] * ss + C[kdspe_] * sp + C[rev_s ? kdsse3r_ : kdsse3_] * ss3 +
-              C[rev_s ? kdspe3r_ : kdspe3_] * sp3;
+    out[2] +=
+        C[zdsse_] * ss + C[zdspe_] * sp + C[rev_s ? zdsse3r_ : zdsse3_] * ss3 + C[rev_s ? zdspe3r_ : zdspe3_] * sp3;
+    out[4] +=
+        C[mdsse_] * ss + C[mdspe_] * sp + C[rev_s ? mdsse3r_ : mdsse3_] * ss3 + C[rev_s ? mdspe3r_ : mdspe3_] * sp3;
+    out[3] +=
+        C[kdsse_] * ss + C[kdspe_] * sp + C[rev_s ? kdsse3r_ : kdsse3_] * ss3 + C[rev_s ? kdspe3r_ : kdspe3_] * sp3;
     // Control-surface drag.
-    out[0] += C[xdre2_] * ea.dre * ea.dre * cr2 +
-              (C[xdsse2_] * ea.dsse * ea.dsse + C[xdspe2_] * ea.dspe * ea.dspe) * cs2;
+    out[0] +=
+        C[xdre2_] * ea.dre * ea.dre * cr2 + (C[xdsse2_] * ea.dsse * ea.dsse + C[xdspe2_] * ea.dspe * ea.dspe) * cs2;
   };
   add(c.dr, c.dss, c.dsp, e, f);
   if (!f0) return;
@@ -114,8 +111,7 @@ void Dynamics<T>::race_forces(const std::array<T, 6>& nu, const ControlInputs<T>
 }
 
 template <typename T>
-std::pair<T, T> Dynamics<T>::race_indices(const std::array<T, 6>& nu,
-                                          const RaceOut<T>& rc) const {
+std::pair<T, T> Dynamics<T>::race_indices(const std::array<T, 6>& nu, const RaceOut<T>& rc) const {
   const Vehicle& v = *veh_;
   const auto si = stability_indices(v);
   const double u = value_of(nu[0]);

@@ -27,8 +27,8 @@ void Dynamics<T>::init_polynomial() {
   // With the race model on (spec §3.5), the race EOM replaces the η terms, the linear control
   // terms and the control-surface drag of the Revised EOM.
   auto replaced_by_race = [](std::string_view n) {
-    for (const char* r : {"YDR", "ZDSS", "ZDSP", "KDR", "KDSS", "KDSP", "MDSS", "MDSP", "NDR",
-                          "XDRDR", "XDSSDSS", "XDSPDSP"})
+    for (const char* r :
+         {"YDR", "ZDSS", "ZDSP", "KDR", "KDSS", "KDSP", "MDSS", "MDSP", "NDR", "XDRDR", "XDSSDSS", "XDSPDSP"})
       if (n == r) return true;
     return false;
   };
@@ -47,8 +47,11 @@ void Dynamics<T>::init_polynomial() {
         need_[static_cast<int>(Mono::u_absu)] = true;
         continue;
       }
-      for (auto [name, mono] : {std::pair{"YVU", Mono::absu_v}, {"ZWU", Mono::absu_w},
-                                {"KPU", Mono::absu_p}, {"MQU", Mono::absu_q}, {"NRU", Mono::absu_r}})
+      for (auto [name, mono] : {std::pair{"YVU", Mono::absu_v},
+                                {"ZWU", Mono::absu_w},
+                                {"KPU", Mono::absu_p},
+                                {"MQU", Mono::absu_q},
+                                {"NRU", Mono::absu_r}})
         if (t.name == name) a.mono = static_cast<int>(mono);
       need_[a.mono] = true;
       const bool ctrl = is_control_or_star(t.mono);
@@ -64,22 +67,21 @@ void Dynamics<T>::init_polynomial() {
     if (t.group == Group::Hull) (var ? hull_var_ : hull_const_).push_back(a);
     if (t.group == Group::Eta) (var ? eta_var_ : eta_const_).push_back(a);
     if (t.group == Group::HighAngle) (var ? high_var_ : high_const_).push_back(a);
-    if (t.group == Group::Hull || t.group == Group::Eta || t.group == Group::HighAngle)
-      need_[a.mono] = true;
+    if (t.group == Group::Hull || t.group == Group::Eta || t.group == Group::HighAngle) need_[a.mono] = true;
   }
   need_[static_cast<int>(Mono::p_absp)] = true;  // KPABP also enters ZRHS4
 }
 
 template <typename T>
-void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P,
-                            const ControlInputs<T>& c, std::array<T, kMonoCount>& mo) const {
+void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
+                            std::array<T, kMonoCount>& mo) const {
   const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
   // Only the monomials that some active term uses are formed (the others stay unset).
   auto M = [&](Mono k) -> T& { return mo[static_cast<int>(k)]; };
   const T &uu = P.uu, &uw = P.uw, &uq = P.uq;
   const T ds = 0.5 * (c.dss + c.dsp);  // mean stern-plane angle
-  const bool need_r = need_[static_cast<int>(Mono::v_R)] || need_[static_cast<int>(Mono::w_R)] ||
-                      need_[static_cast<int>(Mono::absw_R)];
+  const bool need_r =
+      need_[static_cast<int>(Mono::v_R)] || need_[static_cast<int>(Mono::w_R)] || need_[static_cast<int>(Mono::absw_R)];
   const T R = need_r ? hypot_s(v, w) : T(0.0);
   if (need_[static_cast<int>(Mono::qq)]) M(Mono::qq) = P.qq;
   if (need_[static_cast<int>(Mono::rr)]) M(Mono::rr) = P.rr;
@@ -167,13 +169,12 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P,
 // Passive mode: the Kirchhoff part of DRHS is not blended away, RHS = K + LOFRAC·(DRHS − K) +
 // UPFRAC·ZRHS, and X_u|u| keeps its full weight.
 template <typename T>
-void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P,
-                             const ControlInputs<T>& c, const T& eta_factor, const T& lofrac,
-                             const T& upfrac, std::array<T, 6>& fd, std::array<T, 6>& fc) const {
+void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
+                             const T& eta_factor, const T& lofrac, const T& upfrac, std::array<T, 6>& fd,
+                             std::array<T, 6>& fc) const {
   std::array<T, kMonoCount> mo;
   monomials(nu, P, c, mo);
-  auto sum = [&](const std::vector<Active>& cst, const std::vector<Active>& var,
-                 std::array<T, 6>& out) {
+  auto sum = [&](const std::vector<Active>& cst, const std::vector<Active>& var, std::array<T, 6>& out) {
     for (auto& x : out) x = T(0.0);
     for (const auto& a : cst) out[a.eq] += cval_[a.id] * mo[a.mono];
     for (const auto& a : var) out[a.eq] += coef_[a.id] * mo[a.mono];
@@ -191,8 +192,8 @@ void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P,
     if (value_of(r2) > 0.0) d[3] += coef_[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
   }
   std::array<T, 6> dc;  // control and star terms (passive mode only; empty otherwise)
-  const bool has_ctrl = !ctrl_const_.empty() || !ctrl_var_.empty() || !eta_ctrl_const_.empty() ||
-                        !eta_ctrl_var_.empty();
+  const bool has_ctrl =
+      !ctrl_const_.empty() || !ctrl_var_.empty() || !eta_ctrl_const_.empty() || !eta_ctrl_var_.empty();
   if (has_ctrl) {
     sum(ctrl_const_, ctrl_var_, dc);
     if (!eta_ctrl_const_.empty() || !eta_ctrl_var_.empty()) {

@@ -101,8 +101,7 @@ void Dynamics<T>::rigid_body(const Products<T>& P, std::array<T, 6>& f) const {
   f[0] += (-m * yg) * P.pq;
   f[1] += (m * yg) * (P.rr + P.pp);
   f[2] += (-m * yg) * P.qr;
-  f[3] += -(iz - iy) * P.qr - ((P.rr - P.qq) * iyz - P.pq * izx + P.pr * ixy) -
-          (m * yg) * vp_uq;
+  f[3] += -(iz - iy) * P.qr - ((P.rr - P.qq) * iyz - P.pq * izx + P.pr * ixy) - (m * yg) * vp_uq;
   f[4] += -((P.pp - P.rr) * izx - P.qr * ixy + P.pq * iyz);
   f[5] += -((P.qq - P.pp) * ixy - P.pr * iyz + P.qr * izx) + (m * yg) * wq_vr;
 }

@@ -36,7 +36,6 @@ struct SimSettings {
   std::function<bool()> interrupted;
 };
 
-
 // Throws InputError, before any work, when the run's dt, output_dt or duration is not a finite
 // positive number, or when it would make more output rows or RK4 steps than the limits; the
 // message gives the numbers asked for and the option that raises the limit.
@@ -44,10 +43,54 @@ void check_run(const Maneuver& m, const SimSettings& s);
 
 // Output columns, in order (docs/cli.md lists each with its unit).
 enum Column : int {
-  cT, cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR, cRpm, cDr, cDss, cDsp, cDb,
-  cAlpha, cBeta, cSpeed, cThrust, cDrag, cFxp, cQprop, cEta, cEtaFactor, cLofrac, cUpfrac,
-  cWminusB, cCrossY, cCrossZ, cCrossM, cCrossN, cRhsZ, cRhsM, cCr, cCs, cCr0, cCs0, cUainf,
-  cDre, cDsse, cDspe, cGv, cGh, cQuatNorm, kColumnCount
+  cT,
+  cX,
+  cY,
+  cZ,
+  cPhi,
+  cTheta,
+  cPsi,
+  cU,
+  cV,
+  cW,
+  cP,
+  cQ,
+  cR,
+  cRpm,
+  cDr,
+  cDss,
+  cDsp,
+  cDb,
+  cAlpha,
+  cBeta,
+  cSpeed,
+  cThrust,
+  cDrag,
+  cFxp,
+  cQprop,
+  cEta,
+  cEtaFactor,
+  cLofrac,
+  cUpfrac,
+  cWminusB,
+  cCrossY,
+  cCrossZ,
+  cCrossM,
+  cCrossN,
+  cRhsZ,
+  cRhsM,
+  cCr,
+  cCs,
+  cCr0,
+  cCs0,
+  cUainf,
+  cDre,
+  cDsse,
+  cDspe,
+  cGv,
+  cGh,
+  cQuatNorm,
+  kColumnCount
 };
 const std::array<const char*, kColumnCount>& column_names();
 const std::array<const char*, kColumnCount>& column_units(Units u);
@@ -79,8 +122,7 @@ class DivergenceError : public std::runtime_error {
 
 // Runs the maneuver with the given dimensional coefficients (size term_count()).
 template <typename T>
-Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                       const std::vector<T>& coefficients);
+Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s, const std::vector<T>& coefficients);
 
 // As simulate(), into tr: its earlier rows are dropped and their storage kept, so that a caller
 // that reruns a maneuver (a fit's Jacobians) does not allocate and fault in a new buffer per
@@ -101,8 +143,7 @@ std::vector<T> coefficients_as(const Vehicle& v) {
   return c;
 }
 
-extern template Trajectory<double> simulate<double>(const Vehicle&, const Maneuver&,
-                                                    const SimSettings&,
+extern template Trajectory<double> simulate<double>(const Vehicle&, const Maneuver&, const SimSettings&,
                                                     const std::vector<double>&);
 
 }  // namespace subsim

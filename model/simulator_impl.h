@@ -149,9 +149,7 @@ class Runner {
       if (ch_[k].on) s.actuator_phase[k] = ch_[k].seg.phase_at(t);
     return s;
   }
-  void rhs(double t, const State<T>& x, const StepInputs& in, State<T>& dx) const {
-    f(t, x, in, dx);
-  }
+  void rhs(double t, const State<T>& x, const StepInputs& in, State<T>& dx) const { f(t, x, in, dx); }
   ControlInputs<T> controls_at(const StepInputs& in, double t) const { return controls(in, T(t)); }
   // ---- actuators and the autopilot (consistent mode) ----
   // At the start: every actuated channel at rest at its initial deflection, then the first
@@ -209,9 +207,7 @@ class Runner {
   // The controls depend on the state (an autopilot, or an actuator after a zig-zag flip): the
   // CVODES sensitivities do not carry that dependence.
   bool state_dependent_controls() const { return ap_.has_value() || zz_actuated(); }
-  void record(double t, const State<T>& x, Trajectory<T>& tr) {
-    record_consistent(t, x, inputs_at(t), tr);
-  }
+  void record(double t, const State<T>& x, Trajectory<T>& tr) { record_consistent(t, x, inputs_at(t), tr); }
   const std::vector<double>& breakpoints() const { return breaks_; }
   double duration() const { return duration_; }
   double output_dt() const { return out_dt_; }
@@ -221,9 +217,7 @@ class Runner {
   // through 0 at a flip.
   bool zigzag() const { return m_.zigzag.has_value(); }
   bool zigzag_active() const { return zz_active_; }
-  void set_zigzag_active(double t) {
-    zz_active_ = m_.zigzag && t >= m_.zigzag->start - 1e-12;
-  }
+  void set_zigzag_active(double t) { zz_active_ = m_.zigzag && t >= m_.zigzag->start - 1e-12; }
   double zigzag_g(const State<T>& x) const { return zz_g(zz_angle_of(x)); }
   double zigzag_direction() const { return zz_dir_; }
   void zigzag_flip(double t) {
@@ -241,17 +235,14 @@ class Runner {
   }
   void check_state(double t, const State<T>& x) const {
     Eigen::Matrix<double, 3, 3> R;
-    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
-                             value_of(x[kQ3]), R);
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]), value_of(x[kQ3]), R);
     const auto e = euler_from_rotation(R);
-    check(t, {value_of(x[kU]), value_of(x[kV]), value_of(x[kW]), value_of(x[kP]),
-              value_of(x[kQ]), value_of(x[kR]), value_of(x[kXe]), value_of(x[kYe]),
-              value_of(x[kZe]), e[0], e[1], e[2]});
+    check(t, {value_of(x[kU]), value_of(x[kV]), value_of(x[kW]), value_of(x[kP]), value_of(x[kQ]), value_of(x[kR]),
+              value_of(x[kXe]), value_of(x[kYe]), value_of(x[kZe]), e[0], e[1], e[2]});
   }
 
  private:
-  static ModelOptions options_for(const Vehicle& v, const Maneuver& m, Mode mode,
-                                  ModelKind kind) {
+  static ModelOptions options_for(const Vehicle& v, const Maneuver& m, Mode mode, ModelKind kind) {
     ModelOptions o = effective_options(v, m);
     // Model configurations of spec §3.5 unless a file set the flag.
     const bool aug = kind == ModelKind::Augmented;
@@ -260,7 +251,7 @@ class Runner {
     if (!o.blend_set) o.blend_max = mode == Mode::Consistent;  // AMBIG-10: continuous unless the listing
     if (!o.passive_set) o.passive = mode == Mode::Consistent;
     if (!o.alpha_fold_set && o.passive) o.alpha_fold_astern = true;  // astern is not high angle
-    if (mode == Mode::Listing) {  // the program as printed (§13)
+    if (mode == Mode::Listing) {                                     // the program as printed (§13)
       o.alpha_rule = AlphaRule::Listing;
       o.eta_rule = EtaRule::Listing;
       o.full_rigid_body = false;
@@ -373,8 +364,7 @@ class Runner {
   }
 
   // ---------------- consistent mode: one ODE, RK4 over it ----------------
-  void f(double t, const State<T>& x, const StepInputs& in, State<T>& dx,
-         Diagnostics<T>* d = nullptr) const {
+  void f(double t, const State<T>& x, const StepInputs& in, State<T>& dx, Diagnostics<T>* d = nullptr) const {
     ControlInputs<T> c = controls(in, T(t));
     c.power_branch = in.power_branch;
     c.hull_power = &hull_power_;
@@ -404,15 +394,13 @@ class Runner {
     for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + h * k3[i];
     f(t + h, y, in, k4);  // stage 4 at t + h
     stage_power_[3] = hull_power_;
-    for (int i = 0; i < kStateSize; ++i)
-      y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < kStateSize; ++i) y[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     return y;
   }
 
   double heading_of(const State<T>& x) const {
     Eigen::Matrix<double, 3, 3> R;
-    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
-                             value_of(x[kQ3]), R);
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]), value_of(x[kQ3]), R);
     return std::atan2(R(1, 0), R(0, 0));
   }
   double zz_angle_of(const State<T>& x) const {
@@ -430,8 +418,7 @@ class Runner {
   // θ̇ = q cos φ − r sin φ.
   static double pitch_rate(const State<T>& x) {
     Eigen::Matrix<double, 3, 3> R;
-    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
-                             value_of(x[kQ3]), R);
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]), value_of(x[kQ3]), R);
     const auto e = euler_from_rotation(R);
     return value_of(x[kQ]) * std::cos(e[0]) - value_of(x[kR]) * std::sin(e[0]);
   }
@@ -456,11 +443,9 @@ class Runner {
   // ψ̇ from the body rates and the attitude (for ġ at an event).
   static double heading_rate(const State<T>& x) {
     Eigen::Matrix<double, 3, 3> R;
-    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]),
-                             value_of(x[kQ3]), R);
+    rotation_from_quaternion(value_of(x[kQ0]), value_of(x[kQ1]), value_of(x[kQ2]), value_of(x[kQ3]), R);
     const auto e = euler_from_rotation(R);
-    return (value_of(x[kQ]) * std::sin(e[0]) + value_of(x[kR]) * std::cos(e[0])) /
-           std::cos(e[1]);
+    return (value_of(x[kQ]) * std::sin(e[0]) + value_of(x[kR]) * std::cos(e[0])) / std::cos(e[1]);
   }
 
   // At a located zig-zag flip, Jets carry the event time's dependence on the coefficients: the
@@ -504,7 +489,8 @@ class Runner {
     const double s = power_on_ ? -1.0 : 1.0;  // g = s·P rises through 0
     const double fa = s * hull_power_at(t, x, in), fb = s * hull_power_at(t + h, rk4(x, t, h, in), in);
     if (!(fa < 0.0)) return std::min(h, 1e-12 * std::max(1.0, t));  // already across at the start
-    return illinois_root([&](double c) { return s * hull_power_at(t + c, rk4(x, t, c, in), in); }, fa, h, fb, t, 80, 0.0);
+    return illinois_root([&](double c) { return s * hull_power_at(t + c, rk4(x, t, c, in), in); }, fa, h, fb, t, 80,
+                         0.0);
   }
 
   // Zig-zag event function: d·(ψ − ψ0) − check, ψ − ψ0 wrapped to (−π, π] (θ − θ0 in the
@@ -522,17 +508,27 @@ class Runner {
     const double speed = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
     const double rate = std::max({std::abs(s[3]), std::abs(s[4]), std::abs(s[5])});
     std::string why;
-    if (bad) why = "a state became non-finite";
-    else if (speed > speed_limit_) why = "speed exceeds 100 vehicle lengths per second";
-    else if (rate > 100.0) why = "an angular rate exceeds 100 rad/s";
+    if (bad)
+      why = "a state became non-finite";
+    else if (speed > speed_limit_)
+      why = "speed exceeds 100 vehicle lengths per second";
+    else if (rate > 100.0)
+      why = "an angular rate exceeds 100 rad/s";
     if (why.empty()) return;
-    throw DivergenceError(
-        t, "the run diverged at t = " + std::to_string(t) + " s: " + why + " (" +
-               format_state({{"u", s[0]}, {"v", s[1]}, {"w", s[2]}, {"p", s[3]}, {"q", s[4]},
-                             {"r", s[5]}, {"x", s[6]}, {"y", s[7]}, {"z", s[8]},
-                             {"phi_deg", s[9] * kRadToDeg}, {"theta_deg", s[10] * kRadToDeg},
-                             {"psi_deg", s[11] * kRadToDeg}}) +
-               ")");
+    throw DivergenceError(t, "the run diverged at t = " + std::to_string(t) + " s: " + why + " (" +
+                                 format_state({{"u", s[0]},
+                                               {"v", s[1]},
+                                               {"w", s[2]},
+                                               {"p", s[3]},
+                                               {"q", s[4]},
+                                               {"r", s[5]},
+                                               {"x", s[6]},
+                                               {"y", s[7]},
+                                               {"z", s[8]},
+                                               {"phi_deg", s[9] * kRadToDeg},
+                                               {"theta_deg", s[10] * kRadToDeg},
+                                               {"psi_deg", s[11] * kRadToDeg}}) +
+                                 ")");
   }
 
   void record_consistent(double t, const State<T>& x, const StepInputs& in, Trajectory<T>& tr) {
@@ -564,8 +560,7 @@ class Runner {
   }
 
   // The rows' time derivatives (Trajectory::rates): earth velocity, Euler rates, accelerations.
-  void push_rates(const State<T>& x, const State<T>& dx, const std::array<T, 3>& e,
-                  Trajectory<T>& tr) const {
+  void push_rates(const State<T>& x, const State<T>& dx, const std::array<T, 3>& e, Trajectory<T>& tr) const {
     using std::cos;
     using std::sin;
     using std::sqrt;
@@ -583,9 +578,8 @@ class Runner {
     tr.rates.push_back(r);
   }
 
-  void push_row(double t, const std::array<T, 3>& pos, const std::array<T, 3>& e,
-                const State<T>& x, const ControlInputs<T>& c, const Diagnostics<T>& d,
-                const T& qn, Trajectory<T>& tr) const {
+  void push_row(double t, const std::array<T, 3>& pos, const std::array<T, 3>& e, const State<T>& x,
+                const ControlInputs<T>& c, const Diagnostics<T>& d, const T& qn, Trajectory<T>& tr) const {
     std::array<T, kColumnCount> row;
     row[cT] = T(t);
     row[cX] = pos[0];
@@ -717,8 +711,7 @@ class Runner {
     const auto& s0 = m_.initial;
     // E = (u, v, w, p, q, r), P = (x, y, z, φ, θ, ψ).
     std::array<T, 12> s;
-    const double init[12] = {s0.u, s0.v, s0.w, s0.p, s0.q, s0.r,
-                             s0.x, s0.y, s0.z, s0.phi, s0.theta, s0.psi};
+    const double init[12] = {s0.u, s0.v, s0.w, s0.p, s0.q, s0.r, s0.x, s0.y, s0.z, s0.phi, s0.theta, s0.psi};
     for (int i = 0; i < 12; ++i) s[i] = T(init[i]);
     T rps = T(rpm0_ / 60.0), rpsdot_old(0.0), qprop_old(0.0);
     const bool shaft = v_.propulsion.kind == PropulsionKind::Rihsim &&
@@ -726,9 +719,7 @@ class Runner {
     double t = 0.0;
     zz_active_ = m_.zigzag && m_.zigzag->start <= 0.0;
     // PROP initialisation before the first RHS (AMBIG-25): the held values at t = 0.
-    auto nu_of = [](const std::array<T, 12>& st) {
-      return std::array<T, 6>{st[0], st[1], st[2], st[3], st[4], st[5]};
-    };
+    auto nu_of = [](const std::array<T, 12>& st) { return std::array<T, 6>{st[0], st[1], st[2], st[3], st[4], st[5]}; };
     {
       const StepInputs in = step_inputs(v_, m_, t);
       const ControlInputs<T> c = controls(in, T(t));
@@ -739,9 +730,9 @@ class Runner {
     VortexOut<T> held_vort;
     const bool vortex = dyn_.vortex_on();
     if (vortex) line_.init(v_.sail, s0.u, dt_);
-    auto stage = [&](const std::array<T, 12>& st, const ControlInputs<T>& c,
-                     const BuoyancyState& b, std::array<T, 12>& ds, std::array<T, 6>* rhs_out,
-                     const Aero<T>& ae, EffectiveAngles<T>* eff = nullptr) {
+    auto stage = [&](const std::array<T, 12>& st, const ControlInputs<T>& c, const BuoyancyState& b,
+                     std::array<T, 12>& ds, std::array<T, 6>* rhs_out, const Aero<T>& ae,
+                     EffectiveAngles<T>* eff = nullptr) {
       using std::cos;
       using std::sin;
       using std::tan;
@@ -802,8 +793,8 @@ class Runner {
       // with the previous step's torque), CROSFLOW.
       if (shaft) {
         const auto& pr = v_.propulsion.rihsim;
-        const T rpsdot = (pr.shaft_efficiency * dyn_.motor_torque(c.command, rps) - qprop_old) /
-                         (2.0 * kPi * pr.shaft_inertia);
+        const T rpsdot =
+            (pr.shaft_efficiency * dyn_.motor_torque(c.command, rps) - qprop_old) / (2.0 * kPi * pr.shaft_inertia);
         rps = rps + (rpsdot + rpsdot_old) * (0.5 * h);
         rpsdot_old = rpsdot;
       }
@@ -816,8 +807,7 @@ class Runner {
       Aero<T> stage1 = held_aero;
       if (opt_.listing_stage1_lag) stage1.race = prev_aero.race;
       if (vortex)
-        held_vort = line_.step(nu_of(s), opt_.vortex_mode, dyn_.beta_abs(nu_of(s)),
-                               opt_.vortex_listing_quirks);
+        held_vort = line_.step(nu_of(s), opt_.vortex_mode, dyn_.beta_abs(nu_of(s)), opt_.vortex_listing_quirks);
       // RK4 as in MOTION.
       std::array<T, 12> k1, k2, k3, k4, y;
       stage(s, c, in.buoyancy, k1, nullptr, stage1);
@@ -827,8 +817,7 @@ class Runner {
       stage(y, c, in.buoyancy, k3, nullptr, held_aero);
       for (int i = 0; i < 12; ++i) y[i] = s[i] + h * k3[i];
       stage(y, c, in.buoyancy, k4, nullptr, held_aero);
-      for (int i = 0; i < 12; ++i)
-        s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+      for (int i = 0; i < 12; ++i) s[i] = s[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
       t = t1;
       std::array<double, 12> sv;
       for (int i = 0; i < 12; ++i) sv[i] = value_of(s[i]);
@@ -893,8 +882,7 @@ void simulate_into(Trajectory<T>& tr, const Vehicle& v, const Maneuver& m, const
 }
 
 template <typename T>
-Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                       const std::vector<T>& coefficients) {
+Trajectory<T> simulate(const Vehicle& v, const Maneuver& m, const SimSettings& s, const std::vector<T>& coefficients) {
   Trajectory<T> tr;
   simulate_into(tr, v, m, s, coefficients);
   return tr;

@@ -22,10 +22,8 @@ class Table1D {
     if (x_.size() < 2) throw std::invalid_argument("a table needs at least 2 rows");
     for (size_t i = 1; i < x_.size(); ++i)
       if (!(x_[i] > x_[i - 1]))
-        throw std::invalid_argument("table abscissae are not strictly increasing at row " +
-                                    std::to_string(i + 1));
-    for (size_t i = 0; i + 1 < x_.size(); ++i)
-      slope_.push_back((y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]));
+        throw std::invalid_argument("table abscissae are not strictly increasing at row " + std::to_string(i + 1));
+    for (size_t i = 0; i + 1 < x_.size(); ++i) slope_.push_back((y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]));
   }
 
   bool empty() const { return x_.empty(); }

@@ -20,33 +20,80 @@ enum class Eq { X = 0, Y = 1, Z = 2, K = 3, M = 4, N = 5 };
 // (δss + δsp)/2 used by published sets that have a single stern-plane angle (NPS AUV II).
 // `vs`, `ws` are the crossflow velocities at the control surfaces (spec §3.1).
 enum class Mono : int {
-  qq, rr, rp, vr, wq, vv, ww, pp, vp, vq, wr, vw, qr, pq,          // rate and velocity products
-  uw, uq, uv, ur, up, wp, uu,                                      // with u
-  u_absu, u_absv, u_absw, v_absv, w_absw, p_absp, q_absq, r_absr,  // quadratic drag forms
-  v_R, w_R, absw_R,                  // v·√(v²+w²), w·√(v²+w²), |w|·√(v²+w²)
-  uu_dr, uu_dss, uu_dsp, uu_db,      // u²δ
-  uu_dr2, uu_dss2, uu_dsp2, uu_db2,  // u²δ²
-  uu_ds2,                            // u²·ds² (mean stern-plane angle)
-  uw_dss, uw_dsp, uw_db, uw_ds,      // u w δ
-  uq_dss, uq_dsp, uq_db, uq_ds,      // u q δ
-  uv_dr, ur_dr,                      // u v δr, u r δr
-  vs_absvs, ws_absws,                // fin crossflow drag (zero-speed terms, §3.4)
-  k4s, k8s,                          // β_s²(u²+v_s²+w_s²)·sin(4φ_s), ·sin(8φ_s) (§3.3 K)
-  absu_v, absu_w, absu_p, absu_q, absu_r,  // |u|·v etc.: the passive mode's diagonal damping
-  special,                           // not a plain monomial (race and vortex terms; own code)
+  qq,
+  rr,
+  rp,
+  vr,
+  wq,
+  vv,
+  ww,
+  pp,
+  vp,
+  vq,
+  wr,
+  vw,
+  qr,
+  pq,  // rate and velocity products
+  uw,
+  uq,
+  uv,
+  ur,
+  up,
+  wp,
+  uu,  // with u
+  u_absu,
+  u_absv,
+  u_absw,
+  v_absv,
+  w_absw,
+  p_absp,
+  q_absq,
+  r_absr,  // quadratic drag forms
+  v_R,
+  w_R,
+  absw_R,  // v·√(v²+w²), w·√(v²+w²), |w|·√(v²+w²)
+  uu_dr,
+  uu_dss,
+  uu_dsp,
+  uu_db,  // u²δ
+  uu_dr2,
+  uu_dss2,
+  uu_dsp2,
+  uu_db2,  // u²δ²
+  uu_ds2,  // u²·ds² (mean stern-plane angle)
+  uw_dss,
+  uw_dsp,
+  uw_db,
+  uw_ds,  // u w δ
+  uq_dss,
+  uq_dsp,
+  uq_db,
+  uq_ds,  // u q δ
+  uv_dr,
+  ur_dr,  // u v δr, u r δr
+  vs_absvs,
+  ws_absws,  // fin crossflow drag (zero-speed terms, §3.4)
+  k4s,
+  k8s,  // β_s²(u²+v_s²+w_s²)·sin(4φ_s), ·sin(8φ_s) (§3.3 K)
+  absu_v,
+  absu_w,
+  absu_p,
+  absu_q,
+  absu_r,   // |u|·v etc.: the passive mode's diagonal damping
+  special,  // not a plain monomial (race and vortex terms; own code)
   count
 };
 constexpr int kMonoCount = static_cast<int>(Mono::count);
 
 enum class Group {
-  AddedMass,  // mass matrix A (§2.2)
-  Hull,       // Revised Standard polynomial DRHS (§3.3), weighted by LOFRAC
-  Eta,        // propeller-race correction of the Revised EOM: multiplied by (η − 1) or ε (§3.3)
-  HighAngle,  // zero-speed terms ZRHS (§3.4), weighted by UPFRAC (augmented model)
-  Race,       // race EOM of §7.4 (augmented model)
-  Vortex,     // sail vortex coefficient K_i (§8)
-  Crossflow,  // pure drag coefficients C_D of the constant-C_D integral (§4.3); no l factor
-  RaceFactor, // race factor k, forward and reversed flow (§6.2, §6.4); pure numbers
+  AddedMass,   // mass matrix A (§2.2)
+  Hull,        // Revised Standard polynomial DRHS (§3.3), weighted by LOFRAC
+  Eta,         // propeller-race correction of the Revised EOM: multiplied by (η − 1) or ε (§3.3)
+  HighAngle,   // zero-speed terms ZRHS (§3.4), weighted by UPFRAC (augmented model)
+  Race,        // race EOM of §7.4 (augmented model)
+  Vortex,      // sail vortex coefficient K_i (§8)
+  Crossflow,   // pure drag coefficients C_D of the constant-C_D integral (§4.3); no l factor
+  RaceFactor,  // race factor k, forward and reversed flow (§6.2, §6.4); pure numbers
 };
 
 // For added-mass entries: which acceleration the coefficient multiplies (column of A).

@@ -6,10 +6,9 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "model/actuator.h"
 #include "model/table.h"
@@ -39,14 +38,14 @@ struct ModelOptions {
   // a file sets them (the *_set flags record that).
   CrossflowOption crosopt = CrossflowOption::Revised;
   bool crosopt_set = false;
-  bool race_model = false;          // §3.5: race EOM on, η and linear δ terms off
+  bool race_model = false;  // §3.5: race EOM on, η and linear δ terms off
   bool race_set = false;
   // AMBIG-10: blend on max(|α|, |β|) (continuous in the state and the coefficients) or with the
   // listing's β precedence; unless a file sets it, max in the consistent mode, the listing's rule
   // in the listing mode.
   bool blend_max = false;
   bool blend_set = false;
-  bool alpha_fold_astern = false;   // AMBIG-11: α' = atan(w/|u|)
+  bool alpha_fold_astern = false;  // AMBIG-11: α' = atan(w/|u|)
   bool alpha_fold_set = false;
   // The consistent mode's passive equations (docs/model.md, "Passivity"): symmetric added mass,
   // Kirchhoff terms at full weight, |u| in the diagonal damping, axial drag unblended, α folded
@@ -54,19 +53,19 @@ struct ModelOptions {
   // sets `passive: false`; never in the listing mode.
   bool passive = false;
   bool passive_set = false;
-  bool power_limit = true;  // passive mode: take out the power the hull's own forces would deliver
-  bool eff_angle_principal = false; // AMBIG-14: principal arctan instead of atan2
-  bool fin_sign_auto = true;        // AMBIG-17: σ from the coefficient signs
-  bool reversed_cubic = true;       // AMBIG-16: the *3R cubic coefficients when c <= 0
-  bool c0_steady_at_speed = false;  // AMBIG-23: c0 from the steady rps at the current speed
-  bool listing_stage1_lag = true;   // AMBIG-53: listing mode's stage 1 uses the previous race
+  bool power_limit = true;           // passive mode: take out the power the hull's own forces would deliver
+  bool eff_angle_principal = false;  // AMBIG-14: principal arctan instead of atan2
+  bool fin_sign_auto = true;         // AMBIG-17: σ from the coefficient signs
+  bool reversed_cubic = true;        // AMBIG-16: the *3R cubic coefficients when c <= 0
+  bool c0_steady_at_speed = false;   // AMBIG-23: c0 from the steady rps at the current speed
+  bool listing_stage1_lag = true;    // AMBIG-53: listing mode's stage 1 uses the previous race
   AlphaRule alpha_rule = AlphaRule::Robust;
   EtaRule eta_rule = EtaRule::Signed;
-  double prop_torque_sign = +1.0;  // AMBIG-29: +1 listing, -1 Feldman
-  bool full_rigid_body = true;     // AMBIG-30
-  bool arap_roll_term = false;     // AMBIG-28 (listing duplicate K4S)
-  bool eta_c_factor = false;       // AMBIG-19: use (Cη − 1) with the command-speed model
-  JbRule jb_rule = JbRule::Blend;  // AMBIG-22: reading the open-water table moving astern
+  double prop_torque_sign = +1.0;            // AMBIG-29: +1 listing, -1 Feldman
+  bool full_rigid_body = true;               // AMBIG-30
+  bool arap_roll_term = false;               // AMBIG-28 (listing duplicate K4S)
+  bool eta_c_factor = false;                 // AMBIG-19: use (Cη − 1) with the command-speed model
+  JbRule jb_rule = JbRule::Blend;            // AMBIG-22: reading the open-water table moving astern
   VortexMode vortex_mode = VortexMode::Off;  // AMBIG-31 (needs sail_vortex in the vehicle)
   bool vortex_listing_quirks = false;        // AMBIG-31: the listing's arm and end correction
   bool ki_times_u = true;                    // AMBIG-27: K_i u v_FW (Feldman) or K_i v_FW
@@ -140,9 +139,9 @@ struct Propulsion {
 // Propeller-race geometry for the augmented model (spec §6.2); carried by vehicle files now.
 struct RaceGeometry {
   bool present = false;
-  double rudder_area_top = 0, rudder_area_bottom = 0;    // AREATR, AREABR
+  double rudder_area_top = 0, rudder_area_bottom = 0;        // AREATR, AREABR
   double rudder_in_race_top = 0, rudder_in_race_bottom = 0;  // ARRCTR, ARRCBR
-  double stern_area = 0, stern_in_race = 0;              // AREAST, ARRCST
+  double stern_area = 0, stern_in_race = 0;                  // AREAST, ARRCST
   bool k_given = false;
   double k_forward = 0, k_reversed = 0;  // race factor k, overriding the Savart table when given
 };
@@ -166,15 +165,15 @@ struct Actuators {
 
 struct SailVortex {
   bool present = false;
-  double x_fw = 0, z_fw = 0;  // sail reference point (quarter chord, 42 % span)
-  double x25 = 0;             // sail quarter-chord x (tail interaction)
-  double x_vend = 0;          // normal end of the vortex integration
-  double x_tail = 0;          // control-surface x
+  double x_fw = 0, z_fw = 0;                   // sail reference point (quarter chord, 42 % span)
+  double x25 = 0;                              // sail quarter-chord x (tail interaction)
+  double x_vend = 0;                           // normal end of the vortex integration
+  double x_tail = 0;                           // control-surface x
   double start1 = 0, start2 = 0, beta_st = 0;  // peel-off law (beta_st in rad)
-  double z_hcl = 0;           // z of the line of action of the side force (roll moment)
-  double cl_bar = 0;          // C̄_L (nondimensional); CL = (ρ/2) l C̄_L
-  double cl = 0;              // dimensional CL
-  double umin = 8.44;         // below this forward speed the vortex is off (listing UMIN, 5 kt)
+  double z_hcl = 0;                            // z of the line of action of the side force (roll moment)
+  double cl_bar = 0;                           // C̄_L (nondimensional); CL = (ρ/2) l C̄_L
+  double cl = 0;                               // dimensional CL
+  double umin = 8.44;                          // below this forward speed the vortex is off (listing UMIN, 5 kt)
 };
 
 struct Vehicle {
@@ -193,8 +192,8 @@ struct Vehicle {
   double ixx = 0, iyy = 0, izz = 0, ixy = 0, iyz = 0, ixz = 0;
   double mass() const { return weight / constants.g; }
 
-  double x_stern = 0;   // control-surface quarter chord (XSTERN)
-  double x_forward = 0; // forward perpendicular x (XFORWARD)
+  double x_stern = 0;    // control-surface quarter chord (XSTERN)
+  double x_forward = 0;  // forward perpendicular x (XFORWARD)
 
   std::vector<HullStation> hull;        // ascending x
   std::vector<double> simpson_weights;  // composite (non-uniform) Simpson weights over `hull`

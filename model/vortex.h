@@ -41,8 +41,7 @@ namespace detail {
 // Distance at which the integration ends (spec §8): x_vend, or the peel-off position when
 // |β| exceeds β_st.
 inline double vortex_xstop(const SailVortex& sv, VortexMode mode, double beta_abs) {
-  if (mode == VortexMode::PeelOff && beta_abs > sv.beta_st)
-    return (sv.start1 + sv.start2 * beta_abs) * sv.x_tail;
+  if (mode == VortexMode::PeelOff && beta_abs > sv.beta_st) return (sv.start1 + sv.start2 * beta_abs) * sv.x_tail;
   return sv.x_vend;
 }
 }  // namespace detail
@@ -84,8 +83,8 @@ class VortexHistory {
 
 // Consistent-mode forces from the history (body velocities nu, distance travelled s, |β|).
 template <typename T>
-VortexOut<T> vortex_consistent(const SailVortex& sv, VortexMode mode, const std::array<T, 6>& nu,
-                               double s, double beta_abs, const VortexHistory<T>& h) {
+VortexOut<T> vortex_consistent(const SailVortex& sv, VortexMode mode, const std::array<T, 6>& nu, double s,
+                               double beta_abs, const VortexHistory<T>& h) {
   VortexOut<T> o;
   const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
   if (value_of(u) < sv.umin) return o;  // below UMIN the listing switches the vortex off
@@ -163,7 +162,7 @@ class VortexDelayLine {
       }
       j = (j + 1) % kSize;
     }
-    if (!ended) return o;  // history shorter than the hull
+    if (!ended) return o;                         // history shorter than the hull
     const double f = (xstop - x) / (-dxsav_[j]);  // overshoot fraction (negative)
     const T vh = v + xstop * r, wh = w - xstop * q;
     if (quirks) {

@@ -21,18 +21,18 @@
 
 #include "datasets/catalog.h"
 #include "estimation/estimate.h"
-#include "io/atomic_file.h"
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
-#include "verification/cvodes.h"
-#include "model/interrupt.h"
-#include "io/table_schema.h"
-#include "model/simulator.h"
-#include "io/version.h"
-#include "io/vehicle_io.h"
-#include "sensitivity/sensitivity.h"
+#include "io/atomic_file.h"
 #include "io/maneuver_io.h"
+#include "io/table_schema.h"
+#include "io/vehicle_io.h"
+#include "io/version.h"
+#include "model/interrupt.h"
+#include "model/simulator.h"
+#include "sensitivity/sensitivity.h"
+#include "verification/cvodes.h"
 
 namespace py = pybind11;
 using namespace subsim;
@@ -59,7 +59,8 @@ std::thread::id& main_thread_id() {
 extern "C" void on_sigint(int sig) {
   g_sigint.store(true);
   const auto prev = g_previous.sa_handler;
-  if (g_main_calls.load() == 0 && !(g_previous.sa_flags & SA_SIGINFO) && prev != SIG_DFL && prev != SIG_IGN && prev != nullptr)
+  if (g_main_calls.load() == 0 && !(g_previous.sa_flags & SA_SIGINFO) && prev != SIG_DFL && prev != SIG_IGN &&
+      prev != nullptr)
     prev(sig);
 }
 
@@ -89,7 +90,9 @@ class SigintGuard {
   bool main_;
 };
 
-std::function<bool()> interrupt_poll() { return [] { return SigintGuard::tripped(); }; }
+std::function<bool()> interrupt_poll() {
+  return [] { return SigintGuard::tripped(); };
+}
 
 // Runs fn with the GIL released and Ctrl-C watched.
 template <typename F>
@@ -222,16 +225,16 @@ py::dict simulate_py(const PyVehicle& v, const PyManeuver& m, std::optional<std:
   SimSettings s = sim_settings(m, model, mode, dt, output_dt, duration);
   if (integrator != "rk4" && integrator != "cvodes")
     throw py::value_error("integrator: expected 'rk4' or 'cvodes', got '" + integrator + "'");
-  if (method != "bdf" && method != "adams") throw py::value_error("method: expected 'bdf' or 'adams', got '" + method + "'");
+  if (method != "bdf" && method != "adams")
+    throw py::value_error("method: expected 'bdf' or 'adams', got '" + method + "'");
   if (!(rtol > 0) || !(atol > 0) || !std::isfinite(rtol) || !std::isfinite(atol))
     throw py::value_error("rtol and atol: expected positive numbers");
   CvodesSettings cs;
   cs.rtol = rtol;
   cs.atol = atol;
   cs.bdf = method == "bdf";
-  const Trajectory<double> tr = long_call([&] {
-    return integrator == "cvodes" ? simulate_cvodes(v.v, m.m, s, cs, nullptr) : simulate(v.v, m.m, s);
-  });
+  const Trajectory<double> tr = long_call(
+      [&] { return integrator == "cvodes" ? simulate_cvodes(v.v, m.m, s, cs, nullptr) : simulate(v.v, m.m, s); });
   return trajectory_dict(tr, v.v);
 }
 
@@ -255,23 +258,22 @@ py::dict derivatives_py(const PyVehicle& v, const PyManeuver& m, const std::vect
   return d;
 }
 
-py::object json_to_py(const nlohmann::ordered_json& j) {
-  return py::module_::import("json").attr("loads")(j.dump());
-}
+py::object json_to_py(const nlohmann::ordered_json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
 std::optional<Column> channel_of(const std::string& name, const char* what) {
   const auto c = column_of(name);
-  if (!c) throw py::value_error(std::string(what) + ": `" + name + "` is not a subsim channel (docs/cli.md lists them)");
+  if (!c)
+    throw py::value_error(std::string(what) + ": `" + name + "` is not a subsim channel (docs/cli.md lists them)");
   return c;
 }
 
 // fit(): a FitConfig as `subsim fit` builds one from its options, run by the same functions.
 py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std::string>>& trials,
-                const std::vector<py::dict>& free, std::optional<std::string> sensors, std::optional<std::string> priors_from,
-                const std::map<std::string, double>& sigma, std::optional<std::string> model,
-                std::optional<std::string> loss, double loss_scale, std::optional<int> max_iterations,
-                std::optional<double> duration, const std::vector<std::string>& maps, bool time_zero_first,
-                const std::vector<std::string>& ties, const std::vector<std::string>& bias,
+                const std::vector<py::dict>& free, std::optional<std::string> sensors,
+                std::optional<std::string> priors_from, const std::map<std::string, double>& sigma,
+                std::optional<std::string> model, std::optional<std::string> loss, double loss_scale,
+                std::optional<int> max_iterations, std::optional<double> duration, const std::vector<std::string>& maps,
+                bool time_zero_first, const std::vector<std::string>& ties, const std::vector<std::string>& bias,
                 const std::vector<std::string>& current, const std::vector<std::string>& initial_state,
                 std::optional<std::vector<std::string>> inputs, bool clip, std::optional<double> segment,
                 std::optional<int> multistart, std::uint64_t seed, const std::vector<std::string>& maneuver_set,
@@ -384,8 +386,9 @@ py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std
 py::dict sensitivity_py(const PyVehicle& v, const PyManeuver& m, const std::string& method,
                         const std::vector<std::string>& params, const std::vector<std::string>& metrics,
                         std::optional<std::string> kind, double percent, int trajectories, int levels, int samples,
-                        int replicates, int bootstrap, std::uint64_t seed, int threads, std::optional<std::string> model,
-                        std::optional<double> duration, const std::map<std::string, std::pair<double, double>>& bounds) {
+                        int replicates, int bootstrap, std::uint64_t seed, int threads,
+                        std::optional<std::string> model, std::optional<double> duration,
+                        const std::map<std::string, std::pair<double, double>>& bounds) {
   SensSettings s;
   const auto me = method_of_name(method);
   if (!me) throw py::value_error("method: expected 'oat', 'local', 'morris' or 'sobol', got '" + method + "'");
@@ -504,7 +507,8 @@ PYBIND11_MODULE(_core, mod) {
     const Estimates e = estimate_coefficients(g);
     write_file_atomic(out, estimated_vehicle_yaml(g, e));
     std::vector<std::tuple<std::string, double, double, std::string, double, std::string>> rows;
-    for (const auto& c : e.coefficients) rows.emplace_back(c.name, c.prime, c.dimensional, c.method, c.sigma, c.sigma_source);
+    for (const auto& c : e.coefficients)
+      rows.emplace_back(c.name, c.prime, c.dimensional, c.method, c.sigma, c.sigma_source);
     return std::make_pair(rows, e.not_estimated);
   });
   mod.def("datasets_dir", [] { return datasets_dir(); });
@@ -521,16 +525,13 @@ PYBIND11_MODULE(_core, mod) {
     for (const auto& t : term_table()) n.emplace_back(t.name);
     return n;
   });
-  mod.def("coefficient_doc", [](const std::string& name) {
-    return std::string(term_table()[coefficient_id(name)].doc);
-  });
+  mod.def("coefficient_doc",
+          [](const std::string& name) { return std::string(term_table()[coefficient_id(name)].doc); });
   mod.def("table_schema", [](const std::string& file_name, const std::string& csv_header, const std::string& units,
                              const std::string& title) {
     return table_schema_json(file_name, csv_header, units == "si" ? Units::SI : Units::FootSlugSecond, title);
   });
-  mod.def("channel_names", [] {
-    return std::vector<std::string>(column_names().begin(), column_names().end());
-  });
+  mod.def("channel_names", [] { return std::vector<std::string>(column_names().begin(), column_names().end()); });
 
   py::class_<PyVehicle>(mod, "Vehicle")
       .def_property_readonly("name", [](const PyVehicle& p) { return p.v.name; })
@@ -543,14 +544,16 @@ PYBIND11_MODULE(_core, mod) {
       .def_property_readonly("overrides", [](const PyVehicle& p) { return p.overrides; })
       .def("prime", [](const PyVehicle& p, const std::string& n) { return p.v.prime[coefficient_id(n)]; })
       .def("dimensional", [](const PyVehicle& p, const std::string& n) { return p.v.dimensional[coefficient_id(n)]; })
-      .def("given", [](const PyVehicle& p, const std::string& n) { return static_cast<bool>(p.v.given[coefficient_id(n)]); })
+      .def("given",
+           [](const PyVehicle& p, const std::string& n) { return static_cast<bool>(p.v.given[coefficient_id(n)]); })
       .def("set_coefficient", &set_coefficient)
-      .def("set", [](PyVehicle& p, const std::string& path, const std::string& value) {
-        PyVehicle next = p;
-        next.overrides.push_back("vehicle." + path + "=" + value);
-        next.load();
-        p = std::move(next);
-      })
+      .def("set",
+           [](PyVehicle& p, const std::string& path, const std::string& value) {
+             PyVehicle next = p;
+             next.overrides.push_back("vehicle." + path + "=" + value);
+             next.load();
+             p = std::move(next);
+           })
       .def("copy", [](const PyVehicle& p) { return p; });
   mod.def("load_vehicle", &load_py_vehicle, py::arg("name_or_path"), py::arg("overrides") = std::vector<std::string>{});
 
@@ -576,13 +579,13 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("simulate_derivatives", &derivatives_py, py::arg("vehicle"), py::arg("maneuver"), py::arg("params"),
           py::arg("model") = py::none(), py::arg("dt") = py::none(), py::arg("output_dt") = py::none(),
           py::arg("duration") = py::none(), py::arg("threads") = 0);
-  mod.def("fit", &fit_py, py::arg("vehicle"), py::arg("trials"), py::arg("free"), py::arg("sensors"), py::arg("priors_from"),
-          py::arg("sigma"), py::arg("model"), py::arg("loss"), py::arg("loss_scale"), py::arg("max_iterations"),
-          py::arg("duration"), py::arg("maps"), py::arg("time_zero_first"), py::arg("ties"), py::arg("bias"),
-          py::arg("current"), py::arg("initial_state"), py::arg("inputs"), py::arg("clip"), py::arg("segment"),
-          py::arg("multistart"), py::arg("seed"), py::arg("maneuver_set"), py::arg("verbose"));
-  mod.def("sensitivity", &sensitivity_py, py::arg("vehicle"), py::arg("maneuver"), py::arg("method"),
-          py::arg("params"), py::arg("metrics"), py::arg("kind"), py::arg("percent"), py::arg("trajectories"),
-          py::arg("levels"), py::arg("samples"), py::arg("replicates"), py::arg("bootstrap"), py::arg("seed"),
-          py::arg("threads"), py::arg("model"), py::arg("duration"), py::arg("bounds"));
+  mod.def("fit", &fit_py, py::arg("vehicle"), py::arg("trials"), py::arg("free"), py::arg("sensors"),
+          py::arg("priors_from"), py::arg("sigma"), py::arg("model"), py::arg("loss"), py::arg("loss_scale"),
+          py::arg("max_iterations"), py::arg("duration"), py::arg("maps"), py::arg("time_zero_first"), py::arg("ties"),
+          py::arg("bias"), py::arg("current"), py::arg("initial_state"), py::arg("inputs"), py::arg("clip"),
+          py::arg("segment"), py::arg("multistart"), py::arg("seed"), py::arg("maneuver_set"), py::arg("verbose"));
+  mod.def("sensitivity", &sensitivity_py, py::arg("vehicle"), py::arg("maneuver"), py::arg("method"), py::arg("params"),
+          py::arg("metrics"), py::arg("kind"), py::arg("percent"), py::arg("trajectories"), py::arg("levels"),
+          py::arg("samples"), py::arg("replicates"), py::arg("bootstrap"), py::arg("seed"), py::arg("threads"),
+          py::arg("model"), py::arg("duration"), py::arg("bounds"));
 }

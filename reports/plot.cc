@@ -15,30 +15,54 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
 
 const char* channel_words(Column c) {
   switch (c) {
-    case cT: return "time t";
-    case cX: return "north x";
-    case cY: return "east y";
-    case cZ: return "depth z";
-    case cPhi: return "roll phi";
-    case cTheta: return "pitch theta";
-    case cPsi: return "heading psi";
-    case cU: return "surge u";
-    case cV: return "sway v";
-    case cW: return "heave w";
-    case cP: return "roll rate p";
-    case cQ: return "pitch rate q";
-    case cR: return "yaw rate r";
-    case cRpm: return "shaft speed";
-    case cDr: return "rudder dr";
-    case cDss: return "stern plane dss";
-    case cDsp: return "stern plane dsp";
-    case cDb: return "bow plane db";
-    case cSpeed: return "speed U";
-    case cCr: return "race velocity c_r";
-    case cCr0: return "steady race c_r0";
-    case cDre: return "effective rudder angle dre";
-    case cUpfrac: return "high-angle fraction UPFRAC";
-    default: return nullptr;
+    case cT:
+      return "time t";
+    case cX:
+      return "north x";
+    case cY:
+      return "east y";
+    case cZ:
+      return "depth z";
+    case cPhi:
+      return "roll phi";
+    case cTheta:
+      return "pitch theta";
+    case cPsi:
+      return "heading psi";
+    case cU:
+      return "surge u";
+    case cV:
+      return "sway v";
+    case cW:
+      return "heave w";
+    case cP:
+      return "roll rate p";
+    case cQ:
+      return "pitch rate q";
+    case cR:
+      return "yaw rate r";
+    case cRpm:
+      return "shaft speed";
+    case cDr:
+      return "rudder dr";
+    case cDss:
+      return "stern plane dss";
+    case cDsp:
+      return "stern plane dsp";
+    case cDb:
+      return "bow plane db";
+    case cSpeed:
+      return "speed U";
+    case cCr:
+      return "race velocity c_r";
+    case cCr0:
+      return "steady race c_r0";
+    case cDre:
+      return "effective rudder angle dre";
+    case cUpfrac:
+      return "high-angle fraction UPFRAC";
+    default:
+      return nullptr;
   }
 }
 
@@ -115,18 +139,19 @@ std::string trajectory_plot_script(const std::string& csv, const std::string& im
     << "set title 'track (equal scale)'\nset size ratio -1\nset xlabel " << lbl(cY) << "\nset ylabel " << lbl(cX)
     << "\nplot " << f << " every ::1 using " << col(cY) << ":" << col(cX) << " with lines lw 2 title 'track'\n"
     << "set size noratio\nset xlabel " << lbl(cT) << "\n"
-    << "set title 'depth'\nset ylabel " << lbl(cZ) << "\nset yrange [*:*] reverse\nplot " << f << " every ::1 using 1:"
-    << col(cZ) << " with lines lw 2 title 'z (down)'\nset yrange [*:*] noreverse\n"
+    << "set title 'depth'\nset ylabel " << lbl(cZ) << "\nset yrange [*:*] reverse\nplot " << f
+    << " every ::1 using 1:" << col(cZ) << " with lines lw 2 title 'z (down)'\nset yrange [*:*] noreverse\n"
     << "set title 'roll and pitch'\nset ylabel 'angle (deg)'\nplot " << f << " every ::1 using 1:" << col(cPhi)
     << " with lines lw 2 title 'phi', '' every ::1 using 1:" << col(cTheta) << " with lines lw 2 title 'theta'\n"
-    << "set title 'heading (unwrapped)'\nset ylabel " << lbl(cPsi) << "\nplot " << f << " every ::1 using 1:"
-    << col(cPsi) << " with lines lw 2 title 'psi'\n"
+    << "set title 'heading (unwrapped)'\nset ylabel " << lbl(cPsi) << "\nplot " << f
+    << " every ::1 using 1:" << col(cPsi) << " with lines lw 2 title 'psi'\n"
     << "set title 'body velocities'\nset ylabel " << gnuplot_quote("velocity (" + speed + ")") << "\nplot " << f
     << " every ::1 using 1:" << col(cU) << " with lines lw 2 title 'u', '' every ::1 using 1:" << col(cV)
     << " with lines lw 2 title 'v', '' every ::1 using 1:" << col(cW) << " with lines lw 2 title 'w'\n"
     << "set title 'control surfaces'\nset ylabel 'angle (deg)'\nplot " << f << " every ::1 using 1:" << col(cDr)
-    << " with lines lw 2 title 'dr', '' every ::1 using 1:" << col(cDss) << " with lines lw 2 title 'dss', '' every ::1 using 1:"
-    << col(cDsp) << " with lines lw 2 title 'dsp', '' every ::1 using 1:" << col(cDb) << " with lines lw 2 title 'db'\n"
+    << " with lines lw 2 title 'dr', '' every ::1 using 1:" << col(cDss)
+    << " with lines lw 2 title 'dss', '' every ::1 using 1:" << col(cDsp)
+    << " with lines lw 2 title 'dsp', '' every ::1 using 1:" << col(cDb) << " with lines lw 2 title 'db'\n"
     << "unset multiplot\nset output\n";
   return o.str();
 }

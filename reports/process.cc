@@ -73,7 +73,7 @@ ProgramRun run_program(const std::vector<std::string>& args, const std::string& 
     if (devnull >= 0) ::close(devnull);
     return r;
   }
-  if (pid == 0) {  // the child: system calls only, then the program
+  if (pid == 0) {                        // the child: system calls only, then the program
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // it ends with this process, even a killed one
     if (::getppid() != parent) ::_exit(127);
     struct sigaction dfl {};
@@ -135,7 +135,8 @@ ProgramRun run_program(const std::vector<std::string>& args, const std::string& 
   return r;
 }
 
-std::optional<std::string> run_gnuplot_script(const std::string& cwd, const std::string& script, const std::string& text) {
+std::optional<std::string> run_gnuplot_script(const std::string& cwd, const std::string& script,
+                                              const std::string& text) {
   std::vector<std::string> argv = {"gnuplot"};
   if (!script.empty()) argv.push_back(script);
   const ProgramRun r = run_program(argv, cwd, script.empty() ? text : "");

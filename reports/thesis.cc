@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "reports/thesis.h"
 
-#include "reports/plot.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "model/maneuver.h"
 #include "io/maneuver_io.h"
+#include "model/maneuver.h"
+#include "reports/plot.h"
 
 namespace subsim {
 namespace {
@@ -43,8 +42,7 @@ double at(const Trajectory<double>& tr, Column c, double t) {  // value at the o
   return (*best)[c];
 }
 
-double max_of(const Trajectory<double>& tr, Column c, double t0 = -1e300, double t1 = 1e300,
-              bool absolute = false) {
+double max_of(const Trajectory<double>& tr, Column c, double t0 = -1e300, double t1 = 1e300, bool absolute = false) {
   double m = -1e300;
   for (const auto& r : tr.rows)
     if (r[cT] >= t0 && r[cT] <= t1) m = std::max(m, absolute ? std::abs(r[c]) : r[c]);
@@ -104,8 +102,8 @@ ZigZagMetrics zigzag_metrics(const Trajectory<double>& tr) {
   const auto& f = tr.event_times;
   if (f.size() >= 2) {
     const double psi0 = tr.rows.front()[cPsi];
-    z.overshoot1 = std::max(std::abs(max_of(tr, cPsi, f[0], f[1]) - psi0),
-                            std::abs(min_of(tr, cPsi, f[0], f[1]) - psi0)) - 10.0;
+    z.overshoot1 =
+        std::max(std::abs(max_of(tr, cPsi, f[0], f[1]) - psi0), std::abs(min_of(tr, cPsi, f[0], f[1]) - psi0)) - 10.0;
   }
   if (f.size() >= 3) z.period = (f.back() - f.front()) / ((f.size() - 1) / 2.0);
   return z;
@@ -141,10 +139,8 @@ std::vector<ThesisCase> run_thesis_cases(const Vehicle& v, const std::string& di
 
 std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) {
   std::vector<Claim> out;
-  auto add = [&](std::string id, std::string man, std::string st, std::string crit,
-                 std::string meas, bool holds) {
-    out.push_back({std::move(id), std::move(man), std::move(st), std::move(crit),
-                   std::move(meas), holds});
+  auto add = [&](std::string id, std::string man, std::string st, std::string crit, std::string meas, bool holds) {
+    out.push_back({std::move(id), std::move(man), std::move(st), std::move(crit), std::move(meas), holds});
   };
 
   if (const auto* c = find(cases, "buoyant_rise")) {
@@ -153,15 +149,16 @@ std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) 
     double t_up = 0;
     bool started = false;
     for (const auto& r : A.rows) {
-      if (r[cUpfrac] >= 1.0 - 1e-12) started = true, t_up = r[cT];
-      else if (started) break;
+      if (r[cUpfrac] >= 1.0 - 1e-12)
+        started = true, t_up = r[cT];
+      else if (started)
+        break;
     }
     add("10.1a", "buoyant_rise", "AUGMENTED: for the first ≈25 s the flow angle is high and UPFRAC = 1",
-        "UPFRAC = 1 from the start until at least t = 20 s", fmt("UPFRAC = 1 until t = %.1f s", t_up),
-        t_up >= 20.0);
+        "UPFRAC = 1 from the start until at least t = 20 s", fmt("UPFRAC = 1 until t = %.1f s", t_up), t_up >= 20.0);
     const double th_max = max_of(A, cTheta);
-    add("10.1b", "buoyant_rise", "AUGMENTED: the fin crossflow drag pitches the boat bow up",
-        "max θ > 5°", fmt("max θ = %.2f°", th_max), th_max > 5.0);
+    add("10.1b", "buoyant_rise", "AUGMENTED: the fin crossflow drag pitches the boat bow up", "max θ > 5°",
+        fmt("max θ = %.2f°", th_max), th_max > 5.0);
     const double u_max = max_of(A, cU), w_max = max_of(A, cW, -1e300, 1e300, true);
     add("10.1c", "buoyant_rise", "AUGMENTED: the net buoyancy along the tilted axis builds forward speed",
         "max u > 0.25 max |w|", fmt("max u = %.2f, max |w| = %.2f (ratio %.2f)", u_max, w_max, u_max / w_max),
@@ -174,8 +171,8 @@ std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) 
         fmt("mean |α| = %.1f°, mean UPFRAC = %.2f", a_mean, up_mean),
         a_mean > 30 && a_mean < 60 && up_mean > 0 && up_mean < 1);
     const double rth = max_of(R, cTheta, -1e300, 1e300, true);
-    add("10.1e", "buoyant_rise", "REVISED: no up-pitch; the boat rises with θ ≈ 0",
-        "max |θ| ≤ 2°", fmt("max |θ| = %.2f°", rth), rth <= 2.0);
+    add("10.1e", "buoyant_rise", "REVISED: no up-pitch; the boat rises with θ ≈ 0", "max |θ| ≤ 2°",
+        fmt("max |θ| = %.2f°", rth), rth <= 2.0);
     const double ru = max_of(R, cU, -1e300, 1e300, true), rw = max_of(R, cW, -1e300, 1e300, true);
     add("10.1f", "buoyant_rise", "REVISED: no forward speed", "max |u| ≤ 0.1 max |w|",
         fmt("max |u| = %.2f, max |w| = %.2f (ratio %.2f)", ru, rw, ru / rw), ru <= 0.1 * rw);
@@ -196,18 +193,16 @@ std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) 
     double last_up = 0;
     for (const auto& r : A.rows)
       if (r[cUpfrac] > 0.0) last_up = r[cT];
-    add("10.2c", "heavy_sink", "the high-angle EOM act only in the first ≈5 s",
-        "UPFRAC = 0 after t = 10 s", fmt("UPFRAC > 0 until t = %.1f s", last_up), last_up <= 10.0);
+    add("10.2c", "heavy_sink", "the high-angle EOM act only in the first ≈5 s", "UPFRAC = 0 after t = 10 s",
+        fmt("UPFRAC > 0 until t = %.1f s", last_up), last_up <= 10.0);
     auto roll_travel = [](const Trajectory<double>& tr) {
       double s = 0;
-      for (size_t i = 1; i < tr.rows.size(); ++i)
-        s += std::abs(tr.rows[i][cP]) * (tr.rows[i][cT] - tr.rows[i - 1][cT]);
+      for (size_t i = 1; i < tr.rows.size(); ++i) s += std::abs(tr.rows[i][cP]) * (tr.rows[i][cT] - tr.rows[i - 1][cT]);
       return s;  // ∫|p| dt, deg
     };
     const double ra = roll_travel(A), rr = roll_travel(R);
     add("10.2d", "heavy_sink", "with BG = 0 both models spin in roll (free-wheeling propeller torque)",
-        "∫|p| dt > 360° in both", fmt("∫|p| dt = %.0f° (augmented), %.0f° (revised)", ra, rr),
-        ra > 360 && rr > 360);
+        "∫|p| dt > 360° in both", fmt("∫|p| dt = %.0f° (augmented), %.0f° (revised)", ra, rr), ra > 360 && rr > 360);
   }
 
   if (const auto* c = find(cases, "turn15")) {
@@ -222,13 +217,12 @@ std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) 
         "that time ≥ 15 s", fmt("%.1f s", ta), ta >= 15.0);
     const double u0 = A.rows.front()[cU];
     const double da = (u0 - min_of(A, cU)) / u0, dr = (u0 - min_of(R, cU)) / u0;
-    add("10.3c", "turn15", "AUGMENTED: a larger speed drop than REVISED",
-        "(u0 − min u)/u0: augmented > revised",
+    add("10.3c", "turn15", "AUGMENTED: a larger speed drop than REVISED", "(u0 − min u)/u0: augmented > revised",
         fmt("%.1f %% (augmented), %.1f %% (revised)", 100 * da, 100 * dr), da > dr);
     const double sa = stddev_of(A, cPhi, 10.0, 30.0), sr = stddev_of(R, cPhi, 10.0, 30.0);
     add("10.3d", "turn15", "AUGMENTED: no roll oscillation in the steady turn; REVISED: roll oscillates",
-        "std dev of φ over 10–30 s: augmented < half of revised",
-        fmt("%.2f° (augmented), %.2f° (revised)", sa, sr), sa < 0.5 * sr);
+        "std dev of φ over 10–30 s: augmented < half of revised", fmt("%.2f° (augmented), %.2f° (revised)", sa, sr),
+        sa < 0.5 * sr);
     const int nv = sign_changes(R, cV, t_flip, R.rows.back()[cT]);
     const double u_hump = max_of(R, cU, t_flip, R.rows.back()[cT]);
     const bool hump = u_hump > at(R, cU, t_flip) && u_hump > R.rows.back()[cU];
@@ -257,19 +251,20 @@ std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) 
     for (size_t i = 0; i < A.rows.size() && i < R.rows.size(); ++i) {
       const double t = A.rows[i][cT];
       const double dp = std::abs(A.rows[i][cPsi] - R.rows[i][cPsi]);
-      if (t <= t_rev) dpsi_before = std::max(dpsi_before, dp);
-      else dpsi_after = std::max(dpsi_after, dp), dr_after = std::max(dr_after, std::abs(A.rows[i][cR] - R.rows[i][cR]));
+      if (t <= t_rev)
+        dpsi_before = std::max(dpsi_before, dp);
+      else
+        dpsi_after = std::max(dpsi_after, dp), dr_after = std::max(dr_after, std::abs(A.rows[i][cR] - R.rows[i][cR]));
     }
     add("10.5a", "crashback", "the two runs agree closely until the race at the rudder reverses",
         "max |Δψ| ≤ 2° before c_r first turns negative",
         fmt("c_r < 0 from t = %.1f s; max |Δψ| before: %.2f°", t_rev, dpsi_before), dpsi_before <= 2.0);
-    add("10.5b", "crashback", "then heading and yaw rate diverge",
-        "after it, max |Δψ| > 20° or max |Δr| > 5°/s",
+    add("10.5b", "crashback", "then heading and yaw rate diverge", "after it, max |Δψ| > 20° or max |Δr| > 5°/s",
         fmt("max |Δψ| = %.1f°, max |Δr| = %.1f°/s", dpsi_after, dr_after), dpsi_after > 20 || dr_after > 5);
     const double dre_after = at(A, cDre, t_rev + 1.0), dr_cmd = at(A, cDr, t_rev + 1.0);
     add("10.5c", "crashback", "caused by the sign change of the effective rudder deflection",
-        "1 s after c_r < 0, δ_re has the opposite sign of δr",
-        fmt("δr = %.1f°, δ_re = %.1f°", dr_cmd, dre_after), dre_after * dr_cmd < 0);
+        "1 s after c_r < 0, δ_re has the opposite sign of δr", fmt("δr = %.1f°, δ_re = %.1f°", dr_cmd, dre_after),
+        dre_after * dr_cmd < 0);
   }
   return out;
 }
@@ -317,7 +312,9 @@ std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& 
     << "Generated by `subsim thesis-report`. Each thesis maneuver (spec §10) was run with the "
        "REVISED model (Revised Standard EOM, constant-C_D crossflow) and the AUGMENTED model "
        "(zero-speed crossflow with C_D(Re), blending, propeller race, effective angles), in the "
-       "consistent mode at Δt = 0.05 s. The vehicle is `" << v.file << "`; the thesis vehicle's "
+       "consistent mode at Δt = 0.05 s. The vehicle is `"
+    << v.file
+    << "`; the thesis vehicle's "
        "data are not public, so agreement is judged on the qualitative claims (spec AMBIG-45). "
        "Plots: `<maneuver>.png`; trajectories: `<maneuver>_<model>.csv`.\n\n"
     << "## Claims of spec §10\n\n"
@@ -325,9 +322,8 @@ std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& 
     << "| id | maneuver | thesis claim | judged by | measured | holds |\n"
     << "|---|---|---|---|---|---|\n";
   for (const auto& c : claims)
-    o << "| " << c.id << " | " << c.maneuver << " | " << cell(c.statement) << " | "
-      << cell(c.criterion) << " | " << cell(c.measured) << " | " << (c.holds ? "yes" : "**no**")
-      << " |\n";
+    o << "| " << c.id << " | " << c.maneuver << " | " << cell(c.statement) << " | " << cell(c.criterion) << " | "
+      << cell(c.measured) << " | " << (c.holds ? "yes" : "**no**") << " |\n";
   o << "\n## Listing mode against the consistent mode (Δt = 0.05 s)\n\n"
     << "Largest difference over each run between the program as printed (once-per-step "
        "propulsion, crossflow and race, held controls, two-point shaft rule, Euler angles) and "
@@ -335,12 +331,11 @@ std::string thesis_summary_markdown(const Vehicle& v, const std::vector<Claim>& 
     << "| maneuver | model | position | attitude (deg) | heading (deg) | u |\n|---|---|---|---|---|---|\n";
   for (const auto& d : diffs) {
     char b[256];
-    std::snprintf(b, sizeof b, "| %s | %s | %.3g | %.3g | %.3g | %.3g |\n", d.maneuver.c_str(),
-                  d.model.c_str(), d.position, d.attitude, d.heading, d.speed);
+    std::snprintf(b, sizeof b, "| %s | %s | %.3g | %.3g | %.3g | %.3g |\n", d.maneuver.c_str(), d.model.c_str(),
+                  d.position, d.attitude, d.heading, d.speed);
     o << b;
   }
-  o << "\nLengths and speeds in the vehicle's units ("
-    << (v.units == Units::SI ? "m, m/s" : "ft, ft/s") << ").\n";
+  o << "\nLengths and speeds in the vehicle's units (" << (v.units == Units::SI ? "m, m/s" : "ft, ft/s") << ").\n";
   return o.str();
 }
 
@@ -365,8 +360,8 @@ std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases, Units u)
              " every ::1 using " + col(x) + ":" + col(y) + " with linespoints pi 20 title 'augmented'";
     };
     o << "set output " << gnuplot_path(c.maneuver + ".png") << "\n"
-      << "set multiplot layout 2," << (vertical ? 3 : 4) << " title " << q(c.maneuver + ": revised (lines) and augmented (points)")
-      << "\n";
+      << "set multiplot layout 2," << (vertical ? 3 : 4) << " title "
+      << q(c.maneuver + ": revised (lines) and augmented (points)") << "\n";
     // The path at equal scale: depth against forward travel, or the track.
     if (vertical)
       o << "set title 'depth and forward travel (equal scale)'\nset size ratio -1\nset xlabel " << q(axis_label(cX, u))
@@ -379,15 +374,16 @@ std::string thesis_gnuplot_script(const std::vector<ThesisCase>& cases, Units u)
       << "set title 'angles'\nset ylabel 'angle (deg)'\nplot " << both(cTheta, "theta") << ", " << both(cPhi, "phi")
       << (vertical ? ", " + both(cAlpha, "alpha") : std::string()) << "\n";
     if (!vertical)  // on its own panel: a turn's heading runs to hundreds of degrees
-      o << "set title 'heading (unwrapped)'\nset ylabel " << q(axis_label(cPsi, u)) << "\nplot " << both(cPsi, "psi") << "\n";
+      o << "set title 'heading (unwrapped)'\nset ylabel " << q(axis_label(cPsi, u)) << "\nplot " << both(cPsi, "psi")
+        << "\n";
     o << "set title 'speeds'\nset ylabel " << q("velocity (" + speed + ")") << "\nplot " << both(cU, "u") << ", "
       << both(vertical ? cW : cV, vertical ? "w" : "v") << "\n"
-      << "set title 'race velocity at the rudders'\nset ylabel " << q("race velocity (" + speed + ")") << "\nplot " << both(cCr, "c_r")
-      << ", " << both(cCr0, "c_r0") << "\n"
-      << "set title 'effective rudder angle'\nset ylabel 'angle (deg)'\nplot " << both(cDre, "dre") << ", " << both(cDr, "dr")
-      << "\n"
-      << "set title 'high-angle fraction'\nset ylabel 'UPFRAC (0 to 1)'\nset yrange [-0.05:1.05]\nplot " << both(cUpfrac, "upfrac")
-      << "\nset yrange [*:*]\nunset multiplot\nset output\n";
+      << "set title 'race velocity at the rudders'\nset ylabel " << q("race velocity (" + speed + ")") << "\nplot "
+      << both(cCr, "c_r") << ", " << both(cCr0, "c_r0") << "\n"
+      << "set title 'effective rudder angle'\nset ylabel 'angle (deg)'\nplot " << both(cDre, "dre") << ", "
+      << both(cDr, "dr") << "\n"
+      << "set title 'high-angle fraction'\nset ylabel 'UPFRAC (0 to 1)'\nset yrange [-0.05:1.05]\nplot "
+      << both(cUpfrac, "upfrac") << "\nset yrange [*:*]\nunset multiplot\nset output\n";
   }
   return o.str();
 }

@@ -21,7 +21,7 @@ struct ThesisCase {
 std::vector<ThesisCase> run_thesis_cases(const Vehicle& v, const std::string& maneuvers_dir);
 
 struct Claim {
-  std::string id;         // e.g. "10.1c"
+  std::string id;  // e.g. "10.1c"
   std::string maneuver;
   std::string statement;  // the thesis's claim, as spec §10 states it
   std::string criterion;  // how it is judged here

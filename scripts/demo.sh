@@ -8,8 +8,8 @@
 # other shipped maneuvers on the representative UUV and NPS AUV II, written to demo_out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install_deps.sh
-scripts/build.sh
+scripts/install_deps.sh demo
+scripts/build.sh demo
 out=${1:-demo_out}
 mkdir -p "$out"
 bin=build/apps/subsim

@@ -9,6 +9,7 @@
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/install_deps.sh sanitize
 secs=${1:-60}
 shift || true
 targets=("$@")
@@ -16,8 +17,7 @@ if [ ${#targets[@]} -eq 0 ]; then
   targets=(fuzz_vehicle fuzz_geometry fuzz_maneuver fuzz_fit_config fuzz_sensitivity_config fuzz_trial_csv fuzz_override fuzz_fit_report fuzz_gnuplot_quote fuzz_output_guard fuzz_cli)
 fi
 if [ ! -f build-san/CMakeCache.txt ]; then
-  CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSUBSIM_FUZZ=ON -DSUBSIM_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --preset sanitize >/dev/null
 fi
 cmake --build build-san -j"$(nproc 2>/dev/null || echo 2)" --target "${targets[@]}"
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1

@@ -4,7 +4,7 @@
 # (`sudo apt install ./build/subsim_*.deb` installs it with its dependencies).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install_deps.sh
-scripts/build.sh
+scripts/install_deps.sh package
+scripts/build.sh package
 (cd build && cpack -G DEB)
 ls build/subsim_*.deb

@@ -5,10 +5,10 @@
 # fails the test that triggered it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/install_deps.sh sanitize
 jobs=$(nproc 2>/dev/null || echo 2)
-CC=clang CXX=clang++ cmake -S . -B build-san -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DSUBSIM_FUZZ=ON -DSUBSIM_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-san -j"$jobs"
+cmake --preset sanitize >/dev/null
+cmake --build --preset sanitize -j"$jobs"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Four long statistical fits are left to the Release run (scripts/test.sh): 100 s each under the

@@ -16,16 +16,17 @@ SensConfig load_sensitivity_config(const std::string& path) {
   if (top.has("vehicle")) c.vehicle = path_relative_to(path, top.string("vehicle"));
   if (top.has("maneuver")) c.maneuver = path_relative_to(path, top.string("maneuver"));
   if (top.has("model"))
-    c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented
-                                                                          : ModelKind::Revised;
+    c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
   c.duration = top.optional_number("duration");
   if (top.has("method")) {
     s.method = *method_of_name(top.choice("method", {"oat", "local", "morris", "sobol"}, std::string("oat")));
     c.has_method = true;
   }
   if (top.has("kind")) {
-    const auto k = top.choice("kind", {"turn", "turn_reversal", "zigzag", "vertical_zigzag", "depth_change", "crashback", "rise",
-                                       "sink", "heading_change", "generic"}, std::string("generic"));
+    const auto k = top.choice("kind",
+                              {"turn", "turn_reversal", "zigzag", "vertical_zigzag", "depth_change", "crashback",
+                               "rise", "sink", "heading_change", "generic"},
+                              std::string("generic"));
     s.kind = kind_of_name(k);
   }
   if (top.has("percent")) s.percent = top.positive("percent");
@@ -83,8 +84,8 @@ SensConfig load_sensitivity_config(const std::string& path) {
           m.finish();
         }
         if (!term_id(name))
-          errors.add(path + ":" + std::to_string(line_of(ps[i])) + ": " + where + ": unknown coefficient `" +
-                     name + "`");
+          errors.add(path + ":" + std::to_string(line_of(ps[i])) + ": " + where + ": unknown coefficient `" + name +
+                     "`");
         s.params.push_back(name);
       }
     }

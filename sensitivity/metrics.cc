@@ -12,11 +12,16 @@ struct KindName {
   const char* name;
 };
 constexpr KindName kKinds[] = {
-    {ManeuverKind::Turn, "turn"},           {ManeuverKind::TurnReversal, "turn_reversal"},
-    {ManeuverKind::ZigZag, "zigzag"},       {ManeuverKind::DepthChange, "depth_change"},
-    {ManeuverKind::Crashback, "crashback"}, {ManeuverKind::Rise, "rise"},
-    {ManeuverKind::Sink, "sink"},           {ManeuverKind::HeadingChange, "heading_change"},
-    {ManeuverKind::VerticalZigZag, "vertical_zigzag"}, {ManeuverKind::Generic, "generic"},
+    {ManeuverKind::Turn, "turn"},
+    {ManeuverKind::TurnReversal, "turn_reversal"},
+    {ManeuverKind::ZigZag, "zigzag"},
+    {ManeuverKind::DepthChange, "depth_change"},
+    {ManeuverKind::Crashback, "crashback"},
+    {ManeuverKind::Rise, "rise"},
+    {ManeuverKind::Sink, "sink"},
+    {ManeuverKind::HeadingChange, "heading_change"},
+    {ManeuverKind::VerticalZigZag, "vertical_zigzag"},
+    {ManeuverKind::Generic, "generic"},
 };
 
 // First time a schedule leaves its initial value (0 if it starts away from zero, or never).
@@ -72,8 +77,7 @@ ManeuverKind maneuver_kind(const Maneuver& m) {
     return ManeuverKind::Crashback;
   if (has_both_signs(m.rudder)) return ManeuverKind::TurnReversal;
   if (nonzero(m.rudder)) return ManeuverKind::Turn;
-  if (nonzero(m.stern_starboard) || nonzero(m.stern_port) || nonzero(m.bow))
-    return ManeuverKind::DepthChange;
+  if (nonzero(m.stern_starboard) || nonzero(m.stern_port) || nonzero(m.bow)) return ManeuverKind::DepthChange;
   if (m.autopilot && m.autopilot->depth && changes(m.autopilot->depth->target)) return ManeuverKind::DepthChange;
   if (m.autopilot && m.autopilot->heading && changes(m.autopilot->heading->target)) return ManeuverKind::HeadingChange;
   return ManeuverKind::Generic;
@@ -95,10 +99,13 @@ std::vector<Metric> default_metrics(ManeuverKind k, const Maneuver& m) {
 
 const std::vector<MetricInfo>& metric_table() {
   static const std::vector<MetricInfo> t = {
-      {Metric::Advance, "advance", "L", "distance along the approach course from the rudder execute to a 90° heading change"},
+      {Metric::Advance, "advance", "L",
+       "distance along the approach course from the rudder execute to a 90° heading change"},
       {Metric::Transfer, "transfer", "L", "distance across the approach course at a 90° heading change"},
-      {Metric::TacticalDiameter, "tactical_diameter", "L", "distance across the approach course at a 180° heading change"},
-      {Metric::TurningDiameter, "turning_diameter", "L", "diameter of the horizontal track circle in the steady turn (the last quarter of the run)"},
+      {Metric::TacticalDiameter, "tactical_diameter", "L",
+       "distance across the approach course at a 180° heading change"},
+      {Metric::TurningDiameter, "turning_diameter", "L",
+       "diameter of the horizontal track circle in the steady turn (the last quarter of the run)"},
       {Metric::TurnRate, "turn_rate", "deg/s", "mean |r| over the last quarter of the run"},
       {Metric::SpeedLoss, "speed_loss", "1", "1 − U/U0, U the mean speed over the last quarter of the run"},
       {Metric::ReversalTime, "reversal_time", "s", "from the rudder reversal until the turn rate r changes sign"},
@@ -107,22 +114,32 @@ const std::vector<MetricInfo>& metric_table() {
       {Metric::Overshoot2, "overshoot2", "deg", "heading change beyond the check heading after the second check"},
       {Metric::Period, "period", "s", "time from the first check to the third (one full cycle)"},
       {Metric::FirstExecuteTime, "first_check_time", "s", "time from the start of the zig-zag to the first check"},
-      {Metric::PitchOvershoot1, "pitch_overshoot1", "deg", "vertical zig-zag: pitch change beyond the check pitch after the first check"},
-      {Metric::PitchOvershoot2, "pitch_overshoot2", "deg", "vertical zig-zag: pitch change beyond the check pitch after the second check"},
-      {Metric::DepthOvershoot1, "depth_overshoot1", "L", "vertical zig-zag: the further depth change from the first check (the planes' first reversal) to the depth's turning point"},
+      {Metric::PitchOvershoot1, "pitch_overshoot1", "deg",
+       "vertical zig-zag: pitch change beyond the check pitch after the first check"},
+      {Metric::PitchOvershoot2, "pitch_overshoot2", "deg",
+       "vertical zig-zag: pitch change beyond the check pitch after the second check"},
+      {Metric::DepthOvershoot1, "depth_overshoot1", "L",
+       "vertical zig-zag: the further depth change from the first check (the planes' first reversal) to the depth's "
+       "turning point"},
       {Metric::DepthChangeMax, "depth_change_max", "L", "largest |z − z0| over the run"},
       {Metric::DepthOvershoot, "depth_overshoot", "L", "largest |z − z0| less the final |z − z0|"},
-      {Metric::SettlingTime, "settling_time", "s", "from the first plane movement to the last time z is outside ±5 % of the largest change around its final value"},
+      {Metric::SettlingTime, "settling_time", "s",
+       "from the first plane movement to the last time z is outside ±5 % of the largest change around its final value"},
       {Metric::PitchMax, "pitch_max", "deg", "pitch angle of largest magnitude (signed)"},
       {Metric::RollMax, "roll_max", "deg", "roll angle of largest magnitude (signed)"},
-      {Metric::DepthTime90, "depth_time_90", "s", "from the depth command (or the first plane movement) until |z − z0| first reaches 90 % of its final value"},
-      {Metric::HeadingOvershoot, "heading_overshoot", "deg", "largest heading change beyond the final one, after the heading command"},
-      {Metric::HeadingTime90, "heading_time_90", "s", "from the heading command until the heading change first reaches 90 % of its final value"},
+      {Metric::DepthTime90, "depth_time_90", "s",
+       "from the depth command (or the first plane movement) until |z − z0| first reaches 90 % of its final value"},
+      {Metric::HeadingOvershoot, "heading_overshoot", "deg",
+       "largest heading change beyond the final one, after the heading command"},
+      {Metric::HeadingTime90, "heading_time_90", "s",
+       "from the heading command until the heading change first reaches 90 % of its final value"},
       {Metric::StoppingTime, "stopping_time", "s", "from the first rpm change until u = 0"},
-      {Metric::StoppingDistance, "stopping_distance", "L", "distance along the approach course from the first rpm change until u = 0"},
+      {Metric::StoppingDistance, "stopping_distance", "L",
+       "distance along the approach course from the first rpm change until u = 0"},
       {Metric::HeadingChange, "heading_change", "deg", "heading change from the first rpm change until u = 0"},
       {Metric::OffTrack, "off_track", "L", "|distance across the approach course| when u = 0"},
-      {Metric::AlphaMax, "alpha_max", "deg", "largest |α| over the run (|α| in [0°, 180°], continuous through a tumble)"},
+      {Metric::AlphaMax, "alpha_max", "deg",
+       "largest |α| over the run (|α| in [0°, 180°], continuous through a tumble)"},
       {Metric::TimeToDepthChange, "time_to_depth_change", "s", "time until |z − z0| reaches one vehicle length"},
       {Metric::PositionError, "position_error", "L", "RMS over the output rows of |(x, y, z) − nominal|"},
       {Metric::AttitudeError, "attitude_error", "deg", "RMS over the output rows of |(φ, θ, ψ) − nominal|"},
@@ -141,8 +158,8 @@ std::vector<Metric> default_metrics(ManeuverKind k) {
   std::vector<Metric> m;
   switch (k) {
     case ManeuverKind::Turn:
-      m = {Metric::Advance, Metric::Transfer, Metric::TacticalDiameter, Metric::TurningDiameter,
-           Metric::TurnRate, Metric::SpeedLoss};
+      m = {Metric::Advance,         Metric::Transfer, Metric::TacticalDiameter,
+           Metric::TurningDiameter, Metric::TurnRate, Metric::SpeedLoss};
       break;
     case ManeuverKind::TurnReversal:
       m = {Metric::ReversalTime, Metric::SpeedLossMax, Metric::TurnRate, Metric::PitchMax};
@@ -167,7 +184,8 @@ std::vector<Metric> default_metrics(ManeuverKind k) {
     case ManeuverKind::Sink:
       m = {Metric::PitchMax, Metric::AlphaMax, Metric::TimeToDepthChange};
       break;
-    case ManeuverKind::Generic: break;
+    case ManeuverKind::Generic:
+      break;
   }
   m.push_back(Metric::PositionError);
   m.push_back(Metric::AttitudeError);
@@ -181,9 +199,13 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
   c.length = v.length;
   switch (c.kind) {
     case ManeuverKind::Turn:
-    case ManeuverKind::TurnReversal: c.event_time = first_change(m.rudder); break;
+    case ManeuverKind::TurnReversal:
+      c.event_time = first_change(m.rudder);
+      break;
     case ManeuverKind::ZigZag:
-    case ManeuverKind::VerticalZigZag: c.event_time = m.zigzag->start; break;
+    case ManeuverKind::VerticalZigZag:
+      c.event_time = m.zigzag->start;
+      break;
     case ManeuverKind::DepthChange: {
       double t = 1e300;
       for (const Schedule* s : {&m.stern_starboard, &m.stern_port, &m.bow})
@@ -193,9 +215,14 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m) {
       c.event_time = t;
       break;
     }
-    case ManeuverKind::Crashback: c.event_time = first_change(m.command); break;
-    case ManeuverKind::HeadingChange: c.event_time = first_change(m.autopilot->heading->target); break;
-    default: c.event_time = 0;
+    case ManeuverKind::Crashback:
+      c.event_time = first_change(m.command);
+      break;
+    case ManeuverKind::HeadingChange:
+      c.event_time = first_change(m.autopilot->heading->target);
+      break;
+    default:
+      c.event_time = 0;
   }
   if (c.kind == ManeuverKind::TurnReversal) {
     const auto& t = m.rudder.times();

@@ -21,21 +21,55 @@ namespace subsim {
 
 // What a maneuver is, for the default metrics. Inferred from the maneuver's inputs
 // (maneuver_kind) or named with `--kind`.
-enum class ManeuverKind { Turn, TurnReversal, ZigZag, VerticalZigZag, DepthChange, Crashback, Rise, Sink, HeadingChange, Generic };
+enum class ManeuverKind {
+  Turn,
+  TurnReversal,
+  ZigZag,
+  VerticalZigZag,
+  DepthChange,
+  Crashback,
+  Rise,
+  Sink,
+  HeadingChange,
+  Generic
+};
 const char* kind_name(ManeuverKind k);
 std::optional<ManeuverKind> kind_of_name(const std::string& s);
 ManeuverKind maneuver_kind(const Maneuver& m);
 
 enum class Metric : int {
-  Advance, Transfer, TacticalDiameter, TurningDiameter, TurnRate, SpeedLoss,  // turning circle
-  ReversalTime, SpeedLossMax,                                                 // turn reversal
-  Overshoot1, Overshoot2, Period, FirstExecuteTime,                           // zig-zag
-  PitchOvershoot1, PitchOvershoot2, DepthOvershoot1,                          // vertical zig-zag
-  DepthChangeMax, DepthOvershoot, SettlingTime, PitchMax,                     // depth change
-  RollMax, DepthTime90, HeadingOvershoot, HeadingTime90,                      // closed loop
-  StoppingTime, StoppingDistance, HeadingChange, OffTrack,                    // crashback
-  AlphaMax, TimeToDepthChange,                                                // rise and sink
-  PositionError, AttitudeError, VelocityError,                                // against nominal
+  Advance,
+  Transfer,
+  TacticalDiameter,
+  TurningDiameter,
+  TurnRate,
+  SpeedLoss,  // turning circle
+  ReversalTime,
+  SpeedLossMax,  // turn reversal
+  Overshoot1,
+  Overshoot2,
+  Period,
+  FirstExecuteTime,  // zig-zag
+  PitchOvershoot1,
+  PitchOvershoot2,
+  DepthOvershoot1,  // vertical zig-zag
+  DepthChangeMax,
+  DepthOvershoot,
+  SettlingTime,
+  PitchMax,  // depth change
+  RollMax,
+  DepthTime90,
+  HeadingOvershoot,
+  HeadingTime90,  // closed loop
+  StoppingTime,
+  StoppingDistance,
+  HeadingChange,
+  OffTrack,  // crashback
+  AlphaMax,
+  TimeToDepthChange,  // rise and sink
+  PositionError,
+  AttitudeError,
+  VelocityError,  // against nominal
   count
 };
 constexpr int kMetricCount = static_cast<int>(Metric::count);
@@ -71,11 +105,11 @@ inline bool is_error_norm(Metric m) {
 // What a metric needs besides the trajectory.
 struct MetricContext {
   ManeuverKind kind = ManeuverKind::Generic;
-  double length = 1;               // vehicle length: the distance of `time_to_depth_change`
-  double event_time = 0;           // when the maneuver's input starts (rudder, planes, rpm)
-  double reversal_time = 0;        // turn reversal: when the rudder changes sign
-  double zigzag_check = 0;         // deg, the check heading (or pitch) of a zig-zag
-  bool zigzag_vertical = false;    // the vertical zig-zag: checks on the pitch
+  double length = 1;                            // vehicle length: the distance of `time_to_depth_change`
+  double event_time = 0;                        // when the maneuver's input starts (rudder, planes, rpm)
+  double reversal_time = 0;                     // turn reversal: when the rudder changes sign
+  double zigzag_check = 0;                      // deg, the check heading (or pitch) of a zig-zag
+  bool zigzag_vertical = false;                 // the vertical zig-zag: checks on the pitch
   const Trajectory<double>* nominal = nullptr;  // for the error norms
 };
 MetricContext metric_context(const Vehicle& v, const Maneuver& m);
@@ -149,8 +183,8 @@ T interpolate(const Series<T>& s, size_t i, const F& f) {
   if (s.d.empty()) return y0 + (y1 - y0) * f;
   const double h = s.t[i] - s.t[i - 1];
   const F f2 = f * f, f3 = f2 * f;
-  return (2.0 * f3 - 3.0 * f2 + 1.0) * y0 + (f3 - 2.0 * f2 + f) * (h * s.d[i - 1]) +
-         (3.0 * f2 - 2.0 * f3) * y1 + (f3 - f2) * (h * s.d[i]);
+  return (2.0 * f3 - 3.0 * f2 + 1.0) * y0 + (f3 - 2.0 * f2 + f) * (h * s.d[i - 1]) + (3.0 * f2 - 2.0 * f3) * y1 +
+         (f3 - f2) * (h * s.d[i]);
 }
 template <typename T, typename F>
 T slope_in_f(const Series<T>& s, size_t i, const F& f) {
@@ -181,7 +215,10 @@ std::optional<Point<T>> crossing(const Series<T>& s, double level, double t0) {
     for (int k = 0; k < 60; ++k) {
       const double mid = 0.5 * (lo + hi);
       const double ym = value_of(interpolate(s, i, mid)) - level;
-      if ((ym < 0) == (a < 0) && ym != 0.0) lo = mid; else hi = mid;
+      if ((ym < 0) == (a < 0) && ym != 0.0)
+        lo = mid;
+      else
+        hi = mid;
     }
     const double f = 0.5 * (lo + hi);
     const T g = slope_in_f(s, i, f);
@@ -234,8 +271,7 @@ template <typename T>
 std::optional<T> peak(const Series<T>& s, double t0, double t1, double sign = 1.0) {
   std::optional<size_t> best;
   for (size_t i = 0; i < s.y.size(); ++i)
-    if (s.t[i] >= t0 && s.t[i] <= t1 && (!best || sign * value_of(s.y[i]) > sign * value_of(s.y[*best])))
-      best = i;
+    if (s.t[i] >= t0 && s.t[i] <= t1 && (!best || sign * value_of(s.y[i]) > sign * value_of(s.y[*best]))) best = i;
   if (!best) return std::nullopt;
   const size_t m = *best;
   T p = T(sign) * s.y[m];
@@ -388,8 +424,10 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
     case Metric::DepthOvershoot1: {
       // The checks: where the heading change (the pitch change in a vertical zig-zag) reaches
       // ±(check angle), alternating sides, starting with the side reached first.
-      const bool pitch_metric = m == Metric::PitchOvershoot1 || m == Metric::PitchOvershoot2 || m == Metric::DepthOvershoot1;
-      const bool on_pitch = pitch_metric || ((m == Metric::Period || m == Metric::FirstExecuteTime) && ctx.zigzag_vertical);
+      const bool pitch_metric =
+          m == Metric::PitchOvershoot1 || m == Metric::PitchOvershoot2 || m == Metric::DepthOvershoot1;
+      const bool on_pitch =
+          pitch_metric || ((m == Metric::Period || m == Metric::FirstExecuteTime) && ctx.zigzag_vertical);
       if (pitch_metric != ctx.zigzag_vertical && m != Metric::Period && m != Metric::FirstExecuteTime) return nan;
       const auto h = on_pitch ? pitch_change(tr) : heading_change(tr);
       const double H = ctx.zigzag_check;
@@ -547,7 +585,8 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       const T ms = acc / double(tr.rows.size());
       return value_of(ms) > 0 ? T(sqrt(ms)) / unit : T(0.0);
     }
-    case Metric::count: break;
+    case Metric::count:
+      break;
   }
   return nan;
 }

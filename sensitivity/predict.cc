@@ -1,19 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sensitivity/predict.h"
 
-#include "distributed/distributed.h"
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/normal_distribution.hpp>
-
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "distributed/distributed.h"
 #include "io/input.h"
 #include "io/provenance.h"
 #include "sensitivity/sweep_internal.h"
@@ -22,8 +20,8 @@ namespace subsim {
 namespace {
 
 // The state, the controls (a zig-zag's rudder flips when the heading says) and the flow angles.
-const Column kBandChannels[] = {cX,   cY,  cZ,  cPhi, cTheta, cPsi, cU,     cV,    cW,     cP,
-                                cQ,   cR,  cRpm, cDr, cDss,   cDsp, cDb,    cAlpha, cBeta, cSpeed};
+const Column kBandChannels[] = {cX, cY, cZ,   cPhi, cTheta, cPsi, cU,  cV,     cW,    cP,
+                                cQ, cR, cRpm, cDr,  cDss,   cDsp, cDb, cAlpha, cBeta, cSpeed};
 constexpr size_t kC = std::size(kBandChannels);
 
 using Json = nlohmann::json;
@@ -32,8 +30,9 @@ using Json = nlohmann::json;
 struct ReportReader {
   std::string file;
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw InputError({file + ": key `" + key + "`: " + what +
-                      " (expected the report.json that `subsim fit` writes; rerun the fit if it is from an older version)"});
+    throw InputError(
+        {file + ": key `" + key + "`: " + what +
+         " (expected the report.json that `subsim fit` writes; rerun the fit if it is from an older version)"});
   }
   const Json& at(const Json& j, const std::string& key, const std::string& path) const {
     if (!j.is_object() || !j.contains(key)) fail(path, "missing");
@@ -120,7 +119,8 @@ FitPosterior load_fit_posterior(const std::string& where) {
   try {
     text = read_input_file(post.report_path);
   } catch (const InputError& e) {
-    throw InputError({e.messages().front() + " (--fit expects the output folder of `subsim fit`, with its report.json and "
+    throw InputError({e.messages().front() +
+                      " (--fit expects the output folder of `subsim fit`, with its report.json and "
                       "fitted_vehicle.yaml)"});
   }
   Json j;
@@ -130,8 +130,10 @@ FitPosterior load_fit_posterior(const std::string& where) {
     throw InputError({post.report_path + ": not valid JSON: " + e.what()});
   }
   const ReportReader rr{post.report_path};
-  if (!j.is_object() || !j.contains("schema") || !j["schema"].is_string() || j["schema"].get<std::string>() != "subsim-fit/1")
-    rr.fail("schema", "expected \"subsim-fit/1\", got " + (j.is_object() && j.contains("schema") ? j["schema"].dump() : std::string("none")));
+  if (!j.is_object() || !j.contains("schema") || !j["schema"].is_string() ||
+      j["schema"].get<std::string>() != "subsim-fit/1")
+    rr.fail("schema", "expected \"subsim-fit/1\", got " +
+                          (j.is_object() && j.contains("schema") ? j["schema"].dump() : std::string("none")));
   if (j.is_object() && j.contains("model")) {
     const std::string m = rr.text(j["model"], "model");
     if (m != "revised" && m != "augmented") rr.fail("model", "expected revised or augmented, got `" + m + "`");
@@ -139,7 +141,8 @@ FitPosterior load_fit_posterior(const std::string& where) {
   }
   const Json& gf = rr.at(j, "goodness_of_fit", "goodness_of_fit");
   post.misfit = rr.text(rr.at(gf, "verdict", "goodness_of_fit.verdict"), "goodness_of_fit.verdict") == "misfit";
-  post.inflation = rr.number(rr.at(gf, "sigma_inflation", "goodness_of_fit.sigma_inflation"), "goodness_of_fit.sigma_inflation");
+  post.inflation =
+      rr.number(rr.at(gf, "sigma_inflation", "goodness_of_fit.sigma_inflation"), "goodness_of_fit.sigma_inflation");
   // sqrt of the cost per residual: 1e3 already says the model explains almost nothing, and
   // beyond 1e6 its square (it multiplies the covariance) leaves the range of the bands.
   if (!(post.inflation >= 1) || !(post.inflation <= 1e6))
@@ -148,7 +151,8 @@ FitPosterior load_fit_posterior(const std::string& where) {
   const Json& cs = rr.at(j, "coefficients", "coefficients");
   if (!cs.is_array() || cs.empty()) rr.fail("coefficients", "expected a non-empty list");
   const Json& cov = rr.at(j, "covariance", "covariance");
-  if (!cov.is_array() || cov.size() != cs.size()) rr.fail("covariance", "expected a square matrix, one row per coefficient");
+  if (!cov.is_array() || cov.size() != cs.size())
+    rr.fail("covariance", "expected a square matrix, one row per coefficient");
   std::vector<size_t> drawn;
   for (size_t k = 0; k < cs.size(); ++k) {
     const std::string p = "coefficients[" + std::to_string(k) + "]";
@@ -156,7 +160,8 @@ FitPosterior load_fit_posterior(const std::string& where) {
     const double est = rr.number(rr.at(cs[k], "estimate", p + ".estimate"), p + ".estimate");
     const Json& det = rr.at(cs[k], "determined", p + ".determined");
     if (!det.is_boolean()) rr.fail(p + ".determined", "expected true or false");
-    if (!cov[k].is_array() || cov[k].size() != cs.size()) rr.fail("covariance[" + std::to_string(k) + "]", "expected a row of " + std::to_string(cs.size()));
+    if (!cov[k].is_array() || cov[k].size() != cs.size())
+      rr.fail("covariance[" + std::to_string(k) + "]", "expected a row of " + std::to_string(cs.size()));
     if (!det.get<bool>()) {
       post.held.push_back(name);
       continue;
@@ -196,15 +201,17 @@ FitPosterior load_fit_posterior(const std::string& where) {
     for (const auto& a : post.ties)
       for (const auto& b : post.ties)
         if (a.leader == b.coefficient)
-          rr.fail("tied", "`" + a.coefficient + "` is tied to `" + a.leader + "`, which is itself tied to `" + b.leader +
-                              "`; a tie's leader must be a free coefficient");
+          rr.fail("tied", "`" + a.coefficient + "` is tied to `" + a.leader + "`, which is itself tied to `" +
+                              b.leader + "`; a tie's leader must be a free coefficient");
   }
   post.vehicle_path = (fs::path(post.report_path).parent_path() / "fitted_vehicle.yaml").string();
   if (!fs::is_regular_file(post.vehicle_path, ec))
-    throw InputError({post.vehicle_path + ": missing (the fitted vehicle that `subsim fit` writes beside report.json)"});
+    throw InputError(
+        {post.vehicle_path + ": missing (the fitted vehicle that `subsim fit` writes beside report.json)"});
   // The fitted vehicle must be the fit's, whole: its canonical form against the report's record.
   const Json& fv = rr.at(j, "fitted_vehicle", "fitted_vehicle");
-  const std::string want = rr.text(rr.at(fv, "canonical_sha1", "fitted_vehicle.canonical_sha1"), "fitted_vehicle.canonical_sha1");
+  const std::string want =
+      rr.text(rr.at(fv, "canonical_sha1", "fitted_vehicle.canonical_sha1"), "fitted_vehicle.canonical_sha1");
   const std::string have = sha1_hex(canonical_yaml(load_yaml_file(post.vehicle_path)));
   if (have != want)
     throw InputError({post.vehicle_path + ": is not the vehicle this fit wrote (its content differs from the one " +
@@ -259,15 +266,15 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
   for (size_t j = 0; j < P; ++j) moves[j].push_back({ids[j], 1.0});
   for (const auto& t : post.ties) {
     const auto it = std::find(post.names.begin(), post.names.end(), t.leader);
-    if (it != post.names.end()) moves[static_cast<size_t>(it - post.names.begin())].push_back({*term_id(t.coefficient), t.factor});
+    if (it != post.names.end())
+      moves[static_cast<size_t>(it - post.names.begin())].push_back({*term_id(t.coefficient), t.factor});
   }
 
   MetricContext ctx = metric_context(v, m);
   if (s.kind) ctx.kind = *s.kind;
   r.kind = ctx.kind;
   std::vector<Metric> metrics = study_metrics(s.metrics, ctx.kind, m, "predict");
-  if (s.metrics.empty())
-    metrics.erase(std::remove_if(metrics.begin(), metrics.end(), is_error_norm), metrics.end());
+  if (s.metrics.empty()) metrics.erase(std::remove_if(metrics.begin(), metrics.end(), is_error_norm), metrics.end());
 
   Trajectory<double> nominal = simulate<double>(v, m, sim, coefficients_as<double>(v));
   const size_t R = nominal.rows.size(), K = metrics.size();
@@ -363,7 +370,8 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
   sweep::JetSeeds seeds(P);
   for (size_t j = 0; j < P; ++j)
     for (const auto& [id, f] : moves[j]) seeds[j].push_back({id, f * v.scale[id]});
-  std::vector<std::vector<std::vector<double>>> jac(R, std::vector<std::vector<double>>(kC, std::vector<double>(P, 0.0)));
+  std::vector<std::vector<std::vector<double>>> jac(R,
+                                                    std::vector<std::vector<double>>(kC, std::vector<double>(P, 0.0)));
   std::vector<std::vector<double>> grad(K, std::vector<double>(P, NAN));
   sweep::jet_sweep(
       v, m, sim, seeds, R, s.threads,
@@ -394,8 +402,8 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
     if (!undefined.empty()) r.failures.push_back({i, r.draws[i], "metric not defined on this run: " + undefined});
   }
   if (r.runs_ok < 2)
-    throw DivergenceError(0.0, "predict: " + std::to_string(s.samples - r.runs_ok) + " of " + std::to_string(s.samples) +
-                                   " runs diverged, too few left for a band; the first: " +
+    throw DivergenceError(0.0, "predict: " + std::to_string(s.samples - r.runs_ok) + " of " +
+                                   std::to_string(s.samples) + " runs diverged, too few left for a band; the first: " +
                                    (r.failures.empty() ? std::string("-") : r.failures.front().message));
 
   for (size_t q = 0; q < kC; ++q) {

@@ -29,11 +29,11 @@ namespace subsim {
 
 // What a fit says about its coefficients, as predict uses it.
 struct FitPosterior {
-  std::string report_path;          // the report.json read
-  std::string vehicle_path;         // fitted_vehicle.yaml beside it
-  std::optional<ModelKind> model;   // the model the fit ran in
+  std::string report_path;         // the report.json read
+  std::string vehicle_path;        // fitted_vehicle.yaml beside it
+  std::optional<ModelKind> model;  // the model the fit ran in
   bool misfit = false;
-  double inflation = 1;             // the σ multiplier used (1 unless a misfit)
+  double inflation = 1;  // the σ multiplier used (1 unless a misfit)
   // The drawn coefficients: every free coefficient the fit determined (the fitted vehicle holds
   // its estimate). Primes.
   std::vector<std::string> names;
@@ -63,7 +63,7 @@ struct PredictSettings {
   uint64_t seed = 1;
   int threads = 0;  // 0: every core
   bool progress = false;
-  SimSettings sim;  // the model; the mode is always the consistent one
+  SimSettings sim;                   // the model; the mode is always the consistent one
   std::vector<std::string> metrics;  // empty: the maneuver kind's defaults without the error norms
   std::optional<ManeuverKind> kind;
   double max_bytes = 4e9;  // refuse an ensemble whose trajectories would take more memory
@@ -81,9 +81,9 @@ struct ChannelBand {
 struct MetricDistribution {
   Metric metric = Metric::Advance;
   double nominal = 0, mean = 0, sd = 0, p025 = 0, p05 = 0, p50 = 0, p95 = 0, p975 = 0;
-  double sd_linear = 0;                // NaN for the error norms (not differentiable at the nominal)
-  std::vector<double> gradient;        // d metric / d prime of each drawn coefficient
-  std::vector<double> values;          // per sample (NaN where the run failed or it is undefined)
+  double sd_linear = 0;          // NaN for the error norms (not differentiable at the nominal)
+  std::vector<double> gradient;  // d metric / d prime of each drawn coefficient
+  std::vector<double> values;    // per sample (NaN where the run failed or it is undefined)
   size_t samples_used = 0;
 };
 
@@ -94,15 +94,15 @@ struct PredictResult {
   ManeuverKind kind = ManeuverKind::Generic;
   size_t samples = 0;
   uint64_t seed = 0;
-  std::vector<std::string> names;           // drawn coefficients
-  std::vector<double> estimate;             // their primes in the nominal run
-  std::vector<double> sigma;                // √diag of the covariance used
-  std::vector<std::vector<double>> draws;   // [sample][coefficient] primes
+  std::vector<std::string> names;          // drawn coefficients
+  std::vector<double> estimate;            // their primes in the nominal run
+  std::vector<double> sigma;               // √diag of the covariance used
+  std::vector<std::vector<double>> draws;  // [sample][coefficient] primes
   std::vector<double> times;
   std::vector<ChannelBand> bands;
   std::vector<MetricDistribution> metrics;
-  std::vector<FailedRun> failures;          // diverged runs and undefined metrics
-  size_t runs_ok = 0;                       // runs that reached the end
+  std::vector<FailedRun> failures;  // diverged runs and undefined metrics
+  size_t runs_ok = 0;               // runs that reached the end
 };
 
 // Throws InputError on bad settings (or a posterior the vehicle does not hold) and

@@ -7,9 +7,8 @@
 #include <sstream>
 
 #include "io/version.h"
-#include "sensitivity/predict.h"
-
 #include "reports/plot.h"
+#include "sensitivity/predict.h"
 
 namespace subsim {
 namespace {
@@ -92,10 +91,11 @@ OJson prediction_report_json(const PredictResult& r, const FitPosterior& post) {
                   {"p95", num(d.p95)},
                   {"p975", num(d.p975)},
                   {"samples", d.samples_used},
-                  {"linear", {{"sd", num(d.sd_linear)},
-                              {"p05", num(d.nominal - kZ95 * d.sd_linear)},
-                              {"p95", num(d.nominal + kZ95 * d.sd_linear)},
-                              {"gradient", d.gradient}}},
+                  {"linear",
+                   {{"sd", num(d.sd_linear)},
+                    {"p05", num(d.nominal - kZ95 * d.sd_linear)},
+                    {"p95", num(d.nominal + kZ95 * d.sd_linear)},
+                    {"gradient", d.gradient}}},
                   {"sd_ratio", num(d.sd / d.sd_linear)}});
   j["metrics"] = ms;
   OJson ch = OJson::array();
@@ -110,7 +110,8 @@ OJson prediction_report_json(const PredictResult& r, const FitPosterior& post) {
   j["channels"] = ch;
   OJson fl = OJson::array();
   for (size_t k = 0; k < r.failures.size() && k < 20; ++k)
-    fl.push_back({{"sample", r.failures[k].index}, {"coefficients", r.failures[k].primes}, {"message", r.failures[k].message}});
+    fl.push_back(
+        {{"sample", r.failures[k].index}, {"coefficients", r.failures[k].primes}, {"message", r.failures[k].message}});
   j["failures"] = fl;
   j["failures_listed"] = std::min<size_t>(r.failures.size(), 20);
   j["failures_total"] = r.failures.size();
@@ -119,21 +120,24 @@ OJson prediction_report_json(const PredictResult& r, const FitPosterior& post) {
 
 std::string prediction_report_markdown(const PredictResult& r, const FitPosterior& post) {
   std::ostringstream o;
-  o << "# Prediction: " << r.maneuver << " with " << r.vehicle << " (" << (r.model == ModelKind::Augmented ? "augmented" : "revised")
-    << " model)\n\n"
+  o << "# Prediction: " << r.maneuver << " with " << r.vehicle << " ("
+    << (r.model == ModelKind::Augmented ? "augmented" : "revised") << " model)\n\n"
     << "The coefficients of the fit in `" << post.report_path << "`, drawn " << r.samples << " times (seed " << r.seed
     << ") from the fitted Gaussian"
-    << (post.misfit ? (post.inflation > 1 ? " with its σ inflated by " + g(post.inflation) : std::string(" (σ not inflated: the cost per residual is not above 1)")) +
-                          " — the fit is a MISFIT: the bands assume the model's structure is right, which the fit says it is not"
+    << (post.misfit ? (post.inflation > 1 ? " with its σ inflated by " + g(post.inflation)
+                                          : std::string(" (σ not inflated: the cost per residual is not above 1)")) +
+                          " — the fit is a MISFIT: the bands assume the model's structure is right, which the fit says "
+                          "it is not"
                     : "")
-    << "; " << r.runs_ok << " runs reached the end" << (r.runs_ok < r.samples ? " (the bands are of those only)" : "") << ".\n\n";
+    << "; " << r.runs_ok << " runs reached the end" << (r.runs_ok < r.samples ? " (the bands are of those only)" : "")
+    << ".\n\n";
   o << "## Metrics\n\n| metric | nominal | mean ± σ | 5 – 95 % | 2.5 – 97.5 % | linearised ± σ | σ / σ linear |\n"
        "|---|---|---|---|---|---|---|\n";
   for (const auto& d : r.metrics) {
     const std::string u = metric_unit(d.metric);
-    o << "| " << metric_name(d.metric) << " (" << u << ") | " << g(d.nominal, 6) << " | " << g(d.mean, 6) << " ± " << g(d.sd, 3)
-      << " | " << g(d.p05, 6) << " – " << g(d.p95, 6) << " | " << g(d.p025, 6) << " – " << g(d.p975, 6) << " | "
-      << g(d.nominal, 6) << " ± " << g(d.sd_linear, 3) << " | " << g(d.sd / d.sd_linear, 3) << " |\n";
+    o << "| " << metric_name(d.metric) << " (" << u << ") | " << g(d.nominal, 6) << " | " << g(d.mean, 6) << " ± "
+      << g(d.sd, 3) << " | " << g(d.p05, 6) << " – " << g(d.p95, 6) << " | " << g(d.p025, 6) << " – " << g(d.p975, 6)
+      << " | " << g(d.nominal, 6) << " ± " << g(d.sd_linear, 3) << " | " << g(d.sd / d.sd_linear, 3) << " |\n";
   }
   const double se = sd_sampling_error(r.runs_ok);
   o << "\nA σ estimated from " << r.runs_ok << " runs has a relative standard error of " << g(se, 2)
@@ -141,8 +145,10 @@ std::string prediction_report_markdown(const PredictResult& r, const FitPosterio
     << " is what a linear prediction gives; further off, the metric is nonlinear in the coefficients over their "
        "uncertainty (then read the Monte-Carlo columns).\n\n";
   o << "## Channels\n\nThe bands are in bands.csv (every row); per channel the largest 5–95 % width of each band, the "
-       "largest difference of the widths and the largest shift of the median from the nominal run, both as fractions of "
-       "the largest linearised width.\n\n| channel | largest width, Monte Carlo | largest width, linearised | width difference | median shift |\n"
+       "largest difference of the widths and the largest shift of the median from the nominal run, both as fractions "
+       "of "
+       "the largest linearised width.\n\n| channel | largest width, Monte Carlo | largest width, linearised | width "
+       "difference | median shift |\n"
        "|---|---|---|---|---|\n";
   for (const auto& b : r.bands) {
     const ChannelSummary s = summarise(b);
@@ -150,8 +156,10 @@ std::string prediction_report_markdown(const PredictResult& r, const FitPosterio
       << g(s.width_difference, 2) << " | " << g(s.median_shift, 2) << " |\n";
   }
   o << "\n## Coefficients drawn\n\n| name | estimate | σ used |\n|---|---|---|\n";
-  for (size_t k = 0; k < r.names.size(); ++k) o << "| " << r.names[k] << " | " << g(r.estimate[k], 8) << " | " << g(r.sigma[k], 3) << " |\n";
-  for (const auto& t : post.ties) o << "\n" << t.coefficient << " = " << g(t.factor, 6) << " · " << t.leader << " (tied; moves with its leader).";
+  for (size_t k = 0; k < r.names.size(); ++k)
+    o << "| " << r.names[k] << " | " << g(r.estimate[k], 8) << " | " << g(r.sigma[k], 3) << " |\n";
+  for (const auto& t : post.ties)
+    o << "\n" << t.coefficient << " = " << g(t.factor, 6) << " · " << t.leader << " (tied; moves with its leader).";
   if (!post.ties.empty()) o << "\n";
   if (!post.held.empty()) {
     o << "\nNot determined by the fit, held at the fitted vehicle's value (their uncertainty is NOT in the bands):";
@@ -160,7 +168,8 @@ std::string prediction_report_markdown(const PredictResult& r, const FitPosterio
   }
   if (!r.failures.empty()) {
     o << "\n## Runs that failed\n\n" << r.failures.size() << " (the first 20 in report.json):\n\n";
-    for (size_t k = 0; k < r.failures.size() && k < 5; ++k) o << "- sample " << r.failures[k].index << ": " << r.failures[k].message << "\n";
+    for (size_t k = 0; k < r.failures.size() && k < 5; ++k)
+      o << "- sample " << r.failures[k].index << ": " << r.failures[k].message << "\n";
   }
   return o.str();
 }
@@ -179,14 +188,15 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
     o << "t";
     for (const auto& band : r.bands) {
       const std::string c = column_names()[band.channel];
-      o << "," << c << "_nominal," << c << "_p05," << c << "_p50," << c << "_p95," << c << "_linear_p05," << c << "_linear_p95";
+      o << "," << c << "_nominal," << c << "_p05," << c << "_p50," << c << "_p95," << c << "_linear_p05," << c
+        << "_linear_p95";
     }
     o << "\n";
     for (size_t i = 0; i < r.times.size(); ++i) {
       put(o, r.times[i]);
       for (const auto& band : r.bands) {
-        for (double x : {band.nominal[i], band.p05[i], band.p50[i], band.p95[i], band.nominal[i] - kZ95 * band.sd_linear[i],
-                         band.nominal[i] + kZ95 * band.sd_linear[i]})
+        for (double x : {band.nominal[i], band.p05[i], band.p50[i], band.p95[i],
+                         band.nominal[i] - kZ95 * band.sd_linear[i], band.nominal[i] + kZ95 * band.sd_linear[i]})
           o << ",", put(o, x);
       }
       o << "\n";
@@ -220,7 +230,8 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
       o << "# " << metric_name(d.metric) << " (" << metric_unit(d.metric) << ")\n";
       double lo = x.empty() ? d.nominal : *std::min_element(x.begin(), x.end());
       double hi = x.empty() ? d.nominal : *std::max_element(x.begin(), x.end());
-      if (std::isfinite(d.sd_linear)) lo = std::min(lo, d.nominal - 3 * d.sd_linear), hi = std::max(hi, d.nominal + 3 * d.sd_linear);
+      if (std::isfinite(d.sd_linear))
+        lo = std::min(lo, d.nominal - 3 * d.sd_linear), hi = std::max(hi, d.nominal + 3 * d.sd_linear);
       if (!(hi > lo)) lo -= 0.5, hi += 0.5;
       const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(x.size()))), 5, 40);
       const double w = (hi - lo) / bins;
@@ -233,8 +244,10 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
           gauss = static_cast<double>(x.size()) * w * std::exp(-0.5 * std::pow((c - d.nominal) / d.sd_linear, 2)) /
                   (d.sd_linear * std::sqrt(2 * M_PI));
         o << c << " " << count[k] << " ";
-        if (std::isfinite(gauss)) o << gauss;
-        else o << "NaN";
+        if (std::isfinite(gauss))
+          o << gauss;
+        else
+          o << "NaN";
         o << "\n";
       }
       o << "\n\n";
@@ -252,7 +265,8 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
     o << "# gnuplot plots.gp: bands.png (the 5-95 % bands of the main channels about the nominal run: Monte Carlo\n"
          "# shaded with its median, linearised dashed) and metrics.png (histograms of the metrics, with the\n"
          "# linearised Gaussian)\n"
-         "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10' noenhanced\nset output 'bands.png'\n"
+         "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10' noenhanced\nset output "
+         "'bands.png'\n"
          "set multiplot layout 3,2 title "
       << gnuplot_quote(r.maneuver + ": " + r.vehicle + ", " + std::to_string(r.samples) +
                        " draws from the fit: the 5-95 % band as the deviation from the nominal run")
@@ -265,7 +279,8 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
         << "plot 'bands.csv' every ::1 using 1:" << dev(k + 1) << ":" << dev(k + 3)
         << " with filledcurves lc rgb '#a0c0e8' title '5-95 % (Monte Carlo)', \\\n"
         << "     '' every ::1 using 1:" << dev(k + 2) << " with lines lc rgb '#2060a0' title 'median', \\\n"
-        << "     '' every ::1 using 1:" << dev(k + 4) << " with lines dt 2 lw 1.5 lc rgb '#c03020' title '5-95 % (linearised)', \\\n"
+        << "     '' every ::1 using 1:" << dev(k + 4)
+        << " with lines dt 2 lw 1.5 lc rgb '#c03020' title '5-95 % (linearised)', \\\n"
         << "     '' every ::1 using 1:" << dev(k + 5) << " with lines dt 2 lw 1.5 lc rgb '#c03020' notitle\n";
     }
     o << "unset multiplot\n";
@@ -273,7 +288,8 @@ std::map<std::string, std::string> prediction_files(const PredictResult& r) {
     if (n > 0) {
       const int cols = n > 4 ? 3 : 2, rows = static_cast<int>((n + cols - 1) / cols);
       o << "set datafile separator whitespace\nset output 'metrics.png'\nset style fill solid 0.5\n"
-        << "set multiplot layout " << rows << "," << cols << " title 'metrics over the draws'\nset ylabel 'number of runs'\n";
+        << "set multiplot layout " << rows << "," << cols
+        << " title 'metrics over the draws'\nset ylabel 'number of runs'\n";
       for (size_t k = 0; k < n; ++k) {
         const auto& d = r.metrics[k];
         o << "set xlabel " << gnuplot_quote(metric_axis_label(metric_table()[static_cast<int>(d.metric)])) << "\n"

@@ -6,9 +6,8 @@
 #include <sstream>
 
 #include "io/version.h"
-#include "sensitivity/sensitivity.h"
-
 #include "reports/plot.h"
+#include "sensitivity/sensitivity.h"
 
 namespace subsim {
 namespace {
@@ -34,8 +33,8 @@ double relative(const SensResult& r, size_t k, double d) {
 
 const char* model_name(ModelKind m) { return m == ModelKind::Augmented ? "augmented" : "revised"; }
 
-constexpr size_t kTableRows = 20;   // report.md lists the top of each ranking
-constexpr size_t kPlotBars = 15;    // bars per plot
+constexpr size_t kTableRows = 20;  // report.md lists the top of each ranking
+constexpr size_t kPlotBars = 15;   // bars per plot
 
 }  // namespace
 
@@ -67,7 +66,8 @@ nlohmann::ordered_json sensitivity_report_json(const SensResult& r) {
   j["failures"] = fails;
   J ps = J::array();
   for (const auto& p : r.params)
-    ps.push_back({{"name", p.name}, {"nominal", p.nominal}, {"lower", p.lower}, {"upper", p.upper}, {"bounded", p.bounded}});
+    ps.push_back(
+        {{"name", p.name}, {"nominal", p.nominal}, {"lower", p.lower}, {"upper", p.upper}, {"bounded", p.bounded}});
   j["parameters"] = ps;
   J ms = J::array();
   for (size_t k = 0; k < r.metrics.size(); ++k) {
@@ -128,7 +128,8 @@ nlohmann::ordered_json sensitivity_report_json(const SensResult& r) {
     for (size_t q = 0; q < r.local_channels.size(); ++q) {
       std::vector<size_t> idx(r.params.size());
       for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-      std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return r.local_rms[q][a] > r.local_rms[q][b]; });
+      std::stable_sort(idx.begin(), idx.end(),
+                       [&](size_t a, size_t b) { return r.local_rms[q][a] > r.local_rms[q][b]; });
       J c;
       c["channel"] = column_names()[r.local_channels[q]];
       J rk = J::array();
@@ -148,12 +149,13 @@ std::string sensitivity_report_markdown(const SensResult& r) {
     << method_name(r.method) << ")\n\n";
   o << "- maneuver kind: " << kind_name(r.kind) << "\n";
   o << "- parameters: " << r.params.size() << "; ranges ";
-  o << (r.method == SensMethod::Local ? "not used (derivatives at the nominal values)" : "±" + g(r.percent) + " % of each value unless bounded") << "\n";
+  o << (r.method == SensMethod::Local ? "not used (derivatives at the nominal values)"
+                                      : "±" + g(r.percent) + " % of each value unless bounded")
+    << "\n";
   if (r.method == SensMethod::Morris)
     o << "- Morris: " << r.trajectories << " trajectories on " << r.levels << " levels\n";
   if (r.method == SensMethod::Sobol)
-    o << "- Sobol: N = " << r.samples << " base samples (Saltelli) in " << r.replicates
-      << " randomised replicates\n";
+    o << "- Sobol: N = " << r.samples << " base samples (Saltelli) in " << r.replicates << " randomised replicates\n";
   o << "- runs: " << r.runs << ", failed or undefined: " << r.failures.size() << "\n\n";
   switch (r.method) {
     case SensMethod::Oat:
@@ -194,18 +196,31 @@ std::string sensitivity_report_markdown(const SensResult& r) {
         << ".\n\n";
     }
     switch (r.method) {
-      case SensMethod::Oat: o << "| rank | coefficient | at −" << g(r.percent) << " % (lower) | at +" << g(r.percent) << " % (upper) |\n|---|---|---|---|\n"; break;
-      case SensMethod::Local: o << "| rank | coefficient | d/d ln c | relative |\n|---|---|---|---|\n"; break;
-      case SensMethod::Morris: o << "| rank | coefficient | μ* | 95 % | μ | σ |\n|---|---|---|---|---|---|\n"; break;
-      case SensMethod::Sobol: o << "| rank | coefficient | ST | 95 % | S1 | 95 % |\n|---|---|---|---|---|---|\n"; break;
+      case SensMethod::Oat:
+        o << "| rank | coefficient | at −" << g(r.percent) << " % (lower) | at +" << g(r.percent)
+          << " % (upper) |\n|---|---|---|---|\n";
+        break;
+      case SensMethod::Local:
+        o << "| rank | coefficient | d/d ln c | relative |\n|---|---|---|---|\n";
+        break;
+      case SensMethod::Morris:
+        o << "| rank | coefficient | μ* | 95 % | μ | σ |\n|---|---|---|---|---|---|\n";
+        break;
+      case SensMethod::Sobol:
+        o << "| rank | coefficient | ST | 95 % | S1 | 95 % |\n|---|---|---|---|---|---|\n";
+        break;
     }
     const auto idx = ranking(r, k);
     for (size_t n = 0; n < idx.size() && n < kTableRows; ++n) {
       const size_t p = idx[n];
       o << "| " << n + 1 << " | " << r.params[p].name << " | ";
       switch (r.method) {
-        case SensMethod::Oat: o << g(r.oat[k][p].minus) << " | " << g(r.oat[k][p].plus); break;
-        case SensMethod::Local: o << g(r.local[k][p]) << " | " << g(relative(r, k, r.local[k][p]), 3); break;
+        case SensMethod::Oat:
+          o << g(r.oat[k][p].minus) << " | " << g(r.oat[k][p].plus);
+          break;
+        case SensMethod::Local:
+          o << g(r.local[k][p]) << " | " << g(relative(r, k, r.local[k][p]), 3);
+          break;
         case SensMethod::Morris: {
           const auto& mo = r.morris[k];
           o << g(mo.mu_star[p]) << " | " << g(mo.mu_star_lo[p], 3) << " – " << g(mo.mu_star_hi[p], 3) << " | "
@@ -225,7 +240,8 @@ std::string sensitivity_report_markdown(const SensResult& r) {
     o << "\n";
   }
   if (!r.failures.empty()) {
-    o << "## Failed or undefined runs\n\n" << r.failures.size()
+    o << "## Failed or undefined runs\n\n"
+      << r.failures.size()
       << " runs diverged or left a metric undefined; they are left out of the estimates (report.json "
          "lists the first 100 with their parameter values).\n\n";
     for (size_t i = 0; i < r.failures.size() && i < 10; ++i)
@@ -260,10 +276,13 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
         gp << "set output " << gnuplot_path(name + ".png") << "\nset title "
            << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", " + method_name(r.method)) << "\nset xlabel "
            << gnuplot_quote(r.method == SensMethod::Oat
-                                ? "change of " + metric_axis_label(mi) + " at -" + g(r.percent) + " % / +" + g(r.percent) + " % of the coefficient"
+                                ? "change of " + metric_axis_label(mi) + " at -" + g(r.percent) + " % / +" +
+                                      g(r.percent) + " % of the coefficient"
                                 : "d " + metric_axis_label(mi) + " / d ln c (per 100 % change of the coefficient)")
            << "\nset ylabel 'coefficient'\nset ytics nomirror\nset style fill solid 0.6\n"
-           << "plot " << gnuplot_path(name + ".dat") << " using (($2<0)?$2/2:$2/2):0:(($2<0)?$2:0):(($2<0)?0:$2):($0-0.35):($0+0.35):ytic(1) with boxxyerror title "
+           << "plot " << gnuplot_path(name + ".dat")
+           << " using (($2<0)?$2/2:$2/2):0:(($2<0)?$2:0):(($2<0)?0:$2):($0-0.35):($0+0.35):ytic(1) with boxxyerror "
+              "title "
            << gnuplot_quote(r.method == SensMethod::Oat ? "-" + g(r.percent) + " %" : std::string("d/d ln c"));
         if (r.method == SensMethod::Oat)
           gp << ", '' using ($3/2):0:(($3<0)?$3:0):(($3<0)?0:$3):($0-0.35):($0+0.35) with boxxyerror title "
@@ -278,11 +297,15 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
             << g(r.morris[k].mu[p], 8) << "\n";
         }
         gp << "set output " << gnuplot_path(name + ".png") << "\nset title "
-           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", Morris elementary effects") << "\nset xlabel "
-           << gnuplot_quote("mu* (mean |effect|" + (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) + ")")
+           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", Morris elementary effects")
+           << "\nset xlabel "
+           << gnuplot_quote("mu* (mean |effect|" + (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) +
+                            ")")
            << "\nset ylabel "
-           << gnuplot_quote("sigma (spread of the effects" + (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) + ")")
-           << "\nplot " << gnuplot_path(name + ".dat") << " using 2:3 with points pt 7 notitle, '' using 2:3:1 with labels offset 1,0.6 left notitle\n";
+           << gnuplot_quote("sigma (spread of the effects" +
+                            (metric_axis_unit(mi).empty() ? "" : ", " + metric_axis_unit(mi)) + ")")
+           << "\nplot " << gnuplot_path(name + ".dat")
+           << " using 2:3 with points pt 7 notitle, '' using 2:3:1 with labels offset 1,0.6 left notitle\n";
         break;
       case SensMethod::Sobol:
         d << "# coefficient S1 S1_lo S1_hi ST ST_lo ST_hi\n";
@@ -293,9 +316,12 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
             << g(s.st[p], 6) << " " << g(s.st_lo[p], 6) << " " << g(s.st_hi[p], 6) << "\n";
         }
         gp << "set output " << gnuplot_path(name + ".png") << "\nset title "
-           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", Sobol indices") << "\nset xlabel 'coefficient'\nset ylabel 'Sobol index (share of the variance, 0 to 1)'\nset yrange [0:*]\nset style data histogram\n"
+           << gnuplot_quote(r.maneuver + ": " + metric_axis_label(mi) + ", Sobol indices")
+           << "\nset xlabel 'coefficient'\nset ylabel 'Sobol index (share of the variance, 0 to 1)'\nset yrange "
+              "[0:*]\nset style data histogram\n"
               "set style histogram errorbars gap 2 lw 1\nset style fill solid 0.6\nset xtics rotate by -45\n"
-           << "plot " << gnuplot_path(name + ".dat") << " using 2:3:4:xtic(1) title 'S1', '' using 5:6:7 title 'ST'\n"
+           << "plot " << gnuplot_path(name + ".dat")
+           << " using 2:3:4:xtic(1) title 'S1', '' using 5:6:7 title 'ST'\n"
               "set yrange [*:*]\nset xtics norotate\nunset style data\n";
         break;
     }
@@ -324,8 +350,8 @@ std::map<std::string, std::string> sensitivity_plot_files(const SensResult& r) {
     const auto idx = ranking(r, 0);
     gp << "set output 'local_series.png'\nset datafile separator ','\nset key below\nset title "
        << gnuplot_quote(r.maneuver + ": d " + column_names()[ch] + " / d ln c") << "\nset xlabel "
-       << gnuplot_quote(axis_label(cT, r.units)) << "\nset ylabel " << gnuplot_quote("d " + axis_label(ch, r.units) + " / d ln c")
-       << "\nset yrange [*:*] noreverse\nplot ";
+       << gnuplot_quote(axis_label(cT, r.units)) << "\nset ylabel "
+       << gnuplot_quote("d " + axis_label(ch, r.units) + " / d ln c") << "\nset yrange [*:*] noreverse\nplot ";
     for (size_t n = 0; n < idx.size() && n < 5; ++n)
       gp << (n ? ", " : "") << "'local_series.csv' every ::1 using 1:" << 2 + idx[n] * r.local_channels.size() + q
          << " with lines lw 2 title " << gnuplot_quote(r.params[idx[n]].name);

@@ -1,21 +1,21 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sensitivity/sampling.h"
 
-#include "distributed/distributed.h"
-#include "model/interrupt.h"
-
 #include <algorithm>
 #include <atomic>
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/sobol.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <cstdio>
 #include <system_error>
 #include <thread>
+
+#include "distributed/distributed.h"
+#include "model/interrupt.h"
 
 namespace subsim {
 
@@ -73,9 +73,8 @@ void parallel_for(size_t n, int threads, const std::function<void(size_t)>& fn,
   if (err) std::rethrow_exception(err);
 }
 
-Evaluations evaluate_all(const UnitModel& f, const std::vector<std::vector<double>>& points,
-                         size_t outputs, int threads,
-                         const std::function<void(size_t, size_t)>& progress) {
+Evaluations evaluate_all(const UnitModel& f, const std::vector<std::vector<double>>& points, size_t outputs,
+                         int threads, const std::function<void(size_t, size_t)>& progress) {
   Evaluations ev;
   ev.y.assign(points.size(), std::vector<double>(outputs, NAN));
   ev.failure.assign(points.size(), std::string());
@@ -84,25 +83,25 @@ Evaluations evaluate_all(const UnitModel& f, const std::vector<std::vector<doubl
   const bool ranks = distributed::size() > 1;
   std::string error;
   try {
-  if (ranks) distributed::fault_point();
-  parallel_for(
-      points.size(), threads,
-      [&](size_t i) {
-        if (ranks && !distributed::mine(i)) return;
-        try {
-          auto y = f(points[i]);
-          if (y.size() != outputs) throw std::logic_error("model returned the wrong number of outputs");
-          ev.y[i] = std::move(y);
-        } catch (const std::logic_error&) {
-          throw;  // a programming error, not a failed run
-        } catch (const Interrupted&) {
-          throw;  // stopped by the caller
-        } catch (const std::exception& e) {
-          ev.failure[i] = e.what();
-        }
-      },
-      progress ? std::function<void(size_t)>([&](size_t d) { progress(d, points.size()); })
-               : std::function<void(size_t)>());
+    if (ranks) distributed::fault_point();
+    parallel_for(
+        points.size(), threads,
+        [&](size_t i) {
+          if (ranks && !distributed::mine(i)) return;
+          try {
+            auto y = f(points[i]);
+            if (y.size() != outputs) throw std::logic_error("model returned the wrong number of outputs");
+            ev.y[i] = std::move(y);
+          } catch (const std::logic_error&) {
+            throw;  // a programming error, not a failed run
+          } catch (const Interrupted&) {
+            throw;  // stopped by the caller
+          } catch (const std::exception& e) {
+            ev.failure[i] = e.what();
+          }
+        },
+        progress ? std::function<void(size_t)>([&](size_t d) { progress(d, points.size()); })
+                 : std::function<void(size_t)>());
   } catch (const std::exception& e) {
     if (!ranks) throw;
     error = e.what();
@@ -169,8 +168,7 @@ MorrisDesign morris_design(int k, int r, int levels, uint64_t seed) {
   return d;
 }
 
-MorrisIndices morris_indices(const MorrisDesign& d, const std::vector<double>& y, int bootstrap,
-                             uint64_t seed) {
+MorrisIndices morris_indices(const MorrisDesign& d, const std::vector<double>& y, int bootstrap, uint64_t seed) {
   if (y.size() != d.points.size()) throw std::invalid_argument("morris: wrong number of outputs");
   std::vector<std::vector<double>> ee(d.k);
   for (int t = 0; t < d.r; ++t)
@@ -252,8 +250,8 @@ struct SobolPoint {
 };
 
 // The estimators over the base samples listed in `rows` (each of which has every run finite).
-SobolPoint sobol_estimate(const SaltelliDesign& d, const std::vector<double>& y,
-                          const std::vector<size_t>& rows, double* variance = nullptr) {
+SobolPoint sobol_estimate(const SaltelliDesign& d, const std::vector<double>& y, const std::vector<size_t>& rows,
+                          double* variance = nullptr) {
   const size_t w = d.k + 2;
   const size_t n = rows.size();
   double mean = 0;
@@ -281,8 +279,8 @@ SobolPoint sobol_estimate(const SaltelliDesign& d, const std::vector<double>& y,
 // Student's t, 97.5 % quantile, for df = 1 .. 30 (then the normal's 1.96).
 double t975(int df) {
   static const double t[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                             2.201, 2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                             2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+                             2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                             2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
   return df >= 1 && df <= 30 ? t[df - 1] : 1.96;
 }
 
@@ -343,8 +341,7 @@ SobolIndices sobol_from_replicates(const SaltelliDesign& d, const std::vector<do
 
 }  // namespace
 
-SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y, int bootstrap,
-                           uint64_t seed) {
+SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y, int bootstrap, uint64_t seed) {
   const size_t w = d.k + 2;
   if (y.size() != d.n * w) throw std::invalid_argument("sobol: wrong number of outputs");
   std::vector<size_t> rows;

@@ -32,9 +32,8 @@ struct Evaluations {
   std::vector<std::vector<double>> y;  // [point][output]
   std::vector<std::string> failure;    // empty when the run succeeded
 };
-Evaluations evaluate_all(const UnitModel& f, const std::vector<std::vector<double>>& points,
-                         size_t outputs, int threads,
-                         const std::function<void(size_t, size_t)>& progress = {});
+Evaluations evaluate_all(const UnitModel& f, const std::vector<std::vector<double>>& points, size_t outputs,
+                         int threads, const std::function<void(size_t, size_t)>& progress = {});
 
 // ---- Morris (elementary effects), Campolongo et al. 2007: μ*, μ, σ over r trajectories.
 struct MorrisDesign {
@@ -47,13 +46,12 @@ struct MorrisDesign {
 MorrisDesign morris_design(int k, int r, int levels, uint64_t seed);
 
 struct MorrisIndices {
-  std::vector<double> mu, mu_star, sigma;  // per factor, in output units per unit range
+  std::vector<double> mu, mu_star, sigma;      // per factor, in output units per unit range
   std::vector<double> mu_star_lo, mu_star_hi;  // 95 % bootstrap interval of μ*
-  std::vector<int> effects;                // elementary effects used (a failed run drops some)
+  std::vector<int> effects;                    // elementary effects used (a failed run drops some)
 };
 // y: one output at every design point (NaN for a failed run).
-MorrisIndices morris_indices(const MorrisDesign& d, const std::vector<double>& y, int bootstrap,
-                             uint64_t seed);
+MorrisIndices morris_indices(const MorrisDesign& d, const std::vector<double>& y, int bootstrap, uint64_t seed);
 
 // ---- Sobol indices by Saltelli sampling (Saltelli et al. 2010): S1 by Saltelli's estimator,
 // ST by Jansen's, on matrices A and B from a 2k-dimensional Sobol sequence (Boost.Random).
@@ -72,20 +70,19 @@ struct SaltelliDesign {
 SaltelliDesign saltelli_design(int k, size_t n, int replicates = 1, uint64_t seed = 0);
 
 struct SobolIndices {
-  std::vector<double> s1, st;                    // per factor
+  std::vector<double> s1, st;                      // per factor
   std::vector<double> s1_lo, s1_hi, st_lo, st_hi;  // 95 % bootstrap intervals
   double variance = 0;
   size_t samples_used = 0;  // base samples with every run finite
   // Convergence: the estimates from the first half of the base samples against all of them.
   double max_change_s1 = 0, max_change_st = 0;
-  bool converged = false;   // every change within kSobolConvergence
+  bool converged = false;  // every change within kSobolConvergence
 };
 constexpr double kSobolConvergence = 0.05;  // largest change of an index from N/2 to N samples
 // y: one output at every design point, in design order. With R >= 2 replicates the indices are
 // the mean of the replicates' and the intervals mean ± t(0.975, R − 1)·s/√R (`bootstrap` unused);
 // with R = 1 the intervals come from a bootstrap over the base samples, which treats the design's
 // points as independent and so is much wider than the real error of a Sobol sequence.
-SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y, int bootstrap,
-                           uint64_t seed);
+SobolIndices sobol_indices(const SaltelliDesign& d, const std::vector<double>& y, int bootstrap, uint64_t seed);
 
 }  // namespace subsim

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "sensitivity/sensitivity.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
-#include <unistd.h>
 
 #include "io/input.h"
 #include "sensitivity/sweep_internal.h"
@@ -20,10 +21,14 @@ bool group_used(Group g, ModelKind model, const Vehicle& v, const Maneuver& m) {
   switch (g) {
     case Group::HighAngle:
     case Group::Race:
-    case Group::RaceFactor: return aug;
-    case Group::Eta: return !aug;
-    case Group::Vortex: return effective_options(v, m).vortex_mode != VortexMode::Off;
-    default: return true;
+    case Group::RaceFactor:
+      return aug;
+    case Group::Eta:
+      return !aug;
+    case Group::Vortex:
+      return effective_options(v, m).vortex_mode != VortexMode::Off;
+    default:
+      return true;
   }
 }
 
@@ -72,7 +77,8 @@ void record_failures(SensResult& r, const Evaluations& ev, F&& primes_of) {
     else if (nan_metric) {
       std::string which;
       for (size_t k = 0; k < ev.y[i].size(); ++k)
-        if (!std::isfinite(ev.y[i][k])) which += std::string(which.empty() ? "" : ", ") + metric_table()[static_cast<int>(r.metrics[k])].name;
+        if (!std::isfinite(ev.y[i][k]))
+          which += std::string(which.empty() ? "" : ", ") + metric_table()[static_cast<int>(r.metrics[k])].name;
       r.failures.push_back({i, primes_of(i), "metric not defined on this run: " + which});
     }
   }
@@ -82,10 +88,14 @@ void record_failures(SensResult& r, const Evaluations& ev, F&& primes_of) {
 
 const char* method_name(SensMethod m) {
   switch (m) {
-    case SensMethod::Oat: return "oat";
-    case SensMethod::Local: return "local";
-    case SensMethod::Morris: return "morris";
-    case SensMethod::Sobol: return "sobol";
+    case SensMethod::Oat:
+      return "oat";
+    case SensMethod::Local:
+      return "local";
+    case SensMethod::Morris:
+      return "morris";
+    case SensMethod::Sobol:
+      return "sobol";
   }
   return "oat";
 }
@@ -181,7 +191,8 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   if (s.method == SensMethod::Sobol && s.samples < 8)
     throw InputError({"sensitivity: sobol needs at least 8 base samples"});
   if (s.bootstrap < 0) throw InputError({"sensitivity: bootstrap must be >= 0"});
-  if (s.method == SensMethod::Sobol && (s.replicates < 1 || s.samples / static_cast<size_t>(std::max(s.replicates, 1)) < 4))
+  if (s.method == SensMethod::Sobol &&
+      (s.replicates < 1 || s.samples / static_cast<size_t>(std::max(s.replicates, 1)) < 4))
     throw InputError({"sensitivity: replicates must be >= 1 with at least 4 base samples each (samples " +
                       std::to_string(s.samples) + ", replicates " + std::to_string(s.replicates) + ")"});
   {  // the study's size, before any run
@@ -313,10 +324,18 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
 double rank_value(const SensResult& r, size_t k, size_t p) {
   double v = NAN;
   switch (r.method) {
-    case SensMethod::Oat: v = std::max(std::abs(r.oat[k][p].minus), std::abs(r.oat[k][p].plus)); break;
-    case SensMethod::Local: v = std::abs(r.local[k][p]); break;
-    case SensMethod::Morris: v = r.morris[k].mu_star[p]; break;
-    case SensMethod::Sobol: v = r.sobol[k].st[p]; break;
+    case SensMethod::Oat:
+      v = std::max(std::abs(r.oat[k][p].minus), std::abs(r.oat[k][p].plus));
+      break;
+    case SensMethod::Local:
+      v = std::abs(r.local[k][p]);
+      break;
+    case SensMethod::Morris:
+      v = r.morris[k].mu_star[p];
+      break;
+    case SensMethod::Sobol:
+      v = r.sobol[k].st[p];
+      break;
   }
   return v;
 }

@@ -33,20 +33,20 @@ struct SensParameter {
   std::string name;
   int id = -1;
   double nominal = 0, lower = 0, upper = 0;  // primes
-  bool bounded = false;  // the range is the given bounds, not ±percent of the value
+  bool bounded = false;                      // the range is the given bounds, not ±percent of the value
 };
 
 struct SensSettings {
   SensMethod method = SensMethod::Oat;
-  std::vector<std::string> params;  // empty: every nonzero coefficient the model uses
+  std::vector<std::string> params;                          // empty: every nonzero coefficient the model uses
   std::map<std::string, std::pair<double, double>> bounds;  // primes; override ±percent
-  std::vector<std::string> metrics;  // empty: the maneuver kind's defaults
-  std::optional<ManeuverKind> kind;  // empty: inferred from the maneuver
-  double percent = 10;               // oat step and morris/sobol half-range, % of the value
-  int trajectories = 10, levels = 4;  // morris
-  size_t samples = 512;               // sobol base samples N, all replicates (runs: N (k + 2))
-  int replicates = 8;                 // sobol: randomised replicates R of N/R samples each
-  int bootstrap = 500;                // resamples for the morris intervals (sobol with R = 1)
+  std::vector<std::string> metrics;                         // empty: the maneuver kind's defaults
+  std::optional<ManeuverKind> kind;                         // empty: inferred from the maneuver
+  double percent = 10;                                      // oat step and morris/sobol half-range, % of the value
+  int trajectories = 10, levels = 4;                        // morris
+  size_t samples = 512;                                     // sobol base samples N, all replicates (runs: N (k + 2))
+  int replicates = 8;                                       // sobol: randomised replicates R of N/R samples each
+  int bootstrap = 500;                                      // resamples for the morris intervals (sobol with R = 1)
   uint64_t seed = 1;
   int threads = 0;  // 0: every core
   bool progress = false;

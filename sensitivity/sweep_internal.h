@@ -34,9 +34,8 @@ class Progress {
     const double el = std::chrono::duration<double>(now - start_).count();
     const double eta = done > 0 ? el * (total - done) / done : 0;
     const int width = 30, fill = static_cast<int>(width * done / std::max<size_t>(total, 1));
-    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu runs  %.0f s, %.0f s to go  ", what_,
-                 std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), done, total, el,
-                 eta);
+    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu runs  %.0f s, %.0f s to go  ", what_, std::string(fill, '#').c_str(),
+                 std::string(width - fill, '.').c_str(), done, total, el, eta);
     if (done == total) std::fprintf(stderr, "\n");
   }
 
@@ -58,8 +57,8 @@ using JetSeeds = std::vector<std::vector<std::pair<int, double>>>;
 inline size_t jet_chunks(size_t parameters) { return (parameters + kJetChunk - 1) / kJetChunk; }
 
 template <typename Take>
-void jet_sweep(const Vehicle& v, const Maneuver& m, const SimSettings& sim, const JetSeeds& seeds,
-               size_t rows, int threads, Take&& take, const std::function<void(size_t)>& progress = {}) {
+void jet_sweep(const Vehicle& v, const Maneuver& m, const SimSettings& sim, const JetSeeds& seeds, size_t rows,
+               int threads, Take&& take, const std::function<void(size_t)>& progress = {}) {
   const size_t P = seeds.size();
   parallel_for(
       jet_chunks(P), threads,

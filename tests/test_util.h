@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "model/simulator.h"
 #include "io/vehicle_io.h"
+#include "model/simulator.h"
 
 namespace subsim::test {
 
@@ -30,9 +30,7 @@ inline std::string vehicle_path(const std::string& name) {
 inline std::string maneuver_path(const std::string& name) {
   return std::string(SUBSIM_DATASETS) + "/maneuvers/" + name + ".yaml";
 }
-inline std::string data_path(const std::string& name) {
-  return std::string(SUBSIM_TEST_DATA) + "/" + name;
-}
+inline std::string data_path(const std::string& name) { return std::string(SUBSIM_TEST_DATA) + "/" + name; }
 
 // Sets every coefficient of the given groups to zero (primes and dimensional values).
 inline void zero_groups(Vehicle& v, std::initializer_list<Group> groups) {

@@ -59,8 +59,7 @@ ControlInputs<J1> lift(const ControlInputs<double>& c) {
 
 // ṡ_i = (∂f/∂x)·s_i + ∂f/∂p_i, exactly, as the dual part of f evaluated on x + ε s_i with the
 // coefficient p_i seeded.
-int sens_cb(int ns, sunrealtype t, N_Vector y, N_Vector, N_Vector* ys, N_Vector* ysdot, void* ud,
-            N_Vector, N_Vector) {
+int sens_cb(int ns, sunrealtype t, N_Vector y, N_Vector, N_Vector* ys, N_Vector* ysdot, void* ud, N_Vector, N_Vector) {
   auto& c = *static_cast<Context*>(ud);
   const State<double> x = to_state(y);
   const ControlInputs<J1> cj = lift(c.run->controls_at(c.in, t));
@@ -100,7 +99,8 @@ struct Handles {  // owns every SUNDIALS object of one solve
 // last one is part of the error a failed call throws.
 thread_local std::string g_cvodes_message;
 void on_cvodes_error(int, const char* module, const char* function, char* msg, void*) {
-  g_cvodes_message = std::string(module ? module : "CVODES") + " " + (function ? function : "") + ": " + (msg ? msg : "");
+  g_cvodes_message =
+      std::string(module ? module : "CVODES") + " " + (function ? function : "") + ": " + (msg ? msg : "");
 }
 
 void ok(int flag, const char* what) {
@@ -114,16 +114,17 @@ void ok(int flag, const char* what) {
 
 }  // namespace
 
-Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                                   const CvodesSettings& cs, CvodesStats* stats,
-                                   const std::vector<int>* sens_params, StateSensitivities* sens) {
+Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const SimSettings& s, const CvodesSettings& cs,
+                                   CvodesStats* stats, const std::vector<int>* sens_params, StateSensitivities* sens) {
   if (s.mode != Mode::Consistent)
-    throw std::invalid_argument("--integrator cvodes integrates the consistent-mode ODE; the "
-                                "listing mode is a fixed-step program (use --integrator rk4)");
+    throw std::invalid_argument(
+        "--integrator cvodes integrates the consistent-mode ODE; the "
+        "listing mode is a fixed-step program (use --integrator rk4)");
   detail::Runner<double> run(v, m, s, v.dimensional);
   if (run.dynamics().vortex_on())
-    throw std::invalid_argument("--integrator cvodes: the sail vortex's delay history is kept by "
-                                "the RK4 integrator only; use --integrator rk4");
+    throw std::invalid_argument(
+        "--integrator cvodes: the sail vortex's delay history is kept by "
+        "the RK4 integrator only; use --integrator rk4");
   Context c;
   c.run = &run;
   const int ns = sens_params ? static_cast<int>(sens_params->size()) : 0;
@@ -143,8 +144,9 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
   run.begin(x);
   c.in = run.inputs_at(t);
   if (ns > 0 && run.state_dependent_controls())
-    throw std::invalid_argument("--integrator cvodes: the forward sensitivities do not yet run through an autopilot "
-                                "or a rate-limited zig-zag surface (the controls depend on the state); the RK4 Jets do");
+    throw std::invalid_argument(
+        "--integrator cvodes: the forward sensitivities do not yet run through an autopilot "
+        "or a rate-limited zig-zag surface (the controls depend on the state); the RK4 Jets do");
   h.mem = CVodeCreate(cs.bdf ? CV_BDF : CV_ADAMS, h.ctx);
   ok(CVodeSetErrHandlerFn(h.mem, on_cvodes_error, nullptr), "CVodeSetErrHandlerFn");
   ok(CVodeInit(h.mem, rhs_cb, t, h.y), "CVodeInit");
@@ -218,8 +220,8 @@ Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const Si
       if (s.interrupted && s.interrupted()) throw Interrupted();
       const int flag = CVode(h.mem, tout, h.y, &tret, CV_NORMAL);
       if (flag < 0)
-        throw DivergenceError(t, "CVODES failed at t = " + std::to_string(tret) + " s: " +
-                                     CVodeGetReturnFlagName(flag));
+        throw DivergenceError(t,
+                              "CVODES failed at t = " + std::to_string(tret) + " s: " + CVodeGetReturnFlagName(flag));
       t = tret;
       x = to_state(h.y);
       run.check_state(t, x);

@@ -35,9 +35,8 @@ struct StateSensitivities {
 
 // Throws DivergenceError if the solver fails (the message names the time and the CVODES flag),
 // std::invalid_argument for an unsupported configuration (listing mode, the sail vortex).
-Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const SimSettings& s,
-                                   const CvodesSettings& cs, CvodesStats* stats = nullptr,
-                                   const std::vector<int>* sens_params = nullptr,
+Trajectory<double> simulate_cvodes(const Vehicle& v, const Maneuver& m, const SimSettings& s, const CvodesSettings& cs,
+                                   CvodesStats* stats = nullptr, const std::vector<int>* sens_params = nullptr,
                                    StateSensitivities* sens = nullptr);
 
 }  // namespace subsim

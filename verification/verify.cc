@@ -1,7 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "verification/verify.h"
-#include "reports/plot.h"
-#include "io/version.h"
 
 #include <ceres/jet.h>
 
@@ -9,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include "io/version.h"
+#include "reports/plot.h"
 
 namespace subsim {
 namespace {
@@ -54,8 +55,7 @@ double max_difference(const Trajectory<double>& a, const Trajectory<double>& b, 
 double rms_difference(const Trajectory<double>& a, const Trajectory<double>& b, Column c) {
   double s = 0;
   size_t n = 0;
-  for (size_t i = 0; i < a.rows.size() && i < b.rows.size(); ++i, ++n)
-    s += std::pow(a.rows[i][c] - b.rows[i][c], 2);
+  for (size_t i = 0; i < a.rows.size() && i < b.rows.size(); ++i, ++n) s += std::pow(a.rows[i][c] - b.rows[i][c], 2);
   return n ? std::sqrt(s / n) : 0.0;
 }
 
@@ -80,13 +80,17 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
   ref_cs.rtol = vs.ref_rtol, ref_cs.atol = vs.ref_atol, ref_cs.bdf = vs.ref_bdf;
   CvodesStats ref_stats;
   const Trajectory<double> ref = simulate_cvodes(v, m, base, ref_cs, &ref_stats);
-  J["reference"] = {{"integrator", vs.ref_bdf ? "cvodes bdf" : "cvodes adams"}, {"rtol", vs.ref_rtol}, {"atol", vs.ref_atol},
-                    {"steps", ref_stats.steps}, {"rhs_evals", ref_stats.rhs_evals},
+  J["reference"] = {{"integrator", vs.ref_bdf ? "cvodes bdf" : "cvodes adams"},
+                    {"rtol", vs.ref_rtol},
+                    {"atol", vs.ref_atol},
+                    {"steps", ref_stats.steps},
+                    {"rhs_evals", ref_stats.rhs_evals},
                     {"events", ref.event_times}};
 
   // 1. RK4 convergence against the reference.
   md << "## 1. RK4 convergence\n\nError: the largest position difference from the CVODES "
-        "reference (CVODES " << (vs.ref_bdf ? "BDF" : "Adams") << ", rtol " << g(vs.ref_rtol)
+        "reference (CVODES "
+     << (vs.ref_bdf ? "BDF" : "Adams") << ", rtol " << g(vs.ref_rtol)
      << ") over the run. Order: log2 of successive "
         "error ratios (Δt halves).\n\n| Δt (s) | error | observed order |\n|---|---|---|\n";
   std::vector<double> errs;
@@ -108,7 +112,8 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     md << "| " << vs.dts[i] << " | " << (note.empty() ? g(e) : note) << " | "
        << (i > 0 && std::isfinite(order) ? g(order) : "") << " |\n";
     if (std::isfinite(e)) dat << vs.dts[i] << " " << e << "\n";
-    conv.push_back({{"dt", vs.dts[i]}, {"error", std::isfinite(e) ? nlohmann::json(e) : nlohmann::json()},
+    conv.push_back({{"dt", vs.dts[i]},
+                    {"error", std::isfinite(e) ? nlohmann::json(e) : nlohmann::json()},
                     {"order", i > 0 && std::isfinite(order) ? nlohmann::json(order) : nlohmann::json()}});
   }
   J["rk4_convergence"] = conv;
@@ -131,7 +136,8 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     // asymptotic range, switches inside steps, or kinks of the right-hand side.
     std::vector<double> orders;
     for (size_t i = 1; i < errs.size(); ++i)
-      if (std::isfinite(errs[i]) && std::isfinite(errs[i - 1]) && errs[i] > 0) orders.push_back(std::log2(errs[i - 1] / errs[i]));
+      if (std::isfinite(errs[i]) && std::isfinite(errs[i - 1]) && errs[i] > 0)
+        orders.push_back(std::log2(errs[i - 1] / errs[i]));
     double pos = 0;
     for (const auto& row : ref.rows) pos = std::max({pos, std::abs(row[cX]), std::abs(row[cY]), std::abs(row[cZ])});
     std::vector<std::string> reasons;
@@ -141,15 +147,18 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
                           g(vs.ref_rtol) + " of positions up to " + g(pos) + ")");
       if (orders.size() >= 3) {
         if (orders.front() < 3 && *std::max_element(orders.begin(), orders.end()) >= 3.5)
-          reasons.push_back("the largest steps are outside RK4's asymptotic range (order " + g(orders.front()) + " there)");
+          reasons.push_back("the largest steps are outside RK4's asymptotic range (order " + g(orders.front()) +
+                            " there)");
       }
       if (reasons.empty()) {
         if (m.zigzag || m.autopilot || !ref.event_times.empty())
-          reasons.push_back("the controls switch inside steps (zig-zag flips, the autopilot's samples and limits), "
-                            "where RK4 keeps its order only where the switch is located");
+          reasons.push_back(
+              "the controls switch inside steps (zig-zag flips, the autopilot's samples and limits), "
+              "where RK4 keeps its order only where the switch is located");
         else
-          reasons.push_back("the right-hand side has kinks the maneuver crosses (piecewise model terms: stall, the "
-                            "high-angle blend, race reversal, limits), across which RK4 steps");
+          reasons.push_back(
+              "the right-hand side has kinks the maneuver crosses (piecewise model terms: stall, the "
+              "high-angle blend, race reversal, limits), across which RK4 steps");
       }
     }
     std::string why;
@@ -202,20 +211,21 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
       md << "Skipped: the maneuver is flown by an autopilot, which the listing mode (the thesis program as printed) "
             "does not have.\n";
       J["listing_vs_consistent"] = {{"skipped", "closed-loop maneuver"}};
-    } else try {
-      const auto b = simulate(v, m, s);
-      md << "| channel | unit | max difference |\n|---|---|---|\n";
-      nlohmann::ordered_json lj = nlohmann::ordered_json::object();
-      for (Column c : kChannels) {
-        const double mx = max_difference(a, b, c);
-        md << "| " << names[c] << " | " << units[c] << " | " << g(mx) << " |\n";
-        lj[names[c]] = mx;
+    } else
+      try {
+        const auto b = simulate(v, m, s);
+        md << "| channel | unit | max difference |\n|---|---|---|\n";
+        nlohmann::ordered_json lj = nlohmann::ordered_json::object();
+        for (Column c : kChannels) {
+          const double mx = max_difference(a, b, c);
+          md << "| " << names[c] << " | " << units[c] << " | " << g(mx) << " |\n";
+          lj[names[c]] = mx;
+        }
+        J["listing_vs_consistent"] = lj;
+      } catch (const DivergenceError& e) {
+        md << "The listing run stopped: " << e.what() << "\n";
+        J["listing_vs_consistent"] = {{"error", e.what()}};
       }
-      J["listing_vs_consistent"] = lj;
-    } catch (const DivergenceError& e) {
-      md << "The listing run stopped: " << e.what() << "\n";
-      J["listing_vs_consistent"] = {{"error", e.what()}};
-    }
   }
 
   // 4. Sensitivities three ways.
@@ -230,16 +240,19 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     StateSensitivities sens;
     // With the controls depending on the state (an autopilot, a rate-limited zig-zag surface) the
     // CVODES sensitivities are not available: Jets against differences only.
-    const bool closed_loop = m.autopilot.has_value() || (m.zigzag && (m.zigzag->vertical() ? v.actuators.stern : v.actuators.rudder).limited());
+    const bool closed_loop = m.autopilot.has_value() ||
+                             (m.zigzag && (m.zigzag->vertical() ? v.actuators.stern : v.actuators.rudder).limited());
     Trajectory<double> cv;
     if (!closed_loop) cv = simulate_cvodes(v, m, s, cs, nullptr, &ids, &sens);
     md << "\n## 4. Sensitivities three ways\n\nd(state)/d(coefficient, dimensional) for x, y, z, "
           "u, v, w over every output row: CVODES forward sensitivities (rtol 1e-9), Jets through "
-          "RK4 and central finite differences of RK4 (both at Δt = " << dt_s << " s). Agreement: the "
+          "RK4 and central finite differences of RK4 (both at Δt = "
+       << dt_s
+       << " s). Agreement: the "
           "largest difference divided by the largest |value| of the finite-difference "
-          "sensitivity.\n\n| coefficient | max \\|dx/dp\\| | Jets vs FD | CVODES vs FD | CVODES vs Jets |\n|---|---|---|---|---|\n";
-    const std::vector<std::pair<Column, int>> ch = {{cX, kXe}, {cY, kYe}, {cZ, kZe},
-                                                    {cU, kU},  {cV, kV},  {cW, kW}};
+          "sensitivity.\n\n| coefficient | max \\|dx/dp\\| | Jets vs FD | CVODES vs FD | CVODES vs Jets "
+          "|\n|---|---|---|---|---|\n";
+    const std::vector<std::pair<Column, int>> ch = {{cX, kXe}, {cY, kYe}, {cZ, kZe}, {cU, kU}, {cV, kV}, {cW, kW}};
     nlohmann::ordered_json sj = nlohmann::ordered_json::array();
     for (size_t k = 0; k < ids.size(); ++k) {
       using J1 = ceres::Jet<double, 1>;
@@ -262,10 +275,13 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
         }
       if (closed_loop) cf = cj = NAN;  // not computed (above)
       const double sc = scale > 0 ? scale : 1.0;
-      md << "| " << vs.params[k] << " | " << g(scale) << " | " << g(jf / sc) << " | " << g(cf / sc)
-         << " | " << g(cj / sc) << " |\n";
-      sj.push_back({{"coefficient", vs.params[k]}, {"scale", scale}, {"jets_vs_fd", jf / sc},
-                    {"cvodes_vs_fd", cf / sc}, {"cvodes_vs_jets", cj / sc}});
+      md << "| " << vs.params[k] << " | " << g(scale) << " | " << g(jf / sc) << " | " << g(cf / sc) << " | "
+         << g(cj / sc) << " |\n";
+      sj.push_back({{"coefficient", vs.params[k]},
+                    {"scale", scale},
+                    {"jets_vs_fd", jf / sc},
+                    {"cvodes_vs_fd", cf / sc},
+                    {"cvodes_vs_jets", cj / sc}});
     }
     J["sensitivities"] = sj;
     (void)cv;
@@ -345,10 +361,14 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
     for (const auto& r : rk.rows) qn_rk = std::max(qn_rk, std::abs(r[cQuatNorm] - 1.0));
     for (const auto& r : ref.rows) qn_cv = std::max(qn_cv, std::abs(r[cQuatNorm] - 1.0));
     md << "\n## 6. Invariants\n\n| check | RK4 (Δt " << (base.dt ? *base.dt : m.dt) << " s) | CVODES |\n|---|---|---|\n"
-       << "| energy ½νᵀAν with all hydrodynamics off, max relative drift | " << g(e_rk) << " | " << g(e_cv) << " (rtol 1e-8) |\n"
-       << "| quaternion norm on the maneuver, max \\|‖q‖ − 1\\| | " << g(qn_rk) << " | " << g(qn_cv) << " (reference) |\n";
-    J["invariants"] = {{"energy_drift_rk4", e_rk}, {"energy_drift_cvodes", e_cv},
-                       {"quaternion_norm_drift_rk4", qn_rk}, {"quaternion_norm_drift_cvodes", qn_cv}};
+       << "| energy ½νᵀAν with all hydrodynamics off, max relative drift | " << g(e_rk) << " | " << g(e_cv)
+       << " (rtol 1e-8) |\n"
+       << "| quaternion norm on the maneuver, max \\|‖q‖ − 1\\| | " << g(qn_rk) << " | " << g(qn_cv)
+       << " (reference) |\n";
+    J["invariants"] = {{"energy_drift_rk4", e_rk},
+                       {"energy_drift_cvodes", e_cv},
+                       {"quaternion_norm_drift_rk4", qn_rk},
+                       {"quaternion_norm_drift_cvodes", qn_cv}};
   }
 
   const std::string len = column_units(v.units)[cX];
@@ -361,14 +381,22 @@ VerifyReport run_verification(const Vehicle& v, const Maneuver& m, const VerifyS
   }
   rep.plots_gp =
       "set terminal pngcairo size 900,700 noenhanced\nset logscale xy\nset grid\nset key below\n"
-      "set output 'convergence.png'\nset title " + gnuplot_quote("RK4 against the CVODES reference\n" + title) + "\n"
-      "set xlabel 'time step dt (s)'\nset ylabel " + gnuplot_quote("largest position error (" + len + ")") + "\n"
+      "set output 'convergence.png'\nset title " +
+      gnuplot_quote("RK4 against the CVODES reference\n" + title) +
+      "\n"
+      "set xlabel 'time step dt (s)'\nset ylabel " +
+      gnuplot_quote("largest position error (" + len + ")") +
+      "\n"
       "plot 'convergence.dat' using 1:2 with linespoints lw 2 pt 7 title 'RK4', "
-      "(x/" + g(vs.dts.empty() ? 1.0 : vs.dts.back()) + ")**4*" + g(errs.empty() || !std::isfinite(errs.back()) ? 1.0 : errs.back()) +
+      "(x/" +
+      g(vs.dts.empty() ? 1.0 : vs.dts.back()) + ")**4*" +
+      g(errs.empty() || !std::isfinite(errs.back()) ? 1.0 : errs.back()) +
       " with lines dt 2 title 'slope 4 (through the smallest step)'\n"
       "set output\n"
       "set output 'work_precision.png'\nset title 'work against precision'\n"
-      "set xlabel " + gnuplot_quote("largest position error (" + len + ")") + "\nset ylabel 'CPU time per run (s)'\n"
+      "set xlabel " +
+      gnuplot_quote("largest position error (" + len + ")") +
+      "\nset ylabel 'CPU time per run (s)'\n"
       "plot 'work_precision.dat' index 0 using 4:3 with linespoints lw 2 title 'RK4 (dt)', "
       "'' index 1 using 4:3 with linespoints lw 2 title 'CVODES BDF (rtol)'\n"
       "set output\n";

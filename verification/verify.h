@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "verification/cvodes.h"
 #include "model/simulator.h"
+#include "verification/cvodes.h"
 
 namespace subsim {
 
 struct VerifySettings {
-  SimSettings sim;                       // model and overrides (mode is set per check)
-  std::vector<std::string> params;       // coefficients for the sensitivity check
+  SimSettings sim;                  // model and overrides (mode is set per check)
+  std::vector<std::string> params;  // coefficients for the sensitivity check
   std::vector<double> dts = {0.4, 0.2, 0.1, 0.05, 0.025, 0.0125};
   std::vector<double> rtols = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
   // The reference: CVODES Adams at rtol 1e-12. (At the BDF rtol 1e-10 the reference's own error,

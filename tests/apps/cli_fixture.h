@@ -69,7 +69,8 @@ class Cli : public ::testing::Test {
   void expect_rejected(const std::string& args, std::initializer_list<std::string> fragments, int code = 2) {
     const Result r = run(args + " --out " + out().string());
     EXPECT_EQ(r.code, code) << r.err;
-    for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
+    for (const auto& f : fragments)
+      EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
     EXPECT_FALSE(fs::exists(out())) << "an output file was left behind";
     for (const auto& e : fs::directory_iterator(dir_))
       EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();

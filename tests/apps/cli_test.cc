@@ -7,16 +7,15 @@
 #include <unistd.h>
 
 #include <csignal>
-
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "apps/cli_fixture.h"
 #include "io/atomic_file.h"
 #include "test_util.h"
-#include "apps/cli_fixture.h"
 
 using namespace subsim_cli;
 namespace fs = std::filesystem;
@@ -40,8 +39,10 @@ TEST_F(Cli, SetOverridesAVehicleCoefficientAndAManeuverValue) {
   ASSERT_EQ(run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 20 --out " + out().string()).code, 0);
   const std::string base = slurp(out());
   fs::remove(out());
-  const Result r = run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 20 "
-                       "--set vehicle.coefficients.NDR=-0.026 --set maneuver.initial.z=50 --out " + out().string());
+  const Result r =
+      run("simulate --vehicle nps_auv2 --maneuver turning_circle --duration 20 "
+          "--set vehicle.coefficients.NDR=-0.026 --set maneuver.initial.z=50 --out " +
+          out().string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string changed = slurp(out());
   EXPECT_NE(base, changed);
@@ -98,9 +99,10 @@ TEST_F(Cli, DesignSpeedFraction) {
                   {"design_fraction_maneuver.yaml", "u_design_fraction", "nps_auv2.yaml", "has no design_speed"});
   const fs::path both = dir_ / "both.yaml";
   std::ofstream(both) << "extends: " << data("ok_maneuver.yaml") << "\ninitial: {u_kt: 5, u_design_fraction: 1}\n";
-  expect_rejected("simulate --vehicle remus100 --maneuver " + both.string(), {"u_design_fraction", "not with u or u_kt"});
-  const auto r = run("simulate --vehicle remus100 --maneuver " + data("design_fraction_maneuver.yaml") +
-                     " --out " + out().string());
+  expect_rejected("simulate --vehicle remus100 --maneuver " + both.string(),
+                  {"u_design_fraction", "not with u or u_kt"});
+  const auto r = run("simulate --vehicle remus100 --maneuver " + data("design_fraction_maneuver.yaml") + " --out " +
+                     out().string());
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream f(out());
   std::string header, row;
@@ -122,8 +124,9 @@ TEST_F(Cli, UnknownKey) {
 }
 
 TEST_F(Cli, MissingRequiredCoefficient) {
-  expect_rejected("simulate --vehicle " + data("bad_missing_coefficient.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
-                  {"bad_missing_coefficient.yaml", "coefficients", "missing required coefficient `YVU`"});
+  expect_rejected(
+      "simulate --vehicle " + data("bad_missing_coefficient.yaml") + " --maneuver " + data("ok_maneuver.yaml"),
+      {"bad_missing_coefficient.yaml", "coefficients", "missing required coefficient `YVU`"});
 }
 
 TEST_F(Cli, WrongType) {
@@ -176,16 +179,18 @@ TEST_F(Cli, AugmentedModelNeedsThePropellerCurvesForTheRace) {
   expect_rejected("simulate --vehicle nps_auv2 --maneuver turning_circle --model augmented",
                   {"nps_auv2.yaml", "race model needs rihsim propulsion", "race_model: off"});
   // Without the race the zero-speed crossflow runs on any vehicle with hull offsets.
-  const Result r = run("simulate --vehicle nps_auv2 --maneuver turning_circle --model augmented "
-                       "--duration 10 --set vehicle.options.race_model=off --out " + out().string());
+  const Result r =
+      run("simulate --vehicle nps_auv2 --maneuver turning_circle --model augmented "
+          "--duration 10 --set vehicle.options.race_model=off --out " +
+          out().string());
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("(augmented, consistent)"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, AFailedRunLeavesAnExistingOutputFileUntouched) {
   { std::ofstream(out()) << "previous results\n"; }
-  const Result r = run("simulate --vehicle " + data("bad_wrong_type.yaml") + " --maneuver " +
-                       data("ok_maneuver.yaml") + " --out " + out().string());
+  const Result r = run("simulate --vehicle " + data("bad_wrong_type.yaml") + " --maneuver " + data("ok_maneuver.yaml") +
+                       " --out " + out().string());
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(slurp(out()), "previous results\n");
 }
@@ -208,8 +213,10 @@ TEST_F(Cli, SensitivityTakesTheManeuversModel) {
 
 TEST_F(Cli, SensitivityWritesItsReports) {
   const fs::path d = dir_ / "sens";
-  const Result r = run("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method morris --trajectories 4 "
-                       "--params NRU,NDR,YVU --duration 60 --no-plots --out " + d.string());
+  const Result r =
+      run("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method morris --trajectories 4 "
+          "--params NRU,NDR,YVU --duration 60 --no-plots --out " +
+          d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"report.json", "report.md", "plots.gp", "overshoot1.dat", "period.dat"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
@@ -218,7 +225,10 @@ TEST_F(Cli, SensitivityWritesItsReports) {
   // A rerun gives byte-identical reports whatever the thread count.
   const fs::path d2 = dir_ / "sens2";
   ASSERT_EQ(run("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --method morris --trajectories 4 "
-                "--params NRU,NDR,YVU --duration 60 --no-plots --threads 1 --out " + d2.string()).code, 0);
+                "--params NRU,NDR,YVU --duration 60 --no-plots --threads 1 --out " +
+                d2.string())
+                .code,
+            0);
   EXPECT_EQ(slurp(d / "report.json"), slurp(d2 / "report.json"));
   EXPECT_EQ(slurp(d / "report.md"), slurp(d2 / "report.md"));
 }
@@ -233,8 +243,7 @@ TEST_F(Cli, SensitivityUnknownMetric) {
 }
 
 TEST_F(Cli, SensitivityZeroCoefficientNeedsBounds) {
-  expect_rejected("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --params NRU,YDRE3",
-                  {"YDRE3", "give it bounds"});
+  expect_rejected("sensitivity --vehicle nps_auv2 --maneuver zigzag20 --params NRU,YDRE3", {"YDRE3", "give it bounds"});
 }
 
 TEST_F(Cli, SensitivityStudyFileIsStrict) {
@@ -300,11 +309,14 @@ TEST_F(Cli, InterruptingALongRunLeavesTheOldReports) {
 // The same inputs give the same bytes: a rerun of simulate and of fit.
 TEST_F(Cli, RerunsGiveIdenticalFiles) {
   const fs::path a = dir_ / "a.csv", b = dir_ / "b.csv";
-  ASSERT_EQ(run("simulate --vehicle uuv_representative --maneuver crashback --model augmented --out " + a.string()).code, 0);
-  ASSERT_EQ(run("simulate --vehicle uuv_representative --maneuver crashback --model augmented --out " + b.string()).code, 0);
+  ASSERT_EQ(
+      run("simulate --vehicle uuv_representative --maneuver crashback --model augmented --out " + a.string()).code, 0);
+  ASSERT_EQ(
+      run("simulate --vehicle uuv_representative --maneuver crashback --model augmented --out " + b.string()).code, 0);
   EXPECT_EQ(slurp(a), slurp(b));
-  const std::string fit = "fit --vehicle nps_auv2 --trial zigzag20=" + std::string(SUBSIM_DATASETS) +
-                          "/trials/nps_auv2_zigzag20.csv --free YVU,NRU,NDR --sensors ins_dvl_depth --duration 40 --no-plots --out ";
+  const std::string fit =
+      "fit --vehicle nps_auv2 --trial zigzag20=" + std::string(SUBSIM_DATASETS) +
+      "/trials/nps_auv2_zigzag20.csv --free YVU,NRU,NDR --sensors ins_dvl_depth --duration 40 --no-plots --out ";
   ASSERT_EQ(run(fit + (dir_ / "f1").string()).code, 0);
   ASSERT_EQ(run(fit + (dir_ / "f2").string()).code, 0);
   for (const char* f : {"report.json", "report.md", "fitted_vehicle.yaml", "fit_zigzag20.csv"})
@@ -315,7 +327,8 @@ TEST_F(Cli, FitByMultipleShootingReportsItsSegments) {
   const fs::path d = dir_ / "ms";
   const Result r = run("fit --vehicle nps_auv2 --trial depth_change=" + std::string(SUBSIM_DATASETS) +
                        "/trials/nps_auv2_depth_change.csv --free MQU,ZWU --sensors ins_dvl_depth --duration 40 "
-                       "--segment 10 --no-plots --out " + d.string());
+                       "--segment 10 --no-plots --out " +
+                       d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string j = slurp(d / "report.json");
   EXPECT_NE(j.find("\"shooting\""), std::string::npos);
@@ -324,8 +337,9 @@ TEST_F(Cli, FitByMultipleShootingReportsItsSegments) {
 
 TEST_F(Cli, TheShippedStudyFileRuns) {
   const fs::path d = dir_ / "study";
-  const Result r = run("sensitivity --config " + std::string(SUBSIM_DATASETS) +
-                       "/studies/turn15_race.yaml --samples 16 --replicates 4 --bootstrap 20 --no-plots --out " + d.string());
+  const Result r =
+      run("sensitivity --config " + std::string(SUBSIM_DATASETS) +
+          "/studies/turn15_race.yaml --samples 16 --replicates 4 --bootstrap 20 --no-plots --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("reversal_time"), std::string::npos) << r.out;
   EXPECT_NE(slurp(d / "report.json").find("\"method\": \"sobol\""), std::string::npos);

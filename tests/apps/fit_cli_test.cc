@@ -39,14 +39,16 @@ class FitCli : public Cli {
                        << "controls:\n  rudder: [[0, 0], [2, 0], [4, 20], [12, 20], [16, -20], [24, -20], [28, 20],"
                        << " [36, 20], [40, -20], [48, -20], [52, 20], [60, 20], [64, -20], [72, -20], [76, 20]]\n"
                        << "current: {north: 0.1061, east: 0.1061}\n";
-    std::ofstream(sens) << "extends: " << shipped("sensors/ins_dvl_depth.yaml") << "\nchannels:\n  dr: {rate: 20, sigma: 0}\n";
+    std::ofstream(sens) << "extends: " << shipped("sensors/ins_dvl_depth.yaml")
+                        << "\nchannels:\n  dr: {rate: 20, sigma: 0}\n";
     const Result r = run("synthesize --vehicle nps_auv2 --maneuver " + man.string() + " --sensors " + sens.string() +
                          " --seed " + std::to_string(seed) + " --out " + raw.string());
     EXPECT_EQ(r.code, 0) << r.err;
     const subsim::Measurements m = subsim::load_measurements(raw.string());
     const subsim::Vehicle v = subsim::load_vehicle(subsim::test::vehicle_path("nps_auv2"));
     std::map<subsim::Column, double> sigma;  // output units
-    for (const auto& c : subsim::load_sensors(shipped("sensors/ins_dvl_depth.yaml"), v).channels) sigma[c.channel] = c.sigma;
+    for (const auto& c : subsim::load_sensors(shipped("sensors/ins_dvl_depth.yaml"), v).channels)
+      sigma[c.channel] = c.sigma;
     // Each channel: the log's column name, its value from the subsim value.
     struct Out {
       const char* name;
@@ -73,7 +75,8 @@ class FitCli : public Cli {
     };
     const fs::path log = dir_ / "vehicle_log.csv";
     std::ofstream o(log, std::ios::binary);
-    o << "\xEF\xBB\xBF" << "\"time_s\"";  // a byte order mark and a quoted header field
+    o << "\xEF\xBB\xBF"
+      << "\"time_s\"";  // a byte order mark and a quoted header field
     for (const auto& c : cols) o << "," << c.name;
     o << ",upper_rudder_deg,lower_rudder_deg\r\n";  // CRLF line ends
     size_t cell = 0, row = 0;
@@ -124,7 +127,8 @@ TEST_F(FitCli, AForeignLogIsFittedThroughMapHuberAndCurrent) {
   const subsim::Vehicle truth = subsim::load_vehicle(subsim::test::vehicle_path("nps_auv2"));
   for (const auto& c : j["coefficients"]) {
     const double t = truth.prime_of(c["name"].get<std::string>()), e = c["estimate"], s = c["std_error"];
-    std::printf("%s %.6g ± %.2g (truth %.6g, %.2fσ)\n", c["name"].get<std::string>().c_str(), e, s, t, std::abs(e - t) / s);
+    std::printf("%s %.6g ± %.2g (truth %.6g, %.2fσ)\n", c["name"].get<std::string>().c_str(), e, s, t,
+                std::abs(e - t) / s);
     EXPECT_LT(std::abs(e - t), 2 * s) << c["name"];
   }
   for (const auto& p : j["trial_parameters"]) {
@@ -153,14 +157,16 @@ TEST_F(FitCli, TheShippedForeignLogFitIsConsistent) {
   EXPECT_EQ(j["goodness_of_fit"]["verdict"], "consistent");
   const std::map<std::string, double> truth = {{"YVU", -0.1}, {"NRU", -0.016}, {"NDR", -0.013}};
   for (const auto& c : j["coefficients"])
-    EXPECT_LT(std::abs(c["estimate"].get<double>() - truth.at(c["name"])), 2 * c["std_error"].get<double>()) << c["name"];
+    EXPECT_LT(std::abs(c["estimate"].get<double>() - truth.at(c["name"])), 2 * c["std_error"].get<double>())
+        << c["name"];
 }
 
 // --verbose: Ceres's table goes to standard error, the fit's summary stays on standard output;
 // the report names its schema and the subsim version.
 TEST_F(FitCli, VerboseTableOnStandardErrorAndAVersionedReport) {
   const fs::path d = dir_ / "verbose";
-  const Result r = run("fit --config " + shipped("fits/nps_auv2_foreign_log.yaml") + " --no-plots --verbose --out " + d.string());
+  const Result r =
+      run("fit --config " + shipped("fits/nps_auv2_foreign_log.yaml") + " --no-plots --verbose --out " + d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("cost_change"), std::string::npos) << r.err;
   EXPECT_EQ(r.out.find("cost_change"), std::string::npos) << r.out;
@@ -233,29 +239,32 @@ TEST_F(FitCli, BadFitOptionsAreRefusedBeforeAnyWork) {
 // carries them.
 TEST_F(FitCli, AFitFileWithSetRerunsTheSameFit) {
   const fs::path cfg = dir_ / "fit.yaml";
-  std::ofstream(cfg) << "vehicle: nps_auv2\nsensors: ins_dvl_depth\nduration: 30\nset: [vehicle.coefficients.YRU=0.031]\n"
-                     << "free: [NRU, NDR]\ntrials:\n  - {maneuver: zigzag20, data: " << shipped("trials/nps_auv2_zigzag20.csv")
-                     << "}\n";
+  std::ofstream(cfg)
+      << "vehicle: nps_auv2\nsensors: ins_dvl_depth\nduration: 30\nset: [vehicle.coefficients.YRU=0.031]\n"
+      << "free: [NRU, NDR]\ntrials:\n  - {maneuver: zigzag20, data: " << shipped("trials/nps_auv2_zigzag20.csv")
+      << "}\n";
   const Result a = run("fit --config " + cfg.string() + " --no-plots --out " + (dir_ / "a").string());
   ASSERT_EQ(a.code, 0) << a.err;
-  const Result b = run("fit --vehicle nps_auv2 --sensors ins_dvl_depth --duration 30 --set vehicle.coefficients.YRU=0.031"
-                       " --free NRU,NDR --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv") +
-                       " --no-plots --out " + (dir_ / "b").string());
+  const Result b =
+      run("fit --vehicle nps_auv2 --sensors ins_dvl_depth --duration 30 --set vehicle.coefficients.YRU=0.031"
+          " --free NRU,NDR --trial zigzag20=" +
+          shipped("trials/nps_auv2_zigzag20.csv") + " --no-plots --out " + (dir_ / "b").string());
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_EQ(slurp(dir_ / "a" / "report.json"), slurp(dir_ / "b" / "report.json"));
   const subsim::Vehicle fv = subsim::load_vehicle((dir_ / "a" / "fitted_vehicle.yaml").string());
   EXPECT_EQ(fv.prime_of("YRU"), 0.031);
 }
 
-
 // From a fit to a prediction on the command line: the fit's folder predicts a maneuver it never
 // saw; the report's draws and bands reproduce with the same seed on any thread count, and a bad
 // --fit or --samples is refused with the file or option named and nothing written.
 TEST_F(FitCli, AFitsFolderPredictsANewManeuver) {
-  const Result f = run("fit --vehicle nps_auv2 --sensors ins_dvl_depth --duration 40 --free NRU,NDR,YVU --trial zigzag20=" +
-                       shipped("trials/nps_auv2_zigzag20.csv") + " --no-plots --out " + (dir_ / "fit").string());
+  const Result f =
+      run("fit --vehicle nps_auv2 --sensors ins_dvl_depth --duration 40 --free NRU,NDR,YVU --trial zigzag20=" +
+          shipped("trials/nps_auv2_zigzag20.csv") + " --no-plots --out " + (dir_ / "fit").string());
   ASSERT_EQ(f.code, 0) << f.err;
-  const std::string base = "predict --fit " + (dir_ / "fit").string() + " --maneuver turning_circle --samples 16 --no-plots";
+  const std::string base =
+      "predict --fit " + (dir_ / "fit").string() + " --maneuver turning_circle --samples 16 --no-plots";
   const Result a = run(base + " --threads 1 --out " + (dir_ / "p1").string());
   ASSERT_EQ(a.code, 0) << a.err;
   EXPECT_NE(a.out.find("tactical_diameter"), std::string::npos) << a.out;
@@ -281,15 +290,16 @@ TEST_F(FitCli, AFitsFolderPredictsANewManeuver) {
   EXPECT_EQ(slurp(dir_ / "p1" / "samples.csv"), slurp(dir_ / "p2" / "samples.csv"));
   EXPECT_EQ(slurp(dir_ / "p1" / "bands.csv"), slurp(dir_ / "p2" / "bands.csv"));
   // Bad inputs.
-  const Result none = run("predict --fit " + (dir_ / "nowhere").string() + " --maneuver zigzag20 --out " + (dir_ / "x").string());
+  const Result none =
+      run("predict --fit " + (dir_ / "nowhere").string() + " --maneuver zigzag20 --out " + (dir_ / "x").string());
   EXPECT_EQ(none.code, 2);
   EXPECT_NE(none.err.find("nowhere: cannot open file"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("(--fit expects the output folder of `subsim fit`"), std::string::npos) << none.err;
   const Result few = run(base + " --samples 1 --out " + (dir_ / "x").string());
   EXPECT_EQ(few.code, 2);
   EXPECT_NE(few.err.find("--samples"), std::string::npos) << few.err;
-  std::ofstream(dir_ / "fit" / "report.json")
-      << "{\"schema\": \"subsim-fit/1\", \"goodness_of_fit\": {\"verdict\": \"consistent\", \"sigma_inflation\": 1}, \"coefficients\": 3}";
+  std::ofstream(dir_ / "fit" / "report.json") << "{\"schema\": \"subsim-fit/1\", \"goodness_of_fit\": {\"verdict\": "
+                                                 "\"consistent\", \"sigma_inflation\": 1}, \"coefficients\": 3}";
   const Result broken = run(base + " --out " + (dir_ / "x").string());
   EXPECT_EQ(broken.code, 2);
   EXPECT_NE(broken.err.find("key `coefficients`: expected a non-empty list"), std::string::npos) << broken.err;
@@ -302,10 +312,13 @@ TEST_F(FitCli, AFitsFolderPredictsANewManeuver) {
 TEST_F(FitCli, PriorsFromAnEstimatedVehicle) {
   const fs::path est = dir_ / "remus_est.yaml", log = dir_ / "zz.csv", out = dir_ / "fit";
   ASSERT_EQ(run("estimate --geometry remus100 --out " + est.string()).code, 0);
-  ASSERT_EQ(run("synthesize --vehicle remus100 --maneuver zigzag20 --seed 3 --duration 40 --out " + log.string()).code, 0);
+  ASSERT_EQ(run("synthesize --vehicle remus100 --maneuver zigzag20 --seed 3 --duration 40 --out " + log.string()).code,
+            0);
   const subsim::Vehicle ev = subsim::load_vehicle(est.string());
-  const std::string fit = "fit --vehicle remus100 --trial zigzag20=" + log.string() + " --sensors ins_dvl_depth --no-plots";
-  const Result r = run(fit + " --free YVU,NDR,KPU --priors-from " + est.string() + " --max-iterations 3 --out " + out.string());
+  const std::string fit =
+      "fit --vehicle remus100 --trial zigzag20=" + log.string() + " --sensors ins_dvl_depth --no-plots";
+  const Result r =
+      run(fit + " --free YVU,NDR,KPU --priors-from " + est.string() + " --max-iterations 3 --out " + out.string());
   ASSERT_TRUE(r.code == 0 || r.code == 4) << r.err;  // 3 iterations: converged or not, the report is written
   EXPECT_NE(r.err.find("has no prior for KPU"), std::string::npos) << r.err;
   const auto j = json_of(out / "report.json");

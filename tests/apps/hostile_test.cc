@@ -48,7 +48,8 @@ class Hostile : public Cli {
     if (pid == 0) {
       if (chdir((cwd.empty() ? dir_ : cwd).c_str()) != 0) _exit(126);
       for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
-      const int fo = open(o.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), fe = open(e.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int fo = open(o.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+                fe = open(e.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       dup2(fo, 1), dup2(fe, 2);
       alarm(60);
       std::vector<char*> argv = {const_cast<char*>(SUBSIM_BINARY)};
@@ -63,7 +64,8 @@ class Hostile : public Cli {
   }
   void expect_exit2(const Result& r, std::initializer_list<std::string> fragments) {
     EXPECT_EQ(r.code, 2) << r.err;
-    for (const auto& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
+    for (const auto& f : fragments)
+      EXPECT_NE(r.err.find(f), std::string::npos) << "missing `" << f << "` in:\n" << r.err;
   }
   // No file named X or Y anywhere the commands could have made it (gnuplot runs in the report
   // folder, so a command it ran leaves its file there).
@@ -76,7 +78,8 @@ class Hostile : public Cli {
   // A maneuver file whose name (and file name) tries to run `touch X`.
   fs::path hostile_maneuver() {
     const fs::path m = dir_ / "tc'.system('touch X').'.yaml";
-    write(m, "extends: " + shipped("maneuvers/turning_circle.yaml") + "\nname: \"tc'.system('touch X').'`touch X`$(touch X)\"\n");
+    write(m, "extends: " + shipped("maneuvers/turning_circle.yaml") +
+                 "\nname: \"tc'.system('touch X').'`touch X`$(touch X)\"\n");
     return m;
   }
 };
@@ -85,8 +88,8 @@ class Hostile : public Cli {
 
 TEST_F(Hostile, AQuoteInAManeuverNameRunsNothingNowOrWhenRedrawn) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
-  const Result r = exec({"sensitivity", "--vehicle", "nps_auv2", "--maneuver", hostile_maneuver().string(), "--duration", "80",
-                         "--params", "YVU,NRU", "--metrics", "position_error", "--out", "rep"});
+  const Result r = exec({"sensitivity", "--vehicle", "nps_auv2", "--maneuver", hostile_maneuver().string(),
+                         "--duration", "80", "--params", "YVU,NRU", "--metrics", "position_error", "--out", "rep"});
   ASSERT_EQ(r.code, 0) << r.err;
   expect_no_command_ran();
   EXPECT_TRUE(fs::exists(dir_ / "rep" / "position_error.png"));
@@ -99,8 +102,8 @@ TEST_F(Hostile, AQuoteInAManeuverNameRunsNothingNowOrWhenRedrawn) {
 TEST_F(Hostile, AnOutputPathWithQuotesAndDollarParenKeepsItsPlots) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
   const std::string out = "rep'$(touch Y)'x";
-  const Result r = exec({"verify", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--params", "",
-                         "--out", out});
+  const Result r = exec(
+      {"verify", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--params", "", "--out", out});
   ASSERT_EQ(r.code, 0) << r.err;
   expect_no_command_ran();
   EXPECT_TRUE(fs::exists(dir_ / out / "convergence.png")) << "the plots were lost";
@@ -111,12 +114,14 @@ TEST_F(Hostile, PlotTakesAnyCsvNameAsData) {
   if (!have_gnuplot()) GTEST_SKIP() << "gnuplot not installed";
   // A name gnuplot would read as a pipe (`<cmd`), with quotes and backticks.
   const std::string name = "<touch X;'`touch X`'.csv";
-  ASSERT_EQ(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--out", name}).code, 0);
+  ASSERT_EQ(
+      exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--out", name}).code, 0);
   const Result r = exec({"plot", name});
   ASSERT_EQ(r.code, 0) << r.err;
   expect_no_command_ran();
   EXPECT_TRUE(fs::exists(dir_ / "<touch X;'`touch X`'.png"));
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 // The one quoting function, against gnuplot itself: each string printed back as it was (its
@@ -161,44 +166,53 @@ TEST_F(Hostile, AReportFolderThatHoldsAnInputIsRefused) {
   fs::create_directories(dir_ / "data");
   fs::copy_file(shipped("trials/nps_auv2_zigzag20.csv"), dir_ / "data" / "mylog.csv");
   write(dir_ / "data" / "notes.txt", "mine\n");
-  const Result r = exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=data/mylog.csv", "--free", "YVU", "--out", "data"});
+  const Result r =
+      exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=data/mylog.csv", "--free", "YVU", "--out", "data"});
   expect_exit2(r, {"data", "holds data/mylog.csv, an input of this run"});
   EXPECT_TRUE(fs::exists(dir_ / "data" / "mylog.csv"));
   EXPECT_EQ(slurp(dir_ / "data" / "notes.txt"), "mine\n");
   // Through a link to the folder, and with the folder given as its parent.
   fs::create_directory_symlink(dir_ / "data", dir_ / "link");
-  expect_exit2(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=data/mylog.csv", "--free", "YVU", "--out", "link"}),
-               {"an input of this run"});
-  expect_exit2(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=data/mylog.csv", "--free", "YVU", "--out", "."}),
-               {"is the current folder"});
+  expect_exit2(
+      exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=data/mylog.csv", "--free", "YVU", "--out", "link"}),
+      {"an input of this run"});
+  expect_exit2(
+      exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=data/mylog.csv", "--free", "YVU", "--out", "."}),
+      {"is the current folder"});
   // A fit file is an input too.
-  write(dir_ / "data" / "f.yaml", "vehicle: nps_auv2\ntrials:\n  - {maneuver: zigzag20, data: mylog.csv}\nfree: [YVU]\n");
+  write(dir_ / "data" / "f.yaml",
+        "vehicle: nps_auv2\ntrials:\n  - {maneuver: zigzag20, data: mylog.csv}\nfree: [YVU]\n");
   expect_exit2(exec({"fit", "--config", "data/f.yaml", "--out", "data"}), {"holds data/f.yaml"});
   // A file output that is an input.
-  expect_exit2(exec({"estimate", "--geometry", shipped("geometry/remus100.yaml"), "--out", shipped("geometry/remus100.yaml")}),
-               {"an input of this run"});
+  expect_exit2(
+      exec({"estimate", "--geometry", shipped("geometry/remus100.yaml"), "--out", shipped("geometry/remus100.yaml")}),
+      {"an input of this run"});
   const fs::path veh = dir_ / "v.yaml";
   fs::copy_file(shipped("vehicles/nps_auv2.yaml"), veh);
   const std::string before = slurp(veh);
-  expect_exit2(exec({"simulate", "--vehicle", veh.string(), "--maneuver", "zigzag20", "--out", veh.string()}), {"an input of this run"});
+  expect_exit2(exec({"simulate", "--vehicle", veh.string(), "--maneuver", "zigzag20", "--out", veh.string()}),
+               {"an input of this run"});
   EXPECT_EQ(slurp(veh), before);
 }
 
 TEST_F(Hostile, PredictNeverReplacesTheFitItReads) {
   const std::string fit = (dir_ / "fit").string();
-  ASSERT_EQ(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"), "--free",
-                  "YVU,NRU,NDR", "--sensors", "ins_dvl_depth", "--duration", "30", "--no-plots", "--out", fit})
-                .code,
-            0);
+  ASSERT_EQ(
+      exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"), "--free",
+            "YVU,NRU,NDR", "--sensors", "ins_dvl_depth", "--duration", "30", "--no-plots", "--out", fit})
+          .code,
+      0);
   const std::string report = slurp(dir_ / "fit" / "report.json");
-  expect_exit2(exec({"predict", "--fit", fit, "--maneuver", "zigzag20", "--samples", "4", "--duration", "10", "--no-plots", "--out", fit}),
+  expect_exit2(exec({"predict", "--fit", fit, "--maneuver", "zigzag20", "--samples", "4", "--duration", "10",
+                     "--no-plots", "--out", fit}),
                {"an input of this run"});
   EXPECT_EQ(slurp(dir_ / "fit" / "report.json"), report);
 }
 
 TEST_F(Hostile, OnlyAPreviousReportOfTheSameCommandIsReplaced) {
-  const std::vector<std::string> study = {"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10",
-                                          "--params", "YVU", "--metrics", "position_error", "--no-plots", "--out"};
+  const std::vector<std::string> study = {"sensitivity",    "--vehicle",  "nps_auv2", "--maneuver", "zigzag20",
+                                          "--duration",     "10",         "--params", "YVU",        "--metrics",
+                                          "position_error", "--no-plots", "--out"};
   auto with = [&](std::vector<std::string> a, std::initializer_list<std::string> more) {
     for (const auto& m : more) a.push_back(m);
     return a;
@@ -215,11 +229,12 @@ TEST_F(Hostile, OnlyAPreviousReportOfTheSameCommandIsReplaced) {
   // Its own previous report is replaced; another command's is not; a file the user added to a
   // report is not lost.
   ASSERT_EQ(exec(with(study, {"empty"})).code, 0);
-  expect_exit2(exec({"verify", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "5", "--params", "", "--no-plots",
-                     "--out", "empty"}),
+  expect_exit2(exec({"verify", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "5", "--params", "",
+                     "--no-plots", "--out", "empty"}),
                {"holds a previous `subsim sensitivity` report, not a `subsim verify` one"});
   write(dir_ / "empty" / "my_notes.md", "notes\n");
-  expect_exit2(exec(with(study, {"empty"})), {"holds my_notes.md, which the previous `subsim sensitivity` report did not write"});
+  expect_exit2(exec(with(study, {"empty"})),
+               {"holds my_notes.md, which the previous `subsim sensitivity` report did not write"});
   EXPECT_EQ(slurp(dir_ / "empty" / "my_notes.md"), "notes\n");
   // --force replaces a folder that is not a report, never one that holds an input.
   ASSERT_EQ(exec(with(study, {"mine", "--force"})).code, 0);
@@ -227,8 +242,8 @@ TEST_F(Hostile, OnlyAPreviousReportOfTheSameCommandIsReplaced) {
   EXPECT_TRUE(fs::exists(dir_ / "mine" / "report.json"));
   fs::create_directories(dir_ / "in");
   fs::copy_file(shipped("vehicles/nps_auv2.yaml"), dir_ / "in" / "v.yaml");
-  expect_exit2(exec({"sensitivity", "--vehicle", "in/v.yaml", "--maneuver", "zigzag20", "--duration", "10", "--params", "YVU",
-                     "--no-plots", "--force", "--out", "in"}),
+  expect_exit2(exec({"sensitivity", "--vehicle", "in/v.yaml", "--maneuver", "zigzag20", "--duration", "10", "--params",
+                     "YVU", "--no-plots", "--force", "--out", "in"}),
                {"holds in/v.yaml, an input of this run"});
   EXPECT_TRUE(fs::exists(dir_ / "in" / "v.yaml"));
 }
@@ -237,14 +252,16 @@ TEST_F(Hostile, OnlyAPreviousReportOfTheSameCommandIsReplaced) {
 
 TEST_F(Hostile, PredictRefusesAHandEditedFittedVehicle) {
   const std::string fit = (dir_ / "fit").string();
-  ASSERT_EQ(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"), "--free",
-                  "YVU,NRU,NDR", "--tie", "YRU=0.5*NRU", "--sensors", "ins_dvl_depth", "--duration", "30", "--no-plots", "--out", fit})
+  ASSERT_EQ(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"),
+                  "--free", "YVU,NRU,NDR", "--tie", "YRU=0.5*NRU", "--sensors", "ins_dvl_depth", "--duration", "30",
+                  "--no-plots", "--out", fit})
                 .code,
             0);
   const fs::path fv = dir_ / "fit" / "fitted_vehicle.yaml";
   const std::string original = slurp(fv);
-  const std::vector<std::string> predict = {"predict", "--fit", fit, "--maneuver", "zigzag20", "--samples", "4", "--duration", "5",
-                                            "--metrics", "position_error", "--no-plots", "--out", "p"};
+  const std::vector<std::string> predict = {"predict",        "--fit",      fit,          "--maneuver", "zigzag20",
+                                            "--samples",      "4",          "--duration", "5",          "--metrics",
+                                            "position_error", "--no-plots", "--out",      "p"};
   ASSERT_EQ(exec(predict).code, 0) << "the fit's own vehicle";
   // A comment or the layout may change; a value may not.
   write(fv, "# my comment\n" + original);
@@ -278,9 +295,11 @@ TEST_F(Hostile, BytesThatAreNotUtf8AreRefusedWithTheirPlace) {
     if (std::string(cmd) == "simulate") a.insert(a.end(), {"--maneuver", "zigzag20", "--out", "o.csv"});
     expect_exit2(exec(a), {"v.yaml:2:", "not UTF-8"});
   }
-  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--set", "maneuver.name=" + bad, "--out", "o.csv"}),
+  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--set", "maneuver.name=" + bad,
+                     "--out", "o.csv"}),
                {"argument 7", "not UTF-8"});
-  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--out", bad + ".csv"}), {"not UTF-8"});
+  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--out", bad + ".csv"}),
+               {"not UTF-8"});
   write(dir_ / "log.csv", "t,psi" + bad + "\n0,1\n");
   expect_exit2(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=log.csv", "--free", "YVU", "--out", "f"}),
                {"log.csv:1:", "not UTF-8"});
@@ -318,8 +337,9 @@ TEST_F(Hostile, AnInterruptDuringPlottingEndsTheRunAndLeavesNoTemporary) {
     if (pid == 0) {
       setenv("PATH", (bin.string() + ":" + std::getenv("PATH")).c_str(), 1);
       if (chdir(dir_.c_str()) != 0) _exit(126);
-      execl(SUBSIM_BINARY, SUBSIM_BINARY, "sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10",
-            "--params", "YVU", "--metrics", "position_error", "--out", "rep", static_cast<char*>(nullptr));
+      execl(SUBSIM_BINARY, SUBSIM_BINARY, "sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20",
+            "--duration", "10", "--params", "YVU", "--metrics", "position_error", "--out", "rep",
+            static_cast<char*>(nullptr));
       _exit(127);
     }
     for (int i = 0; i < 600 && !fs::exists(dir_ / "gnuplot.pid"); ++i) usleep(50 * 1000);
@@ -338,15 +358,16 @@ TEST_F(Hostile, AnInterruptDuringPlottingEndsTheRunAndLeavesNoTemporary) {
     EXPECT_FALSE(fs::exists(dir_ / "rep"));
     if (sig != SIGKILL) {
       for (const auto& e : fs::directory_iterator(dir_))
-        EXPECT_EQ(e.path().filename().string().find(".rep.tmp"), std::string::npos) << e.path() << " after signal " << sig;
+        EXPECT_EQ(e.path().filename().string().find(".rep.tmp"), std::string::npos)
+            << e.path() << " after signal " << sig;
     }
   }
   // The killed run's temporary is a dead process's: the next run removes it, and keeps the
   // temporary of a process that is alive (this one).
   const fs::path live = dir_ / (".rep.tmp." + std::to_string(getpid()) + ".abcdef");
   fs::create_directories(live);
-  const Result r = exec({"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--params", "YVU",
-                         "--metrics", "position_error", "--no-plots", "--out", "rep"});
+  const Result r = exec({"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10",
+                         "--params", "YVU", "--metrics", "position_error", "--no-plots", "--out", "rep"});
   ASSERT_EQ(r.code, 0) << r.err;
   int left = 0;
   for (const auto& e : fs::directory_iterator(dir_))
@@ -361,10 +382,14 @@ TEST_F(Hostile, AnInterruptedPlotLeavesNoTemporaryImage) {
   // A stand-in gnuplot that makes the image file the script names, then draws for 30 s.
   const fs::path bin = dir_ / "bin";
   fs::create_directories(bin);
-  write(bin / "gnuplot", "#!/bin/sh\nwhile read l; do case \"$l\" in \"set output '\"*) f=${l#set output \\'}; f=${f%\\'}; : > \"$f\";; "
-                         "esac; done\necho $$ > " + (dir_ / "gnuplot.pid").string() + "\nexec sleep 30\n");
+  write(bin / "gnuplot",
+        "#!/bin/sh\nwhile read l; do case \"$l\" in \"set output '\"*) f=${l#set output \\'}; f=${f%\\'}; : > \"$f\";; "
+        "esac; done\necho $$ > " +
+            (dir_ / "gnuplot.pid").string() + "\nexec sleep 30\n");
   fs::permissions(bin / "gnuplot", fs::perms::owner_all);
-  ASSERT_EQ(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--out", "x.csv"}).code, 0);
+  ASSERT_EQ(
+      exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--out", "x.csv"}).code,
+      0);
   const pid_t pid = fork();
   if (pid == 0) {
     setenv("PATH", (bin.string() + ":" + std::getenv("PATH")).c_str(), 1);
@@ -375,13 +400,15 @@ TEST_F(Hostile, AnInterruptedPlotLeavesNoTemporaryImage) {
   for (int i = 0; i < 600 && !fs::exists(dir_ / "gnuplot.pid"); ++i) usleep(50 * 1000);
   ASSERT_TRUE(fs::exists(dir_ / "gnuplot.pid")) << "gnuplot never started";
   bool made = false;
-  for (const auto& e : fs::directory_iterator(dir_)) made |= e.path().filename().string().find("x.png.tmp") != std::string::npos;
+  for (const auto& e : fs::directory_iterator(dir_))
+    made |= e.path().filename().string().find("x.png.tmp") != std::string::npos;
   EXPECT_TRUE(made) << "the stand-in made no temporary image";
   kill(pid, SIGINT);
   int st = 0;
   ASSERT_EQ(waitpid(pid, &st, 0), pid);
   EXPECT_TRUE(WIFSIGNALED(st) && WTERMSIG(st) == SIGINT) << st;
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   EXPECT_FALSE(fs::exists(dir_ / "x.png"));
 }
 
@@ -391,7 +418,8 @@ TEST_F(Hostile, EstimateChecksItsVehicleWithoutAFileOfItsOwnName) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(slurp(dir_ / "e.yaml.check.tmp"), "mine\n");
   EXPECT_NE(slurp(dir_ / "e.yaml").find("coefficients:"), std::string::npos);
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
 }
 
 // ---- 9. Standard output that cannot be written; a datasets folder that is not there.
@@ -437,7 +465,8 @@ TEST_F(Hostile, AFileSizeLimitIsAnOutputErrorWithNoTemporaryLeft) {
   EXPECT_NE(slurp(dir_ / "err.txt").find("big.csv"), std::string::npos) << slurp(dir_ / "err.txt");
   EXPECT_NE(slurp(dir_ / "err.txt").find("File too large"), std::string::npos) << slurp(dir_ / "err.txt");
   EXPECT_FALSE(fs::exists(dir_ / "big.csv"));
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 // ---- 12. Physical ranges.
@@ -446,12 +475,9 @@ TEST_F(Hostile, GeometryOutsideThePhysicalRangeIsRefused) {
   const std::string base = slurp(shipped("geometry/remus100.yaml"));
   // Each case: text appended (a later key wins in the merge of `extends`), the key named.
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"fins: {x_post: 5.0}\n", "x_post"},
-      {"origin_from_nose: 100\n", "origin_from_nose"},
-      {"design_speed: 0\n", "design_speed"},
-      {"design_speed: -1\n", "design_speed"},
-      {"hull: {myring: {theta: 3.2}}\n", "theta"},
-      {"mass: {weight: 1e300}\n", "weight"},
+      {"fins: {x_post: 5.0}\n", "x_post"},         {"origin_from_nose: 100\n", "origin_from_nose"},
+      {"design_speed: 0\n", "design_speed"},       {"design_speed: -1\n", "design_speed"},
+      {"hull: {myring: {theta: 3.2}}\n", "theta"}, {"mass: {weight: 1e300}\n", "weight"},
       {"fins: {lift_slope: 3.0}\n", "lift_slope"},  // beside the file's aspect_ratio
   };
   for (const auto& [more, key] : cases) {
@@ -474,7 +500,8 @@ TEST_F(Hostile, VehiclesManeuversAndSensorsOutsideThePhysicalRangeAreRefused) {
   };
   for (const auto& [more, key] : vehicles) {
     write(dir_ / "v.yaml", "extends: " + veh + "\n" + more);
-    expect_exit2(exec({"simulate", "--vehicle", "v.yaml", "--maneuver", "zigzag20", "--out", "o.csv"}), {"v.yaml", key});
+    expect_exit2(exec({"simulate", "--vehicle", "v.yaml", "--maneuver", "zigzag20", "--out", "o.csv"}),
+                 {"v.yaml", key});
   }
   const std::vector<std::pair<std::string, std::string>> maneuvers = {
       {"autopilot: {rate: 1e9, heading: {target: 10}}\n", "autopilot.rate"},
@@ -482,18 +509,22 @@ TEST_F(Hostile, VehiclesManeuversAndSensorsOutsideThePhysicalRangeAreRefused) {
   };
   for (const auto& [more, key] : maneuvers) {
     write(dir_ / "m.yaml", "extends: " + shipped("maneuvers/heading_change_autopilot.yaml") + "\n" + more);
-    expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "m.yaml", "--out", "o.csv"}), {"m.yaml", key});
+    expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "m.yaml", "--out", "o.csv"}),
+                 {"m.yaml", key});
   }
-  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--integrator", "cvodes", "--rtol", "1e-300",
-                     "--out", "o.csv"}),
+  expect_exit2(exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--integrator", "cvodes", "--rtol",
+                     "1e-300", "--out", "o.csv"}),
                {"--rtol"});
-  write(dir_ / "s.yaml", "extends: " + shipped("sensors/ins_dvl_depth.yaml") + "\nchannels:\n  x: {rate: 1, sigma: 1, position: [1e300, 0, 0]}\n");
-  expect_exit2(exec({"synthesize", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--sensors", "s.yaml", "--out", "o.csv"}),
-               {"s.yaml", "channels.x.position"});
+  write(dir_ / "s.yaml", "extends: " + shipped("sensors/ins_dvl_depth.yaml") +
+                             "\nchannels:\n  x: {rate: 1, sigma: 1, position: [1e300, 0, 0]}\n");
+  expect_exit2(
+      exec({"synthesize", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--sensors", "s.yaml", "--out", "o.csv"}),
+      {"s.yaml", "channels.x.position"});
   // σ = 0 is a noise-free synthetic channel, but no weight for a fit (as --sigma psi=0 is not).
-  write(dir_ / "s0.yaml", "extends: " + shipped("sensors/ins_dvl_depth.yaml") + "\nchannels:\n  psi: {rate: 20, sigma: 0}\n");
-  expect_exit2(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"), "--free", "YVU",
-                     "--sensors", "s0.yaml", "--out", "f"}),
+  write(dir_ / "s0.yaml",
+        "extends: " + shipped("sensors/ins_dvl_depth.yaml") + "\nchannels:\n  psi: {rate: 20, sigma: 0}\n");
+  expect_exit2(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"),
+                     "--free", "YVU", "--sensors", "s0.yaml", "--out", "f"}),
                {"s0.yaml", "channels.psi.sigma is 0"});
   EXPECT_FALSE(fs::exists(dir_ / "o.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "f"));
@@ -504,14 +535,18 @@ TEST_F(Hostile, VehiclesManeuversAndSensorsOutsideThePhysicalRangeAreRefused) {
 TEST_F(Hostile, DuplicatesAndEmptiesAreRefused) {
   const std::string trial = "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"fit", "--vehicle", "nps_auv2", "--trial", trial, "--free", "YVU", "--sigma", "psi=1", "--sigma", "psi=2", "--out", "f"},
+      {{"fit", "--vehicle", "nps_auv2", "--trial", trial, "--free", "YVU", "--sigma", "psi=1", "--sigma", "psi=2",
+        "--out", "f"},
        "`psi` is given twice"},
-      {{"fit", "--vehicle", "nps_auv2", "--trial", trial, "--free", "YVU", "--bias", "psi,psi", "--out", "f"}, "named twice"},
+      {{"fit", "--vehicle", "nps_auv2", "--trial", trial, "--free", "YVU", "--bias", "psi,psi", "--out", "f"},
+       "named twice"},
       {{"fit", "--vehicle", "nps_auv2", "--trial", trial, "--free", "YVU,YVU", "--out", "f"}, "named twice"},
       {{"fit", "--vehicle", "nps_auv2", "--trial", trial, "--free", "YVU,", "--out", "f"}, "empty name"},
-      {{"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--params", "YVU,YVU", "--out", "s"}, "named twice"},
+      {{"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--params", "YVU,YVU", "--out", "s"},
+       "named twice"},
       {{"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--params", ",", "--out", "s"}, "empty name"},
-      {{"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--metrics", ",", "--out", "s"}, "empty name"},
+      {{"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--metrics", ",", "--out", "s"},
+       "empty name"},
       {{"synthesize", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--seed", "-1", "--out", "o.csv"}, "--seed"},
       {{"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--seed", "-5", "--out", "s"}, "--seed"},
       {{"describe", "--vehicle", "nps_auv2", "--set", "maneuver.duration=5"}, "reads no maneuver file"},
@@ -525,8 +560,9 @@ TEST_F(Hostile, DuplicatesAndEmptiesAreRefused) {
 
 TEST_F(Hostile, EditedFitReportsAreRefused) {
   const std::string fit = (dir_ / "fit").string();
-  ASSERT_EQ(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"), "--free",
-                  "YVU,NRU,NDR", "--tie", "YRU=0.5*NRU", "--sensors", "ins_dvl_depth", "--duration", "30", "--no-plots", "--out", fit})
+  ASSERT_EQ(exec({"fit", "--vehicle", "nps_auv2", "--trial", "zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv"),
+                  "--free", "YVU,NRU,NDR", "--tie", "YRU=0.5*NRU", "--sensors", "ins_dvl_depth", "--duration", "30",
+                  "--no-plots", "--out", fit})
                 .code,
             0);
   const auto original = nlohmann::ordered_json::parse(slurp(dir_ / "fit" / "report.json"));
@@ -535,13 +571,16 @@ TEST_F(Hostile, EditedFitReportsAreRefused) {
     nlohmann::ordered_json j = original;
     edit(j);
     write(dir_ / "fit" / "report.json", j.dump(2));
-    expect_exit2(exec({"predict", "--fit", fit, "--maneuver", "zigzag20", "--samples", "4", "--duration", "5", "--metrics",
-                       "position_error", "--no-plots", "--out", "p"}),
+    expect_exit2(exec({"predict", "--fit", fit, "--maneuver", "zigzag20", "--samples", "4", "--duration", "5",
+                       "--metrics", "position_error", "--no-plots", "--out", "p"}),
                  {fragment});
   };
   edited([](auto& j) { j["tied"][0]["leader"] = "YRU"; }, "tied to itself");
-  edited([](auto& j) { j["tied"].push_back({{"name", "NRU"}, {"value", 0.1}, {"leader", "YVU"}, {"factor", 1.0}}); },
-         "a tie's leader must be a free coefficient");
+  edited(
+      [](auto& j) {
+        j["tied"].push_back({{"name", "NRU"}, {"value", 0.1}, {"leader", "YVU"}, {"factor", 1.0}});
+      },
+      "a tie's leader must be a free coefficient");
   edited([](auto& j) { j["schema"] = "subsim-sensitivity/1"; }, "schema");
   edited([](auto& j) { j["goodness_of_fit"]["sigma_inflation"] = 1e300; }, "sigma_inflation");
   EXPECT_FALSE(fs::exists(dir_ / "p"));
@@ -553,7 +592,8 @@ TEST_F(Hostile, MessagesNameOnlyCommandsAndFoldersThatExist) {
   const Result g = exec({"estimate", "--geometry", "remus10", "--out", "e.yaml"});
   expect_exit2(g, {"nearest shipped: remus100"});
   EXPECT_EQ(g.err.find("`subsim geometry`"), std::string::npos) << g.err;
-  const Result s = exec({"synthesize", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--sensors", "ins_dvl", "--out", "o.csv"});
+  const Result s =
+      exec({"synthesize", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--sensors", "ins_dvl", "--out", "o.csv"});
   expect_exit2(s, {"nearest shipped: ins_dvl_depth"});
   EXPECT_EQ(s.err.find("`subsim sensors`"), std::string::npos) << s.err;
   // A gnuplot that fails names the report folder it ends in, not a temporary.
@@ -561,8 +601,8 @@ TEST_F(Hostile, MessagesNameOnlyCommandsAndFoldersThatExist) {
   fs::create_directories(bin);
   write(bin / "gnuplot", "#!/bin/sh\necho 'line 1: broken' >&2\nexit 1\n");
   fs::permissions(bin / "gnuplot", fs::perms::owner_all);
-  const Result r = exec({"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10", "--params", "YVU",
-                         "--metrics", "position_error", "--out", "rep"},
+  const Result r = exec({"sensitivity", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "10",
+                         "--params", "YVU", "--metrics", "position_error", "--out", "rep"},
                         {{"PATH", bin.string() + ":" + std::getenv("PATH")}});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("gnuplot failed: line 1: broken"), std::string::npos) << r.err;
@@ -573,7 +613,8 @@ TEST_F(Hostile, MessagesNameOnlyCommandsAndFoldersThatExist) {
 TEST_F(Hostile, AFolderDoesNotHideAShippedName) {
   // docs/fitting.md's predict step writes --out zigzag20; the next step names the maneuver.
   fs::create_directories(dir_ / "zigzag20");
-  const Result r = exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "5", "--out", "o.csv"});
+  const Result r =
+      exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", "zigzag20", "--duration", "5", "--out", "o.csv"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("zigzag20 on nps_auv2"), std::string::npos) << r.out;
   fs::create_directories(dir_ / "my_maneuvers");
@@ -584,8 +625,8 @@ TEST_F(Hostile, AFolderDoesNotHideAShippedName) {
 TEST_F(Hostile, TheDocumentedSpeedOverrideRunsOnEveryShippedManeuver) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(shipped("maneuvers"))) {
-    const Result r = exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", e.path().string(), "--set", "maneuver.initial.u_kt=8",
-                           "--duration", "2", "--out", "o.csv"});
+    const Result r = exec({"simulate", "--vehicle", "nps_auv2", "--maneuver", e.path().string(), "--set",
+                           "maneuver.initial.u_kt=8", "--duration", "2", "--out", "o.csv"});
     EXPECT_EQ(r.code, 0) << e.path() << ": " << r.err;
     ++n;
   }

@@ -30,10 +30,12 @@ class Unattended : public Cli {
 // a warning; the results do not depend on the thread count. (It aborted with exit 134.)
 TEST_F(Unattended, ThreadsThatCannotBeCreatedAreDoneWithout) {
   if (kAsan) GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit allows";
-  const std::string study = "sensitivity --vehicle nps_auv2 --maneuver turning_circle --params YVU,NRU --method sobol "
-                            "--samples 64 --duration 10 --metrics position_error --no-plots";
-  const std::string cmd = "bash -c 'ulimit -v 300000; " + std::string(SUBSIM_BINARY) + " " + study + " --threads 64 --out " +
-                          (dir_ / "a").string() + "' >" + (dir_ / "o.txt").string() + " 2>" + (dir_ / "e.txt").string();
+  const std::string study =
+      "sensitivity --vehicle nps_auv2 --maneuver turning_circle --params YVU,NRU --method sobol "
+      "--samples 64 --duration 10 --metrics position_error --no-plots";
+  const std::string cmd = "bash -c 'ulimit -v 300000; " + std::string(SUBSIM_BINARY) + " " + study +
+                          " --threads 64 --out " + (dir_ / "a").string() + "' >" + (dir_ / "o.txt").string() + " 2>" +
+                          (dir_ / "e.txt").string();
   const int st = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(st));
   EXPECT_EQ(WEXITSTATUS(st), 0) << slurp(dir_ / "e.txt");
@@ -51,20 +53,24 @@ TEST_F(Unattended, ThreadsThatCannotBeCreatedAreDoneWithout) {
 TEST_F(Unattended, RunSizesAreCheckedBeforeAnyWork) {
   for (const char* d : {"nan", "inf", "1e9", "-3"})
     expect_rejected(std::string("synthesize --vehicle nps_auv2 --maneuver zigzag20 --duration ") + d, {"duration"});
-  expect_rejected("simulate --vehicle nps_auv2 --maneuver zigzag20 --duration 1e7", {"40000002 output rows", "--max-rows"});
+  expect_rejected("simulate --vehicle nps_auv2 --maneuver zigzag20 --duration 1e7",
+                  {"40000002 output rows", "--max-rows"});
   expect_rejected("simulate --vehicle nps_auv2 --maneuver zigzag20 --output-dt 1e-6", {"120000002 output rows"});
-  const Result big = run("simulate --vehicle nps_auv2 --maneuver zigzag20 --output-dt 0.01 --max-rows 100000 --duration 20 --out " +
-                         (dir_ / "big.csv").string());
+  const Result big =
+      run("simulate --vehicle nps_auv2 --maneuver zigzag20 --output-dt 0.01 --max-rows 100000 --duration 20 --out " +
+          (dir_ / "big.csv").string());
   EXPECT_EQ(big.code, 0) << big.err;  // under a raised limit it runs
-  expect_rejected("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params YVU,NRU --method sobol --samples 2000000000",
-                  {"8000000000 runs", "--max-runs"});
+  expect_rejected(
+      "sensitivity --vehicle nps_auv2 --maneuver turning_circle --params YVU,NRU --method sobol --samples 2000000000",
+      {"8000000000 runs", "--max-runs"});
 }
 
 // 3. A duplicate YAML key is an error naming both lines (the first value won, silently).
 TEST_F(Unattended, DuplicateYamlKeyNamesBothLines) {
   const fs::path v = dir_ / "dup.yaml";
   write(v, "extends: " + shipped("vehicles/nps_auv2.yaml") + "\nlength: 5.3\nname: dup\nlength: 50\n");
-  expect_rejected("simulate --vehicle " + v.string() + " --maneuver zigzag20", {"dup.yaml:4: length: given twice (lines 2 and 4)"});
+  expect_rejected("simulate --vehicle " + v.string() + " --maneuver zigzag20",
+                  {"dup.yaml:4: length: given twice (lines 2 and 4)"});
 }
 
 // 6. Output paths that cannot be written are bad input (exit 2), not internal errors.
@@ -81,7 +87,8 @@ TEST_F(Unattended, OutputPathProblemsAreBadInput) {
   code((dir_ / "adir").string(), "is a folder");
   code("/dev/full", "not a regular file");
   write(dir_ / "afile", "x");
-  const Result r = run("verify --vehicle nps_auv2 --maneuver zigzag20 --duration 5 --no-plots --out " + (dir_ / "afile" / "sub").string());
+  const Result r = run("verify --vehicle nps_auv2 --maneuver zigzag20 --duration 5 --no-plots --out " +
+                       (dir_ / "afile" / "sub").string());
   EXPECT_EQ(r.code, 2) << r.err;
   if (geteuid() != 0) {  // root writes into read-only folders
     fs::create_directories(dir_ / "ro");
@@ -96,8 +103,8 @@ TEST_F(Unattended, OutputPathProblemsAreBadInput) {
 // file, no temporary, and an existing report folder as it was.
 TEST_F(Unattended, AFailedWriteLeavesNothingBehind) {
   auto limited = [&](const std::string& args) {
-    const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 1; exec " + std::string(SUBSIM_BINARY) + " " + args + "\" >" +
-                            (dir_ / "o.txt").string() + " 2>" + (dir_ / "e.txt").string();
+    const std::string cmd = "bash -c \"trap '' XFSZ; ulimit -f 1; exec " + std::string(SUBSIM_BINARY) + " " + args +
+                            "\" >" + (dir_ / "o.txt").string() + " 2>" + (dir_ / "e.txt").string();
     const int st = std::system(cmd.c_str());
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   };
@@ -108,17 +115,22 @@ TEST_F(Unattended, AFailedWriteLeavesNothingBehind) {
   fs::create_directories(d);
   write(d / "report.json", "{\"old\": true}\n");
   EXPECT_EQ(limited("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params NRU,YVU,NDR,YRU,NVU "
-                    "--no-plots --out " + d.string()), 2);  // its report.json is above 1 kB
+                    "--no-plots --out " +
+                    d.string()),
+            2);  // its report.json is above 1 kB
   EXPECT_EQ(slurp(d / "report.json"), "{\"old\": true}\n");
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
-  for (const auto& e : fs::directory_iterator(d)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(d))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 // 7. sensitivity and fit check --out before computing (a whole study was lost at the end).
 TEST_F(Unattended, OutputFolderIsCheckedBeforeTheStudy) {
   write(dir_ / "afile", "x");
-  const Result r = run("sensitivity --vehicle nps_auv2 --maneuver turning_circle --method sobol --samples 4096 --no-plots --out " +
-                       (dir_ / "afile" / "study").string());
+  const Result r =
+      run("sensitivity --vehicle nps_auv2 --maneuver turning_circle --method sobol --samples 4096 --no-plots --out " +
+          (dir_ / "afile" / "study").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("is not a folder"), std::string::npos) << r.err;
   EXPECT_EQ(r.out.find("sensitivity sobol"), std::string::npos);  // nothing was run
@@ -136,17 +148,21 @@ TEST_F(Unattended, ManyUnknownKeysAreEachReported) {
 
 // 10. thesis-report and verify leave no folder behind when the run fails.
 TEST_F(Unattended, AFailedReportLeavesNoFolder) {
-  const Result r = run("verify --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false --no-plots --out " + (dir_ / "v").string());
+  const Result r =
+      run("verify --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false --no-plots --out " +
+          (dir_ / "v").string());
   EXPECT_EQ(r.code, 3) << r.err;  // the heavy sink diverges in the unchanged (non-passive) equations
   EXPECT_FALSE(fs::exists(dir_ / "v"));
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".v.tmp"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".v.tmp"), std::string::npos);
 }
 
 // 11 and 12. A report folder is replaced whole: a kill just before the swap leaves the old
 // report whole; a successful run leaves only its own files (no stale .dat or .png).
 TEST_F(Unattended, ReportFoldersAreReplacedWhole) {
   const fs::path d = dir_ / "report";
-  write_previous_report(d, "sensitivity", {{"report.json", "{\"old\": true}\n"}, {"report.md", "old\n"}, {"stale_metric.dat", "old\n"}});
+  write_previous_report(d, "sensitivity",
+                        {{"report.json", "{\"old\": true}\n"}, {"report.md", "old\n"}, {"stale_metric.dat", "old\n"}});
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -169,27 +185,33 @@ TEST_F(Unattended, ReportFoldersAreReplacedWhole) {
   for (const auto& e : fs::directory_iterator(dir_))
     if (e.path().filename().string().rfind(".report.tmp.", 0) == 0) ++left, fs::remove_all(e.path());
   EXPECT_EQ(left, 1);
-  const Result r = run("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params NRU --duration 20 --metrics position_error --no-plots --out " +
-                       d.string());
+  const Result r =
+      run("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params NRU --duration 20 --metrics "
+          "position_error --no-plots --out " +
+          d.string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(d / "stale_metric.dat"));
   EXPECT_NE(slurp(d / "report.json").find("\"method\": \"oat\""), std::string::npos);
   EXPECT_NE(slurp(d / "report.md").find("NRU"), std::string::npos);
-  for (const auto& e : fs::directory_iterator(dir_)) EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 // 13. --out on a symbolic link writes through it: the link stays, its target gets the file.
 TEST_F(Unattended, OutputThroughASymlinkKeepsTheLink) {
   write(dir_ / "real.csv", "old\n");
   fs::create_symlink(dir_ / "real.csv", dir_ / "link.csv");
-  const Result r = run("simulate --vehicle nps_auv2 --maneuver zigzag20 --duration 5 --out " + (dir_ / "link.csv").string());
+  const Result r =
+      run("simulate --vehicle nps_auv2 --maneuver zigzag20 --duration 5 --out " + (dir_ / "link.csv").string());
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::is_symlink(dir_ / "link.csv"));
   EXPECT_EQ(slurp(dir_ / "real.csv").rfind("t,x,y,z", 0), 0u);
   fs::create_directories(dir_ / "real_dir");
   fs::create_directory_symlink(dir_ / "real_dir", dir_ / "link_dir");
-  const Result v = run("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params NRU --duration 20 --metrics position_error --no-plots --out " +
-                       (dir_ / "link_dir").string());
+  const Result v =
+      run("sensitivity --vehicle nps_auv2 --maneuver turning_circle --params NRU --duration 20 --metrics "
+          "position_error --no-plots --out " +
+          (dir_ / "link_dir").string());
   ASSERT_EQ(v.code, 0) << v.err;
   EXPECT_TRUE(fs::is_symlink(dir_ / "link_dir"));
   EXPECT_TRUE(fs::exists(dir_ / "real_dir" / "report.json"));
@@ -203,13 +225,14 @@ TEST_F(Unattended, MessagesNameWhatIsWrong) {
   expect_rejected("simulate --vehicle " + (dir_ / "a.yaml").string() + " --maneuver zigzag20",
                   {"`extends` makes a cycle: a.yaml → b.yaml → a.yaml"});
   write(dir_ / "deep.yaml", "name: " + std::string(5000, '[') + std::string(5000, ']') + "\n");
-  expect_rejected("simulate --vehicle " + (dir_ / "deep.yaml").string() + " --maneuver zigzag20", {"nested 5000 levels deep"});
+  expect_rejected("simulate --vehicle " + (dir_ / "deep.yaml").string() + " --maneuver zigzag20",
+                  {"nested 5000 levels deep"});
   expect_rejected("simulate --vehicle nps_auv2 --maneuver zigzag200",
                   {"`zigzag200`: neither a file nor a shipped maneuver name", "zigzag20", "zigzag10"});
   // An argument holding a Boost.Program_options placeholder (found by fuzz_cli: the parser's
   // message loop never ended). `timeout` turns a regression into a failure, not a hang.
-  const std::string loop = "timeout 20 " + std::string(SUBSIM_BINARY) + " fit -%original_token%-vehicle x >/dev/null 2>" +
-                           (dir_ / "loop.txt").string();
+  const std::string loop = "timeout 20 " + std::string(SUBSIM_BINARY) +
+                           " fit -%original_token%-vehicle x >/dev/null 2>" + (dir_ / "loop.txt").string();
   const int st = std::system(loop.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2) << slurp(dir_ / "loop.txt");
   EXPECT_NE(slurp(dir_ / "loop.txt").find("placeholder"), std::string::npos);
@@ -221,10 +244,15 @@ TEST_F(Unattended, MessagesNameWhatIsWrong) {
 
 // The exit codes of docs/cli.md: 3 a diverged run, 4 a fit that did not converge.
 TEST_F(Unattended, ExitCodesOfTheTable) {
-  EXPECT_EQ(run("simulate --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false --out " + out().string()).code, 3);
-  const Result r = run("fit --vehicle nps_auv2 --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv") +
-                       " --free YVU,NRU,NDR --set vehicle.coefficients.NRU=-0.03 --sensors ins_dvl_depth --max-iterations 1"
-                       " --duration 30 --no-plots --out " + (dir_ / "f").string());
+  EXPECT_EQ(run("simulate --vehicle nps_auv2 --maneuver heavy_sink --set vehicle.options.passive=false --out " +
+                out().string())
+                .code,
+            3);
+  const Result r =
+      run("fit --vehicle nps_auv2 --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv") +
+          " --free YVU,NRU,NDR --set vehicle.coefficients.NRU=-0.03 --sensors ins_dvl_depth --max-iterations 1"
+          " --duration 30 --no-plots --out " +
+          (dir_ / "f").string());
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_NE(slurp(dir_ / "f" / "report.md").find("Did not converge"), std::string::npos);
 }

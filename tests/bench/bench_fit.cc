@@ -17,8 +17,8 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
-#include "io/vehicle_io.h"
 #include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
 
 namespace {
 
@@ -107,9 +107,10 @@ int main(int argc, char** argv) {
   if (!g_total[0].empty() && !g_total[1].empty()) {
     const double t0 = median(g_total[0]), t1 = median(g_total[1]);
     const double j0 = median(g_jacobian[0]), j1 = median(g_jacobian[1]);
-    std::printf("Jets against central differences: whole fit %.3f s against %.3f s (%.2f x), "
-                "Jacobian evaluations %.3f s against %.3f s (%.2f x), the rest %.3f s against %.3f s\n",
-                t0, t1, t1 / t0, j0, j1, j1 / j0, t0 - j0, t1 - j1);
+    std::printf(
+        "Jets against central differences: whole fit %.3f s against %.3f s (%.2f x), "
+        "Jacobian evaluations %.3f s against %.3f s (%.2f x), the rest %.3f s against %.3f s\n",
+        t0, t1, t1 / t0, j0, j1, j1 / j0, t0 - j0, t1 - j1);
   }
   return 0;
 }

@@ -5,17 +5,16 @@
 // `--benchmark_filter=Sobol/2` alone for the target figure; the ratio is the two Real_Times.
 #include <benchmark/benchmark.h>
 
+#include "io/maneuver_io.h"
 #include "io/vehicle_io.h"
 #include "sensitivity/sensitivity.h"
-#include "io/maneuver_io.h"
 
 namespace {
 
 using namespace subsim;
 
-const char* const kParams[] = {"YDRE3", "NDRE3", "YDRE", "NDRE", "KFWD", "XVR", "XDRE2", "YVU", "YRU",
-                               "NVU", "NRU", "YRDOT", "NRDOT", "YVDOT", "NVDOT", "KPU", "KPDOT",
-                               "YHVABV", "NHVABV", "CDY"};
+const char* const kParams[] = {"YDRE3", "NDRE3", "YDRE",  "NDRE",  "KFWD",  "XVR", "XDRE2", "YVU",    "YRU",    "NVU",
+                               "NRU",   "YRDOT", "NRDOT", "YVDOT", "NVDOT", "KPU", "KPDOT", "YHVABV", "NHVABV", "CDY"};
 
 void Sobol(benchmark::State& st) {
   const std::string d = SUBSIM_DATASETS;

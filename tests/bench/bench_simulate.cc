@@ -16,10 +16,10 @@
 #include <utility>
 #include <vector>
 
+#include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
 #include "model/simulator.h"
 #include "model/table.h"
-#include "io/vehicle_io.h"
-#include "io/maneuver_io.h"
 
 namespace {
 
@@ -59,7 +59,7 @@ void BM_Simulate100sJet(benchmark::State& st) {
   using J = ceres::Jet<double, N>;
   const auto& S = setup();
   std::vector<J> coef = coefficients_as<J>(S.v);
-  const char* names[] = {"YVU", "YRU", "NVU", "NRU", "YDR", "NDR", "ZWU", "MQU",
+  const char* names[] = {"YVU", "YRU", "NVU", "NRU", "YDR", "NDR",  "ZWU",  "MQU",
                          "XVR", "CDY", "ZQU", "MWU", "KPU", "ZDSS", "MDSS", "YVABV"};
   for (int k = 0; k < N; ++k) coef[term_id_or_die(names[k])].v[k] = 1.0;
   for (auto _ : st) {
@@ -143,8 +143,7 @@ void BM_CostAgainstStations(benchmark::State& st) {
   const Vehicle v = resampled(S.v, static_cast<int>(st.range(0)));
   SimSettings s = S.s;
   s.model = Augmented ? ModelKind::Augmented : ModelKind::Revised;
-  const Maneuver m =
-      Augmented ? load_maneuver(std::string(SUBSIM_DATASETS) + "/maneuvers/buoyant_rise.yaml", v) : S.m;
+  const Maneuver m = Augmented ? load_maneuver(std::string(SUBSIM_DATASETS) + "/maneuvers/buoyant_rise.yaml", v) : S.m;
   for (auto _ : st) {
     auto tr = simulate(v, m, s);
     benchmark::DoNotOptimize(tr.rows.back()[cX]);
@@ -163,8 +162,7 @@ class ScalingReporter : public benchmark::ConsoleReporter {
     ConsoleReporter::ReportRuns(runs);
     for (const auto& r : runs)
       if (r.run_type == Run::RT_Iteration && !r.error_occurred && r.complexity_n > 0)
-        points_[r.run_name.function_name].push_back(
-            {static_cast<double>(r.complexity_n), r.GetAdjustedRealTime()});
+        points_[r.run_name.function_name].push_back({static_cast<double>(r.complexity_n), r.GetAdjustedRealTime()});
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
@@ -175,8 +173,7 @@ class ScalingReporter : public benchmark::ConsoleReporter {
       for (auto [x, y] : p) {
         const double w = 1.0 / (y * y);
         sw += w, sx += w * x, sy += w * y, sxx += w * x * x, sxy += w * x * y;
-        lx += std::log(x), ly += std::log(y), lxx += std::log(x) * std::log(x),
-            lxy += std::log(x) * std::log(y);
+        lx += std::log(x), ly += std::log(y), lxx += std::log(x) * std::log(x), lxy += std::log(x) * std::log(y);
       }
       const double b = (sw * sxy - sx * sy) / (sw * sxx - sx * sx), a = (sy - b * sx) / sw;
       const double n = static_cast<double>(p.size());
@@ -184,10 +181,10 @@ class ScalingReporter : public benchmark::ConsoleReporter {
       double worst = 0;
       for (auto [x, y] : p) worst = std::max(worst, std::abs(a + b * x - y) / y);
       const bool stations = name.find("Stations") != std::string::npos;
-      std::printf("%s: cost = %.4g ms + %.4g us per %s, largest residual %.1f %%, "
-                  "log-log exponent %.3f\n",
-                  name.c_str(), a, b * 1e3, stations ? "station" : "simulated second",
-                  100 * worst, expo);
+      std::printf(
+          "%s: cost = %.4g ms + %.4g us per %s, largest residual %.1f %%, "
+          "log-log exponent %.3f\n",
+          name.c_str(), a, b * 1e3, stations ? "station" : "simulated second", 100 * worst, expo);
     }
   }
 

@@ -1,17 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The shipped datasets: every vehicle and maneuver loads, every pair runs to the end with
 // finite values in both modes, and the published figures the files were built from come back.
-#include "datasets/catalog.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <set>
 
+#include "datasets/catalog.h"
+#include "io/maneuver_io.h"
 #include "model/simulator.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {
@@ -28,8 +27,8 @@ TEST(Datasets, ShipsTheRequiredFiles) {
   for (const auto& e : shipped_maneuvers()) m.insert(e.name);
   for (const char* n : {"nps_auv2", "remus100", "remus100_chapter4", "suboff", "uuv_representative"})
     EXPECT_TRUE(v.count(n)) << n;
-  for (const char* n : {"buoyant_rise", "heavy_sink", "turn15", "zigzag10", "crashback",
-                        "turning_circle", "depth_change", "sternplane_jam"})
+  for (const char* n : {"buoyant_rise", "heavy_sink", "turn15", "zigzag10", "crashback", "turning_circle",
+                        "depth_change", "sternplane_jam"})
     EXPECT_TRUE(m.count(n)) << n;
 }
 
@@ -80,7 +79,9 @@ TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
           v.options.race_model = false, v.options.race_set = true;
         const Maneuver m = load_maneuver(me.path, v);
         const std::string what = ve.name + " x " + me.name +
-                                 (k == 2 ? " (listing)" : k == 1 ? " (augmented)" : " (revised)");
+                                 (k == 2   ? " (listing)"
+                                  : k == 1 ? " (augmented)"
+                                           : " (revised)");
         if (k == 2 && kListingDiverges.count({ve.name, me.name})) {
           EXPECT_THROW(simulate(v, m, s), DivergenceError) << what;
           continue;
@@ -93,8 +94,7 @@ TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
         ASSERT_NO_THROW(tr = simulate(v, m, s)) << what;
         ++runs;
         EXPECT_NEAR(tr.rows.back()[cT], m.duration, 1e-9) << what;
-        EXPECT_EQ(tr.rows.size(), static_cast<size_t>(std::llround(m.duration / m.output_dt)) + 1)
-            << what;
+        EXPECT_EQ(tr.rows.size(), static_cast<size_t>(std::llround(m.duration / m.output_dt)) + 1) << what;
         for (const auto& r : tr.rows)
           for (int c = 0; c < kColumnCount; ++c)
             ASSERT_TRUE(std::isfinite(r[c])) << what << " column " << column_names()[c] << " t=" << r[cT];
@@ -106,9 +106,8 @@ TEST(Datasets, EveryVehicleAndManeuverPairRunsToTheEnd) {
           qm = std::max(qm, std::abs(r[cQ]) * kDegToRad);
           rm = std::max(rm, std::abs(r[cR]) * kDegToRad);
         }
-        std::printf("%-44s max |p| %6.1f (bound %6.1f)  |q| %5.1f (%5.1f)  |r| %5.1f (%5.1f) deg/s\n",
-                    what.c_str(), pm * kRadToDeg, b.p * kRadToDeg, qm * kRadToDeg, b.q * kRadToDeg,
-                    rm * kRadToDeg, b.r * kRadToDeg);
+        std::printf("%-44s max |p| %6.1f (bound %6.1f)  |q| %5.1f (%5.1f)  |r| %5.1f (%5.1f) deg/s\n", what.c_str(),
+                    pm * kRadToDeg, b.p * kRadToDeg, qm * kRadToDeg, b.q * kRadToDeg, rm * kRadToDeg, b.r * kRadToDeg);
         EXPECT_LE(pm, b.p) << what;
         EXPECT_LE(qm, b.q) << what;
         EXPECT_LE(rm, b.r) << what;

@@ -2,6 +2,8 @@
 // Vehicles from their geometry: the methods against closed forms, REMUS 100's estimates against
 // the coefficients Prestero (2001) computed with the same methods (reference_data.md §1.3, the
 // chapter-4 values where two sets circulate), and the written vehicle file.
+#include "estimation/estimate.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,15 +13,14 @@
 #include <map>
 #include <string>
 
+#include "../fitting/fit_helpers.h"
 #include "estimation/bseries.h"
-#include "estimation/estimate.h"
-#include "model/math.h"
-#include "model/simulator.h"
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
-#include "../fitting/fit_helpers.h"
 #include "io/input.h"
 #include "io/vehicle_io.h"
+#include "model/math.h"
+#include "model/simulator.h"
 
 namespace subsim {
 namespace {
@@ -30,8 +31,8 @@ const std::string kSuboff = std::string(SUBSIM_DATASETS) + "/geometry/suboff.yam
 // Each of `bad` appended to `text` and written to `path`: `load(path)` must refuse it with an
 // InputError that names the file (path:line) and the key path `key`.
 template <typename Load>
-void expect_each_refused(const std::string& path, const std::string& text,
-                         std::initializer_list<const char*> bad, const std::string& key, Load load) {
+void expect_each_refused(const std::string& path, const std::string& text, std::initializer_list<const char*> bad,
+                         const std::string& key, Load load) {
   for (const char* b : bad) {
     std::ofstream(path) << text << b;
     try {
@@ -90,23 +91,21 @@ TEST(Estimate, RemusReproducesPrestero) {
   // the table and explains the terms that are not reproduced (body lift and its moment, Mww,
   // Nvv, Yrr, Zqq, Kpp).
   const std::map<std::string, std::pair<double, double>> prestero = {
-      {"XUDOT", {-0.93, 0.03}},   {"YVDOT", {-35.5, 0.02}},  {"ZWDOT", {-35.5, 0.02}},
-      {"MWDOT", {-1.93, 0.05}},   {"ZQDOT", {-1.93, 0.05}},  {"NVDOT", {1.93, 0.05}},
-      {"YRDOT", {1.93, 0.05}},    {"MQDOT", {-4.88, 0.02}},  {"NRDOT", {-4.88, 0.02}},
-      {"KPDOT", {-1.41e-2, 0.02}}, {"XWQ", {-35.5, 0.02}},   {"XQQ", {-1.93, 0.05}},
-      {"XVR", {35.5, 0.02}},      {"XRR", {-1.93, 0.05}},    {"YWP", {35.5, 0.02}},
-      {"YPQ", {1.93, 0.05}},      {"ZVP", {-35.5, 0.02}},    {"ZPR", {1.93, 0.05}},
-      {"MVP", {-1.93, 0.05}},     {"MRP", {4.86, 0.02}},     {"NWP", {-1.93, 0.05}},
-      {"NPQ", {-4.86, 0.02}},     {"YDR", {9.64, 0.01}},     {"ZDSS", {-9.64 / 2, 0.01}},
-      {"MDSS", {-6.15 / 2, 0.01}}, {"NDR", {-6.15, 0.01}},   {"YRU", {5.22, 0.01}},
-      {"ZQU", {-5.22, 0.01}},     {"MQU", {-2.00, 0.05}},    {"NRU", {-2.00, 0.05}},
-      {"YVABV", {-131.0, 0.01}},  {"ZWABW", {-131.0, 0.01}}, {"MQABQ", {-9.40, 0.11}},
-      {"NRABR", {-9.40, 0.11}},   {"XUABU", {-1.62, 0.04}},
+      {"XUDOT", {-0.93, 0.03}},    {"YVDOT", {-35.5, 0.02}},    {"ZWDOT", {-35.5, 0.02}},  {"MWDOT", {-1.93, 0.05}},
+      {"ZQDOT", {-1.93, 0.05}},    {"NVDOT", {1.93, 0.05}},     {"YRDOT", {1.93, 0.05}},   {"MQDOT", {-4.88, 0.02}},
+      {"NRDOT", {-4.88, 0.02}},    {"KPDOT", {-1.41e-2, 0.02}}, {"XWQ", {-35.5, 0.02}},    {"XQQ", {-1.93, 0.05}},
+      {"XVR", {35.5, 0.02}},       {"XRR", {-1.93, 0.05}},      {"YWP", {35.5, 0.02}},     {"YPQ", {1.93, 0.05}},
+      {"ZVP", {-35.5, 0.02}},      {"ZPR", {1.93, 0.05}},       {"MVP", {-1.93, 0.05}},    {"MRP", {4.86, 0.02}},
+      {"NWP", {-1.93, 0.05}},      {"NPQ", {-4.86, 0.02}},      {"YDR", {9.64, 0.01}},     {"ZDSS", {-9.64 / 2, 0.01}},
+      {"MDSS", {-6.15 / 2, 0.01}}, {"NDR", {-6.15, 0.01}},      {"YRU", {5.22, 0.01}},     {"ZQU", {-5.22, 0.01}},
+      {"MQU", {-2.00, 0.05}},      {"NRU", {-2.00, 0.05}},      {"YVABV", {-131.0, 0.01}}, {"ZWABW", {-131.0, 0.01}},
+      {"MQABQ", {-9.40, 0.11}},    {"NRABR", {-9.40, 0.11}},    {"XUABU", {-1.62, 0.04}},
   };
   for (const auto& [name, pv] : prestero) {
     const auto [value, tol] = pv;
     ASSERT_TRUE(d.count(name)) << name;
-    EXPECT_NEAR(d.at(name), value, tol * std::abs(value)) << name << ": " << d.at(name) << " against Prestero's " << value;
+    EXPECT_NEAR(d.at(name), value, tol * std::abs(value))
+        << name << ": " << d.at(name) << " against Prestero's " << value;
   }
   // Symmetry of a body of revolution with a cruciform fin set.
   EXPECT_DOUBLE_EQ(d.at("YVU"), d.at("ZWU"));
@@ -123,9 +122,7 @@ TEST(Estimate, TheVehicleFileLoadsWithTheEstimates) {
   const Geometry g = load_geometry(kGeometry);
   const Estimates e = estimate_coefficients(g);
   const std::string path = ::testing::TempDir() + "/remus_estimated.yaml";
-  {
-    std::ofstream(path) << estimated_vehicle_yaml(g, e);
-  }
+  { std::ofstream(path) << estimated_vehicle_yaml(g, e); }
   const Vehicle v = load_vehicle(path);
   for (const auto& c : e.coefficients) EXPECT_NEAR(v.prime_of(c.name), c.prime, 1e-9 * std::abs(c.prime)) << c.name;
   EXPECT_NEAR(v.length, 1.33, 1e-12);
@@ -158,9 +155,9 @@ TEST(Estimate, SuboffHullMatchesRoddysOffsets) {
   const Geometry g = load_geometry(kSuboff);
   const double ft = 0.3048, rmax = 0.8333333 * ft;
   const std::vector<std::pair<double, double>> roddy = {
-      {0.1, 0.29058}, {0.3, 0.46600}, {0.7, 0.63514}, {1.0, 0.70744}, {2.0, 0.84713}, {3.0, 0.94066},
-      {4.0, 0.99282}, {10.0, 1.0},    {16.0, 0.97598}, {17.0, 0.81910}, {18.0, 0.55025}, {19.0, 0.26835},
-      {20.0, 0.11724}, {20.2, 0.10074}, {20.3, 0.07920}};
+      {0.1, 0.29058},  {0.3, 0.46600},  {0.7, 0.63514},  {1.0, 0.70744},  {2.0, 0.84713},
+      {3.0, 0.94066},  {4.0, 0.99282},  {10.0, 1.0},     {16.0, 0.97598}, {17.0, 0.81910},
+      {18.0, 0.55025}, {19.0, 0.26835}, {20.0, 0.11724}, {20.2, 0.10074}, {20.3, 0.07920}};
   for (const auto& [station, b] : roddy) {
     const double s = station * 0.70 * ft;
     // between the file's stations the profile is linear: 1.5 % of R_max near the bow's curvature
@@ -229,9 +226,7 @@ TEST(Estimate, EveryEstimateCarriesAPriorThatTheVehicleFileKeeps) {
   const Geometry g = load_geometry(kSuboff);
   const Estimates e = estimate_coefficients(g);
   const std::string path = ::testing::TempDir() + "/suboff_estimated.yaml";
-  {
-    std::ofstream(path) << estimated_vehicle_yaml(g, e);
-  }
+  { std::ofstream(path) << estimated_vehicle_yaml(g, e); }
   const Vehicle v = load_vehicle(path);
   for (const auto& x : e.coefficients) {
     EXPECT_GT(x.sigma, 0.0) << x.name;
@@ -248,8 +243,10 @@ TEST(Estimate, ABadPriorNamesFileLineAndKey) {
   const std::string path = ::testing::TempDir() + "/bad_prior.yaml";
   std::ifstream in(std::string(SUBSIM_DATASETS) + "/vehicles/remus100.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  expect_each_refused(path, text, {"priors:\n  YVU: {sigma: -1}\n", "priors:\n  NOPE: 0.1\n", "priors:\n  YVU: {sigma: 0.1, mean: 2}\n"},
-                      "priors.", [](const std::string& f) { load_vehicle(f); });
+  expect_each_refused(
+      path, text,
+      {"priors:\n  YVU: {sigma: -1}\n", "priors:\n  NOPE: 0.1\n", "priors:\n  YVU: {sigma: 0.1, mean: 2}\n"}, "priors.",
+      [](const std::string& f) { load_vehicle(f); });
   std::remove(path.c_str());
 }
 
@@ -263,9 +260,7 @@ TEST(Estimate, AFitFromTheEstimatesWithTheirPriorsRecoversTheTruth) {
   const Geometry g = load_geometry(kGeometry);
   const Estimates e = estimate_coefficients(g);
   const std::string path = ::testing::TempDir() + "/remus_estimated_priors.yaml";
-  {
-    std::ofstream(path) << estimated_vehicle_yaml(g, e);
-  }
+  { std::ofstream(path) << estimated_vehicle_yaml(g, e); }
   const Vehicle est = load_vehicle(path);
   const auto sensors = test::shipped_suite(truth);
   const auto trials = test::noisy_trials(truth, {"zigzag20", "turning_circle"}, sensors, 5, 60.0);
@@ -333,8 +328,9 @@ std::string remus_text() {
 std::string with_propeller(std::string text) {
   const auto at = text.find("propulsion:");
   text.resize(at);
-  return text + "propeller:\n  x: -0.7217\n  diameter: 0.14\n  blades: 3\n  area_ratio: 0.718\n  pitch_ratio: 1.0\n"
-                "  wake_fraction: 0.056\n  thrust_deduction: 0.1\n  shaft_inertia: 0.01\n";
+  return text +
+         "propeller:\n  x: -0.7217\n  diameter: 0.14\n  blades: 3\n  area_ratio: 0.718\n  pitch_ratio: 1.0\n"
+         "  wake_fraction: 0.056\n  thrust_deduction: 0.1\n  shaft_inertia: 0.01\n";
 }
 
 // A geometry with a B-series propeller gets a rihsim propulsion whose self-propulsion table the
@@ -377,9 +373,10 @@ TEST(Estimate, MassFromPartsIsTheirSum) {
   const auto h0 = text.find("hull:"), h1 = text.find("fins:");
   text.replace(h0, h1 - h0, "hull:\n  offsets: [[0, 0.1], [1.0, 0.1], [2.0, 0.1]]\n");
   const auto m0 = text.find("mass:"), m1 = text.find("propulsion:");
-  text.replace(m0, m1 - m0,
-               "mass:\n  parts:\n    - {name: shell, mass: 20, cylinder: {x_fore: 0.9, x_aft: -0.9, radius: 0.09, z: 0.01}}\n"
-               "    - {name: battery, mass: 5, at: [0.2, 0.0, 0.03]}\n    - {name: sonar, mass: 1, at: [0.8, 0.02, 0.0]}\n");
+  text.replace(
+      m0, m1 - m0,
+      "mass:\n  parts:\n    - {name: shell, mass: 20, cylinder: {x_fore: 0.9, x_aft: -0.9, radius: 0.09, z: 0.01}}\n"
+      "    - {name: battery, mass: 5, at: [0.2, 0.0, 0.03]}\n    - {name: sonar, mass: 1, at: [0.8, 0.02, 0.0]}\n");
   std::ofstream(path) << text;
   Geometry g = load_geometry(path);
   // the origin 0.611 m aft of the nose: the hull runs from x = 0.611 to −1.389
@@ -422,9 +419,7 @@ Estimates estimates_of(const std::string& text, const std::string& name) {
   return e;
 }
 
-std::string with_block(std::string text, const std::string& block) {
-  return text.insert(text.find("mass:"), block);
-}
+std::string with_block(std::string text, const std::string& block) { return text.insert(text.find("mass:"), block); }
 
 // A sail and a bow-plane pair add their lift, drag and added mass where the methods put them,
 // and nothing elsewhere; an X tail has √2 times the cruciform's control force, the same
@@ -435,14 +430,15 @@ TEST(Estimate, SailBowPlanesAndXTailAddWhatTheirMethodsSay) {
   const auto c0 = by_name(e0);
   const double q = 0.5 * 1030.0;
   // bow planes: given slope 2.5 /rad, 0.004 m², post at +0.4 m
-  const auto eb = estimates_of(with_block(base, "bow_planes: {span: 0.15, area: 0.004, x_post: 0.4, x_fore: 0.42, "
-                                                "x_aft: 0.38, lift_slope: 2.5, crossflow_cd: 0.6}\n"), "bow");
+  const auto eb = estimates_of(with_block(base,
+                                          "bow_planes: {span: 0.15, area: 0.004, x_post: 0.4, x_fore: 0.42, "
+                                          "x_aft: 0.38, lift_slope: 2.5, crossflow_cd: 0.6}\n"),
+                               "bow");
   const auto cb = by_name(eb);
   const double Fb = q * 2.5 * 0.004, xb = 0.4;
   auto d = [](const std::map<std::string, const CoefficientEstimate*>& a,
-              const std::map<std::string, const CoefficientEstimate*>& b, const char* n) {
-    return a.at(n)->dimensional - b.at(n)->dimensional;
-  };
+              const std::map<std::string, const CoefficientEstimate*>& b,
+              const char* n) { return a.at(n)->dimensional - b.at(n)->dimensional; };
   EXPECT_NEAR(cb.at("ZDB")->dimensional, -Fb, 1e-12);
   EXPECT_NEAR(cb.at("MDB")->dimensional, Fb * xb, 1e-12);
   EXPECT_NEAR(d(cb, c0, "ZWU"), -Fb, 1e-9);
@@ -454,10 +450,13 @@ TEST(Estimate, SailBowPlanesAndXTailAddWhatTheirMethodsSay) {
   EXPECT_LT(d(cb, c0, "ZWDOT"), 0.0);  // the planes' sections add heave added mass
   auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)); };
   for (const char* n : {"YVU", "NVU", "YRU", "NRU", "YVDOT", "NRDOT", "YVABV", "YDR", "NDR"})
-    EXPECT_TRUE(same(cb.at(n)->dimensional, c0.at(n)->dimensional)) << n << " " << cb.at(n)->dimensional << " " << c0.at(n)->dimensional;
+    EXPECT_TRUE(same(cb.at(n)->dimensional, c0.at(n)->dimensional))
+        << n << " " << cb.at(n)->dimensional << " " << c0.at(n)->dimensional;
   // a sail: slope 2.0 /rad, 0.01 m², lift centre at x 0.2, height −0.15 m
-  const auto es = estimates_of(with_block(base, "sail: {span: 0.2, area: 0.01, x_lift: 0.2, z_lift: -0.15, x_fore: 0.25, "
-                                                "x_aft: 0.15, lift_slope: 2.0}\n"), "sail");
+  const auto es = estimates_of(with_block(base,
+                                          "sail: {span: 0.2, area: 0.01, x_lift: 0.2, z_lift: -0.15, x_fore: 0.25, "
+                                          "x_aft: 0.15, lift_slope: 2.0}\n"),
+                               "sail");
   const auto cs = by_name(es);
   const double Fs = q * 2.0 * 0.01, xs = 0.2, zs = -0.15;
   EXPECT_NEAR(d(cs, c0, "YVU"), -Fs, 1e-9);
@@ -485,8 +484,9 @@ TEST(Estimate, SailBowPlanesAndXTailAddWhatTheirMethodsSay) {
   EXPECT_NEAR(d(cx, c0, "YVABV"), fd * (1 - std::sqrt(0.5)), 1e-9);
   // the file says which surfaces it holds: a sail tip inside the hull is refused
   try {
-    estimates_of(with_block(base, "sail: {span: 0.05, area: 0.01, x_lift: 0.2, x_fore: 0.25, x_aft: 0.15, lift_slope: 2}\n"),
-                 "bad_sail");
+    estimates_of(
+        with_block(base, "sail: {span: 0.05, area: 0.01, x_lift: 0.2, x_fore: 0.25, x_aft: 0.15, lift_slope: 2}\n"),
+        "bad_sail");
     FAIL() << "a sail inside the hull was accepted";
   } catch (const InputError& err) {
     EXPECT_NE(std::string(err.what()).find("sail.span"), std::string::npos) << err.what();
@@ -516,7 +516,8 @@ TEST(Estimate, ActuatorLimitsPassIntoTheVehicleFile) {
   EXPECT_NEAR(v.actuators.shaft.max, 1525.0, 1e-9);
   EXPECT_NEAR(v.actuators.shaft.rate, 300.0, 1e-9);
   // Without the block the vehicle has no limits.
-  std::ofstream(vpath) << estimated_vehicle_yaml(load_geometry(kGeometry), estimate_coefficients(load_geometry(kGeometry)));
+  std::ofstream(vpath) << estimated_vehicle_yaml(load_geometry(kGeometry),
+                                                 estimate_coefficients(load_geometry(kGeometry)));
   EXPECT_FALSE(load_vehicle(vpath).actuators.rudder.limited());
   expect_each_refused(gpath, text, {"actuators:\n  rudder: {max: -5}\n", "actuators:\n  rudder: {speed: 5}\n"},
                       "actuators.rudder", [](const std::string& f) { load_geometry(f); });

@@ -8,9 +8,9 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
+#include "io/maneuver_io.h"
 #include "io/vehicle_io.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim::test {
 

@@ -9,16 +9,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
+#include "fit_helpers.h"
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
 #include "io/input.h"
-#include "fit_helpers.h"
 #include "test_util.h"
 
 namespace subsim {
@@ -36,7 +36,8 @@ constexpr const char* kEigenHeapSkip =
 // Noise-free trials of the truth vehicle: every channel of interest at 2 Hz.
 std::vector<FitTrial> noise_free_trials(const Vehicle& truth, double duration) {
   SensorModel s;
-  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) s.channels.push_back({c, 2.0, 0, 0, 0, std::nullopt});
+  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR})
+    s.channels.push_back({c, 2.0, 0, 0, 0, std::nullopt});
   std::vector<FitTrial> out;
   for (const char* name : {"turning_circle", "zigzag20", "depth_change"}) {
     FitTrial t;
@@ -101,8 +102,8 @@ TEST(Fit, GradientCheckerAcceptsTheTrialJacobian) {
     for (int c = 0; c < A.cols(); ++c) {
       // A column far below the block's largest (CDY in a depth change: no sway) is judged
       // against 1e-9 of the block, the numeric differences' noise floor.
-      const double colmax = std::max(N.col(c).cwiseAbs().maxCoeff(),
-                                     N.col(c).cwiseAbs().maxCoeff() == 0.0 ? 0.0 : 1e-9 * blockmax);
+      const double colmax =
+          std::max(N.col(c).cwiseAbs().maxCoeff(), N.col(c).cwiseAbs().maxCoeff() == 0.0 ? 0.0 : 1e-9 * blockmax);
       if (colmax == 0.0) {  // the trial does not depend on it (no rudder in a depth change)
         EXPECT_EQ(A.col(c).cwiseAbs().maxCoeff(), 0.0) << t.name << " " << s.free[c].name;
         continue;
@@ -112,8 +113,8 @@ TEST(Fit, GradientCheckerAcceptsTheTrialJacobian) {
         // + 1e-9: the numeric differences' own noise (eps·|residual|/step with a 1e-5 step).
         const bool b = std::abs(A(r, c) - N(r, c)) > 1e-6 * colmax + 1e-5 * std::abs(N(r, c)) + 1e-9;
         if (b && bad < 2)
-          std::printf("  %s %s row %d: analytic %.6e numeric %.6e (column scale %.3e)\n",
-                      t.name.c_str(), s.free[c].name.c_str(), r, A(r, c), N(r, c), colmax);
+          std::printf("  %s %s row %d: analytic %.6e numeric %.6e (column scale %.3e)\n", t.name.c_str(),
+                      s.free[c].name.c_str(), r, A(r, c), N(r, c), colmax);
         bad += b;
       }
       EXPECT_EQ(bad, 0) << t.name << " column " << s.free[c].name;
@@ -128,7 +129,8 @@ namespace subsim {
 namespace {
 
 std::vector<FitTrial> noisy_trials(const Vehicle& truth, std::uint64_t seed) {
-  return test::noisy_trials(truth, {"turning_circle", "zigzag20", "depth_change"}, test::shipped_suite(truth), seed, 60.0);
+  return test::noisy_trials(truth, {"turning_circle", "zigzag20", "depth_change"}, test::shipped_suite(truth), seed,
+                            60.0);
 }
 
 using test::sensor_sigmas;
@@ -139,8 +141,8 @@ TEST(Fit, NoisyTwinEstimatesLieWithinTwoSigma) {
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
   const auto trials = noisy_trials(truth, 11);
   FitSettings s = sensor_sigmas(load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", truth));
-  const std::map<std::string, double> start = {{"YVU", 1.3}, {"NRU", 0.7}, {"MQU", 1.3}, {"ZWU", 0.7},
-                                               {"NDR", 1.3}, {"MWU", 0.7}};
+  const std::map<std::string, double> start = {{"YVU", 1.3}, {"NRU", 0.7}, {"MQU", 1.3},
+                                               {"ZWU", 0.7}, {"NDR", 1.3}, {"MWU", 0.7}};
   for (const char* n : {"YVU", "YRU", "NVU", "NRU", "ZWU", "ZQU", "MWU", "MQU", "YDR", "NDR", "ZDSS", "MDSS"}) {
     FreeCoefficient c;
     c.name = n;
@@ -284,9 +286,10 @@ TEST(Fit, TiedCoefficientFollowsItsLeader) {
 TEST(Fit, BiasesAndInitialStateAreEstimatedPerTrial) {
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
   SensorModel sm;
-  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR}) sm.channels.push_back({c, 2.0, 0, 0, 0, std::nullopt});
+  for (Column c : {cX, cY, cZ, cPhi, cTheta, cPsi, cU, cV, cW, cP, cQ, cR})
+    sm.channels.push_back({c, 2.0, 0, 0, 0, std::nullopt});
   const double bias_psi[2] = {0.8, -0.5}, bias_z[2] = {0.3, 0.1};  // deg, ft
-  const double du[2] = {0.05, -0.04}, dr[2] = {0.4, -0.3};           // ft/s, deg/s
+  const double du[2] = {0.05, -0.04}, dr[2] = {0.4, -0.3};         // ft/s, deg/s
   std::vector<FitTrial> trials;
   const char* names[2] = {"turning_circle", "zigzag20"};
   for (int k = 0; k < 2; ++k) {
@@ -318,8 +321,10 @@ TEST(Fit, BiasesAndInitialStateAreEstimatedPerTrial) {
   ASSERT_EQ(r.trial_parameters.size(), 8u);
   for (const auto& p : r.trial_parameters) {
     const int k = p.trial == names[0] ? 0 : 1;
-    const double want = p.name == "bias_psi" ? bias_psi[k] : p.name == "bias_z" ? bias_z[k]
-                      : p.name == "initial_u" ? du[k] : dr[k];
+    const double want = p.name == "bias_psi"    ? bias_psi[k]
+                        : p.name == "bias_z"    ? bias_z[k]
+                        : p.name == "initial_u" ? du[k]
+                                                : dr[k];
     EXPECT_NEAR(p.estimate, want, 1e-5 * std::max(1.0, std::abs(want))) << p.trial << " " << p.name;
     EXPECT_TRUE(std::isfinite(p.std_error));
   }
@@ -359,9 +364,11 @@ TEST(Fit, AClosedLoopTrialIsFittedThroughTheAutopilotOrFromTheLoggedPlanes) {
     double worst = 0;
     for (size_t j = 0; j < r.names.size(); ++j)
       worst = std::max(worst, std::abs(r.estimate[j] / truth.prime_of(r.names[j]) - 1));
-    std::printf("%s: largest relative error of MQU, MWU, ZWU %.2g\n", by_autopilot ? "autopilot in the loop" : "logged planes", worst);
+    std::printf("%s: largest relative error of MQU, MWU, ZWU %.2g\n",
+                by_autopilot ? "autopilot in the loop" : "logged planes", worst);
     for (size_t j = 0; j < r.names.size(); ++j)
-      EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]), (by_autopilot ? 1e-9 : 1e-4) * std::abs(truth.prime_of(r.names[j])))
+      EXPECT_NEAR(r.estimate[j], truth.prime_of(r.names[j]),
+                  (by_autopilot ? 1e-9 : 1e-4) * std::abs(truth.prime_of(r.names[j])))
           << r.names[j] << (by_autopilot ? " (autopilot in the loop)" : " (logged planes)");
   }
 }
@@ -458,12 +465,16 @@ TEST(FitConfig, BadFitFilesNameTheKey) {
       EXPECT_NE(std::string(e.what()).find(frag), std::string::npos) << e.what();
     }
   };
-  expect_error("vehicle: v\nfree: [YFOO]\ntrials: [{maneuver: m, data: d.csv}]\n", "free[0]: unknown coefficient `YFOO`");
-  expect_error("vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, colour: red}]\n", "trials[0].colour: unknown key");
-  expect_error("vehicle: v\nfree: [{name: YVU, lower: 1, upper: 0}]\ntrials: [{maneuver: m, data: d.csv}]\n", "lower must be below upper");
+  expect_error("vehicle: v\nfree: [YFOO]\ntrials: [{maneuver: m, data: d.csv}]\n",
+               "free[0]: unknown coefficient `YFOO`");
+  expect_error("vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, colour: red}]\n",
+               "trials[0].colour: unknown key");
+  expect_error("vehicle: v\nfree: [{name: YVU, lower: 1, upper: 0}]\ntrials: [{maneuver: m, data: d.csv}]\n",
+               "lower must be below upper");
   expect_error("vehicle: v\nfree: [YVU]\n", "missing required key `trials`");
-  expect_error("vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, format: {columns: {hdg: {channel: heading}}}}]\n",
-               "not a subsim output channel: `heading`");
+  expect_error(
+      "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv, format: {columns: {hdg: {channel: heading}}}}]\n",
+      "not a subsim output channel: `heading`");
   const std::string ok = "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv}]\n";
   expect_error(ok + "initial_state: [u, yaw]\n", "initial_state[1]: `yaw` is not one of u v w p q r phi theta psi z");
   expect_error(ok + "bias:\n  - psi\n  - heading\n", ":6: bias[1]: `heading` is not an output channel");
@@ -551,7 +562,8 @@ TEST(Fit, DivergingStartsAreReportedNotCrashes) {
     if (!f.converged && std::isnan(f.estimate[0])) {
       ++failed;
       EXPECT_NE(f.termination.find("diverges"), std::string::npos);
-    } else if (f.converged && std::abs(f.estimate[0] - truth.prime_of("MQU")) < 1e-6 * std::abs(truth.prime_of("MQU"))) {
+    } else if (f.converged &&
+               std::abs(f.estimate[0] - truth.prime_of("MQU")) < 1e-6 * std::abs(truth.prime_of("MQU"))) {
       ++found;
     }
   }
@@ -571,7 +583,14 @@ TEST(Fit, LoggedRudderDrivesTheSimulation) {
   FitTrial t;
   t.name = "zigzag20";
   const Maneuver zz = load_maneuver(test::maneuver_path("zigzag20"), truth);
-  t.data = synthesize(truth, [&] { Maneuver m = zz; m.duration = 60; return m; }(), SimSettings{}, sm, 1);
+  t.data = synthesize(
+      truth,
+      [&] {
+        Maneuver m = zz;
+        m.duration = 60;
+        return m;
+      }(),
+      SimSettings{}, sm, 1);
   t.maneuver = zz;
   t.maneuver.duration = 60;
   t.maneuver.zigzag.reset();  // the maneuver file's own rudder: none
@@ -675,7 +694,8 @@ TEST(Fit, CrossValidationPredictsTheLeftOutTrial) {
 // Every key of a fit file for real logs: overrides, robust loss, clipping, a current, sensor
 // positions, per-trial initial values, and column mappings in both forms.
 TEST(FitConfig, ReadsTheKeysOfARealLogFit) {
-  const FitConfig c = load_fit_config(std::string(SUBSIM_DATASETS) + "/../tests/fuzz/corpus/fuzz_fit_config/real_log.yaml");
+  const FitConfig c =
+      load_fit_config(std::string(SUBSIM_DATASETS) + "/../tests/fuzz/corpus/fuzz_fit_config/real_log.yaml");
   ASSERT_EQ(c.set.size(), 2u);
   EXPECT_EQ(c.set[0], "vehicle.coefficients.YRU=0.031");
   ASSERT_TRUE(c.loss.has_value());
@@ -702,7 +722,8 @@ TEST(FitConfig, ColumnMappingReadsAForeignLog) {
   std::ofstream(csv) << "time_s,heading_rad\n100,0\n100.5,0.01\n";
   const auto fit = (dir / "subsim_foreign_fit.yaml").string();
   std::ofstream(fit) << "vehicle: nps_auv2\nfree: [NDR]\ntrials:\n  - maneuver: turning_circle\n    data: " << csv
-                     << "\n    format: {time_column: time_s, time_offset: -100, columns: {heading_rad: {channel: psi, scale: 57.29577951308232}}}\n";
+                     << "\n    format: {time_column: time_s, time_offset: -100, columns: {heading_rad: {channel: psi, "
+                        "scale: 57.29577951308232}}}\n";
   const FitConfig c = load_fit_config(fit);
   const Measurements m = load_measurements(c.trials[0].data, c.trials[0].format);
   EXPECT_DOUBLE_EQ(m.t[1], 0.5);

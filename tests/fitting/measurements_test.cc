@@ -11,8 +11,8 @@
 #include <sstream>
 
 #include "fitting/sensors.h"
-#include "test_util.h"
 #include "io/maneuver_io.h"
+#include "test_util.h"
 
 namespace subsim {
 namespace {
@@ -92,12 +92,16 @@ TEST(Measurements, BadInputNamesFileLineAndColumn) {
 // Logs as they come: a byte order mark, CRLF, quoted fields; mappings that combine columns
 // linearly, with units converted to the vehicle's; a duplicate column is an error.
 TEST(Measurements, ReadsLogsAsTheyComeWithLinearMappingsAndUnits) {
-  const auto p = write_tmp("c.csv", "\xEF\xBB\xBF\"time\",\"a, quoted name\",up,down,kn,yaw-rate (deg/s)\r\n"
-                                    "1000,1,10,20,2,4\r\n1000.5,\"2\",11,,3,5\r\n");
+  const auto p = write_tmp("c.csv",
+                           "\xEF\xBB\xBF\"time\",\"a, quoted name\",up,down,kn,yaw-rate (deg/s)\r\n"
+                           "1000,1,10,20,2,4\r\n1000.5,\"2\",11,,3,5\r\n");
   MeasurementFormat f;
   f.units = Units::FootSlugSecond;
-  f.mappings = {parse_mapping("t=time-1000", "x"), parse_mapping("dr=0.5*up+0.5*down", "x"),
-                parse_mapping("psi:rad=a, quoted name", "x"), parse_mapping("r=2*`yaw-rate (deg/s)`-1", "x"), parse_mapping("u:kn=kn", "x"),
+  f.mappings = {parse_mapping("t=time-1000", "x"),
+                parse_mapping("dr=0.5*up+0.5*down", "x"),
+                parse_mapping("psi:rad=a, quoted name", "x"),
+                parse_mapping("r=2*`yaw-rate (deg/s)`-1", "x"),
+                parse_mapping("u:kn=kn", "x"),
                 parse_mapping("z:m=-2.5e-1*up+1", "x")};
   const auto m = load_measurements(p, f);
   EXPECT_DOUBLE_EQ(m.t[1], 0.5);
@@ -115,7 +119,8 @@ TEST(Measurements, ReadsLogsAsTheyComeWithLinearMappingsAndUnits) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(error_of("t,psi,r,psi\n0,1,2,3\n", {}).find(":1: column `psi` appears twice (columns 2 and 4)"), std::string::npos);
+  EXPECT_NE(error_of("t,psi,r,psi\n0,1,2,3\n", {}).find(":1: column `psi` appears twice (columns 2 and 4)"),
+            std::string::npos);
   MeasurementFormat twice;
   twice.mappings = {parse_mapping("psi=a", "x"), parse_mapping("psi=b", "x")};
   EXPECT_NE(error_of("t,a,b\n0,1,2\n", twice).find("mapped twice"), std::string::npos);
@@ -125,7 +130,8 @@ TEST(Measurements, ReadsLogsAsTheyComeWithLinearMappingsAndUnits) {
   MeasurementFormat huge;
   huge.mappings = {parse_mapping("psi=1e300*a", "x")};
   EXPECT_NE(error_of("t,a\n0,1e300\n", huge).find("is not finite"), std::string::npos);
-  for (const char* bad : {"psi", "psi=", "nope=a", "psi=2*", "psi=a--b", "psi:=a", "psi=7", "psi=\"a", "psi=2*\"a\"\"b\""})
+  for (const char* bad :
+       {"psi", "psi=", "nope=a", "psi=2*", "psi=a--b", "psi:=a", "psi=7", "psi=\"a", "psi=2*\"a\"\"b\""})
     EXPECT_THROW(parse_mapping(bad, "--map"), InputError) << bad;
 }
 
@@ -222,7 +228,8 @@ TEST(ShippedTrials, AreReproducedByTheirRecordedCommands) {
     file << in.rdbuf();
     EXPECT_EQ(made, file.str()) << t.vehicle << " " << t.maneuver;
     // And it reads back.
-    const auto back = load_measurements(std::string(SUBSIM_DATASETS) + "/trials/" + t.vehicle + "_" + t.maneuver + ".csv");
+    const auto back =
+        load_measurements(std::string(SUBSIM_DATASETS) + "/trials/" + t.vehicle + "_" + t.maneuver + ".csv");
     EXPECT_EQ(back.channels.size(), s.channels.size());
   }
 }

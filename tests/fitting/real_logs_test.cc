@@ -14,19 +14,21 @@
 #include <memory>
 #include <sstream>
 
+#include "fit_helpers.h"
 #include "fitting/fit.h"
 #include "fitting/fit_config.h"
 #include "fitting/measurements.h"
 #include "fitting/sensors.h"
 #include "io/input.h"
-#include "fit_helpers.h"
-#include "test_util.h"
 #include "io/maneuver_io.h"
+#include "test_util.h"
 
 namespace subsim {
 namespace {
 
-SensorModel suite(const Vehicle& v) { return load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", v); }
+SensorModel suite(const Vehicle& v) {
+  return load_sensors(std::string(SUBSIM_DATASETS) + "/sensors/ins_dvl_depth.yaml", v);
+}
 
 FitSettings sigmas_of(const SensorModel& s) {
   FitSettings f;
@@ -94,7 +96,8 @@ TEST(RealLogs, HuberIsPerSampleAndResistsSpikes) {
   FitSettings hub = fs;
   hub.loss = {LossKind::Huber, 1.5};
   const FitResult clean_ls = fit_coefficients(truth, trials, fs), clean_h = fit_coefficients(truth, trials, hub);
-  for (size_t j = 0; j < fs.free.size(); ++j) EXPECT_LT(clean_h.std_error[j], 1.2 * clean_ls.std_error[j]) << fs.free[j].name;
+  for (size_t j = 0; j < fs.free.size(); ++j)
+    EXPECT_LT(clean_h.std_error[j], 1.2 * clean_ls.std_error[j]) << fs.free[j].name;
   // Spikes: every 100th sample of every channel, +20σ.
   size_t spikes = 0, n = 0;
   for (auto& t : trials)
@@ -115,8 +118,8 @@ TEST(RealLogs, HuberIsPerSampleAndResistsSpikes) {
     EXPECT_LT(miss_sigma(h, truth, j), 1.0) << h.names[j];
   }
   EXPECT_GT(worst_ls, 1.0);
-  EXPECT_TRUE(ls.goodness.misfit);   // least squares sees the spikes as a misfit
-  EXPECT_FALSE(h.goodness.misfit);   // the robust cost does not
+  EXPECT_TRUE(ls.goodness.misfit);  // least squares sees the spikes as a misfit
+  EXPECT_FALSE(h.goodness.misfit);  // the robust cost does not
 }
 
 // The per-sample transform r̃ = sign(r)√ρ(r²): its derivative (the Jacobian row's factor)
@@ -136,7 +139,8 @@ TEST(RealLogs, RobustTransformAndItsExpectation) {
     }
   for (double a : {0.5, 1.5, 3.0}) {
     const double Phi = 0.5 * std::erfc(-a / std::sqrt(2.0)), phi = std::exp(-0.5 * a * a) / std::sqrt(2 * M_PI);
-    EXPECT_NEAR((RobustLoss{LossKind::Huber, a}.expected_rho()), 2 * Phi - 1 + 2 * a * phi - 2 * a * a * (1 - Phi), 1e-7);  // Simpson across the kink at ±a
+    EXPECT_NEAR((RobustLoss{LossKind::Huber, a}.expected_rho()), 2 * Phi - 1 + 2 * a * phi - 2 * a * a * (1 - Phi),
+                1e-7);  // Simpson across the kink at ±a
   }
   EXPECT_EQ(RobustLoss{}.expected_rho(), 1.0);
 }
@@ -212,7 +216,8 @@ TEST(RealLogs, FittedVehicleFileRoundTripsEveryGroup) {
   std::vector<FittedValue> values;
   std::vector<int> ids;
   std::vector<double> primes;
-  for (const char* n : {"KFWD", "KREV", "DELIM", "DELIMR"}) values.push_back({n, v.prime_of(n) * 1.0123456789012345, true, "test"});
+  for (const char* n : {"KFWD", "KREV", "DELIM", "DELIMR"})
+    values.push_back({n, v.prime_of(n) * 1.0123456789012345, true, "test"});
   for (const auto& [g, n] : one)
     if (g != Group::RaceFactor) values.push_back({n, v.prime_of(n) * 0.98765432109876543, true, "test"});
   for (const auto& f : values) ids.push_back(term_id_or_die(f.name)), primes.push_back(f.prime);
@@ -322,7 +327,8 @@ TEST(RealLogs, ModelStructureMismatchIsAMisfit) {
   const SensorModel s = suite(truth);
   FitSettings fs = sigmas_of(s);
   fs.free = free_at(fitted, {{"YVU", 1.0}, {"NRU", 1.0}, {"NDR", 1.0}});
-  const FitResult r = fit_coefficients(fitted, {trial(truth, "turning_circle", 60, 81, s), trial(truth, "zigzag20", 60, 82, s)}, fs);
+  const FitResult r =
+      fit_coefficients(fitted, {trial(truth, "turning_circle", 60, 81, s), trial(truth, "zigzag20", 60, 82, s)}, fs);
   EXPECT_TRUE(r.goodness.misfit);
   for (const auto& why : r.goodness.reasons) std::printf("misfit: %s\n", why.c_str());
   EXPECT_GT(r.goodness.inflation, 1.0);
@@ -366,7 +372,8 @@ TEST(RealLogs, WaterCurrentIsFlaggedOrEstimated) {
     for (const auto& p : with.trial_parameters) z.push_back(std::abs(p.estimate - c) / p.std_error);
     for (double x : z) beyond += x > 2, sum2 += x * x, ++count;
     if (seed == 1)
-      for (const auto& p : with.trial_parameters) std::printf("%s %s %.5f ± %.5f (truth %.5f)\n", p.trial.c_str(), p.name.c_str(), p.estimate, p.std_error, c);
+      for (const auto& p : with.trial_parameters)
+        std::printf("%s %s %.5f ± %.5f (truth %.5f)\n", p.trial.c_str(), p.name.c_str(), p.estimate, p.std_error, c);
   }
   const double rms = std::sqrt(sum2 / count);
   std::printf("%d of %d estimates beyond 2σ; RMS of the errors in σ: %.3f\n", beyond, count, rms);
@@ -405,7 +412,7 @@ TEST(RealLogs, SensorPositionsArePredictedAtTheSensor) {
   EXPECT_NEAR(observed_at_sensor(row, cZ, &bow), 10 - 1.5 * std::sin(th), 1e-12);
   EXPECT_NEAR(observed_at_sensor(row, cX, &bow), 5 + 1.5 * std::cos(th), 1e-12);
   const std::array<double, 3> below = {0, 0, 0.4};
-  EXPECT_NEAR(observed_at_sensor(row, cU, &below), 2 + 3 * M_PI / 180 * 0.4, 1e-12);  // u + q r_z
+  EXPECT_NEAR(observed_at_sensor(row, cU, &below), 2 + 3 * M_PI / 180 * 0.4, 1e-12);   // u + q r_z
   EXPECT_NEAR(observed_at_sensor(row, cV, &bow), 0 + (-4) * M_PI / 180 * 1.5, 1e-12);  // v + r r_x
   const Vehicle truth = load_vehicle(test::vehicle_path("nps_auv2"));
   SensorModel s = suite(truth);
@@ -466,7 +473,8 @@ TEST(RealLogs, AugmentedObjectiveIsContinuousAndTheTwinIsRecovered) {
                                   trial(truth, "crashback", 60, 112, s, ModelKind::Augmented)};
   FitSettings fs = sigmas_of(s);
   fs.sim.model = ModelKind::Augmented;
-  const std::vector<std::pair<std::string, double>> start = {{"YDRE3", 1.3}, {"NDRE3", 0.7}, {"KFWD", 0.7}, {"KREV", 1.3}};
+  const std::vector<std::pair<std::string, double>> start = {
+      {"YDRE3", 1.3}, {"NDRE3", 0.7}, {"KFWD", 0.7}, {"KREV", 1.3}};
   fs.free = free_at(truth, start);
   std::vector<double> a, b;
   for (const auto& [n, f] : start) a.push_back(truth.prime_of(n) * f), b.push_back(truth.prime_of(n) * (2 - f));

@@ -28,8 +28,8 @@ inline const std::string& scratch(const char* ext) {
 
 inline const std::string& write_input(const uint8_t* data, size_t size, const char* ext) {
   const std::string& p = scratch(ext);
-  std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                             static_cast<std::streamsize>(size));
+  std::ofstream(p, std::ios::binary | std::ios::trunc)
+      .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return p;
 }
 

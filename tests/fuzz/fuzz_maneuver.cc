@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "fuzz_common.h"
+#include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
-#include "io/vehicle_io.h"
-#include "io/maneuver_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const subsim::Vehicle v = subsim::load_vehicle(SUBSIM_DATASETS "/vehicles/nps_auv2.yaml");

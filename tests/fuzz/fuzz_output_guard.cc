@@ -20,10 +20,11 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::vector<std::string> kUserFiles = {"a/in.csv", "a/b/x.yaml", "u/notes.txt", "c2/keep.txt"};
-const std::vector<std::string> kInputs = {"a/in.csv", "a/b/x.yaml", "la/in.csv", "lb/x.yaml", "lf", "r/report.json",
-                                          "u/notes.txt", "lr/report.json"};
-const std::vector<std::string> kTargets = {"a", "a/b", "c", "r", "s", "u", "la", "lb", "lr", ".", "new", "new/deeper",
-                                           "a/new", "dangling", "c2", "r/", "./r", "a/../r", "lf", "a/in.csv"};
+const std::vector<std::string> kInputs = {"a/in.csv", "a/b/x.yaml",    "la/in.csv",   "lb/x.yaml",
+                                          "lf",       "r/report.json", "u/notes.txt", "lr/report.json"};
+const std::vector<std::string> kTargets = {"a",  "a/b", "c",   "r",      "s",          "u",       "la",
+                                           "lb", "lr",  ".",   "new",    "new/deeper", "a/new",   "dangling",
+                                           "c2", "r/",  "./r", "a/../r", "lf",         "a/in.csv"};
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -93,9 +94,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     written = true;
   });
   check(fs::exists(root) && fs::equivalent(fs::current_path(), root), "the current folder is still there");
-  for (const auto& [in, text] : input_text) check(fs::exists(root / in) && slurp(root / in) == text, "every input is intact");
+  for (const auto& [in, text] : input_text)
+    check(fs::exists(root / in) && slurp(root / in) == text, "every input is intact");
   if (!force)
-    for (const auto& [f, text] : before) check(fs::exists(root / f) && slurp(root / f) == text, "without --force no user file is lost");
+    for (const auto& [f, text] : before)
+      check(fs::exists(root / f) && slurp(root / f) == text, "without --force no user file is lost");
   if (written) check(slurp(fs::path(target) / "report.json") == "{\"new\": 1}\n", "a committed report is in place");
   return 0;
 }

@@ -8,10 +8,10 @@
 
 #include "fitting/fit_config.h"
 #include "io/input.h"
-#include "model/maneuver.h"
-#include "io/vehicle_io.h"
-#include "test_util.h"
 #include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
+#include "model/maneuver.h"
+#include "test_util.h"
 
 namespace subsim {
 namespace {
@@ -55,18 +55,21 @@ TEST(FuzzRegression, ManeuverKeyThatIsAListOrMapping) {
 
 // fuzz_fit_config: a mapping as the key of a list item of `free:`.
 TEST(FuzzRegression, FitFileKeyThatIsAMapping) {
-  const std::string p = write("fit.yaml", "vehicle: v\nfree:\n  - {{name: YVU}: x}\ntrials: [{maneuver: m, data: d.csv}]\n");
+  const std::string p =
+      write("fit.yaml", "vehicle: v\nfree:\n  - {{name: YVU}: x}\ntrials: [{maneuver: m, data: d.csv}]\n");
   expect_input_error([&] { load_fit_config(p); }, "a key must be a plain name");
 }
 
 // fuzz_fit_config: an integer key given 8.9e99 (`seed: 888…881`) was converted to int, which is
 // undefined behaviour (UBSan: outside the range of representable values).
 TEST(FuzzRegression, IntegerBeyondTheRangeOfInt) {
-  const std::string p = write("fit_int.yaml", "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv}]\n"
-                                              "seed: 8888888888888888888888888888888888888888888888888\n");
+  const std::string p = write("fit_int.yaml",
+                              "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv}]\n"
+                              "seed: 8888888888888888888888888888888888888888888888888\n");
   expect_input_error([&] { load_fit_config(p); }, ":4: seed: expected an integer of at most 2147483647 in magnitude");
-  const std::string q = write("fit_int2.yaml", "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv}]\n"
-                                               "max_iterations: -1e12\n");
+  const std::string q = write("fit_int2.yaml",
+                              "vehicle: v\nfree: [YVU]\ntrials: [{maneuver: m, data: d.csv}]\n"
+                              "max_iterations: -1e12\n");
   expect_input_error([&] { load_fit_config(q); }, "max_iterations: expected an integer");
 }
 

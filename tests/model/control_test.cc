@@ -5,22 +5,21 @@
 // through a closed-loop run and through a rate-limited zig-zag against central differences;
 // CVODES against RK4 through the controller's samples; anti-windup bounding the overshoot of a
 // saturated depth change; the turning circle at constant depth.
-#include <gtest/gtest.h>
-
 #include <ceres/jet.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 #include <random>
 
+#include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
 #include "model/actuator.h"
 #include "model/autopilot.h"
-#include "verification/cvodes.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
-#include "io/vehicle_io.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
+#include "verification/cvodes.h"
 
 namespace subsim {
 namespace {
@@ -44,7 +43,8 @@ double integrate_actuator(const ActuatorLimits& lim, double d0, double c0, doubl
   const int n = static_cast<int>(std::round(t / h));
   for (int i = 0; i < n; ++i) {
     if (lim.lag > 0) {
-      const double k1 = f(tt, d), k2 = f(tt + h / 2, d + h / 2 * k1), k3 = f(tt + h / 2, d + h / 2 * k2), k4 = f(tt + h, d + h * k3);
+      const double k1 = f(tt, d), k2 = f(tt + h / 2, d + h / 2 * k1), k3 = f(tt + h / 2, d + h / 2 * k2),
+                   k4 = f(tt + h, d + h * k3);
       d += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
     } else {  // the discontinuous right-hand side: Euler, exact on the ramps, and no overshoot
       const double c = c0 + s * (tt + h);
@@ -70,7 +70,8 @@ TEST(Actuator, ClosedFormEqualsTheIntegratedOde) {
     for (double t : {0.1, 0.7, 1.9, 3.0}) {
       const double want = integrate_actuator(lim, d0, c0, s, t);
       ASSERT_NEAR(seg(t), want, lim.lag > 0 ? 1e-8 : 2e-4 * (1 + std::abs(s)))
-          << "case " << k << " rate " << lim.rate << " lag " << lim.lag << " d0 " << d0 << " c0 " << c0 << " s " << s << " t " << t;
+          << "case " << k << " rate " << lim.rate << " lag " << lim.lag << " d0 " << d0 << " c0 " << c0 << " s " << s
+          << " t " << t;
       ++cases;
     }
   }
@@ -108,8 +109,8 @@ Vehicle nps() { return load_vehicle(test::vehicle_path("nps_auv2")); }
 // A maneuver from text, through a file of its own per test (ctest runs the tests of this file in
 // parallel processes: a shared name would race).
 Maneuver maneuver_of(const std::string& yaml, const Vehicle& v) {
-  const std::string p = testing::TempDir() + "/control_test_" +
-                        testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml";
+  const std::string p =
+      testing::TempDir() + "/control_test_" + testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml";
   std::ofstream(p) << yaml;
   return load_maneuver(p, v);
 }
@@ -188,7 +189,8 @@ TEST(Autopilot, JetsThroughTheLoopEqualCentralDifferences) {
         worst = std::max(worst, std::abs(tj.rows[i][col].v[which] - fd));
         scale = std::max(scale, std::abs(fd));
       }
-    std::printf("closed loop d/d%s: largest |Jet - central difference| %.3g of %.3g\n", which ? "ZWU" : "MQU", worst, scale);
+    std::printf("closed loop d/d%s: largest |Jet - central difference| %.3g of %.3g\n", which ? "ZWU" : "MQU", worst,
+                scale);
     EXPECT_LT(worst, 1e-5 * scale);
   }
 }
@@ -269,7 +271,8 @@ TEST(Autopilot, TheTurningCircleHoldsItsDepth) {
     const auto tr = simulate(v, m, SimSettings{});
     double dz = 0;
     for (const auto& r : tr.rows) dz = std::max(dz, std::abs(r[cZ] - tr.rows.front()[cZ]));
-    std::printf("%s: turning circle at constant depth, largest depth excursion %.3f (%.4f L)\n", name, dz, dz / v.length);
+    std::printf("%s: turning circle at constant depth, largest depth excursion %.3f (%.4f L)\n", name, dz,
+                dz / v.length);
     EXPECT_LT(dz, 0.2 * v.length) << name;
   }
 }
@@ -283,7 +286,9 @@ TEST(Autopilot, ListingModeIsRefusedAndMissingGainsComeFromTheTuningRule) {
   // A loop without gains, on a vehicle without autopilot_gains, runs on the tuning rule's: the
   // same trajectory as with those gains written out.
   const Maneuver bare = maneuver_of(
-      "name: bare\nduration: 40\ninitial: {u: 1.5, z: 30, rpm: steady}\nautopilot: {heading: {target: [[0, 0], [2, 0], [2, 30]]}}\n", v);
+      "name: bare\nduration: 40\ninitial: {u: 1.5, z: 30, rpm: steady}\nautopilot: {heading: {target: [[0, 0], [2, 0], "
+      "[2, 30]]}}\n",
+      v);
   v.autopilot_gains = AutopilotGains{};
   const auto a = simulate(v, bare, SimSettings{});
   const AutopilotGains rule = tuned_autopilot_gains(v, 1.5);
@@ -369,18 +374,25 @@ TEST(VerticalZigzag, BadEventsAreRefusedNamingTheKey) {
     return std::string("no error");
   };
   const std::string head = "name: vz\nduration: 10\ninitial: {u: 1.5, z: 30, rpm: steady}\n";
-  EXPECT_NE(message_of(head + "controls: {stern_planes: [[0, 5]]}\nevents: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n")
-                .find("drives the stern planes"), std::string::npos);
-  EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10}]\n").find("pitch"), std::string::npos);
+  EXPECT_NE(
+      message_of(head +
+                 "controls: {stern_planes: [[0, 5]]}\nevents: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n")
+          .find("drives the stern planes"),
+      std::string::npos);
+  EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10}]\n").find("pitch"),
+            std::string::npos);
   EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 0, pitch: 10}]\n").find("stern_planes"),
             std::string::npos);
   EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10, pitch: 95}]\n").find("below 90"),
             std::string::npos);
   EXPECT_NE(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n"
-                              "autopilot: {depth: {target: [[0, 30]]}}\n").find("vertical_zigzag"), std::string::npos);
+                              "autopilot: {depth: {target: [[0, 30]]}}\n")
+                .find("vertical_zigzag"),
+            std::string::npos);
   // A heading autopilot may hold the course through a vertical zig-zag.
   EXPECT_EQ(message_of(head + "events: [{type: vertical_zigzag, stern_planes: 10, pitch: 10}]\n"
-                              "autopilot: {heading: {target: [[0, 0]]}}\n"), "no error");
+                              "autopilot: {heading: {target: [[0, 0]]}}\n"),
+            "no error");
 }
 
 // PythonVehicleSimulator's remus100 depthHeadingAutopilot, its depth part with its gains: a
@@ -396,7 +408,8 @@ TEST(Autopilot, RemusDepthChangeOnPythonVehicleSimulatorsGains) {
   const Maneuver m = maneuver_of(
       "name: pvs_depth\nduration: 400\ndt: 0.02\noutput_dt: 1\ninitial: {u: 1.54, z: 10, rpm: steady}\n"
       "autopilot:\n  rate: 50\n  anti_windup: none\n"
-      "  depth: {target: [[0, 10], [1, 10], [1, 30]], kp: 5.729578, ki: 0.05729578, kd: 0, prefilter: 50, pitch_limit: 45}\n"
+      "  depth: {target: [[0, 10], [1, 10], [1, 30]], kp: 5.729578, ki: 0.05729578, kd: 0, prefilter: 50, pitch_limit: "
+      "45}\n"
       "  pitch: {kp: 5.0, ki: 0.3, kd: 2.0, kw: 5.0}\n  heading: {target: [[0, 0]]}\n",
       v);
   const auto tr = simulate(v, m, SimSettings{});
@@ -413,9 +426,10 @@ TEST(Autopilot, RemusDepthChangeOnPythonVehicleSimulatorsGains) {
     zmax = std::max(zmax, r[cZ]), thmax = std::max(thmax, std::abs(r[cTheta]));
     if (r[cT] > 20) late_planes = std::max(late_planes, std::abs(r[cDss]));
   }
-  std::printf("REMUS on PVS depth gains: 90 %% at %.1f s (the filtered command at %.1f s), overshoot %.3f m, "
-              "largest pitch %.2f deg, planes after 20 s within %.2f deg, end z %.3f m\n",
-              t90, t90_cmd, zmax - 30, thmax, late_planes, tr.rows.back()[cZ]);
+  std::printf(
+      "REMUS on PVS depth gains: 90 %% at %.1f s (the filtered command at %.1f s), overshoot %.3f m, "
+      "largest pitch %.2f deg, planes after 20 s within %.2f deg, end z %.3f m\n",
+      t90, t90_cmd, zmax - 30, thmax, late_planes, tr.rows.back()[cZ]);
   ASSERT_GT(t90, 0);
   EXPECT_NEAR(t90, t90_cmd, 10.0);
   EXPECT_LT(zmax - 30, 0.1);
@@ -446,8 +460,8 @@ TEST(Autopilot, TheRollLoopHoldsTheVehicleLevelOnDifferentialPlanes) {
               e[cDss], e[cDsp]);
   ASSERT_GT(std::abs(phi_open), 0.05);
   EXPECT_LT(std::abs(phi_closed), 1e-3);  // the integral settles with a ~50 s time constant
-  EXPECT_NEAR(e[cDss], -e[cDsp], 1e-9);  // no pitch loop: the planes' mean is zero
-  EXPECT_GT(std::abs(e[cDss]), 1e-3);    // and they hold the torque
+  EXPECT_NEAR(e[cDss], -e[cDsp], 1e-9);   // no pitch loop: the planes' mean is zero
+  EXPECT_GT(std::abs(e[cDss]), 1e-3);     // and they hold the torque
   EXPECT_TRUE(tuned_autopilot_gains(v, 0.3 * v.length).roll.has_value());
   const Vehicle plain = load_vehicle(test::vehicle_path("uuv_representative"));
   try {

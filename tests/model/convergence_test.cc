@@ -5,9 +5,9 @@
 
 #include <cmath>
 
+#include "io/maneuver_io.h"
 #include "model/simulator.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {
@@ -16,8 +16,7 @@ double end_error(const Trajectory<double>& a, const Trajectory<double>& ref) {
   const auto& x = a.rows.back();
   const auto& y = ref.rows.back();
   double e = 0;
-  for (int c : {cX, cY, cZ, cU, cV, cW, cPhi, cTheta, cPsi})
-    e = std::max(e, std::abs(x[c] - y[c]));
+  for (int c : {cX, cY, cZ, cU, cV, cW, cPhi, cTheta, cPsi}) e = std::max(e, std::abs(x[c] - y[c]));
   return e;
 }
 
@@ -36,8 +35,8 @@ void expect_fourth_order(const std::string& vehicle, const std::string& maneuver
   }
   for (size_t i = 1; i < err.size(); ++i) {
     const double p = std::log2(err[i - 1] / err[i]);
-    std::printf("  %s/%s: dt %.4g -> %.4g: error %.3e -> %.3e, order %.3f\n", vehicle.c_str(),
-                maneuver.c_str(), 0.4 / (1 << i), 0.2 / (1 << i), err[i - 1], err[i], p);
+    std::printf("  %s/%s: dt %.4g -> %.4g: error %.3e -> %.3e, order %.3f\n", vehicle.c_str(), maneuver.c_str(),
+                0.4 / (1 << i), 0.2 / (1 << i), err[i - 1], err[i], p);
     // The coarsest pair is outside the asymptotic range on stiff roll modes; judge the others.
     if (i >= 2) {
       EXPECT_NEAR(p, 4.0, 0.2) << "dt pair " << i;
@@ -45,9 +44,7 @@ void expect_fourth_order(const std::string& vehicle, const std::string& maneuver
   }
 }
 
-TEST(Rk4Convergence, FourthOrderOnTheNpsTurningCircle) {
-  expect_fourth_order("nps_auv2", "turning_circle", 30.0);
-}
+TEST(Rk4Convergence, FourthOrderOnTheNpsTurningCircle) { expect_fourth_order("nps_auv2", "turning_circle", 30.0); }
 
 TEST(Rk4Convergence, FourthOrderThroughLocatedZigzagFlips) {
   // Two rudder flips in 40 s: the order holds only if the flips are located in time.

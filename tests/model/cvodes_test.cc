@@ -10,9 +10,9 @@
 #include <cmath>
 #include <thread>
 
-#include "verification/verify.h"
-#include "test_util.h"
 #include "io/maneuver_io.h"
+#include "test_util.h"
+#include "verification/verify.h"
 
 namespace subsim {
 namespace {
@@ -28,8 +28,7 @@ struct Case {
   Maneuver m;
   SimSettings s;
 };
-Case make_case(const std::string& veh, const std::string& man, double duration,
-            ModelKind model = ModelKind::Revised) {
+Case make_case(const std::string& veh, const std::string& man, double duration, ModelKind model = ModelKind::Revised) {
   Case x{load_vehicle(test::vehicle_path(veh)), {}, {}};
   x.m = load_maneuver(test::maneuver_path(man), x.v);
   x.s.duration = duration;
@@ -66,9 +65,7 @@ TEST(Rk4AgainstCvodes, FourthOrderOnTheNpsTurningCircle) {
   expect_order_four(make_case("nps_auv2", "turning_circle", 60.0));
 }
 
-TEST(Rk4AgainstCvodes, FourthOrderThroughZigzagFlips) {
-  expect_order_four(make_case("nps_auv2", "zigzag20", 40.0), 2);
-}
+TEST(Rk4AgainstCvodes, FourthOrderThroughZigzagFlips) { expect_order_four(make_case("nps_auv2", "zigzag20", 40.0), 2); }
 
 // At Δt = 0.0125 s RK4's own error (9e-12 m here) is far below the BDF solver's: the two agree
 // to the BDF tolerance's accuracy, 1.6e-8 m over 60 s (tolerance 5e-8 m).
@@ -93,7 +90,7 @@ TEST(Rk4AgainstCvodes, AgreeOnTheAugmentedBuoyantRise) {
   CvodesSettings cs;
   cs.rtol = 1e-10, cs.atol = 1e-12;
   const auto a = simulate(x.v, x.m, s), b = simulate_cvodes(x.v, x.m, x.s, cs);
-  EXPECT_LT(pos_err(a, b), 1e-5);  // ft, on 110 ft of rise
+  EXPECT_LT(pos_err(a, b), 1e-5);                 // ft, on 110 ft of rise
   EXPECT_LT(max_difference(a, b, cTheta), 5e-5);  // deg
 }
 
@@ -124,12 +121,14 @@ TEST(Rk4AgainstCvodes, VerticalZigzagFlipsHappenAtTheSameTimes) {
       const auto a = simulate(x.v, x.m, s);
       ASSERT_GE(a.event_times.size(), 5u) << vehicle;
       ASSERT_EQ(a.event_times.size(), b.event_times.size()) << vehicle;
-      for (size_t i = 0; i < a.event_times.size(); ++i) err[k] = std::max(err[k], std::abs(a.event_times[i] - b.event_times[i]));
+      for (size_t i = 0; i < a.event_times.size(); ++i)
+        err[k] = std::max(err[k], std::abs(a.event_times[i] - b.event_times[i]));
       if (k == 1) {
         EXPECT_LT(max_difference(a, b, cZ), 1e-5) << vehicle;
       }
     }
-    std::printf("%s vertical zig-zag: flip times RK4 - CVODES %.3g s (dt 0.05), %.3g s (dt 0.025)\n", vehicle, err[0], err[1]);
+    std::printf("%s vertical zig-zag: flip times RK4 - CVODES %.3g s (dt 0.05), %.3g s (dt 0.025)\n", vehicle, err[0],
+                err[1]);
     EXPECT_LT(err[1], 5e-7) << vehicle;
     EXPECT_LT(err[1], err[0]) << vehicle;
   }

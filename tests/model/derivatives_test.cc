@@ -6,9 +6,9 @@
 
 #include <cmath>
 
+#include "io/maneuver_io.h"
 #include "model/simulator.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {
@@ -83,16 +83,19 @@ namespace {
 
 // The augmented model: the stall coefficient, a zero-speed coefficient and the race factor k.
 TEST(JetDerivatives, AugmentedTurnWithRaceAndStallCoefficients) {
-  check({"uuv_representative", "turn15", 12.0, {"YDRE3", "NDRE", "KFWD", "XDRE2", "CDY", "YRU"},
-         ModelKind::Augmented});
+  check({"uuv_representative", "turn15", 12.0, {"YDRE3", "NDRE", "KFWD", "XDRE2", "CDY", "YRU"}, ModelKind::Augmented});
 }
 
 TEST(JetDerivatives, AugmentedBuoyantRiseThroughTheBlendingBand) {
   // 40 s: from rest (UPFRAC = 1) into the blending band, with the local C_D(Re). The run
   // crosses kinks of the piecewise-linear C_D(Re) table and of the blending law, where the RHS
   // is only continuous: central differences then lose their O(h²) accuracy, hence 1e-4.
-  check({"uuv_representative", "buoyant_rise", 40.0,
-         {"MHWABW", "ZHWABW", "KPABP", "MWU", "ZWDOT", "MQDOT"}, ModelKind::Augmented, 1e-4});
+  check({"uuv_representative",
+         "buoyant_rise",
+         40.0,
+         {"MHWABW", "ZHWABW", "KPABP", "MWU", "ZWDOT", "MQDOT"},
+         ModelKind::Augmented,
+         1e-4});
 }
 
 }  // namespace

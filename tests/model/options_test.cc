@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/maneuver.h"
-#include "io/vehicle_io.h"
-#include "test_util.h"
 #include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
+#include "model/maneuver.h"
+#include "test_util.h"
 
 namespace {
 

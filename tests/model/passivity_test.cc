@@ -109,15 +109,12 @@ Worst passivity(const Vehicle& v, ModelKind model, int n_states, std::uint64_t s
       for (int i = 0; i < 6; ++i) n[i] = r[cU + i] * (i < 3 ? 1.0 : kDegToRad);
       t0 = std::max(t0, 0.5 * n.dot(M * n));
     }
-    const std::array<double, 3> moment = {v.cb[0] * v.buoyancy, v.cb[1] * v.buoyancy,
-                                          v.cb[2] * v.buoyancy};
+    const std::array<double, 3> moment = {v.cb[0] * v.buoyancy, v.cb[1] * v.buoyancy, v.cb[2] * v.buoyancy};
     double lowest = 1e300;
     for (const auto& r : tr.rows) {
       // Output rows hold angles and rates in degrees.
-      const std::array<double, 6> nu = {r[cU], r[cV], r[cW], r[cP] * kDegToRad,
-                                        r[cQ] * kDegToRad, r[cR] * kDegToRad};
-      const double e = mechanical_energy(v, nu, r[cZ], r[cPhi] * kDegToRad,
-                                         r[cTheta] * kDegToRad, v.buoyancy, moment);
+      const std::array<double, 6> nu = {r[cU], r[cV], r[cW], r[cP] * kDegToRad, r[cQ] * kDegToRad, r[cR] * kDegToRad};
+      const double e = mechanical_energy(v, nu, r[cZ], r[cPhi] * kDegToRad, r[cTheta] * kDegToRad, v.buoyancy, moment);
       lowest = std::min(lowest, e);
       const double rise = (e - lowest) / t0;
       if (rise > worst.rise) worst.rise = rise, worst.state = k;
@@ -136,16 +133,16 @@ void expect_passive(double bound, ModelOptions edit(ModelOptions), const char* w
       Vehicle v = passive(entry.name, model == ModelKind::Augmented);
       v.options = edit(v.options);
       const Worst w = passivity(v, model, kStates, 20261215);
-      std::printf("%-22s %-9s %s: worst rise of E / max kinetic energy = %.3e (state %d)\n",
-                  entry.name.c_str(), model == ModelKind::Revised ? "revised" : "augmented", what,
-                  w.rise, w.state);
+      std::printf("%-22s %-9s %s: worst rise of E / max kinetic energy = %.3e (state %d)\n", entry.name.c_str(),
+                  model == ModelKind::Revised ? "revised" : "augmented", what, w.rise, w.state);
       EXPECT_LT(w.rise, bound) << entry.name;
     }
   }
 }
 
 TEST(Passivity, EnergyNeverIncreasesOnEveryShippedVehicle) {
-  expect_passive(1e-9, [](ModelOptions o) { return o; }, "consistent");
+  expect_passive(
+      1e-9, [](ModelOptions o) { return o; }, "consistent");
 }
 
 // The power limit is a guard for coefficient sets that would deliver power; the shipped sets
@@ -153,7 +150,8 @@ TEST(Passivity, EnergyNeverIncreasesOnEveryShippedVehicle) {
 // unblended, axial drag kept, astern folded to low angle): only NPS AUV II's cross terms make a
 // little power in fast roll.
 TEST(Passivity, TheShippedSetsNearlyDissipateWithoutThePowerLimit) {
-  expect_passive(1e-4, 
+  expect_passive(
+      1e-4,
       [](ModelOptions o) {
         o.power_limit = false;
         return o;
@@ -168,8 +166,7 @@ TEST(Passivity, TheUnchangedEquationsMakeEnergy) {
     Vehicle v = passive(name, false);
     v.options.passive = false, v.options.passive_set = true;
     const Worst w = passivity(v, ModelKind::Revised, kStates, 20261215);
-    std::printf("%-22s revised passive: false: worst rise = %.3e (state %d)\n", name, w.rise,
-                w.state);
+    std::printf("%-22s revised passive: false: worst rise = %.3e (state %d)\n", name, w.rise, w.state);
     EXPECT_GT(w.rise, 0.1) << name;
   }
 }
@@ -203,18 +200,19 @@ TEST(Passivity, AnIdealFluidConservesEnergy) {
     const auto tr = simulate(w, m, s);
     double lo = 1e300, hi = -1e300, e0 = 0;
     for (const auto& r : tr.rows) {
-      const std::array<double, 6> nu = {r[cU], r[cV], r[cW], r[cP] * kDegToRad,
-                                        r[cQ] * kDegToRad, r[cR] * kDegToRad};
-      const double e = mechanical_energy(w, nu, 0.0, r[cPhi] * kDegToRad, r[cTheta] * kDegToRad,
-                                         w.buoyancy, {w.cb[0] * w.buoyancy, w.cb[1] * w.buoyancy, w.cb[2] * w.buoyancy});
+      const std::array<double, 6> nu = {r[cU], r[cV], r[cW], r[cP] * kDegToRad, r[cQ] * kDegToRad, r[cR] * kDegToRad};
+      const double e = mechanical_energy(w, nu, 0.0, r[cPhi] * kDegToRad, r[cTheta] * kDegToRad, w.buoyancy,
+                                         {w.cb[0] * w.buoyancy, w.cb[1] * w.buoyancy, w.cb[2] * w.buoyancy});
       if (&r == &tr.rows.front()) e0 = e;
       lo = std::min(lo, e), hi = std::max(hi, e);
     }
     return (hi - lo) / e0;
   };
   const double consistent = drift(true), unchanged = drift(false);
-  std::printf("ideal fluid, 30 s at 53 deg angle of attack: (max E - min E)/E0 = %.2e consistent, "
-              "%.2e passive: false\n", consistent, unchanged);
+  std::printf(
+      "ideal fluid, 30 s at 53 deg angle of attack: (max E - min E)/E0 = %.2e consistent, "
+      "%.2e passive: false\n",
+      consistent, unchanged);
   EXPECT_LT(consistent, 1e-7);
   EXPECT_GT(unchanged, 1e-3);
 }
@@ -228,8 +226,8 @@ TEST(Passivity, ThePowerLimitHoldsForANonPassiveSet) {
   const Worst limited = passivity(v, ModelKind::Revised, 30, 7);
   v.options.power_limit = false;
   const Worst free = passivity(v, ModelKind::Revised, 30, 7);
-  std::printf("nps_auv2 with Y'_v = +0.2: worst rise %.3e with the power limit, %.3e without\n",
-              limited.rise, free.rise);
+  std::printf("nps_auv2 with Y'_v = +0.2: worst rise %.3e with the power limit, %.3e without\n", limited.rise,
+              free.rise);
   EXPECT_LT(limited.rise, 1e-9);
   EXPECT_GT(free.rise, 1e-2);
 }

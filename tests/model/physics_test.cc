@@ -6,9 +6,9 @@
 
 #include <cmath>
 
+#include "io/maneuver_io.h"
 #include "model/simulator.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {
@@ -29,8 +29,8 @@ Vehicle pendulum(double bg) {
   Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
   for (int i = 0; i < term_count(); ++i) {
     const auto& t = term_table()[i];
-    const bool diagonal = t.name == "XUDOT" || t.name == "YVDOT" || t.name == "ZWDOT" ||
-                          t.name == "KPDOT" || t.name == "MQDOT" || t.name == "NRDOT";
+    const bool diagonal = t.name == "XUDOT" || t.name == "YVDOT" || t.name == "ZWDOT" || t.name == "KPDOT" ||
+                          t.name == "MQDOT" || t.name == "NRDOT";
     if (!diagonal) v.prime[i] = 0.0;
   }
   convert_primes(v);
@@ -61,8 +61,7 @@ TEST(ClosedForm, SmallAmplitudeRollPeriodAtZeroSpeed) {
   Maneuver m = at_rest(60.0, 0.01, 0.01);
   m.initial.phi = 2.0 * kDegToRad;
   const auto tr = simulate(v, m, SimSettings{});
-  const double expect =
-      2.0 * kPi * std::sqrt((v.ixx - v.coefficient("KPDOT")) / (bg * v.weight));  // 7.12 s
+  const double expect = 2.0 * kPi * std::sqrt((v.ixx - v.coefficient("KPDOT")) / (bg * v.weight));  // 7.12 s
   const double measured = period(tr, cPhi);
   EXPECT_NEAR(measured, expect, 1e-3 * expect) << "measured " << measured << " s";
 }
@@ -73,8 +72,7 @@ TEST(ClosedForm, SmallAmplitudePitchPeriodAtZeroSpeed) {
   Maneuver m = at_rest(150.0, 0.02, 0.02);
   m.initial.theta = 2.0 * kDegToRad;
   const auto tr = simulate(v, m, SimSettings{});
-  const double expect =
-      2.0 * kPi * std::sqrt((v.iyy - v.coefficient("MQDOT")) / (bg * v.weight));  // 24.6 s
+  const double expect = 2.0 * kPi * std::sqrt((v.iyy - v.coefficient("MQDOT")) / (bg * v.weight));  // 24.6 s
   const double measured = period(tr, cTheta);
   EXPECT_NEAR(measured, expect, 1e-3 * expect) << "measured " << measured << " s";
 }
@@ -112,8 +110,8 @@ TEST(ClosedForm, SteadyRollBalancesThePropellerTorque) {
 
 TEST(Invariant, TorqueFreeRigidBodyConservesEnergyAndMomentum) {
   Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
-  test::zero_groups(v, {Group::AddedMass, Group::Hull, Group::Eta, Group::HighAngle, Group::Race,
-                        Group::Vortex, Group::Crossflow});
+  test::zero_groups(
+      v, {Group::AddedMass, Group::Hull, Group::Eta, Group::HighAngle, Group::Race, Group::Vortex, Group::Crossflow});
   v.propulsion.kind = PropulsionKind::None;
   v.cg = {0.1, 0.05, 0.061};  // off the origin, so that every rigid-body term works
   v.cb = v.cg;                // no hydrostatic moment

@@ -18,20 +18,17 @@ namespace {
 // model code.
 int rate_factors(Mono m) {
   static const std::map<Mono, int> n = {
-      {Mono::qq, 2},      {Mono::rr, 2},      {Mono::rp, 2},      {Mono::vr, 1},
-      {Mono::wq, 1},      {Mono::vv, 0},      {Mono::ww, 0},      {Mono::pp, 2},
-      {Mono::vp, 1},      {Mono::vq, 1},      {Mono::wr, 1},      {Mono::vw, 0},
-      {Mono::qr, 2},      {Mono::pq, 2},      {Mono::uw, 0},      {Mono::uq, 1},
-      {Mono::uv, 0},      {Mono::ur, 1},      {Mono::up, 1},      {Mono::wp, 1},
-      {Mono::uu, 0},      {Mono::u_absu, 0},  {Mono::u_absv, 0},  {Mono::u_absw, 0},
-      {Mono::v_absv, 0},  {Mono::w_absw, 0},  {Mono::p_absp, 2},  {Mono::q_absq, 2},
-      {Mono::r_absr, 2},  {Mono::v_R, 0},     {Mono::w_R, 0},     {Mono::absw_R, 0},
-      {Mono::uu_dr, 0},   {Mono::uu_dss, 0},  {Mono::uu_dsp, 0},  {Mono::uu_db, 0},
-      {Mono::uu_dr2, 0},  {Mono::uu_dss2, 0}, {Mono::uu_dsp2, 0}, {Mono::uu_db2, 0},
-      {Mono::uu_ds2, 0},  {Mono::uw_dss, 0},  {Mono::uw_dsp, 0},  {Mono::uw_db, 0},
-      {Mono::uw_ds, 0},   {Mono::uq_dss, 1},  {Mono::uq_dsp, 1},  {Mono::uq_db, 1},
-      {Mono::uq_ds, 1},   {Mono::uv_dr, 0},   {Mono::ur_dr, 1},   {Mono::vs_absvs, 0},
-      {Mono::ws_absws, 0}, {Mono::k4s, 0},    {Mono::k8s, 0},
+      {Mono::qq, 2},     {Mono::rr, 2},       {Mono::rp, 2},       {Mono::vr, 1},      {Mono::wq, 1},
+      {Mono::vv, 0},     {Mono::ww, 0},       {Mono::pp, 2},       {Mono::vp, 1},      {Mono::vq, 1},
+      {Mono::wr, 1},     {Mono::vw, 0},       {Mono::qr, 2},       {Mono::pq, 2},      {Mono::uw, 0},
+      {Mono::uq, 1},     {Mono::uv, 0},       {Mono::ur, 1},       {Mono::up, 1},      {Mono::wp, 1},
+      {Mono::uu, 0},     {Mono::u_absu, 0},   {Mono::u_absv, 0},   {Mono::u_absw, 0},  {Mono::v_absv, 0},
+      {Mono::w_absw, 0}, {Mono::p_absp, 2},   {Mono::q_absq, 2},   {Mono::r_absr, 2},  {Mono::v_R, 0},
+      {Mono::w_R, 0},    {Mono::absw_R, 0},   {Mono::uu_dr, 0},    {Mono::uu_dss, 0},  {Mono::uu_dsp, 0},
+      {Mono::uu_db, 0},  {Mono::uu_dr2, 0},   {Mono::uu_dss2, 0},  {Mono::uu_dsp2, 0}, {Mono::uu_db2, 0},
+      {Mono::uu_ds2, 0}, {Mono::uw_dss, 0},   {Mono::uw_dsp, 0},   {Mono::uw_db, 0},   {Mono::uw_ds, 0},
+      {Mono::uq_dss, 1}, {Mono::uq_dsp, 1},   {Mono::uq_db, 1},    {Mono::uq_ds, 1},   {Mono::uv_dr, 0},
+      {Mono::ur_dr, 1},  {Mono::vs_absvs, 0}, {Mono::ws_absws, 0}, {Mono::k4s, 0},     {Mono::k8s, 0},
   };
   auto it = n.find(m);
   EXPECT_NE(it, n.end()) << "monomial without a rate count: " << static_cast<int>(m);
@@ -71,15 +68,15 @@ TEST(TermTable, LengthExponentsFollowTheRuleOfSection1_4) {
 
 TEST(TermTable, SpecExamplesOfSection1_4) {
   // X_qq q² -> l⁴; Y_r u r -> l³; K_p|p| -> l⁵; N_v̇ -> l⁴; M_q̇ -> l⁵; Y_δr u²δr -> l²; K_4S -> l³.
-  const std::map<std::string, int> ex = {{"XQQ", 4},   {"YRU", 3},  {"KPABP", 5}, {"NVDOT", 4},
-                                         {"MQDOT", 5}, {"YDR", 2},  {"K4S", 3}};
+  const std::map<std::string, int> ex = {{"XQQ", 4},   {"YRU", 3}, {"KPABP", 5}, {"NVDOT", 4},
+                                         {"MQDOT", 5}, {"YDR", 2}, {"K4S", 3}};
   for (const auto& [n, k] : ex) EXPECT_EQ(term_table()[term_id_or_die(n)].k, k) << n;
 }
 
 TEST(TermTable, NpsAuv2ExtraTermsExist) {
-  for (const char* n : {"XPP", "XRP", "XVP", "YVQ", "YWR", "YVW", "YQR", "ZVV", "ZVR", "ZPP",
-                        "ZRR", "KVQ", "KWR", "KVW", "KPQ", "MVV", "MVR", "MPP", "MRR", "NVQ",
-                        "NWR", "NVW", "NQR", "ZDB", "MDB", "XQDSN", "ZQN", "MWN", "KPN"})
+  for (const char* n :
+       {"XPP", "XRP", "XVP", "YVQ", "YWR", "YVW", "YQR", "ZVV", "ZVR", "ZPP", "ZRR",   "KVQ", "KWR", "KVW", "KPQ",
+        "MVV", "MVR", "MPP", "MRR", "NVQ", "NWR", "NVW", "NQR", "ZDB", "MDB", "XQDSN", "ZQN", "MWN", "KPN"})
     EXPECT_TRUE(term_id(n).has_value()) << n;
 }
 

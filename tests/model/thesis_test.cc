@@ -12,9 +12,9 @@
 #include <map>
 #include <set>
 
+#include "io/maneuver_io.h"
 #include "model/race.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {
@@ -40,11 +40,9 @@ void check_claim(const std::string& id) {
   ASSERT_NE(c, nullptr) << id;
   if (kNotHolding.count(id)) {
     if (c->holds) GTEST_SKIP() << id << " now holds (update kNotHolding): " << c->measured;
-    GTEST_SKIP() << id << " does not hold on uuv_representative: " << c->statement
-                 << "; measured " << c->measured;
+    GTEST_SKIP() << id << " does not hold on uuv_representative: " << c->statement << "; measured " << c->measured;
   }
-  EXPECT_TRUE(c->holds) << id << ": " << c->statement << " (" << c->criterion << "); measured "
-                        << c->measured;
+  EXPECT_TRUE(c->holds) << id << ": " << c->statement << " (" << c->criterion << "); measured " << c->measured;
 }
 
 TEST(ThesisClaims, BuoyantRiseAugmentedHighAngleAtFirst) { check_claim("10.1a"); }
@@ -141,8 +139,8 @@ TEST(Components, BlendingIsContinuousAt30And60Degrees) {
     }
   }
   // Inside the band the fraction falls linearly: 45° gives LOFRAC = 0.5.
-  const auto mid = d.aero({U * std::cos(45 * kDegToRad), 0, U * std::sin(45 * kDegToRad), 0, 0, 0},
-                          PropulsionOut<double>{});
+  const auto mid =
+      d.aero({U * std::cos(45 * kDegToRad), 0, U * std::sin(45 * kDegToRad), 0, 0, 0}, PropulsionOut<double>{});
   EXPECT_NEAR(mid.lofrac, 0.5, 1e-9);
   EXPECT_NEAR(mid.upfrac, 0.5, 1e-9);
 }
@@ -173,8 +171,8 @@ TEST(Components, RevisedAndAugmentedAgreeWithoutRaceTerms) {
     const auto& t = term_table()[i];
     const std::string n(t.name);
     const bool removed = t.group == Group::Race || t.group == Group::Eta ||
-                         std::set<std::string>{"YDR", "ZDSS", "ZDSP", "KDR", "KDSS", "KDSP", "MDSS",
-                                               "MDSP", "NDR", "XDRDR", "XDSSDSS", "XDSPDSP"}
+                         std::set<std::string>{"YDR",  "ZDSS", "ZDSP", "KDR",   "KDSS",    "KDSP",
+                                               "MDSS", "MDSP", "NDR",  "XDRDR", "XDSSDSS", "XDSPDSP"}
                              .count(n);
     if (removed) v.prime[i] = 0.0;
   }

@@ -7,9 +7,9 @@
 
 #include <cmath>
 
+#include "io/maneuver_io.h"
 #include "model/simulator.h"
 #include "test_util.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {

@@ -5,6 +5,8 @@
 // fitted vehicle are read back, and a report that does not belong to the vehicle is refused;
 // and on 40 seeded twins (fit on the turning circle and the depth change, predict the zig-zag)
 // the true first overshoot lies inside the 95 % interval in at least 90 % of them.
+#include "sensitivity/predict.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,14 +14,13 @@
 #include <fstream>
 
 #include "fitting/fit.h"
+#include "fitting/fit_helpers.h"
 #include "fitting/sensors.h"
 #include "io/input.h"
+#include "io/maneuver_io.h"
 #include "io/vehicle_io.h"
-#include "sensitivity/predict.h"
 #include "sensitivity/sampling.h"
 #include "test_util.h"
-#include "fitting/fit_helpers.h"
-#include "io/maneuver_io.h"
 
 namespace subsim {
 namespace {
@@ -66,7 +67,8 @@ TEST(Predict, TinyCovarianceMonteCarloEqualsTheLinearisedBand) {
     }
     EXPECT_LT(worst, 1e-3) << metric_table()[static_cast<int>(d.metric)].name;
     // The Monte-Carlo σ within 3 standard errors (1/√(2(N−1)) relative) of the linearised one.
-    EXPECT_NEAR(d.sd / d.sd_linear, 1.0, 3.0 / std::sqrt(2.0 * (s.samples - 1))) << metric_table()[static_cast<int>(d.metric)].name;
+    EXPECT_NEAR(d.sd / d.sd_linear, 1.0, 3.0 / std::sqrt(2.0 * (s.samples - 1)))
+        << metric_table()[static_cast<int>(d.metric)].name;
     EXPECT_NEAR(d.mean, d.nominal, 4 * d.sd_linear / std::sqrt(s.samples));
   }
   // The channel bands: pointwise Monte-Carlo σ against √(J Σ Jᵀ) where the band is wide. The
@@ -136,7 +138,8 @@ TEST(Predict, ATiedCoefficientMovesWithItsLeader) {
   const PredictResult a = run_prediction(v, m, tied, s), b = run_prediction(v, m, both, s);
   for (size_t k = 0; k < a.metrics.size(); ++k) {
     const double want = b.metrics[k].gradient[0] + f * b.metrics[k].gradient[1];
-    EXPECT_NEAR(a.metrics[k].gradient[0], want, 1e-9 * std::abs(want) + 1e-12) << metric_table()[static_cast<int>(a.metrics[k].metric)].name;
+    EXPECT_NEAR(a.metrics[k].gradient[0], want, 1e-9 * std::abs(want) + 1e-12)
+        << metric_table()[static_cast<int>(a.metrics[k].metric)].name;
   }
   // And in the runs themselves: a draw of NRU alone moves the metric as the tie says.
   PredictSettings one = s;
@@ -199,7 +202,8 @@ TEST(Predict, ReadsTheFitsReportAndRefusesAVehicleThatIsNotItsOwn) {
   for (size_t a = 0; a < r.names.size(); ++a) {
     EXPECT_DOUBLE_EQ(post.covariance[a][a], r.std_error[a] * r.std_error[a]);
     for (size_t b = 0; b < r.names.size(); ++b)
-      EXPECT_NEAR(post.covariance[a][b], r.correlation[a][b] * r.std_error[a] * r.std_error[b], 1e-12 * r.std_error[a] * r.std_error[b]);
+      EXPECT_NEAR(post.covariance[a][b], r.correlation[a][b] * r.std_error[a] * r.std_error[b],
+                  1e-12 * r.std_error[a] * r.std_error[b]);
   }
   const Vehicle fitted = load_vehicle(post.vehicle_path);
   EXPECT_NO_THROW(check_posterior(post, fitted));
@@ -207,7 +211,8 @@ TEST(Predict, ReadsTheFitsReportAndRefusesAVehicleThatIsNotItsOwn) {
     check_posterior(post, truth);  // the truth, not the fitted vehicle
     FAIL() << "the truth vehicle was taken for the fitted one";
   } catch (const InputError& e) {
-    EXPECT_NE(e.messages().front().find("is not the fitted vehicle of this report"), std::string::npos) << e.messages().front();
+    EXPECT_NE(e.messages().front().find("is not the fitted vehicle of this report"), std::string::npos)
+        << e.messages().front();
   }
   // A report with a key missing names the file and the key.
   nlohmann::json j = nlohmann::json::parse(std::ifstream(dir.p / "report.json"));
@@ -217,7 +222,8 @@ TEST(Predict, ReadsTheFitsReportAndRefusesAVehicleThatIsNotItsOwn) {
     load_fit_posterior(dir.p.string());
     FAIL() << "a report without covariance was read";
   } catch (const InputError& e) {
-    EXPECT_NE(e.messages().front().find("report.json: key `covariance`: missing"), std::string::npos) << e.messages().front();
+    EXPECT_NE(e.messages().front().find("report.json: key `covariance`: missing"), std::string::npos)
+        << e.messages().front();
   }
   // A misfit's covariance is inflated by the square of its σ inflation.
   j["covariance"] = nlohmann::json::parse(fit_report_json(r, truth).dump())["covariance"];
@@ -270,8 +276,10 @@ TEST(Predict, TwinZigzagOvershootLiesInsideThe95PercentIntervalOfItsPrediction) 
   int inside = 0, inside_linear = 0;
   double spread = 0;
   for (int k = 0; k < twins; ++k) inside += in_mc[k], inside_linear += in_linear[k], spread += sd[k] / twins;
-  std::printf("truth overshoot %.5f deg; inside the Monte-Carlo 95 %% interval in %d of %d twins, inside the "
-              "linearised one in %d; mean σ %.4f deg\n", truth_overshoot, inside, twins, inside_linear, spread);
+  std::printf(
+      "truth overshoot %.5f deg; inside the Monte-Carlo 95 %% interval in %d of %d twins, inside the "
+      "linearised one in %d; mean σ %.4f deg\n",
+      truth_overshoot, inside, twins, inside_linear, spread);
   EXPECT_GE(inside, 0.9 * twins);
   EXPECT_GE(inside_linear, 0.9 * twins);
   EXPECT_GT(spread, 0);

@@ -3,17 +3,18 @@
 // indices, the metrics on trajectories with closed-form values, `local` against central
 // differences through the simulator, rankings known by construction, thread-count independence,
 // and failed runs reported with their parameter values.
+#include "sensitivity/sensitivity.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "datasets/catalog.h"
 #include "io/input.h"
-#include "model/maneuver.h"
-#include "io/vehicle_io.h"
-#include "sensitivity/config.h"
-#include "sensitivity/sensitivity.h"
 #include "io/maneuver_io.h"
+#include "io/vehicle_io.h"
+#include "model/maneuver.h"
+#include "sensitivity/config.h"
 
 namespace subsim {
 namespace {
@@ -378,8 +379,8 @@ TEST(Metrics, RiseAndPitchPeak) {
   MetricContext c;
   c.length = L;
   EXPECT_NEAR(compute_metric(tr, Metric::TimeToDepthChange, c), 10.0, 0.01);  // 0.1 t² = 10
-  EXPECT_NEAR(compute_metric(tr, Metric::PitchMax, c), 30.0, 1e-3);  // the peak falls between rows
-  EXPECT_NEAR(compute_metric(tr, Metric::AlphaMax, c), 30.0, 1e-3);  // unsigned
+  EXPECT_NEAR(compute_metric(tr, Metric::PitchMax, c), 30.0, 1e-3);           // the peak falls between rows
+  EXPECT_NEAR(compute_metric(tr, Metric::AlphaMax, c), 30.0, 1e-3);           // unsigned
 }
 
 // A first-order depth change z = 30 + 10 (1 − e^{−(t−5)/8}) from t = 5 s: 90 % of the final change
@@ -436,20 +437,26 @@ TEST(Metrics, UndefinedIsNaN) {
   for (size_t i = 0; i < tr.rows.size(); ++i) tr.rows[i][cT] = i, tr.rows[i][cU] = 1, tr.rows[i][cPsi] = 0.1 * i;
   MetricContext c;
   c.zigzag_check = 20;
-  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Advance, c)));        // never turns 90°
-  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::StoppingTime, c)));   // never stops
-  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Overshoot1, c)));     // never reaches 20°
+  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Advance, c)));       // never turns 90°
+  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::StoppingTime, c)));  // never stops
+  EXPECT_TRUE(std::isnan(compute_metric(tr, Metric::Overshoot1, c)));    // never reaches 20°
 }
 
 TEST(Metrics, KindsOfTheShippedManeuvers) {
   const Vehicle v = load_vehicle(resolve_vehicle("uuv_representative"));
   const std::pair<const char*, ManeuverKind> expect[] = {
-      {"turning_circle", ManeuverKind::Turn},   {"turn15", ManeuverKind::TurnReversal},
-      {"zigzag10", ManeuverKind::ZigZag},       {"zigzag20", ManeuverKind::ZigZag},
-      {"depth_change", ManeuverKind::DepthChange}, {"crashback", ManeuverKind::Crashback},
-      {"buoyant_rise", ManeuverKind::Rise},     {"heavy_sink", ManeuverKind::Sink},
-      {"turning_circle_constant_depth", ManeuverKind::Turn}, {"depth_change_autopilot", ManeuverKind::DepthChange},
-      {"heading_change_autopilot", ManeuverKind::HeadingChange}, {"emergency_rise", ManeuverKind::Rise},
+      {"turning_circle", ManeuverKind::Turn},
+      {"turn15", ManeuverKind::TurnReversal},
+      {"zigzag10", ManeuverKind::ZigZag},
+      {"zigzag20", ManeuverKind::ZigZag},
+      {"depth_change", ManeuverKind::DepthChange},
+      {"crashback", ManeuverKind::Crashback},
+      {"buoyant_rise", ManeuverKind::Rise},
+      {"heavy_sink", ManeuverKind::Sink},
+      {"turning_circle_constant_depth", ManeuverKind::Turn},
+      {"depth_change_autopilot", ManeuverKind::DepthChange},
+      {"heading_change_autopilot", ManeuverKind::HeadingChange},
+      {"emergency_rise", ManeuverKind::Rise},
       {"vertical_zigzag10", ManeuverKind::VerticalZigZag},
   };
   for (const auto& [name, kind] : expect) {

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   const subsim::Maneuver m = subsim::load_maneuver(argv[2], v);
   const auto tr = subsim::simulate(v, m, subsim::SimSettings{});
   const auto& r = tr.rows.back();
-  std::printf("%.6f,%.9g,%.9g,%.9g,%.9g\n", r[subsim::cT], r[subsim::cX], r[subsim::cY], r[subsim::cZ], r[subsim::cPsi]);
+  std::printf("%.6f,%.9g,%.9g,%.9g,%.9g\n", r[subsim::cT], r[subsim::cX], r[subsim::cY], r[subsim::cZ],
+              r[subsim::cPsi]);
   return 0;
 }
