@@ -34,6 +34,9 @@ void add_fit_options(po::options_description& d) {
       "free", po::value<std::string>(), "comma-separated coefficients to fit (replaces the fit file's)")(
       "sensors", po::value<std::string>(),
       "take each channel's σ and sensor position from this sensor file or shipped name")(
+      "start-from", po::value<std::string>(),
+      "start each free coefficient at this vehicle file's value (e.g. subsim estimate's) instead of --vehicle's; a "
+      "fit file's `initial:` still wins")(
       "priors-from", po::value<std::string>(),
       "a Gaussian prior on each free coefficient from this vehicle file's `priors:` (subsim estimate's): mean its "
       "value, σ its method's error")(
@@ -104,6 +107,7 @@ FitConfig fit_config_of(const po::variables_map& vm) {
   if (cfg.free.empty()) throw Usage("give --free or a fit file with `free:`");
   if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
   if (vm.count("priors-from")) cfg.priors_from = vm["priors-from"].as<std::string>();
+  if (vm.count("start-from")) cfg.start_from = vm["start-from"].as<std::string>();
   if (vm.count("sigma")) {
     std::vector<Column> given;
     for (const auto& e : vm["sigma"].as<std::vector<std::string>>()) {
@@ -161,6 +165,7 @@ void print_fit(const FitResult& r, const std::string& out) {
               r.converged ? "converged" : "NOT converged", r.iterations, r.cost_initial, r.cost_final, out.c_str());
   std::printf("%s\n", verdict_line(r).c_str());
   for (const auto& why : r.goodness.reasons) std::printf("  %s\n", why.c_str());
+  for (const auto& h : r.goodness.hints) std::printf("Likely cause: %s\n", h.c_str());
   for (const auto& t : r.trials)
     for (const auto& f : t.initial_from_log) std::printf("  %s: start %s\n", t.trial.c_str(), f.c_str());
   for (size_t k = 0; k < r.names.size(); ++k) {
@@ -196,6 +201,12 @@ int cmd_fit(int argc, char** argv) {
     std::string names;
     for (const auto& n : prep.without_prior) names += (names.empty() ? "" : ", ") + n;
     std::fprintf(stderr, "fit: note: %s has no prior for %s (fitted without one)\n", cfg.priors_from->c_str(),
+                 names.c_str());
+  }
+  if (!prep.without_start.empty()) {
+    std::string names;
+    for (const auto& n : prep.without_start) names += (names.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "fit: note: %s does not give %s (started from the vehicle's value)\n", cfg.start_from->c_str(),
                  names.c_str());
   }
   s.verbose = vm.count("verbose") > 0;

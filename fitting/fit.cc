@@ -124,6 +124,7 @@ class FitRun {
     solve();
     residual_pass(true);
     res_.goodness = goodness_of_fit(series_, s_.loss);
+    if (res_.goodness.misfit) res_.goodness.hints = misfit_hints();
     estimates();
     uncertainty();
     return res_;
@@ -131,6 +132,25 @@ class FitRun {
 
  private:
   double prime_per_x(size_t j) const { return fs_.scale[j] / pscale_[j]; }
+
+  // A vehicle whose file carries `priors:` holds estimates (subsim estimate's): those of them that
+  // are not free are fixed at values known only to their method's error, the first suspects of a
+  // misfit.
+  std::vector<std::string> misfit_hints() const {
+    std::vector<std::string> fixed;
+    for (const auto& [id, prior] : v_.priors) {
+      const std::string name(term_table()[id].name);
+      if (std::find(res_.names.begin(), res_.names.end(), name) == res_.names.end()) fixed.push_back(name);
+    }
+    if (fixed.empty()) return {};
+    std::string list;
+    for (size_t i = 0; i < fixed.size() && i < 12; ++i) list += (i ? ", " : "") + fixed[i];
+    if (fixed.size() > 12) list += ", ... (" + std::to_string(fixed.size()) + " in all)";
+    return {std::to_string(fixed.size()) + " fixed coefficient" + (fixed.size() == 1 ? "" : "s") + " of " +
+            (v_.file.empty() ? v_.name : v_.file) + " come from an estimate (its `priors:`): " + list +
+            ". A wrong fixed coefficient is the likely cause: free those the trials excite (with --priors-from), "
+            "or fix them from a measured set."};
+  }
 
   void add_trial(const FitTrial& t) {
     setups_.push_back(setup_trial(t, s_));

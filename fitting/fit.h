@@ -172,7 +172,10 @@ struct GoodnessOfFit {
   std::vector<ChannelFit> channels;
   bool misfit = false;
   std::vector<std::string> reasons;  // why it is a misfit, one line each
-  double inflation = 1.0;            // √cost_per_residual on a misfit, else 1
+  // On a misfit, what is its likely cause where the fit can tell: fixed coefficients that come
+  // from an estimate (the vehicle file's `priors:`, subsim estimate's), one line each.
+  std::vector<std::string> hints;
+  double inflation = 1.0;  // √cost_per_residual on a misfit, else 1
 };
 
 struct FitResult {

@@ -134,13 +134,8 @@ void apply_initial(Maneuver& m, const std::map<std::string, double>& initial) {
   }
 }
 
-FitConfig load_fit_config(const std::string& path) {
-  YAML::Node root = load_yaml_file(path);
-  ErrorList errors;
-  FitConfig c;
-  c.file = path;
-  MapReader top(root, path, "", errors);
-  c.vehicle = path_relative_to(path, top.string("vehicle"));
+// The fit file's `set:` list, each entry checked as `--set` checks it.
+static void read_overrides(MapReader& top, const std::string& path, ErrorList& errors, std::vector<std::string>& set) {
   if (top.has("set")) {
     YAML::Node l = top.node("set");
     if (!l.IsSequence()) top.error("set", "expected a list of overrides like `vehicle.coefficients.NDR=-0.02`");
@@ -152,15 +147,26 @@ FitConfig load_fit_config(const std::string& path) {
       }
       try {
         parse_override(l[i].Scalar());
-        c.set.push_back(l[i].Scalar());
+        set.push_back(l[i].Scalar());
       } catch (const InputError& e) {
         for (const auto& m : e.messages())
           errors.add(path + ":" + std::to_string(line_of(l[i])) + ": set[" + std::to_string(i) + "]: " + m);
       }
     }
   }
-  if (top.has("sensors")) c.sensors = path_relative_to(path, top.string("sensors"));
-  if (top.has("priors_from")) c.priors_from = path_relative_to(path, top.string("priors_from"));
+}
+
+FitConfig load_fit_config(const std::string& path) {
+  YAML::Node root = load_yaml_file(path);
+  ErrorList errors;
+  FitConfig c;
+  c.file = path;
+  MapReader top(root, path, "", errors);
+  c.vehicle = path_relative_to(path, top.string("vehicle"));
+  read_overrides(top, path, errors, c.set);
+  for (auto [key, file] :
+       {std::pair{"sensors", &c.sensors}, {"priors_from", &c.priors_from}, {"start_from", &c.start_from}})
+    if (top.has(key)) *file = path_relative_to(path, top.string(key));
   if (top.has("model"))
     c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
   c.duration = top.optional_number("duration");
@@ -368,6 +374,24 @@ FitConfig load_fit_config(const std::string& path) {
   return c;
 }
 
+std::vector<std::string> apply_start(const Vehicle& sv, const Vehicle& v, std::vector<FreeCoefficient>& free) {
+  if (!(std::abs(sv.length - v.length) <= 1e-9 * v.length) || sv.units != v.units)
+    throw InputError({"start_from: " + sv.file + " has another reference length or units (" +
+                      round_trip_text(sv.length) + " against the vehicle's " + round_trip_text(v.length) +
+                      "): its primes are not the vehicle's; give the same vehicle's estimate or fit"});
+  std::vector<std::string> without;
+  for (auto& f : free) {
+    if (f.initial) continue;
+    const auto id = term_id(f.name);
+    if (!id) continue;  // named in the checks that follow
+    if (static_cast<size_t>(*id) < sv.given.size() && sv.given[*id])
+      f.initial = sv.prime[*id];
+    else
+      without.push_back(f.name);
+  }
+  return without;
+}
+
 std::vector<std::string> apply_priors(const Vehicle& pv, std::vector<FreeCoefficient>& free) {
   if (pv.priors.empty())
     throw InputError({"priors_from: " + pv.file + " has no `priors:` (subsim estimate writes them)"});
@@ -410,11 +434,13 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
     p.trials.push_back(std::move(ft));
   }
   FitSettings& s = p.settings;
+  std::vector<FreeCoefficient> free = cfg.free;
+  if (cfg.start_from) p.without_start = apply_start(load_vehicle(resolve_vehicle(*cfg.start_from)), veh, free);
   // Each free coefficient, wherever it was given (fit file, command line, Python): the same rules.
   {
     ErrorList errs;
     std::vector<std::string> seen;
-    for (const auto& c : cfg.free) {
+    for (const auto& c : free) {
       const std::string w = "fit: free coefficient `" + c.name + "`: ";
       if (!term_id(c.name)) {
         errs.add("fit: unknown coefficient `" + c.name + "` among the free ones");
@@ -441,7 +467,7 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
     }
     errs.throw_if_any();
   }
-  s.free = cfg.free;
+  s.free = free;
   if (cfg.priors_from) {
     const std::string pf = resolve_vehicle(*cfg.priors_from);
     p.without_prior = apply_priors(load_vehicle(pf), s.free);

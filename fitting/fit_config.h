@@ -29,6 +29,9 @@ struct FitConfig {
   std::vector<std::string> set;            // overrides, as `--set` takes them
   std::optional<std::string> sensors;      // σ and sensor positions
   std::optional<std::string> priors_from;  // a vehicle file with `priors:` (subsim estimate's)
+  // A vehicle file whose values start the free coefficients that give no `initial` of their own
+  // (e.g. subsim estimate's, over a --vehicle that holds the fixed part).
+  std::optional<std::string> start_from;
   std::optional<ModelKind> model;
   std::optional<double> duration;
   std::optional<RobustLoss> loss;
@@ -63,8 +66,15 @@ struct PreparedFit {
   std::vector<FitTrial> trials;
   FitSettings settings;
   std::vector<std::string> without_prior;  // free coefficients the priors_from file has no prior for
+  std::vector<std::string> without_start;  // free coefficients the start_from file does not give
 };
 PreparedFit prepare_fit(const FitConfig& cfg);
+
+// Starts from another vehicle file (start_from): each free coefficient without an `initial` of
+// its own starts at that file's prime where the file gives it; returns the names it does not
+// give (they start at the vehicle's value). Throws InputError when the two vehicles' reference
+// lengths or units differ (their primes would not be comparable).
+std::vector<std::string> apply_start(const Vehicle& start, const Vehicle& v, std::vector<FreeCoefficient>& free);
 
 // Gaussian priors from a vehicle file's `priors:` (subsim estimate's): each free coefficient
 // without a prior of its own gets mean = the file's prime, σ = its prior σ, and the file and

@@ -94,6 +94,7 @@ nlohmann::ordered_json fit_report_json(const FitResult& r, const Vehicle& v) {
   gf["channels"] = ch;
   gf["verdict"] = r.goodness.misfit ? "misfit" : "consistent";
   gf["reasons"] = r.goodness.reasons;
+  if (!r.goodness.hints.empty()) gf["likely_cause"] = r.goodness.hints;
   gf["sigma_inflation"] = r.goodness.inflation;
   j["goodness_of_fit"] = gf;
   nlohmann::ordered_json tr = nlohmann::ordered_json::array();
@@ -191,6 +192,7 @@ std::string fit_report_markdown(const FitResult& r, const Vehicle& v) {
     o << "Why:\n\n";
     for (const auto& why : r.goodness.reasons) o << "- " << why << "\n";
     o << "\n";
+    for (const auto& h : r.goodness.hints) o << "Likely cause: " << h << "\n\n";
   }
   o << (r.converged ? "Converged" : "**Did not converge**") << " after " << r.iterations << " iterations ("
     << r.termination << "), " << r.loss << ". Cost " << r.cost_initial << " → " << r.cost_final << " over "

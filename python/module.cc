@@ -270,10 +270,11 @@ std::optional<Column> channel_of(const std::string& name, const char* what) {
 // fit(): a FitConfig as `subsim fit` builds one from its options, run by the same functions.
 py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std::string>>& trials,
                 const std::vector<py::dict>& free, std::optional<std::string> sensors,
-                std::optional<std::string> priors_from, const std::map<std::string, double>& sigma,
-                std::optional<std::string> model, std::optional<std::string> loss, double loss_scale,
-                std::optional<int> max_iterations, std::optional<double> duration, const std::vector<std::string>& maps,
-                bool time_zero_first, const std::vector<std::string>& ties, const std::vector<std::string>& bias,
+                std::optional<std::string> priors_from, std::optional<std::string> start_from,
+                const std::map<std::string, double>& sigma, std::optional<std::string> model,
+                std::optional<std::string> loss, double loss_scale, std::optional<int> max_iterations,
+                std::optional<double> duration, const std::vector<std::string>& maps, bool time_zero_first,
+                const std::vector<std::string>& ties, const std::vector<std::string>& bias,
                 const std::vector<std::string>& current, const std::vector<std::string>& initial_state,
                 std::optional<std::vector<std::string>> inputs, bool clip, std::optional<double> segment,
                 std::optional<int> multistart, std::uint64_t seed, const std::vector<std::string>& maneuver_set,
@@ -308,6 +309,7 @@ py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std
   }
   cfg.sensors = sensors;
   cfg.priors_from = priors_from;
+  cfg.start_from = start_from;
   for (const auto& [c, x] : sigma) cfg.sigma[*channel_of(c, "sigma")] = x;
   if (model) {
     if (*model != "revised" && *model != "augmented")
@@ -580,10 +582,11 @@ PYBIND11_MODULE(_core, mod) {
           py::arg("model") = py::none(), py::arg("dt") = py::none(), py::arg("output_dt") = py::none(),
           py::arg("duration") = py::none(), py::arg("threads") = 0);
   mod.def("fit", &fit_py, py::arg("vehicle"), py::arg("trials"), py::arg("free"), py::arg("sensors"),
-          py::arg("priors_from"), py::arg("sigma"), py::arg("model"), py::arg("loss"), py::arg("loss_scale"),
-          py::arg("max_iterations"), py::arg("duration"), py::arg("maps"), py::arg("time_zero_first"), py::arg("ties"),
-          py::arg("bias"), py::arg("current"), py::arg("initial_state"), py::arg("inputs"), py::arg("clip"),
-          py::arg("segment"), py::arg("multistart"), py::arg("seed"), py::arg("maneuver_set"), py::arg("verbose"));
+          py::arg("priors_from"), py::arg("start_from"), py::arg("sigma"), py::arg("model"), py::arg("loss"),
+          py::arg("loss_scale"), py::arg("max_iterations"), py::arg("duration"), py::arg("maps"),
+          py::arg("time_zero_first"), py::arg("ties"), py::arg("bias"), py::arg("current"), py::arg("initial_state"),
+          py::arg("inputs"), py::arg("clip"), py::arg("segment"), py::arg("multistart"), py::arg("seed"),
+          py::arg("maneuver_set"), py::arg("verbose"));
   mod.def("sensitivity", &sensitivity_py, py::arg("vehicle"), py::arg("maneuver"), py::arg("method"), py::arg("params"),
           py::arg("metrics"), py::arg("kind"), py::arg("percent"), py::arg("trajectories"), py::arg("levels"),
           py::arg("samples"), py::arg("replicates"), py::arg("bootstrap"), py::arg("seed"), py::arg("threads"),

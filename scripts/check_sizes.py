@@ -23,7 +23,7 @@ KNOWN = {
     "scripts/make_vehicles.py": (669, "the generator of the shipped vehicles: data tables to move out"),
     "subsim::run_verification": (344, "one function per check of verify"),
     "subsim::compute_metric": (245, "one function per metric family"),
-    "subsim::load_fit_config": (233, "the fit file: one reader per section"),
+    "subsim::load_fit_config": (217, "the fit file: one reader per section"),
     "subsim::load_maneuver": (217, "the maneuver file: one reader per section"),
     "subsim::estimate_coefficients": (215, "one function per term group"),
     "subsim::load_geometry": (198, "the geometry file: one reader per section"),

@@ -471,7 +471,7 @@ def _trial_data_path(data, tmpdir, k):
     return path
 
 
-def fit(vehicle, trials, free, sensors=None, priors_from=None, sigma=None, model=None, loss=None, loss_scale=1.5,
+def fit(vehicle, trials, free, sensors=None, priors_from=None, start_from=None, sigma=None, model=None, loss=None, loss_scale=1.5,
         max_iterations=None, duration=None, maps=None, time_zero="log", ties=None, bias=None, current=None,
         initial_state=None, inputs=None, clip=False, segment=None, multistart=None, seed=1, verbose=False):
     """Fits coefficients to trial logs, as ``subsim fit`` (docs/fitting.md).
@@ -482,6 +482,7 @@ def fit(vehicle, trials, free, sensors=None, priors_from=None, sigma=None, model
     "prior_sigma"}} (primes). ``sensors``: a sensor file or shipped name giving σ and positions;
     ``priors_from``: a vehicle file with ``priors:`` (``subsim.estimate``'s), a Gaussian prior
     on each free coefficient at that file's value with its method's σ (``--priors-from``);
+    ``start_from``: a vehicle file whose values start the free coefficients (``--start-from``);
     ``sigma``: {channel: σ} in output units. ``maps``: {channel[:unit]: expression} of the log's
     columns (``--map``); ``time_zero="first"`` shifts each log to start at t = 0. ``loss``: None,
     "huber", "cauchy" or "soft_l1" at ``loss_scale`` σ. The rest as the command line's options.
@@ -505,6 +506,7 @@ def fit(vehicle, trials, free, sensors=None, priors_from=None, sigma=None, model
             spec.append((_path(man), _trial_data_path(data, tmp, k)))
         d = _core.fit(vehicle._core, spec, free_list, sensors=None if sensors is None else _path(sensors),
                       priors_from=None if priors_from is None else _path(priors_from),
+                      start_from=None if start_from is None else _path(start_from),
                       sigma=dict(sigma or {}), model=model, loss=loss, loss_scale=float(loss_scale),
                       max_iterations=max_iterations, duration=duration,
                       maps=["%s=%s" % kv for kv in (maps or {}).items()], time_zero_first=time_zero == "first",

@@ -338,4 +338,56 @@ TEST_F(FitCli, PriorsFromAnEstimatedVehicle) {
   EXPECT_FALSE(fs::exists(dir_ / "none"));
 }
 
+// `--start-from` with the estimates and `--priors-from` over a trusted fixed part (the twin of
+// Estimate.AFitFromTheEstimatesWithTheirPriorsRecoversTheTruth on the command line, the recipe of
+// docs/estimation.md): each free coefficient starts at the estimate, the fit is consistent and
+// lands within 2.5σ of the truth; a coefficient the start file does not give is named. With the
+// estimated vehicle as the fixed part instead, the fit is a misfit whose likely cause names the
+// fixed estimated coefficients, on stdout, in report.md and in report.json. A start file of another
+// reference length is refused before any work.
+TEST_F(FitCli, StartFromTheEstimatesAndTheLikelyCauseOfAMisfit) {
+  const fs::path est = dir_ / "remus_est.yaml", zz = dir_ / "zz.csv", tc = dir_ / "tc.csv";
+  ASSERT_EQ(run("estimate --geometry remus100 --out " + est.string()).code, 0);
+  ASSERT_EQ(run("synthesize --vehicle remus100 --maneuver zigzag20 --seed 5 --duration 60 --out " + zz.string()).code,
+            0);
+  ASSERT_EQ(
+      run("synthesize --vehicle remus100 --maneuver turning_circle --seed 6 --duration 60 --out " + tc.string()).code,
+      0);
+  const subsim::Vehicle ev = subsim::load_vehicle(est.string());
+  const subsim::Vehicle truth = subsim::load_vehicle(subsim::test::vehicle_path("remus100"));
+  const std::string trials = " --trial zigzag20=" + zz.string() + " --trial turning_circle=" + tc.string() +
+                             " --sensors ins_dvl_depth --no-plots --priors-from " + est.string();
+  const Result good = run("fit --vehicle remus100 --start-from " + est.string() + trials +
+                          " --free YVU,NVU,YRU,NRU,YDR,NDR,NVABV,YRABR --out " + (dir_ / "good").string());
+  ASSERT_EQ(good.code, 0) << good.err;
+  EXPECT_NE(good.out.find("Goodness of fit: consistent"), std::string::npos) << good.out;
+  EXPECT_EQ(good.out.find("Likely cause"), std::string::npos) << good.out;
+  for (const auto& c : json_of(dir_ / "good" / "report.json")["coefficients"]) {
+    const std::string n = c["name"];
+    EXPECT_DOUBLE_EQ(c["initial"].get<double>(), ev.prime_of(n)) << n;
+    EXPECT_LT(std::abs(c["estimate"].get<double>() - truth.prime_of(n)), 2.5 * c["std_error"].get<double>()) << n;
+  }
+  const Result misses = run("fit --vehicle remus100 --start-from " + est.string() + trials +
+                            " --free YVU,XVP --max-iterations 0 --out " + (dir_ / "partial").string());
+  EXPECT_NE(misses.err.find("does not give XVP"), std::string::npos) << misses.err;
+
+  const Result bad = run("fit --vehicle " + est.string() + trials + " --free YVU,NVU,YRU,NRU,YDR,NDR --out " +
+                         (dir_ / "bad").string());
+  ASSERT_EQ(bad.code, 0) << bad.err;  // a misfit is a result (--strict makes it exit 5)
+  EXPECT_NE(bad.out.find("MISFIT"), std::string::npos);
+  EXPECT_NE(bad.out.find("Likely cause: 40 fixed coefficients of " + est.string() + " come from an estimate"),
+            std::string::npos)
+      << bad.out;
+  EXPECT_NE(slurp(dir_ / "bad" / "report.md").find("Likely cause: 40 fixed coefficients"), std::string::npos);
+  const auto cause = json_of(dir_ / "bad" / "report.json")["goodness_of_fit"]["likely_cause"];
+  ASSERT_EQ(cause.size(), 1u);
+  EXPECT_NE(cause[0].get<std::string>().find("XUDOT"), std::string::npos) << cause;
+
+  const Result other = run("fit --vehicle nps_auv2 --start-from " + est.string() + trials + " --free YVU --out " +
+                           (dir_ / "other").string());
+  EXPECT_NE(other.code, 0);
+  EXPECT_NE(other.err.find("has another reference length"), std::string::npos) << other.err;
+  EXPECT_FALSE(fs::exists(dir_ / "other"));
+}
+
 }  // namespace

@@ -79,3 +79,19 @@ def test_priors_from_an_estimated_vehicle(tmp_path):
         assert c["prior"]["sigma"] > 0 and "SUBOFF" in c["prior"]["source"]
     with pytest.raises(ValueError, match="no `priors:`"):
         subsim.fit(truth, [(m, data)], free=["YVU"], priors_from="remus100", sigma={"psi": 0.1})
+
+
+def test_start_from_an_estimated_vehicle(tmp_path):
+    """start_from= is --start-from: the free coefficients start at the file's values, the fixed
+    part stays the vehicle's; a file of another reference length is refused."""
+    est, _, _ = subsim.estimate("remus100", tmp_path / "remus_est.yaml")
+    truth = subsim.load_vehicle("remus100")
+    m = subsim.load_maneuver("zigzag20", truth, {"duration": 30})
+    t = subsim.simulate(truth, m, output_dt=0.25)
+    data = {c: t[c] for c in ("t", "psi", "r", "v")}
+    f = subsim.fit(truth, [(m, data)], free=["YVU", "NDR"], start_from=tmp_path / "remus_est.yaml",
+                   sigma={"psi": 0.1, "r": 0.05, "v": 0.01}, max_iterations=0)
+    assert f.initial == {n: est.coefficients[n] for n in ("YVU", "NDR")}
+    with pytest.raises(ValueError, match="another reference length"):
+        subsim.fit(subsim.load_vehicle("nps_auv2"), [("zigzag20", data)], free=["YVU"],
+                   start_from=tmp_path / "remus_est.yaml", sigma={"psi": 0.1})
