@@ -4,6 +4,7 @@
 # Ceres Jet header is used only where a consumer instantiates the model on Jets.
 add_library(subsim_model
   autopilot.cc
+  crossflow.cc
   dynamics.cc
   energy.cc
   maneuver.cc

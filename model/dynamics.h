@@ -12,7 +12,7 @@
 //   rigid_body()      rigid-body velocity terms moved to the RHS      §2.3   rigid_body.h
 //   hydrostatics()    weight and buoyancy                              §2.4   hydrostatics.h
 //   propulsion()      F_xp = thrust − drag, and the shaft torque       §5     propulsion.h
-//   crossflow()       strip integrals and their blending (CROSS)       §4     crossflow.h
+//   crossflow()       strip integrals (the Crossflow part), blended    §4     crossflow.h, blending.h
 //   polynomial()      the Revised Standard / 2510 terms (DRHS, ZRHS)   §3.3   revised_hydrodynamics.h
 //   race_forces()     effective angles and the race EOM                §7     race_eom.h
 // and accelerations() solves A·ẋ = RHS with the 6×6 mass matrix A of §2.2.
@@ -23,6 +23,7 @@
 #include <cmath>
 #include <vector>
 
+#include "model/crossflow.h"
 #include "model/maneuver.h"
 #include "model/math.h"
 #include "model/race.h"
@@ -175,7 +176,9 @@ class Dynamics {
   // Constant-C_D crossflow (§4.3) and, when `zero` is given, the zero-speed local-C_D(Re)
   // integral between x_t and x_b (§4.4) from the same station loop.
   // `revised = false` skips the constant-C_D sums (their weight LOFRAC is 0).
-  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr, bool revised = true) const;
+  std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr, bool revised = true) const {
+    return crossflow_.forces(nu, coef_, opt_.crosopt, zero, revised);
+  }
   void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
   void diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const;
   // Motor torque Q_m for the torque and power commands at shaft speed rps (rev/s).
@@ -192,7 +195,6 @@ class Dynamics {
   void init_mass_matrix();
   void init_polynomial();
   void init_race();
-  void init_crossflow();
   void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
   void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
   // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.
@@ -234,14 +236,10 @@ class Dynamics {
   int kfwd_, krev_, delim_, delimr_;
   double sigma_r_ = 1, sigma_s_ = 1;
   RaceConstants race_c_;
-  bool has_race_ = false;  // rihsim propulsion and race geometry present
-  // Zero-speed integral weights over the stations (Simpson inside [x_t, x_b], trapezoid end
-  // slivers folded in) and each station's mean diameter (b + h)/2.
-  std::vector<double> zw_, zd_, zre_, zwh_, zwb_, zwxb_, zwxh_;
+  bool has_race_ = false;     // rihsim propulsion and race geometry present
   std::vector<double> cval_;  // value parts of coef_
-  int k4s_id_, cdy_, cdz_, cdm_, cdn_;
-  // Crossflow station weights, precomputed: w·h, w·b, w·x·b, w·x·h and x.
-  std::vector<double> cx_, cwh_, cwb_, cwxb_, cwxh_, cwxxb_, cwxxh_, ch_, cb_;
+  int k4s_id_;
+  Crossflow crossflow_;  // the strip integrals' stations and weights (model/crossflow.h)
 };
 
 // Rotation body -> earth from a (not necessarily unit) quaternion, scalar first.

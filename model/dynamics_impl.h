@@ -6,7 +6,8 @@
 //   model/rigid_body.h               mass matrix A and rigid-body terms       §2.2, §2.3
 //   model/hydrostatics.h             weight and buoyancy                      §2.4
 //   model/revised_hydrodynamics.h    DRHS polynomial and ZRHS fin terms       §3.3, §3.4
-//   model/crossflow.h                strip integrals, zero speed, blending    §4
+//   model/crossflow.h                strip integrals, zero speed (a part)     §4.1–4.5
+//   model/blending.h                 LOFRAC/UPFRAC blending, the race state   §4.6, §6
 //   model/propulsion.h               propeller, shaft, drag                   §5
 //   model/race_eom.h                 race, effective angles, race EOM         §6, §7
 //   model/vortex.h                   sail vortex                              §8
@@ -34,7 +35,7 @@ bool has_derivative(const T& x) {
 
 }  // namespace subsim
 
-#include "model/crossflow.h"
+#include "model/blending.h"
 #include "model/hydrostatics.h"
 #include "model/propulsion.h"
 #include "model/race_eom.h"
@@ -54,7 +55,7 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
   k4s_id_ = term_id_or_die("K4S");
   ki_id_ = term_id_or_die("KI");
   vortex_on_ = opt_.vortex_mode != VortexMode::Off && v.sail.present;
-  init_crossflow();
+  crossflow_ = Crossflow(v);
 }
 
 template <typename T>

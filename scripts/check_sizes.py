@@ -31,7 +31,6 @@ KNOWN = {
     "subsim::load_measurements": (172, "the log reader: columns, rows and checks apart"),
     "subsim::simulate_cvodes": (160, "the CVODES driver: setup, stepping and output apart"),
     "subsim::run_sensitivity": (155, "one function per method"),
-    "subsim::crossflow": (143, "the crossflow part (owns its stations and tables)"),
     "subsim::fit_multistart": (135, "starts, runs and the summary apart"),
     "subsim::evaluate_thesis_claims": (131, "the claims as a table"),
     "subsim::prediction_files": (128, "one writer per file"),

@@ -17,6 +17,7 @@ endfunction()
 
 subsim_test(terms_test model/terms_test.cc)
 subsim_test(geometry_test model/geometry_test.cc)
+subsim_test(crossflow_test model/crossflow_test.cc)
 subsim_test(physics_test model/physics_test.cc)
 subsim_test(passivity_test model/passivity_test.cc)
 subsim_test(convergence_test model/convergence_test.cc)

@@ -362,7 +362,8 @@ TEST_F(FitCli, StartFromTheEstimatesAndTheLikelyCauseOfAMisfit) {
   ASSERT_EQ(good.code, 0) << good.err;
   EXPECT_NE(good.out.find("Goodness of fit: consistent"), std::string::npos) << good.out;
   EXPECT_EQ(good.out.find("Likely cause"), std::string::npos) << good.out;
-  for (const auto& c : json_of(dir_ / "good" / "report.json")["coefficients"]) {
+  const auto report = json_of(dir_ / "good" / "report.json");  // held: the loop walks into it
+  for (const auto& c : report["coefficients"]) {
     const std::string n = c["name"];
     EXPECT_DOUBLE_EQ(c["initial"].get<double>(), ev.prime_of(n)) << n;
     EXPECT_LT(std::abs(c["estimate"].get<double>() - truth.prime_of(n)), 2.5 * c["std_error"].get<double>()) << n;
