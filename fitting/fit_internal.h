@@ -4,8 +4,6 @@
 // blocks. One place for each: trial_setup.cc, costs.cc, identifiability.cc, fit.cc.
 #pragma once
 
-#include <ceres/jet.h>
-
 #include <Eigen/Core>
 #include <array>
 #include <atomic>
@@ -18,6 +16,7 @@
 
 #include "fitting/fit.h"
 #include "fitting/sensors.h"
+#include "model/jets.h"
 #include "model/simulator.h"
 
 namespace ceres {

@@ -4,8 +4,6 @@
 // trajectory by chosen parameters, kJetChunk parameters per simulation.
 #pragma once
 
-#include <ceres/jet.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/jets.h"
 #include "model/simulator.h"
 #include "sensitivity/sampling.h"
 

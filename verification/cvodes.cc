@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "verification/cvodes.h"
 
-#include <ceres/jet.h>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -11,6 +10,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "model/jets.h"
 
 namespace subsim {
 namespace {

@@ -1,14 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "verification/verify.h"
 
-#include <ceres/jet.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "io/version.h"
+#include "model/jets.h"
 #include "reports/plot.h"
 
 namespace subsim {

@@ -5,7 +5,6 @@
 // the run's length and the number of hull stations. Targets (docs/testing.md): double ≤ 1.5 ms
 // median; Jet<10> ≤ 7× double; augmented ≤ 2× revised.
 #include <benchmark/benchmark.h>
-#include <ceres/jet.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 
 #include "io/maneuver_io.h"
 #include "io/vehicle_io.h"
+#include "model/jets.h"
 #include "model/simulator.h"
 #include "model/table.h"
 

@@ -5,7 +5,6 @@
 // through a closed-loop run and through a rate-limited zig-zag against central differences;
 // CVODES against RK4 through the controller's samples; anti-windup bounding the overshoot of a
 // saturated depth change; the turning circle at constant depth.
-#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "io/vehicle_io.h"
 #include "model/actuator.h"
 #include "model/autopilot.h"
+#include "model/jets.h"
 #include "model/maneuver.h"
 #include "model/simulator.h"
 #include "test_util.h"

@@ -4,13 +4,13 @@
 // sensitivities agree with Jets through RK4 and with finite differences.
 #include "verification/cvodes.h"
 
-#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <thread>
 
 #include "io/maneuver_io.h"
+#include "model/jets.h"
 #include "test_util.h"
 #include "verification/verify.h"
 

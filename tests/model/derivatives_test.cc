@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Derivatives of a trajectory with respect to coefficients: ceres::Jet through the whole model
 // and RK4 agree with central finite differences (spec §2 of the simulator issue).
-#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "io/maneuver_io.h"
+#include "model/jets.h"
 #include "model/simulator.h"
 #include "test_util.h"
 

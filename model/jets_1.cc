@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The simulator and the force model on ceres::Jet<double, 1>, compiled once (model/jets.h).
+#include "model/jets.h"
+
+namespace subsim {
+SUBSIM_JET_INSTANCE(, Jet1)
+}  // namespace subsim
