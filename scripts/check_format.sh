@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install_deps.sh format > /dev/null
-mapfile -t files < <(git ls-files '*.h' '*.cc')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.h' '*.cc')
 bad=()
 for f in "${files[@]}"; do
   clang-format --dry-run -Werror "$f" > /dev/null 2>&1 || bad+=("$f")

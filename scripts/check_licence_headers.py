@@ -14,7 +14,7 @@ import sys
 root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
 TAG = "SPDX-License-Identifier: BSD-3-Clause"
 try:
-    files = subprocess.check_output(["git", "-C", root, "ls-files"], text=True).split()
+    files = subprocess.check_output(["git", "-C", root, "ls-files", "--cached", "--others", "--exclude-standard"], text=True).split()
 except (OSError, subprocess.CalledProcessError):  # not a git checkout: every file below the root
     files = [os.path.relpath(os.path.join(d, f), root) for d, _, fs in os.walk(root) for f in fs]
 missing, checked = [], 0

@@ -39,7 +39,7 @@ KNOWN = {
 
 
 def sources():
-    out = subprocess.run(["git", "-C", root, "ls-files", "*.cc", "*.h", "*.py", "*.sh"], check=True,
+    out = subprocess.run(["git", "-C", root, "ls-files", "--cached", "--others", "--exclude-standard", "*.cc", "*.h", "*.py", "*.sh"], check=True,
                          capture_output=True, text=True).stdout.split()
     return [f for f in out if not f.startswith("tests/")]
 
