@@ -156,6 +156,29 @@ foreach(_dir vehicles maneuvers sensors trials fits studies geometry)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/datasets/${_dir} DESTINATION ${CMAKE_INSTALL_DATADIR}/subsim/datasets)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Debian's per-package documents: the machine-readable copyright file, the changelog (gzipped,
+# its signature the package's maintainer), and the lintian overrides, each with its reason.
+set(SUBSIM_PACKAGE_CONTACT "subsim maintainers <subsim@localhost>" CACHE STRING
+    "The Debian package's Maintainer and its changelog's signature (Name <address>)")
+configure_file(${PROJECT_SOURCE_DIR}/packaging/changelog ${PROJECT_BINARY_DIR}/packaging/changelog @ONLY)
+execute_process(COMMAND gzip -9n -c ${PROJECT_BINARY_DIR}/packaging/changelog
+                OUTPUT_FILE ${PROJECT_BINARY_DIR}/packaging/changelog.gz COMMAND_ERROR_IS_FATAL ANY)
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/copyright ${PROJECT_BINARY_DIR}/packaging/changelog.gz
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/packaging/lintian-overrides DESTINATION ${CMAKE_INSTALL_DATADIR}/lintian/overrides
+        RENAME subsim)
+# The manual pages, from each command's --help (help2man, scripts/make_man_pages.sh): subsim(1)
+# and subsim-COMMAND(1). Built with the rest when help2man is found (not by the demo's build).
+find_program(HELP2MAN_PROGRAM help2man)
+if(HELP2MAN_PROGRAM)
+  add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/man/subsim.1.gz
+                     COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/make_man_pages.sh $<TARGET_FILE:subsim> ${PROJECT_BINARY_DIR}/man
+                     DEPENDS subsim ${PROJECT_SOURCE_DIR}/scripts/make_man_pages.sh VERBATIM)
+  add_custom_target(subsim_man_pages ALL DEPENDS ${PROJECT_BINARY_DIR}/man/subsim.1.gz)
+  install(DIRECTORY ${PROJECT_BINARY_DIR}/man/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 FILES_MATCHING PATTERN "*.1.gz")
+else()
+  message(STATUS "subsim: help2man not found: no manual pages")
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 include(CMakePackageConfigHelpers)
 install(EXPORT subsimModelTargets NAMESPACE subsim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/subsim)
@@ -183,9 +206,14 @@ endif()
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME subsim)
 set(CPACK_PACKAGE_VENDOR "subsim")
-set(CPACK_PACKAGE_CONTACT "subsim maintainers <subsim@localhost>")
+set(CPACK_PACKAGE_CONTACT "${SUBSIM_PACKAGE_CONTACT}")
+set(CPACK_STRIP_FILES ON)
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "submarine and UUV maneuvering: 6-DOF simulation, coefficient fits, sensitivity")
-set(CPACK_PACKAGE_DESCRIPTION "subsim simulates the Revised Standard Submarine Equations of Motion, with the zero-speed and propeller-race augmentation of Hickey (1990), fits hydrodynamic coefficients to trial logs with exact Jacobians, and ranks coefficients by sensitivity.")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "subsim simulates the Revised Standard Submarine Equations of Motion, with the
+zero-speed and propeller-race augmentation of Hickey (1990), fits hydrodynamic
+coefficients to trial logs with exact Jacobians, and ranks coefficients by
+sensitivity. It ships a command-line tool, static C++ libraries with a CMake
+package, a Python module and public vehicle data.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)

@@ -11,7 +11,8 @@
 #   sanitize  + clang and its sanitizer runtimes (scripts/sanitize.sh, scripts/tsan.sh)
 #   fuzz      the same as sanitize: the fuzz targets live in the sanitizer build (scripts/fuzz.sh)
 #   format    clang-format and pmccabe (scripts/check_format.sh, scripts/check_sizes.py)
-#   package   the demo's packages + the Python module's, for the Debian package (scripts/package.sh)
+#   package   the demo's packages + the Python module's, help2man (manual pages) and lintian, for
+#             the Debian package (scripts/package.sh)
 # Needs root or sudo (apt-get).
 set -euo pipefail
 
@@ -33,6 +34,7 @@ tests=(
   python3-matplotlib       # the Python example's figure (docs/examples/notebook.py)
   libopenmpi-dev openmpi-bin  # runs over MPI ranks (docs/scaling.md)
   pmccabe                  # function lengths (scripts/check_sizes.py)
+  help2man lintian         # the Debian package's manual pages and its check (tests/package)
 )
 clang=(clang libclang-rt-14-dev)  # sanitizer build and libFuzzer targets
 
@@ -46,7 +48,7 @@ for j in "${jobs[@]}"; do
     sanitize) packages+=("${demo[@]}" "${tests[@]}" "${clang[@]}") ;;
     fuzz) packages+=("${demo[@]}" "${tests[@]}" "${clang[@]}") ;;
     format) packages+=(clang-format pmccabe) ;;
-    package) packages+=("${demo[@]}" "${python[@]}") ;;
+    package) packages+=("${demo[@]}" "${python[@]}" help2man lintian) ;;
     all) packages+=("${demo[@]}" "${tests[@]}" "${clang[@]}" clang-format) ;;
     *) echo "install_deps: unknown job '$j' (expected demo, test, sanitize, fuzz, format, package or all)" >&2; exit 2 ;;
   esac

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: BSD-3-Clause
-# The Debian package: `cpack -G DEB` builds it from the install; apt resolves its Depends against
+# The Debian package: `cpack -G DEB` builds it from the install, with its copyright file,
+# changelog and a manual page per command, lintian-clean; apt resolves its Depends against
 # this Debian system (a simulated install: every dependency is a package apt knows); dpkg -i
 # installs it into a fresh root, where the installed subsim lists the shipped vehicles from
 # /usr/share/subsim/datasets and describes one.
@@ -20,6 +21,20 @@ expected=(./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./
 for f in "${expected[@]}"; do
   grep -qx "$f" "$work/contents.txt" || { echo "not in the package: $f"; exit 1; }
 done
+# Debian's per-package documents and a manual page per command of `subsim --help`.
+for f in ./usr/share/doc/subsim/copyright ./usr/share/doc/subsim/changelog.gz ./usr/share/man/man1/subsim.1.gz; do
+  grep -qx "$f" "$work/contents.txt" || { echo "not in the package: $f"; exit 1; }
+done
+while read -r cmd; do
+  grep -qx "./usr/share/man/man1/subsim-$cmd.1.gz" "$work/contents.txt" || { echo "no manual page for subsim $cmd"; exit 1; }
+done < <("$build/apps/subsim" --help | sed -n '/^commands:/,/^$/p' | grep -E '^  [a-z]' | awk '{print $1}')
+# lintian: no error or warning that is not overridden (each override says why, packaging/).
+if command -v lintian > /dev/null; then
+  lintian --fail-on error,warning "$deb" > "$work/lintian.txt" 2>&1 || { echo "lintian:"; cat "$work/lintian.txt"; exit 1; }
+  echo "lintian: clean ($(lintian --show-overrides "$deb" 2>/dev/null | grep -c '^O:') overridden, each with its reason)"
+else
+  echo "lintian not installed (scripts/install_deps.sh package): not checked"
+fi
 depends=$(dpkg-deb --field "$deb" Depends)
 [[ $depends == *libc6* ]] || { echo "no computed Depends: $depends"; exit 1; }
 # Every dependency is a Debian package apt can install here.
