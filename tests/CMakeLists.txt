@@ -51,6 +51,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME Docs.IncludesFollowTheRooms COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_includes.py ${PROJECT_SOURCE_DIR})
   add_test(NAME Docs.SizesWithinLimits COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py ${PROJECT_SOURCE_DIR})
   add_test(NAME Docs.LicenceHeaders COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_licence_headers.py ${PROJECT_SOURCE_DIR})
+  # The docs' commands, run as a reader runs them (the Python module's too: the Release build only).
+  if(SUBSIM_WITH_PYTHON AND NOT SUBSIM_SANITIZE)
+    add_test(NAME Docs.CommandsRun COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_doc_commands.py
+                                           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  endif()
 endif()
 
 # The installed package used by an outside project (not under the sanitizers: the consumer links
