@@ -65,12 +65,18 @@ def test_a_fit_needs_free_coefficients_it_knows(trial):
         subsim.fit(v, {"zigzag20": trial("nps_auv2_zigzag20.csv")}, free=[])
 
 
-def test_priors_from_an_estimated_vehicle(tmp_path):
+def _remus_twin(tmp_path):
+    """REMUS 100's geometry estimate (written to tmp_path), the published vehicle, a 30 s zig-zag
+    and its exact psi, r and v."""
     est, estimates, _ = subsim.estimate("remus100", tmp_path / "remus_est.yaml")
     truth = subsim.load_vehicle("remus100")
     m = subsim.load_maneuver("zigzag20", truth, {"duration": 30})
     t = subsim.simulate(truth, m, output_dt=0.25)
-    data = {c: t[c] for c in ("t", "psi", "r", "v")}
+    return est, estimates, truth, m, {c: t[c] for c in ("t", "psi", "r", "v")}
+
+
+def test_priors_from_an_estimated_vehicle(tmp_path):
+    est, estimates, truth, m, data = _remus_twin(tmp_path)
     f = subsim.fit(truth, [(m, data)], free=["YVU", "NDR"], priors_from=tmp_path / "remus_est.yaml",
                    sigma={"psi": 0.1, "r": 0.05, "v": 0.01})
     for c in f.report["coefficients"]:
@@ -84,11 +90,7 @@ def test_priors_from_an_estimated_vehicle(tmp_path):
 def test_start_from_an_estimated_vehicle(tmp_path):
     """start_from= is --start-from: the free coefficients start at the file's values, the fixed
     part stays the vehicle's; a file of another reference length is refused."""
-    est, _, _ = subsim.estimate("remus100", tmp_path / "remus_est.yaml")
-    truth = subsim.load_vehicle("remus100")
-    m = subsim.load_maneuver("zigzag20", truth, {"duration": 30})
-    t = subsim.simulate(truth, m, output_dt=0.25)
-    data = {c: t[c] for c in ("t", "psi", "r", "v")}
+    est, _, truth, m, data = _remus_twin(tmp_path)
     f = subsim.fit(truth, [(m, data)], free=["YVU", "NDR"], start_from=tmp_path / "remus_est.yaml",
                    sigma={"psi": 0.1, "r": 0.05, "v": 0.01}, max_iterations=0)
     assert f.initial == {n: est.coefficients[n] for n in ("YVU", "NDR")}
