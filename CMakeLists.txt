@@ -9,6 +9,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# Libraries in Debian's multiarch folder (lib/x86_64-linux-gnu, ...) whatever the prefix, so that
+# the Debian package lays them out as Debian does (GNUInstallDirs picks it only for /usr); the
+# Python module goes to lib/python3/dist-packages all the same (python/CMakeLists.txt).
+if(CMAKE_LIBRARY_ARCHITECTURE AND NOT DEFINED CMAKE_INSTALL_LIBDIR)
+  set(CMAKE_INSTALL_LIBDIR "lib/${CMAKE_LIBRARY_ARCHITECTURE}" CACHE PATH "Object code libraries (lib/ARCH)")
+endif()
 include(GNUInstallDirs)
 
 option(SUBSIM_BUILD_TESTS "Build the tests" ON)
@@ -218,6 +224,13 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox, python3, python3-numpy")
+# The Python module is built for one interpreter: the package depends on that Python version (its
+# extension module's ABI) and on NumPy, which the module imports.
+if(SUBSIM_WITH_PYTHON)
+  math(EXPR _py_next "${Python3_VERSION_MINOR} + 1")
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS
+      "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${_py_next}), python3-numpy")
+endif()
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libeigen3-dev, libceres-dev, libsundials-dev, libyaml-cpp-dev, nlohmann-json3-dev, libboost-dev, python3-matplotlib")
 include(CPack)

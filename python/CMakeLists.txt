@@ -11,7 +11,7 @@ foreach(_f __init__.py)
   configure_file(subsim/${_f} ${PROJECT_BINARY_DIR}/python/subsim/${_f} COPYONLY)
 endforeach()
 
-set(SUBSIM_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+set(SUBSIM_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
     "Where the Python package is installed, relative to the prefix")
 # The installed package finds the installed datasets from its own folder.
 file(RELATIVE_PATH _rel "/prefix/${SUBSIM_PYTHON_INSTALL_DIR}/subsim" "/prefix/${CMAKE_INSTALL_DATADIR}/subsim/datasets")

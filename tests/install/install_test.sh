@@ -15,9 +15,10 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 prefix=$work/prefix
 cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build/CMakeCache.txt")
 for f in bin/subsim include/subsim/model/simulator.h include/subsim/fitting/fit.h \
          share/subsim/datasets/vehicles/nps_auv2.yaml share/subsim/datasets/maneuvers/turning_circle.yaml \
-         lib/cmake/subsim/subsimConfig.cmake lib/cmake/subsim/subsimConfigVersion.cmake; do
+         "$libdir/libsubsim_model.a" "$libdir/cmake/subsim/subsimConfig.cmake" "$libdir/cmake/subsim/subsimConfigVersion.cmake"; do
   [[ -e $prefix/$f ]] || { echo "not installed: $f"; exit 1; }
 done
 if compgen -G "$prefix/include/subsim/*/*_internal.h" > /dev/null; then echo "internal headers installed"; exit 1; fi

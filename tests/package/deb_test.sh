@@ -18,6 +18,9 @@ dpkg-deb --field "$deb" Package Version Architecture Depends
 dpkg-deb --contents "$deb" | awk '{print $6}' > "$work/contents.txt"  # (a file: grep -q would cut the pipe)
 expected=(./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h)
 [ -n "$with_python" ] && expected+=(./usr/lib/python3/dist-packages/subsim/__init__.py)
+# The libraries and the CMake package in Debian's multiarch folder.
+multiarch=$(gcc -print-multiarch)
+expected+=("./usr/lib/$multiarch/libsubsim_model.a" "./usr/lib/$multiarch/cmake/subsim/subsimConfig.cmake")
 for f in "${expected[@]}"; do
   grep -qx "$f" "$work/contents.txt" || { echo "not in the package: $f"; exit 1; }
 done
@@ -37,6 +40,15 @@ else
 fi
 depends=$(dpkg-deb --field "$deb" Depends)
 [[ $depends == *libc6* ]] || { echo "no computed Depends: $depends"; exit 1; }
+if [ -n "$with_python" ]; then  # the module's interpreter version (its extension ABI) and NumPy
+  py=$(sed -n 's/^Python3_EXECUTABLE:FILEPATH=//p' "$build/CMakeCache.txt")
+  pyver=$("$py" -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+  [[ $depends == *"python3 (>= $pyver)"* && $depends == *"python3 (<< "* && $depends == *python3-numpy* ]] ||
+    { echo "Depends do not name Python $pyver and NumPy: $depends"; exit 1; }
+fi
+if grep -q '^SUBSIM_MPI:BOOL=OFF' "$build/CMakeCache.txt" && [[ $depends == *openmpi* || $depends == *libmpi* ]]; then
+  echo "a build without MPI made a package that depends on Open MPI: $depends"; exit 1
+fi
 # Every dependency is a Debian package apt can install here.
 apt-get install --simulate --no-install-recommends "$deb" > "$work/apt.log" 2>&1 || { cat "$work/apt.log"; exit 1; }
 grep -q "^Inst subsim " "$work/apt.log" || { echo "apt would not install subsim:"; cat "$work/apt.log"; exit 1; }
