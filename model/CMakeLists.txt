@@ -14,6 +14,7 @@ add_library(subsim_model
   jets_8.cc
   jets_12.cc
   maneuver.cc
+  race_eom.cc
   schedule.cc
   simulator.cc
   terms.cc

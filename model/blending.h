@@ -44,11 +44,12 @@ Aero<T> Dynamics<T>::aero(const std::array<T, 6>& nu, const PropulsionOut<T>& pr
   } else {
     a.cross = crossflow(nu);
   }
-  if (has_race_ && motor_ != MotorCommand::Speed && (opt_.race_model || with_race_log)) {
+  if (race_.present() && motor_ != MotorCommand::Speed && (opt_.race_model || with_race_log)) {
     const auto& pr = veh_->propulsion.rihsim;
     T n_c0 = prop.rps;
     if (opt_.c0_steady_at_speed) n_c0 = T(steady_rps(value_of(nu[0])));
-    a.race = race_velocities(race_c_, coef_[kfwd_], coef_[krev_], prop.va, pr.diameter, prop.ktt, prop.s_adv, n_c0);
+    a.race = race_velocities(race_.constants(), coef_[race_.kfwd()], coef_[race_.krev()], prop.va, pr.diameter,
+                             prop.ktt, prop.s_adv, n_c0);
     a.has_race = true;
   }
   return a;

@@ -27,6 +27,7 @@
 #include "model/maneuver.h"
 #include "model/math.h"
 #include "model/race.h"
+#include "model/race_eom.h"
 #include "model/terms.h"
 #include "model/vehicle.h"
 #include "model/vortex.h"
@@ -55,12 +56,6 @@ struct BuoyancyState {
 template <typename T>
 struct FlowAngles {
   T alpha{0.0}, beta{0.0}, speed{0.0};
-};
-
-// Effective angles of attack (spec §7.1).
-template <typename T>
-struct EffectiveAngles {
-  T dre{0.0}, dsse{0.0}, dspe{0.0};
 };
 
 // Everything a right-hand-side evaluation can report (the diagnostic output columns).
@@ -170,7 +165,9 @@ class Dynamics {
   // The race is computed when the race model is on, or for the log (`with_race_log`).
   Aero<T> aero(const std::array<T, 6>& nu, const PropulsionOut<T>& prop, bool with_race_log = false) const;
   // Race-corrected stability indices G_v, G_h at the given race (spec §12).
-  std::pair<T, T> race_indices(const std::array<T, 6>& nu, const RaceOut<T>& race) const;
+  std::pair<T, T> race_indices(const std::array<T, 6>& nu, const RaceOut<T>& race) const {
+    return race_.indices(*veh_, nu, race);
+  }
   bool race_on() const { return opt_.race_model; }
   PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state, const T& command) const;
   // Constant-C_D crossflow (§4.3) and, when `zero` is given, the zero-speed local-C_D(Re)
@@ -194,7 +191,6 @@ class Dynamics {
   // Once-per-run setup of each force component (called by the constructor, in this order).
   void init_mass_matrix();
   void init_polynomial();
-  void init_race();
   void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
   void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
   // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.
@@ -205,7 +201,9 @@ class Dynamics {
   std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
   void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch, double* power_out) const;
   void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r, std::array<T, 6>& f,
-                   EffectiveAngles<T>* eff_out, std::array<T, 6>* f0 = nullptr) const;
+                   EffectiveAngles<T>* eff_out, std::array<T, 6>* f0 = nullptr) const {
+    race_.forces(nu, c.dr, c.dss, c.dsp, r, coef_, f, eff_out, f0);
+  }
   void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
                  std::array<T, kMonoCount>& m) const;
   PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;
@@ -228,15 +226,9 @@ class Dynamics {
   std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_, high_const_, high_var_;
   // Passive mode: control and star terms (they may do work), kept apart from the hull's own.
   std::vector<Active> ctrl_const_, ctrl_var_, eta_ctrl_const_, eta_ctrl_var_;
-  int xuabu_ = -1;  // passive mode: the axial drag X_u|u|, never blended away
-  // Race EOM coefficient ids and signs (§7.4).
-  int xdre2_, xdsse2_, xdspe2_, ydre_, ydre3_, ydre3r_, ndre_, ndre3_, ndre3r_, kdre_, kdre3_;
-  int zdsse_, zdspe_, zdsse3_, zdspe3_, zdsse3r_, zdspe3r_, mdsse_, mdspe_, mdsse3_, mdspe3_;
-  int mdsse3r_, mdspe3r_, kdsse_, kdspe_, kdsse3_, kdspe3_, kdsse3r_, kdspe3r_, kpabp_;
-  int kfwd_, krev_, delim_, delimr_;
-  double sigma_r_ = 1, sigma_s_ = 1;
-  RaceConstants race_c_;
-  bool has_race_ = false;     // rihsim propulsion and race geometry present
+  int xuabu_ = -1;            // passive mode: the axial drag X_u|u|, never blended away
+  int kpabp_ = -1;            // K_p|p| (the roll damping of revised_hydrodynamics.h)
+  RaceEom race_;              // the race EOM and effective angles (model/race_eom.h)
   std::vector<double> cval_;  // value parts of coef_
   int k4s_id_;
   Crossflow crossflow_;  // the strip integrals' stations and weights (model/crossflow.h)

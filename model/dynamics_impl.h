@@ -51,7 +51,8 @@ Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> 
     throw std::logic_error("Dynamics: coefficient vector has the wrong size");
   init_mass_matrix();
   init_polynomial();
-  init_race();
+  race_ = RaceEom(v, opt_, cval_, motor_);
+  kpabp_ = term_id_or_die("KPABP");
   k4s_id_ = term_id_or_die("K4S");
   ki_id_ = term_id_or_die("KI");
   vortex_on_ = opt_.vortex_mode != VortexMode::Off && v.sail.present;
