@@ -21,7 +21,6 @@ KNOWN = {
     "model/simulator_impl.h": (891, "the runner: split into the integrator and its event parts"),
     "io/input.cc": (633, "the YAML reader and the UTF-8 and name-list helpers: to split"),
     "scripts/make_vehicles.py": (669, "the generator of the shipped vehicles: data tables to move out"),
-    "subsim::run_verification": (344, "one function per check of verify"),
     "subsim::compute_metric": (245, "one function per metric family"),
     "subsim::load_fit_config": (217, "the fit file: one reader per section"),
     "subsim::load_maneuver": (217, "the maneuver file: one reader per section"),
