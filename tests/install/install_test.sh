@@ -33,27 +33,28 @@ grep -q SUBSIM_DATASETS "$work/err.txt" || { echo "no hint about SUBSIM_DATASETS
 cmake -S "$consumer" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" ||
   { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/consumer" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
+# A consumer built with packages made unfindable: it configures, builds, and its link line names
+# none of the libraries in FORBIDDEN (a regular expression).
+#   limited_consumer NAME FORBIDDEN PACKAGE...
+limited_consumer() {
+  local name=$1 forbidden=$2
+  shift 2
+  local off=()
+  for p in "$@"; do off+=("-DCMAKE_DISABLE_FIND_PACKAGE_$p=ON"); done
+  cmake -S "$(dirname "$consumer")/$name" -B "$work/$name" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+        "${off[@]}" > "$work/${name}_configure.log" 2>&1 ||
+    { echo "$name does not configure without $*:"; cat "$work/${name}_configure.log"; exit 1; }
+  cmake --build "$work/$name" -j2 > "$work/${name}_build.log" 2>&1 || { cat "$work/${name}_build.log"; exit 1; }
+  if grep -riE "$forbidden" "$work/$name/CMakeFiles/consumer.dir/link.txt"; then
+    echo "$name links a dependency it should not need"; exit 1
+  fi
+}
 # Files without the fitting stack (subsim::io), with Ceres, SUNDIALS, Boost and Threads out of
-# reach: it configures, its link line names none of them, and it gets the same numbers.
-cmake -S "$(dirname "$consumer")/io_only" -B "$work/io_only" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
-      -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON \
-      -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON > "$work/io_configure.log" 2>&1 ||
-  { echo "an io consumer does not configure without Ceres, SUNDIALS, Boost:"; cat "$work/io_configure.log"; exit 1; }
-cmake --build "$work/io_only" -j2 > "$work/io_build.log" 2>&1 || { cat "$work/io_build.log"; exit 1; }
-if grep -riE "ceres|sundials|boost|glog" "$work"/io_only/CMakeFiles/consumer.dir/link.txt; then
-  echo "the io consumer links a dependency it should not need"; exit 1
-fi
+# reach; it gets the same numbers (below).
+limited_consumer io_only "ceres|sundials|boost|glog" Ceres SUNDIALS Boost Threads
 # The physics alone (subsim::model) with yaml-cpp and nlohmann-json out of reach as well: it
-# configures and links with Eigen only, and its coast-down meets the closed form.
-cmake -S "$(dirname "$consumer")/physics_only" -B "$work/physics_only" -DCMAKE_PREFIX_PATH="$prefix" \
-      -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_FIND_PACKAGE_yaml-cpp=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON \
-      -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON \
-      -DCMAKE_DISABLE_FIND_PACKAGE_Boost=ON -DCMAKE_DISABLE_FIND_PACKAGE_Threads=ON > "$work/ph_configure.log" 2>&1 ||
-  { echo "a physics-only consumer does not configure with Eigen alone:"; cat "$work/ph_configure.log"; exit 1; }
-cmake --build "$work/physics_only" -j2 > "$work/ph_build.log" 2>&1 || { cat "$work/ph_build.log"; exit 1; }
-if grep -riE "yaml|json|ceres|sundials|boost|glog" "$work"/physics_only/CMakeFiles/consumer.dir/link.txt; then
-  echo "the physics-only consumer links a dependency it should not need"; exit 1
-fi
+# links with Eigen only, and its coast-down meets the closed form.
+limited_consumer physics_only "yaml|json|ceres|sundials|boost|glog" yaml-cpp nlohmann_json Ceres SUNDIALS Boost Threads
 ph=$("$work/physics_only/consumer") || { echo "the physics-only consumer's coast-down is off its closed form: $ph"; exit 1; }
 echo "physics-only consumer (Eigen alone): $ph"
 data=$prefix/share/subsim/datasets
