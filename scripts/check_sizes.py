@@ -18,7 +18,6 @@ root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.pat
 FILE_LIMIT, FUNCTION_LIMIT = 600, 120
 # Larger than the limits today, with their length now: each is to be split, none may grow.
 KNOWN = {
-    "model/simulator_impl.h": (891, "the runner: split into the integrator and its event parts"),
     "io/input.cc": (633, "the YAML reader and the UTF-8 and name-list helpers: to split"),
     "scripts/make_vehicles.py": (669, "the generator of the shipped vehicles: data tables to move out"),
     "subsim::compute_metric": (245, "one function per metric family"),
@@ -33,7 +32,6 @@ KNOWN = {
     "subsim::fit_multistart": (135, "starts, runs and the summary apart"),
     "subsim::evaluate_thesis_claims": (131, "the claims as a table"),
     "subsim::prediction_files": (128, "one writer per file"),
-    "subsim::detail::Runner::run_listing": (126, "the listing mode as its own runner"),
 }
 
 
