@@ -2,6 +2,7 @@
 // `subsim fit`: coefficients from trials, with the goodness-of-fit verdict (docs/fitting.md).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -77,7 +78,6 @@ FitConfig fit_config_of(const po::variables_map& vm) {
   FitConfig cfg;
   if (vm.count("config")) cfg = load_fit_config(vm["config"].as<std::string>());
   if (vm.count("vehicle")) cfg.vehicle = vm["vehicle"].as<std::string>();
-  if (cfg.vehicle.empty()) throw Usage("give --vehicle or a fit file with `vehicle:`");
   if (vm.count("set"))
     for (const auto& e : vm["set"].as<std::vector<std::string>>()) cfg.set.push_back(e);
   MeasurementFormat cli_format;
@@ -94,7 +94,6 @@ FitConfig fit_config_of(const po::variables_map& vm) {
       if (eq == std::string::npos) throw Usage("--trial: expected MANEUVER=DATA.csv, got `" + spec + "`");
       cfg.trials.push_back({spec.substr(0, eq), spec.substr(eq + 1), cli_format, {}});
     }
-  if (cfg.trials.empty()) throw Usage("give at least one --trial or a fit file with `trials:`");
   if (vm.count("free")) {
     cfg.free.clear();
     for (const auto& n : parse_name_list(vm["free"].as<std::string>(), "--free")) {
@@ -104,7 +103,6 @@ FitConfig fit_config_of(const po::variables_map& vm) {
       cfg.free.push_back(c);
     }
   }
-  if (cfg.free.empty()) throw Usage("give --free or a fit file with `free:`");
   if (vm.count("sensors")) cfg.sensors = vm["sensors"].as<std::string>();
   if (vm.count("priors-from")) cfg.priors_from = vm["priors-from"].as<std::string>();
   if (vm.count("start-from")) cfg.start_from = vm["start-from"].as<std::string>();
@@ -117,8 +115,7 @@ FitConfig fit_config_of(const po::variables_map& vm) {
       char* end = nullptr;
       const std::string num = e.substr(eq + 1);
       const double v = std::strtod(num.c_str(), &end);
-      if (num.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v))
-        throw Usage("--sigma " + e + ": expected a positive value");
+      if (num.empty() || *end != '\0') throw Usage("--sigma " + e + ": expected a number");
       if (std::find(given.begin(), given.end(), *c) != given.end())
         throw Usage("--sigma: `" + e.substr(0, eq) + "` is given twice; give each channel's σ once");
       given.push_back(*c);
@@ -133,11 +130,8 @@ FitConfig fit_config_of(const po::variables_map& vm) {
   else if (vm.count("loss-scale"))
     throw Usage("--loss-scale needs --loss");
   if (vm.count("max-iterations")) cfg.max_iterations = vm["max-iterations"].as<int>();
-  if (cfg.max_iterations && *cfg.max_iterations < 0) throw Usage("--max-iterations: expected a count >= 0");
   if (vm.count("model")) cfg.model = model_kind(vm);
   if (vm.count("duration")) cfg.duration = vm["duration"].as<double>();
-  if (cfg.duration && (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)))
-    throw Usage("--duration: expected a positive number");
   if (vm.count("tie"))
     for (const auto& e : vm["tie"].as<std::vector<std::string>>()) cfg.ties.push_back(parse_tie(e, "--tie"));
   if (vm.count("bias")) cfg.bias = parse_channel_list(vm["bias"].as<std::string>(), "--bias");
@@ -147,13 +141,16 @@ FitConfig fit_config_of(const po::variables_map& vm) {
   if (vm.count("inputs")) cfg.inputs = parse_inputs(vm["inputs"].as<std::string>(), "--inputs");
   if (vm.count("clip")) cfg.clip = true;
   if (vm.count("segment")) cfg.segment = vm["segment"].as<double>();
-  if (cfg.segment && (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)))
-    throw Usage("--segment: expected a positive number of seconds");
   if (vm.count("multistart")) cfg.multistart = vm["multistart"].as<int>();
   if (vm.count("seed")) cfg.seed = vm["seed"].as<std::uint64_t>();
   if (vm.count("cross-validate")) cfg.cross_validate = true;
-  if (cfg.multistart && *cfg.multistart < 1) throw Usage("--multistart: expected at least 1");
-  if (cfg.cross_validate && cfg.trials.size() < 2) throw Usage("--cross-validate: needs at least 2 trials");
+  // A rule broken by an option names the option; by a key of the --config file, the file's key.
+  validate(cfg, FitSource::CommandLine, [&](std::string key) {
+    std::replace(key.begin(), key.end(), '_', '-');
+    if (vm.count(key)) return "--" + key;
+    std::replace(key.begin(), key.end(), '-', '_');
+    return cfg.file + ": " + key;
+  });
   return cfg;
 }
 

@@ -411,11 +411,35 @@ std::vector<std::string> apply_priors(const Vehicle& pv, std::vector<FreeCoeffic
   return without;
 }
 
+void validate(const FitConfig& cfg, FitSource source, const FitKeyName& name) {
+  const bool cli = source == FitSource::CommandLine;
+  auto key = [&](std::string k) {  // the caller's name of a key
+    if (name) return name(k);
+    if (!cli) return k;
+    std::replace(k.begin(), k.end(), '_', '-');
+    return "--" + k;
+  };
+  ErrorList errs;
+  auto bad = [&](const std::string& what) { errs.add("fit: " + what); };
+  if (cfg.vehicle.empty()) bad(cli ? "give --vehicle or a fit file with `vehicle:`" : "no vehicle given");
+  if (cfg.trials.empty()) bad(cli ? "give at least one --trial or a fit file with `trials:`" : "no trial given");
+  if (cfg.free.empty()) bad(cli ? "give --free or a fit file with `free:`" : "no free coefficient given");
+  for (const auto& [c, v] : cfg.sigma)
+    if (!(v > 0) || !std::isfinite(v))
+      bad((cli ? key("sigma") + " " : "sigma of ") + std::string(column_names()[c]) + ": expected a positive value");
+  if (cfg.max_iterations && *cfg.max_iterations < 0) bad(key("max_iterations") + ": expected a count >= 0");
+  if (cfg.duration && (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)))
+    bad(key("duration") + ": expected a positive number");
+  if (cfg.segment && (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)))
+    bad(key("segment") + ": expected a positive number of seconds");
+  if (cfg.multistart && *cfg.multistart < 1) bad(key("multistart") + ": expected at least 1");
+  if (cfg.cross_validate && cfg.trials.size() < 2) bad(key("cross_validate") + ": needs at least 2 trials");
+  errs.throw_if_any();
+}
+
 PreparedFit prepare_fit(const FitConfig& cfg) {
+  validate(cfg);
   auto bad = [](const std::string& what) { throw InputError({"fit: " + what}); };
-  if (cfg.vehicle.empty()) bad("no vehicle given");
-  if (cfg.trials.empty()) bad("no trial given");
-  if (cfg.free.empty()) bad("no free coefficient given");
   PreparedFit p;
   for (const auto& e : cfg.set) p.overrides.push_back(parse_override(e));
   p.vehicle_path = resolve_vehicle(cfg.vehicle);
@@ -485,31 +509,18 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
     }
   }
   for (const auto& [c, pos] : cfg.sensor_positions) s.sensor_position[c] = pos;
-  for (const auto& [c, v] : cfg.sigma) {
-    if (!(v > 0) || !std::isfinite(v))
-      bad(std::string("sigma of ") + column_names()[c] + ": expected a positive value");
-    s.sigma[c] = v;
-  }
+  for (const auto& [c, v] : cfg.sigma) s.sigma[c] = v;
   if (cfg.loss) s.loss = *cfg.loss;
   s.max_iterations = cfg.max_iterations.value_or(100);
-  if (s.max_iterations < 0) bad("max_iterations: expected a count >= 0");
   s.sim.model = cfg.model.value_or(ModelKind::Revised);
-  if (cfg.duration) {
-    if (!(*cfg.duration > 0) || !std::isfinite(*cfg.duration)) bad("duration: expected a positive number");
-    s.sim.duration = *cfg.duration;
-  }
+  if (cfg.duration) s.sim.duration = *cfg.duration;
   s.ties = cfg.ties;
   s.bias_channels = cfg.bias;
   s.current = cfg.current;
   s.initial_offsets = cfg.initial_state;
   s.inputs = cfg.inputs;
   s.clip = cfg.clip;
-  if (cfg.segment) {
-    if (!(*cfg.segment > 0) || !std::isfinite(*cfg.segment)) bad("segment: expected a positive number of seconds");
-    s.segment = *cfg.segment;
-  }
-  if (cfg.multistart && *cfg.multistart < 1) bad("multistart: expected at least 1");
-  if (cfg.cross_validate && p.trials.size() < 2) bad("cross_validate: needs at least 2 trials");
+  if (cfg.segment) s.segment = *cfg.segment;
   return p;
 }
 

@@ -6,6 +6,7 @@
 // shared by the fit file and the command line.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -54,6 +55,19 @@ struct FitConfig {
 
 // Throws InputError listing every problem found.
 FitConfig load_fit_config(const std::string& path);
+
+// Where a fit's options were given, for validate()'s messages: a fit file or Python (their keys,
+// `max_iterations`), or the command line (`--max-iterations`, or NAME: key for a key that came
+// from the fit file under --config, as `name` tells).
+enum class FitSource { File, CommandLine };
+using FitKeyName = std::function<std::string(const std::string& key)>;
+
+// The rules of a fit's options, wherever they were given (the fit file, the command line,
+// Python): a vehicle, at least one trial and one free coefficient; each σ positive; max_iterations
+// ≥ 0; duration and segment positive; multistart ≥ 1; cross-validation over at least 2 trials.
+// prepare_fit() applies them (so do the fit file and Python through it); the command line
+// applies them first, to name its own options. Throws InputError listing every problem.
+void validate(const FitConfig& cfg, FitSource source = FitSource::File, const FitKeyName& name = {});
 
 // A fit ready to run, made from a FitConfig: the vehicle (shipped name or path, the `set`
 // overrides applied), every trial's maneuver and measurements loaded (the same maneuver twice is

@@ -15,7 +15,7 @@
 
 #include "model/interrupt.h"
 #include "model/math.h"
-#include "model/simulator.h"
+#include "model/trajectory.h"
 
 namespace subsim {
 namespace detail {

@@ -5,17 +5,18 @@
 //
 // Dynamics<T> is built once per run from the constant Vehicle and the T-valued dimensional
 // coefficients (so that Jets can carry derivatives with respect to any coefficient, added masses
-// included). It holds no per-run state: every method is const.
-//
-// The force terms, in the order they are summed (spec §3.1, RHS = BRHS + LOFRAC·DRHS + UPFRAC·ZRHS),
-// each defined in its own file (listed in model/dynamics_impl.h):
-//   rigid_body()      rigid-body velocity terms moved to the RHS      §2.3   rigid_body.h
-//   hydrostatics()    weight and buoyancy                              §2.4   hydrostatics.h
-//   propulsion()      F_xp = thrust − drag, and the shaft torque       §5     propulsion.h
-//   crossflow()       strip integrals (the Crossflow part), blended    §4     crossflow.h, blending.h
-//   polynomial()      the Revised Standard / 2510 terms (DRHS, ZRHS)   §3.3   revised_hydrodynamics.h
-//   race_forces()     effective angles and the race EOM                §7     race_eom.h
-// and accelerations() solves A·ẋ = RHS with the 6×6 mass matrix A of §2.2.
+// included). It holds no per-run state: every method is const. It holds the force parts, each
+// built once from the vehicle (and the options and coefficients it needs) and defined in its own
+// file, and sums them in this order (spec §3.1, RHS = BRHS + LOFRAC·DRHS + UPFRAC·ZRHS):
+//   RigidBody<T>        rigid-body velocity terms moved to the RHS   §2.3       rigid_body.h
+//   Hydrostatics        weight and buoyancy                           §2.4       hydrostatics.h
+//   PropulsionForces    F_xp = thrust − drag, and the shaft torque    §5         propulsion.h
+//   Crossflow           strip integrals, blended (Dynamics::aero)     §4, §4.6   crossflow.h, blending.h
+//   PolynomialTerms<T>  the Revised Standard / 2510 terms (DRHS, ZRHS) §3.3–3.4  revised_hydrodynamics.h
+//   RaceEom             effective angles and the race EOM             §6, §7     race_eom.h
+//   the sail vortex     its shed-vorticity history, given per call    §8         vortex.h
+// then the passive mode's power limit (limit_power), and accelerations() solves A·ν̇ = RHS with
+// the 6×6 mass matrix A of §2.2 (RigidBody).
 #pragma once
 
 #include <Eigen/Dense>
@@ -23,34 +24,22 @@
 #include <cmath>
 #include <vector>
 
+#include "model/control_inputs.h"
 #include "model/crossflow.h"
+#include "model/hydrostatics.h"
 #include "model/maneuver.h"
 #include "model/math.h"
+#include "model/products.h"
+#include "model/propulsion.h"
 #include "model/race.h"
 #include "model/race_eom.h"
+#include "model/revised_hydrodynamics.h"
+#include "model/rigid_body.h"
 #include "model/terms.h"
 #include "model/vehicle.h"
 #include "model/vortex.h"
 
 namespace subsim {
-
-template <typename T>
-struct ControlInputs {
-  T dr{0.0}, dss{0.0}, dsp{0.0}, db{0.0};  // rad
-  T command{0.0};                          // per MotorCommand
-  // The passive mode's power limit (Dynamics::limit_power): −1 applies it where the hull's power
-  // P > 0; 0 and 1 hold it off or on whatever the sign of P, for an integrator that locates the
-  // switches itself (the limited force is then smooth over a step). If set, P (its value part)
-  // is written to *hull_power.
-  int power_branch = -1;
-  double* hull_power = nullptr;
-};
-
-// Buoyancy in force at a time: B and the buoyancy moment arm sum Σ r_i B_i (piecewise constant).
-struct BuoyancyState {
-  double b = 0;
-  std::array<double, 3> moment{};  // Σ r_i B_i
-};
 
 // Angle of attack, sideslip and speed of one state (spec §1.1).
 template <typename T>
@@ -73,19 +62,6 @@ struct Diagnostics {
   double w_minus_b = 0;
 };
 
-template <typename T>
-struct PropulsionOut {
-  T thrust{0.0}, drag{0.0}, fxp{0.0};
-  T qprop{0.0};       // torque entering K (before prop_torque_sign)
-  T eta{0.0};         // η
-  T eta_factor{0.0};  // multiplier of the η terms: (η − 1), (Cη − 1) or Healey's ε
-  T rps_dot{0.0};     // shaft acceleration (torque and power motors)
-  T rps{0.0};         // the shaft speed used
-  T va{0.0};          // advance speed V_a (rihsim)
-  T s_adv{0.0};       // V_a² + (nD)² (rihsim)
-  T ktt{0.0};         // β-form thrust coefficient KTT(JB) (rihsim)
-};
-
 // The hydrodynamic state of one evaluation that the listing holds over a step: the blended
 // crossflow CROSS, the blending fractions and the propeller race (spec §4.6, §6).
 template <typename T>
@@ -97,35 +73,6 @@ struct Aero {
   Aero() {
     for (auto& c : cross) c = T(0.0);
   }
-};
-
-// The pairwise products of the body velocities, formed once per evaluation and shared by the
-// rigid-body terms and the hydrodynamic monomials.
-template <typename T>
-struct Products {
-  T uu, uv, uw, up, uq, ur, vv, vw, vp, vq, vr, ww, wp, wq, wr, pp, pq, pr, qq, qr, rr;
-  explicit Products(const std::array<T, 6>& n)
-      : uu(n[0] * n[0]),
-        uv(n[0] * n[1]),
-        uw(n[0] * n[2]),
-        up(n[0] * n[3]),
-        uq(n[0] * n[4]),
-        ur(n[0] * n[5]),
-        vv(n[1] * n[1]),
-        vw(n[1] * n[2]),
-        vp(n[1] * n[3]),
-        vq(n[1] * n[4]),
-        vr(n[1] * n[5]),
-        ww(n[2] * n[2]),
-        wp(n[2] * n[3]),
-        wq(n[2] * n[4]),
-        wr(n[2] * n[5]),
-        pp(n[3] * n[3]),
-        pq(n[3] * n[4]),
-        pr(n[3] * n[5]),
-        qq(n[4] * n[4]),
-        qr(n[4] * n[5]),
-        rr(n[5] * n[5]) {}
 };
 
 // Consistent-mode state: body velocities, earth position, unit quaternion (scalar first), shaft.
@@ -169,69 +116,46 @@ class Dynamics {
     return race_.indices(*veh_, nu, race);
   }
   bool race_on() const { return opt_.race_model; }
-  PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state, const T& command) const;
+  PropulsionOut<T> propulsion(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
+    return prop_.forces(nu, rps_state, command);
+  }
   // Constant-C_D crossflow (§4.3) and, when `zero` is given, the zero-speed local-C_D(Re)
   // integral between x_t and x_b (§4.4) from the same station loop.
   // `revised = false` skips the constant-C_D sums (their weight LOFRAC is 0).
   std::array<T, 6> crossflow(const std::array<T, 6>& nu, std::array<T, 6>* zero = nullptr, bool revised = true) const {
     return crossflow_.forces(nu, coef_, opt_.crosopt, zero, revised);
   }
-  void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
+  void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const { body_.accelerations(rhs, acc); }
   void diagnostics_common(const std::array<T, 6>& nu, Diagnostics<T>& d) const;
   // Motor torque Q_m for the torque and power commands at shaft speed rps (rev/s).
-  T motor_torque(const T& command, const T& rps) const;
+  T motor_torque(const T& command, const T& rps) const { return prop_.motor_torque(command, rps); }
 
   // Mass matrix (for tests and reports).
-  const Eigen::Matrix<T, 6, 6>& mass_matrix() const { return a_; }
+  const Eigen::Matrix<T, 6, 6>& mass_matrix() const { return body_.mass_matrix(); }
 
   // Shaft speed (rev/s) in steady self-propulsion at forward speed u; NaN-free for any u.
-  double steady_rps(double u) const;
+  double steady_rps(double u) const { return prop_.steady_rps(u); }
 
  private:
-  // Once-per-run setup of each force component (called by the constructor, in this order).
-  void init_mass_matrix();
-  void init_polynomial();
-  void rigid_body(const Products<T>& P, std::array<T, 6>& f) const;
-  void hydrostatics(const std::array<T, 3>& gb, const BuoyancyState& b, std::array<T, 6>& f) const;
-  // DRHS (weighted by lofrac) and ZRHS (weighted by upfrac), added to f.
-  // fd gets the hull's own forces (the passive mode limits their power), fc the control and
-  // star terms; outside the passive mode everything goes to fd.
-  void polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c, const T& eta_factor,
-                  const T& lofrac, const T& upfrac, std::array<T, 6>& fd, std::array<T, 6>& fc) const;
-  std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
   void limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, int branch, double* power_out) const;
   void race_forces(const std::array<T, 6>& nu, const ControlInputs<T>& c, const RaceOut<T>& r, std::array<T, 6>& f,
                    EffectiveAngles<T>* eff_out, std::array<T, 6>* f0 = nullptr) const {
     race_.forces(nu, c.dr, c.dss, c.dsp, r, coef_, f, eff_out, f0);
   }
-  void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
-                 std::array<T, kMonoCount>& m) const;
-  PropulsionOut<T> prop_rihsim(const std::array<T, 6>& nu, const T& rps, const T& command) const;
 
   const Vehicle* veh_;
   ModelOptions opt_;
   std::vector<T> coef_;
   MotorCommand motor_;
-  Eigen::Matrix<T, 6, 6> a_, ainv_, ma_;  // ma_: symmetric added mass (passive mode)
-  Eigen::Matrix<double, 6, 6> ainvd_;
-  bool ainv_const_ = true;
-  std::array<bool, kMonoCount> need_{};  // monomials used by an active term
+  PropulsionForces prop_;  // propeller, shaft and drag (model/propulsion.h)
+  RigidBody<T> body_;
+  Hydrostatics statics_;  // weight and buoyancy (model/hydrostatics.h)      // the mass matrix and the rigid-body terms
+                          // (model/rigid_body.h)
   bool vortex_on_ = false;
   int ki_id_ = -1;
-  double mass_;
-  // Active polynomial terms (nonzero coefficient): equation, monomial, coefficient id.
-  struct Active {
-    int eq, mono, id;
-  };
-  std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_, high_const_, high_var_;
-  // Passive mode: control and star terms (they may do work), kept apart from the hull's own.
-  std::vector<Active> ctrl_const_, ctrl_var_, eta_ctrl_const_, eta_ctrl_var_;
-  int xuabu_ = -1;            // passive mode: the axial drag X_u|u|, never blended away
-  int kpabp_ = -1;            // K_p|p| (the roll damping of revised_hydrodynamics.h)
-  RaceEom race_;              // the race EOM and effective angles (model/race_eom.h)
-  std::vector<double> cval_;  // value parts of coef_
-  int k4s_id_;
-  Crossflow crossflow_;  // the strip integrals' stations and weights (model/crossflow.h)
+  PolynomialTerms<T> poly_;  // the Revised Standard / 2510 terms (model/revised_hydrodynamics.h)
+  RaceEom race_;             // the race EOM and effective angles (model/race_eom.h)
+  Crossflow crossflow_;      // the strip integrals' stations and weights (model/crossflow.h)
 };
 
 // Rotation body -> earth from a (not necessarily unit) quaternion, scalar first.

@@ -2,58 +2,29 @@
 // Template definitions of Dynamics<T>; included by dynamics.h. Dynamics<double> is
 // instantiated once in dynamics.cc.
 //
-// The force model, one file per component (the block diagram of the EOM):
-//   model/rigid_body.h               mass matrix A and rigid-body terms       §2.2, §2.3
-//   model/hydrostatics.h             weight and buoyancy                      §2.4
-//   model/revised_hydrodynamics.h    DRHS polynomial and ZRHS fin terms       §3.3, §3.4
-//   model/crossflow.h                strip integrals, zero speed (a part)     §4.1–4.5
-//   model/blending.h                 LOFRAC/UPFRAC blending, the race state   §4.6, §6
-//   model/propulsion.h               propeller, shaft, drag                   §5
-//   model/race_eom.h                 race, effective angles, race EOM         §6, §7
-//   model/vortex.h                   sail vortex                              §8
-// assembled below in body_rhs(), and derivative(), which solves A ν̇ = RHS and adds the
-// kinematics.
+// The constructor builds the force parts (listed in model/dynamics.h); body_rhs() sums them in
+// their fixed order, and derivative() solves A ν̇ = RHS and adds the kinematics.
 #pragma once
 
 #include <algorithm>
 #include <stdexcept>
 #include <tuple>
 
-namespace subsim {
-
-namespace detail {
-// True if a coefficient carries a derivative (a Jet with a nonzero dual part).
-template <typename T>
-bool has_derivative(const T& x) {
-  if constexpr (std::is_same_v<T, double>) {
-    return false;
-  } else {
-    return !x.v.isZero();
-  }
-}
-}  // namespace detail
-
-}  // namespace subsim
-
 #include "model/blending.h"
-#include "model/hydrostatics.h"
-#include "model/propulsion.h"
 #include "model/race_eom.h"
-#include "model/revised_hydrodynamics.h"
-#include "model/rigid_body.h"
 
 namespace subsim {
 
 template <typename T>
 Dynamics<T>::Dynamics(const Vehicle& v, const ModelOptions& opt, std::vector<T> coef, MotorCommand motor)
-    : veh_(&v), opt_(opt), coef_(std::move(coef)), motor_(motor), mass_(v.mass()) {
+    : veh_(&v), opt_(opt), coef_(std::move(coef)), motor_(motor) {
   if (static_cast<int>(coef_.size()) != term_count())
     throw std::logic_error("Dynamics: coefficient vector has the wrong size");
-  init_mass_matrix();
-  init_polynomial();
-  race_ = RaceEom(v, opt_, cval_, motor_);
-  kpabp_ = term_id_or_die("KPABP");
-  k4s_id_ = term_id_or_die("K4S");
+  prop_ = PropulsionForces(v, opt_, motor_);
+  body_ = RigidBody<T>(v, opt_, coef_);
+  statics_ = Hydrostatics(v);
+  poly_ = PolynomialTerms<T>(v, opt_, coef_);
+  race_ = RaceEom(v, opt_, poly_.values(), motor_);
   ki_id_ = term_id_or_die("KI");
   vortex_on_ = opt_.vortex_mode != VortexMode::Off && v.sail.present;
   crossflow_ = Crossflow(v);
@@ -64,15 +35,15 @@ void Dynamics<T>::body_rhs(const std::array<T, 6>& nu, const std::array<T, 3>& g
                            const BuoyancyState& b, const PropulsionOut<T>& prop, const Aero<T>& aero,
                            std::array<T, 6>& rhs, const VortexOut<T>* vort, EffectiveAngles<T>* eff_out) const {
   const Products<T> P(nu);
-  rigid_body(P, rhs);
-  hydrostatics(gb, b, rhs);
+  body_.forces(P, rhs);
+  statics_.forces(gb, b, rhs);
   rhs[0] += prop.fxp;
   rhs[3] += opt_.prop_torque_sign * prop.qprop;  // AMBIG-29
   // The hydrodynamic forces: fd the hull's own (crossflow, polynomial, race at zero deflection),
   // fc the control and star terms (the passive mode keeps them apart; otherwise fc stays 0).
   std::array<T, 6> fd = aero.cross, fc;
   for (auto& x : fc) x = T(0.0);
-  polynomial(nu, P, c, prop.eta_factor, aero.lofrac, aero.upfrac, fd, fc);
+  poly_.forces(nu, P, c, coef_, prop.eta_factor, aero.lofrac, aero.upfrac, body_, fd, fc);
   if (aero.has_race && (opt_.race_model || eff_out)) {
     if (opt_.passive && opt_.race_model) {  // the fins' response to the flow alone is the hull's
       std::array<T, 6> r0;
@@ -102,11 +73,12 @@ void Dynamics<T>::limit_power(const std::array<T, 6>& nu, std::array<T, 6>& fd, 
   for (int i = 1; i < 6; ++i) pw += nu[i] * fd[i];
   if (power_out) *power_out = value_of(pw);
   if (branch == 0 || (branch < 0 && !(value_of(pw) > 0.0))) return;
+  const Eigen::Matrix<T, 6, 6>& a = body_.mass_matrix();
   std::array<T, 6> mv;
   T den(0.0);
   for (int i = 0; i < 6; ++i) {
-    T s = a_(i, 0) * nu[0];
-    for (int j = 1; j < 6; ++j) s += a_(i, j) * nu[j];
+    T s = a(i, 0) * nu[0];
+    for (int j = 1; j < 6; ++j) s += a(i, j) * nu[j];
     mv[i] = s;
     den += nu[i] * s;
   }
@@ -137,23 +109,6 @@ FlowAngles<T> Dynamics<T>::flow_angles(const std::array<T, 6>& nu) const {
 template <typename T>
 double Dynamics<T>::beta_abs(const std::array<T, 6>& nu) const {
   return std::abs(value_of(flow_angles(nu).beta));
-}
-
-template <typename T>
-void Dynamics<T>::accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const {
-  if (ainv_const_) {  // no added mass is free: a double inverse (scalar-times-Jet products)
-    for (int i = 0; i < 6; ++i) {
-      T s = ainvd_(i, 0) * rhs[0];
-      for (int j = 1; j < 6; ++j) s += ainvd_(i, j) * rhs[j];
-      acc[i] = s;
-    }
-    return;
-  }
-  for (int i = 0; i < 6; ++i) {
-    T s = ainv_(i, 0) * rhs[0];
-    for (int j = 1; j < 6; ++j) s += ainv_(i, j) * rhs[j];
-    acc[i] = s;
-  }
 }
 
 template <typename T>

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "model/control_channels.h"
+#include "model/errors.h"
 #include "model/output_rows.h"
 #include "model/run_context.h"
 #include "model/step_inputs.h"

@@ -93,4 +93,16 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr double kRadToDeg = 180.0 / kPi;
 
+namespace detail {
+// True if a coefficient carries a derivative (a Jet with a nonzero dual part).
+template <typename T>
+bool has_derivative(const T& x) {
+  if constexpr (std::is_same_v<T, double>) {
+    return false;
+  } else {
+    return !x.v.isZero();
+  }
+}
+}  // namespace detail
+
 }  // namespace subsim

@@ -8,7 +8,7 @@
 
 #include "model/dynamics.h"
 #include "model/math.h"
-#include "model/simulator.h"
+#include "model/trajectory.h"
 
 namespace subsim {
 namespace detail {

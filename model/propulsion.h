@@ -1,17 +1,64 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Propulsion (spec §5): RIHSIM open-water tables, shaft dynamics and EHP drag; the command-speed
-// F_xp model; Healey's η model; constant-coefficient thrusters.
-//
-// Part of the force model: definitions of Dynamics<T> members, included by model/dynamics_impl.h
-// (which assembles the parts in Dynamics<T>::body_rhs). Templated on the scalar, so that double,
-// ceres::Jet and the CVODES right-hand side run the same code.
+// Propulsion (spec §5), a part: RIHSIM open-water tables, shaft dynamics and EHP drag; the
+// command-speed F_xp model; Healey's η model; constant-coefficient thrusters. Built once per run
+// from the vehicle, the options and the motor command; forces<T>() gives the propulsion of one
+// state for any scalar (double, ceres::Jet, the CVODES right-hand side). Summed by
+// Dynamics<T>::body_rhs.
 #pragma once
+
+#include <array>
+#include <cmath>
+
+#include "model/maneuver.h"
+#include "model/math.h"
+#include "model/terms.h"
+#include "model/vehicle.h"
 
 namespace subsim {
 
+template <typename T>
+struct PropulsionOut {
+  T thrust{0.0}, drag{0.0}, fxp{0.0};
+  T qprop{0.0};       // torque entering K (before prop_torque_sign)
+  T eta{0.0};         // η
+  T eta_factor{0.0};  // multiplier of the η terms: (η − 1), (Cη − 1) or Healey's ε
+  T rps_dot{0.0};     // shaft acceleration (torque and power motors)
+  T rps{0.0};         // the shaft speed used
+  T va{0.0};          // advance speed V_a (rihsim)
+  T s_adv{0.0};       // V_a² + (nD)² (rihsim)
+  T ktt{0.0};         // β-form thrust coefficient KTT(JB) (rihsim)
+};
+
+class PropulsionForces {
+ public:
+  PropulsionForces() = default;
+  PropulsionForces(const Vehicle& v, const ModelOptions& opt, MotorCommand motor)
+      : veh_(&v), jb_rule_(opt.jb_rule), eta_rule_(opt.eta_rule), eta_c_factor_(opt.eta_c_factor), motor_(motor) {}
+
+  // The propulsion at body velocities nu, shaft speed rps_state (rev/s; the state's, for the
+  // torque and power motors) and the motor command.
+  template <typename T>
+  PropulsionOut<T> forces(const std::array<T, 6>& nu, const T& rps_state, const T& command) const;
+  // Motor torque Q_m for the torque and power commands at shaft speed n (rev/s).
+  template <typename T>
+  T motor_torque(const T& command, const T& n) const;
+  // Shaft speed (rev/s) in steady self-propulsion at forward speed u; NaN-free for any u.
+  double steady_rps(double u) const;
+
+ private:
+  template <typename T>
+  PropulsionOut<T> rihsim(const std::array<T, 6>& nu, const T& rps_state, const T& command) const;
+
+  const Vehicle* veh_ = nullptr;
+  JbRule jb_rule_{};
+  EtaRule eta_rule_{};
+  bool eta_c_factor_ = false;
+  MotorCommand motor_ = MotorCommand::Rpm;
+};
+
 // §5.4: RIHSIM propulsion, evaluated from the given state (consistent mode: every stage).
 template <typename T>
-PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
+PropulsionOut<T> PropulsionForces::rihsim(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
   using std::sin;
   using std::sqrt;
   const Vehicle& veh = *veh_;
@@ -43,10 +90,10 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
   T ct(0.0), cq(0.0);
   if (value_of(s) > 0.0) {
     const T jb = nd / sqrt(s);
-    if (opt_.jb_rule == JbRule::Signed) {
+    if (jb_rule_ == JbRule::Signed) {
       const T jbs = sign_of(va) * jb;
       ct = pr.ktt(jbs), cq = pr.kqq(jbs);
-    } else if (opt_.jb_rule == JbRule::Slime || value_of(va) >= 0.0) {
+    } else if (jb_rule_ == JbRule::Slime || value_of(va) >= 0.0) {
       ct = pr.ktt(jb), cq = pr.kqq(jb);
     } else {
       // The mirrored flow; backing astern (n < 0) at the table's own astern efficiency, so that
@@ -79,7 +126,7 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
   const T rpm = 60.0 * n;
   if (std::abs(value_of(u)) > 0.01 && !pr.speed_of_rpm.empty()) {
     const T uc = pr.speed_of_rpm(abs_s(rpm)) * knot;
-    const double sgn = opt_.eta_rule == EtaRule::Signed ? sign_of(rpm) : 1.0;
+    const double sgn = eta_rule_ == EtaRule::Signed ? sign_of(rpm) : 1.0;
     o.eta = sgn * uc / u;
   }
   o.eta_factor = o.eta - 1.0;
@@ -87,7 +134,7 @@ PropulsionOut<T> Dynamics<T>::prop_rihsim(const std::array<T, 6>& nu, const T& r
 }
 
 template <typename T>
-T Dynamics<T>::motor_torque(const T& command, const T& n) const {
+T PropulsionForces::motor_torque(const T& command, const T& n) const {
   if (motor_ != MotorCommand::Power) return command;
   // Q = P/(2π n); guard n = 0 (AMBIG-41) with a floor of 1 rpm.
   const double nmin = 1.0 / 60.0;
@@ -96,7 +143,7 @@ T Dynamics<T>::motor_torque(const T& command, const T& n) const {
 }
 
 template <typename T>
-PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
+PropulsionOut<T> PropulsionForces::forces(const std::array<T, 6>& nu, const T& rps_state, const T& command) const {
   using std::log10;
   using std::sqrt;
   const Vehicle& veh = *veh_;
@@ -106,7 +153,7 @@ PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rp
     case PropulsionKind::None:
       return o;
     case PropulsionKind::Rihsim: {
-      if (motor_ != MotorCommand::Speed) return prop_rihsim(nu, rps_state, command);
+      if (motor_ != MotorCommand::Speed) return rihsim(nu, rps_state, command);
       // §5.5, PROPOPT 4: Feldman/2510 F_xp from the command speed u_c = command.
       const auto& pr = veh.propulsion.rihsim;
       const T& uc = command;
@@ -123,7 +170,7 @@ PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rp
       const double r2 = 0.5 * veh.constants.rho * veh.length * veh.length;
       o.fxp = r2 * ((pr.fxp_a[i] + dx) * u * u + pr.fxp_b[i] * cf * u * uc + pr.fxp_c[i] * cf * cf * uc * uc);
       o.thrust = o.fxp;
-      o.eta_factor = opt_.eta_c_factor ? T(cf * o.eta - 1.0) : T(o.eta - 1.0);  // AMBIG-19
+      o.eta_factor = eta_c_factor_ ? T(cf * o.eta - 1.0) : T(o.eta - 1.0);  // AMBIG-19
       return o;
     }
     case PropulsionKind::EtaModel: {
@@ -158,8 +205,7 @@ PropulsionOut<T> Dynamics<T>::propulsion(const std::array<T, 6>& nu, const T& rp
   return o;
 }
 
-template <typename T>
-double Dynamics<T>::steady_rps(double u) const {
+inline double PropulsionForces::steady_rps(double u) const {
   const Vehicle& v = *veh_;
   switch (v.propulsion.kind) {
     case PropulsionKind::Rihsim: {

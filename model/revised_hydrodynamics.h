@@ -1,13 +1,23 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Revised hydrodynamics (spec §3.3, §3.4): the Revised Standard / 2510 polynomial DRHS and the
-// zero-speed fin terms ZRHS, from one table of active terms and the monomials they need.
-//
-// Part of the force model: definitions of Dynamics<T> members, included by model/dynamics_impl.h
-// (which assembles the parts in Dynamics<T>::body_rhs). Templated on the scalar, so that double,
-// ceres::Jet and the CVODES right-hand side run the same code.
+// Revised hydrodynamics (spec §3.3, §3.4), a part that owns its data: the Revised Standard / 2510
+// polynomial DRHS and the zero-speed fin terms ZRHS, from one table of active terms (built once
+// per run from the coefficient table, the options and which coefficients are free) and the
+// monomials they need. Summed by Dynamics<T>::body_rhs; templated on the scalar, so that
+// double, ceres::Jet and the CVODES right-hand side run the same code.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <string_view>
+#include <utility>
+#include <vector>
+
+#include "model/control_inputs.h"
+#include "model/math.h"
+#include "model/products.h"
+#include "model/rigid_body.h"
+#include "model/terms.h"
+#include "model/vehicle.h"
 
 namespace subsim {
 
@@ -18,9 +28,54 @@ inline bool is_control_or_star(Mono m) {
   return m == Mono::uu || (k >= static_cast<int>(Mono::uu_dr) && k <= static_cast<int>(Mono::ur_dr));
 }
 
+// The active terms of the polynomial (nonzero or free coefficients) by group, and the monomials
+// they need.
+template <typename T>
+class PolynomialTerms {
+ public:
+  PolynomialTerms() = default;
+  PolynomialTerms(const Vehicle& v, const ModelOptions& opt, const std::vector<T>& coef);
+
+  // The value parts of the coefficients.
+  const std::vector<double>& values() const { return cval_; }
+
+  // §3.3: DRHS, the Revised Standard / 2510 polynomial (η terms carry eta_factor), weighted by
+  // LOFRAC; §3.4: ZRHS, the zero-speed fin crossflow drag and K_p|p| p|p|, weighted by UPFRAC;
+  // added to fd (the hull's own forces) and fc (the control and star terms, passive mode only).
+  // Passive mode: the Kirchhoff part of DRHS (body.kirchhoff) is not blended away,
+  // RHS = K + LOFRAC·(DRHS − K) + UPFRAC·ZRHS, and X_u|u| keeps its full weight.
+  void forces(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c, const std::vector<T>& coef,
+              const T& eta_factor, const T& lofrac, const T& upfrac, const RigidBody<T>& body, std::array<T, 6>& fd,
+              std::array<T, 6>& fc) const;
+
+ private:
+  void monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
+                 std::array<T, kMonoCount>& m) const;
+
+  // An active term: equation, monomial, coefficient id.
+  struct Active {
+    int eq, mono, id;
+  };
+  bool passive_ = false, arap_ = false;
+  double x_stern_ = 0;
+  std::array<bool, kMonoCount> need_{};  // monomials used by an active term
+  std::vector<Active> hull_const_, hull_var_, eta_const_, eta_var_, high_const_, high_var_;
+  // Passive mode: control and star terms (they may do work), kept apart from the hull's own.
+  std::vector<Active> ctrl_const_, ctrl_var_, eta_ctrl_const_, eta_ctrl_var_;
+  int xuabu_ = -1;  // passive mode: the axial drag X_u|u|, never blended away
+  int kpabp_ = -1;  // K_p|p| (ZRHS4)
+  int k4s_id_ = -1;
+  std::vector<double> cval_;  // value parts of the coefficients
+};
+
 // The active terms of the polynomial and the monomials they need (spec §3.3, §3.5).
 template <typename T>
-void Dynamics<T>::init_polynomial() {
+PolynomialTerms<T>::PolynomialTerms(const Vehicle& v, const ModelOptions& opt, const std::vector<T>& coef)
+    : passive_(opt.passive),
+      arap_(opt.arap_roll_term),
+      x_stern_(v.x_stern),
+      kpabp_(term_id_or_die("KPABP")),
+      k4s_id_(term_id_or_die("K4S")) {
   const auto& tab = term_table();
   // Terms whose coefficient is constant for this run (no derivative) are summed with a double
   // coefficient (a scalar-times-Jet product); only the free coefficients multiply as Jets.
@@ -34,12 +89,12 @@ void Dynamics<T>::init_polynomial() {
   };
   for (int i = 0; i < term_count(); ++i) {
     const auto& t = tab[i];
-    const bool var = detail::has_derivative(coef_[i]);
-    cval_.push_back(value_of(coef_[i]));
+    const bool var = detail::has_derivative(coef[i]);
+    cval_.push_back(value_of(coef[i]));
     if (t.mono == Mono::special || (!var && cval_.back() == 0.0)) continue;
-    if (opt_.race_model && (t.group == Group::Eta || replaced_by_race(t.name))) continue;
+    if (opt.race_model && (t.group == Group::Eta || replaced_by_race(t.name))) continue;
     Active a{static_cast<int>(t.eq), static_cast<int>(t.mono), i};
-    if (opt_.passive) {
+    if (passive_) {
       // |u| in the diagonal damping (astern, −|u| keeps them damping); the axial drag at full
       // weight at every angle; control and star terms apart from the hull's own forces.
       if (t.name == "XUABU") {
@@ -73,8 +128,8 @@ void Dynamics<T>::init_polynomial() {
 }
 
 template <typename T>
-void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
-                            std::array<T, kMonoCount>& mo) const {
+void PolynomialTerms<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
+                                   std::array<T, kMonoCount>& mo) const {
   const T &u = nu[0], &v = nu[1], &w = nu[2], &p = nu[3], &q = nu[4], &r = nu[5];
   // Only the monomials that some active term uses are formed (the others stay unset).
   auto M = [&](Mono k) -> T& { return mo[static_cast<int>(k)]; };
@@ -105,7 +160,7 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P, co
   if (need_[static_cast<int>(Mono::wp)]) M(Mono::wp) = P.wp;
   if (need_[static_cast<int>(Mono::uu)]) M(Mono::uu) = uu;
   if (need_[static_cast<int>(Mono::u_absu)]) M(Mono::u_absu) = x_abs_x(u);
-  if (opt_.passive) {
+  if (passive_) {
     const T au = abs_s(u);
     if (need_[static_cast<int>(Mono::absu_v)]) M(Mono::absu_v) = au * v;
     if (need_[static_cast<int>(Mono::absu_w)]) M(Mono::absu_w) = au * w;
@@ -143,7 +198,7 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P, co
   if (need_[static_cast<int>(Mono::uv_dr)]) M(Mono::uv_dr) = P.uv * c.dr;
   if (need_[static_cast<int>(Mono::ur_dr)]) M(Mono::ur_dr) = P.ur * c.dr;
   // Crossflow at the control surfaces (§3.1): v_s = v + x_s r, w_s = w − x_s q.
-  const double xs = veh_->x_stern;
+  const double xs = x_stern_;
   const T vs = v + xs * r, ws = w - xs * q;
   M(Mono::vs_absvs) = x_abs_x(vs);
   M(Mono::ws_absws) = x_abs_x(ws);
@@ -164,20 +219,16 @@ void Dynamics<T>::monomials(const std::array<T, 6>& nu, const Products<T>& P, co
   }
 }
 
-// §3.3: DRHS, the Revised Standard / 2510 polynomial (η terms carry eta_factor), weighted by
-// LOFRAC; §3.4: ZRHS, the zero-speed fin crossflow drag and K_p|p| p|p|, weighted by UPFRAC.
-// Passive mode: the Kirchhoff part of DRHS is not blended away, RHS = K + LOFRAC·(DRHS − K) +
-// UPFRAC·ZRHS, and X_u|u| keeps its full weight.
 template <typename T>
-void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
-                             const T& eta_factor, const T& lofrac, const T& upfrac, std::array<T, 6>& fd,
-                             std::array<T, 6>& fc) const {
+void PolynomialTerms<T>::forces(const std::array<T, 6>& nu, const Products<T>& P, const ControlInputs<T>& c,
+                                const std::vector<T>& coef, const T& eta_factor, const T& lofrac, const T& upfrac,
+                                const RigidBody<T>& body, std::array<T, 6>& fd, std::array<T, 6>& fc) const {
   std::array<T, kMonoCount> mo;
   monomials(nu, P, c, mo);
   auto sum = [&](const std::vector<Active>& cst, const std::vector<Active>& var, std::array<T, 6>& out) {
     for (auto& x : out) x = T(0.0);
     for (const auto& a : cst) out[a.eq] += cval_[a.id] * mo[a.mono];
-    for (const auto& a : var) out[a.eq] += coef_[a.id] * mo[a.mono];
+    for (const auto& a : var) out[a.eq] += coef[a.id] * mo[a.mono];
   };
   std::array<T, 6> d, e;
   sum(hull_const_, hull_var_, d);
@@ -185,11 +236,11 @@ void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P, c
     sum(eta_const_, eta_var_, e);
     for (int i = 0; i < 6; ++i) d[i] += e[i] * eta_factor;
   }
-  if (opt_.arap_roll_term) {  // AMBIG-28: the listing's duplicate K4S·(v_s²+w_s²) sin 4φ_s
-    const double xs = veh_->x_stern;
+  if (arap_) {  // AMBIG-28: the listing's duplicate K4S·(v_s²+w_s²) sin 4φ_s
+    const double xs = x_stern_;
     const T vs = nu[1] + xs * nu[5], ws = nu[2] - xs * nu[4];
     const T r2 = vs * vs + ws * ws;
-    if (value_of(r2) > 0.0) d[3] += coef_[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
+    if (value_of(r2) > 0.0) d[3] += coef[k4s_id_] * 4.0 * vs * ws * (ws * ws - vs * vs) / r2;
   }
   std::array<T, 6> dc;  // control and star terms (passive mode only; empty otherwise)
   const bool has_ctrl =
@@ -201,7 +252,7 @@ void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P, c
       for (int i = 0; i < 6; ++i) dc[i] += e[i] * eta_factor;
     }
   }
-  if (xuabu_ >= 0) fd[0] += coef_[xuabu_] * mo[static_cast<int>(Mono::u_absu)];
+  if (xuabu_ >= 0) fd[0] += coef[xuabu_] * mo[static_cast<int>(Mono::u_absu)];
   const bool pure_revised = value_of(upfrac) == 0.0 && !detail::has_derivative(upfrac);
   if (pure_revised) {  // LOFRAC = 1
     for (int i = 0; i < 6; ++i) fd[i] += d[i];
@@ -212,9 +263,9 @@ void Dynamics<T>::polynomial(const std::array<T, 6>& nu, const Products<T>& P, c
   std::array<T, 6> z;
   sum(high_const_, high_var_, z);
   // ZRHS4 = K_p|p| p|p|: roll damping is never blended away (the listing uses it in both).
-  z[3] += coef_[kpabp_] * mo[static_cast<int>(Mono::p_absp)];
-  if (opt_.passive) {
-    const std::array<T, 6> k = kirchhoff(nu);
+  z[3] += coef[kpabp_] * mo[static_cast<int>(Mono::p_absp)];
+  if (passive_) {
+    const std::array<T, 6> k = body.kirchhoff(nu);
     for (int i = 0; i < 6; ++i) fd[i] += k[i] + lofrac * (d[i] - k[i]) + upfrac * z[i];
   } else {
     for (int i = 0; i < 6; ++i) fd[i] += lofrac * d[i] + upfrac * z[i];

@@ -1,22 +1,66 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Rigid body and mass matrix (spec §2.2, §2.3): the 6×6 matrix A of the left-hand side (rigid
-// body plus added mass) and the rigid-body velocity terms moved to the right-hand side.
-//
-// Part of the force model: definitions of Dynamics<T> members, included by model/dynamics_impl.h
-// (which assembles the parts in Dynamics<T>::body_rhs). Templated on the scalar, so that double,
-// ceres::Jet and the CVODES right-hand side run the same code.
+// The rigid body and its mass matrix (spec §2.2, §2.3), a part that owns its data: the 6×6 matrix
+// A of the left-hand side (rigid body plus added mass) and its inverse, built once per run from
+// the vehicle and the coefficients (added masses may be free, as Jets); the rigid-body velocity
+// terms moved to the right-hand side; the accelerations A⁻¹·RHS; and, in the passive mode, the
+// symmetric added mass M_A and its Kirchhoff forces. Summed by Dynamics<T>::body_rhs.
 #pragma once
 
+#include <Eigen/Dense>
+#include <array>
+#include <vector>
+
 #include "model/energy.h"
+#include "model/math.h"
+#include "model/products.h"
+#include "model/terms.h"
+#include "model/vehicle.h"
 
 namespace subsim {
 
+template <typename T>
+class RigidBody {
+ public:
+  RigidBody() = default;
+  RigidBody(const Vehicle& v, const ModelOptions& opt, const std::vector<T>& coef);
+
+  // §2.3: rigid-body terms moved to the right-hand side, into f. The full set keeps y_G and the
+  // products of inertia; the listing subset (full_rigid_body = false) drops them and
+  // −(I_z−I_y)qr in K.
+  void forces(const Products<T>& P, std::array<T, 6>& f) const;
+  // Kirchhoff (added-mass) forces of an ideal fluid, from the symmetric added mass M_A (passive
+  // mode): with (p₁, p₂) = M_A ν, F = p₁ × ω, M = p₁ × v + p₂ × ω. They do no work: νᵀ K(ν) = 0.
+  std::array<T, 6> kirchhoff(const std::array<T, 6>& nu) const;
+  // acc = A⁻¹ rhs.
+  void accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const;
+  // The mass matrix A (in the passive mode its symmetric part).
+  const Eigen::Matrix<T, 6, 6>& mass_matrix() const { return a_; }
+
+ private:
+  double m_ = 0, xg_ = 0, yg_ = 0, zg_ = 0;
+  double ix_ = 0, iy_ = 0, iz_ = 0, ixy_ = 0, iyz_ = 0, izx_ = 0;
+  bool full_ = true;
+  Eigen::Matrix<T, 6, 6> a_, ainv_, ma_;  // ma_: symmetric added mass (passive mode)
+  Eigen::Matrix<double, 6, 6> ainvd_;
+  bool ainv_const_ = true;
+};
+
 // Mass matrix A of spec §2.2 and its inverse, once per run.
 template <typename T>
-void Dynamics<T>::init_mass_matrix() {
-  const Vehicle& v = *veh_;
-  auto C = [&](const char* n) { return coef_[term_id_or_die(n)]; };
-  const double m = mass_, xg = v.cg[0], yg = v.cg[1], zg = v.cg[2];
+RigidBody<T>::RigidBody(const Vehicle& v, const ModelOptions& opt, const std::vector<T>& coef)
+    : m_(v.mass()),
+      xg_(v.cg[0]),
+      yg_(v.cg[1]),
+      zg_(v.cg[2]),
+      ix_(v.ixx),
+      iy_(v.iyy),
+      iz_(v.izz),
+      ixy_(v.ixy),
+      iyz_(v.iyz),
+      izx_(v.ixz),
+      full_(opt.full_rigid_body) {
+  auto C = [&](const char* n) { return coef[term_id_or_die(n)]; };
+  const double m = m_, xg = xg_, yg = yg_, zg = zg_;
   // Mass matrix A of spec §2.2 (rigid body plus added mass; not symmetric in general).
   a_.setZero();
   a_(0, 0) = T(m) - C("XUDOT");
@@ -46,7 +90,7 @@ void Dynamics<T>::init_mass_matrix() {
   // Passive mode: the symmetric part of the added mass (potential flow's is symmetric; a
   // measured pair such as Z_q̇, M_ẇ is replaced by its mean). M_RB is symmetric, so this is
   // the symmetric part of A.
-  if (opt_.passive) {
+  if (opt.passive) {
     for (int i = 0; i < 6; ++i)
       for (int j = i + 1; j < 6; ++j) a_(i, j) = a_(j, i) = 0.5 * (a_(i, j) + a_(j, i));
     const Eigen::Matrix<double, 6, 6> rb = rigid_body_mass_matrix(v);
@@ -63,10 +107,8 @@ void Dynamics<T>::init_mass_matrix() {
     }
 }
 
-// Kirchhoff (added-mass) forces of an ideal fluid, from the symmetric added mass M_A:
-// with (p₁, p₂) = M_A ν, F = p₁ × ω, M = p₁ × v + p₂ × ω. They do no work: νᵀ K(ν) = 0.
 template <typename T>
-std::array<T, 6> Dynamics<T>::kirchhoff(const std::array<T, 6>& nu) const {
+std::array<T, 6> RigidBody<T>::kirchhoff(const std::array<T, 6>& nu) const {
   std::array<T, 6> p;
   for (int i = 0; i < 6; ++i) {
     T s = ma_(i, 0) * nu[0];
@@ -82,13 +124,10 @@ std::array<T, 6> Dynamics<T>::kirchhoff(const std::array<T, 6>& nu) const {
           p[0] * v - p[1] * u + p[3] * wq - p[4] * wp};
 }
 
-// §2.3: rigid-body terms moved to the right-hand side. The full set keeps y_G and the products
-// of inertia; the listing subset (full_rigid_body = false) drops them and −(I_z−I_y)qr in K.
 template <typename T>
-void Dynamics<T>::rigid_body(const Products<T>& P, std::array<T, 6>& f) const {
-  const Vehicle& vh = *veh_;
-  const double m = mass_, xg = vh.cg[0], zg = vh.cg[2];
-  const double ix = vh.ixx, iy = vh.iyy, iz = vh.izz;
+void RigidBody<T>::forces(const Products<T>& P, std::array<T, 6>& f) const {
+  const double m = m_, xg = xg_, zg = zg_;
+  const double ix = ix_, iy = iy_, iz = iz_;
   const T ur_wp = P.ur - P.wp, wq_vr = P.wq - P.vr, vp_uq = P.vp - P.uq;
   f[0] = -m * (wq_vr - xg * (P.qq + P.rr) + zg * P.pr);
   f[1] = -m * (ur_wp + xg * P.pq + zg * P.qr);
@@ -96,14 +135,31 @@ void Dynamics<T>::rigid_body(const Products<T>& P, std::array<T, 6>& f) const {
   f[3] = (m * zg) * ur_wp;
   f[4] = (iz - ix) * P.pr + m * (-zg * wq_vr + xg * vp_uq);
   f[5] = (ix - iy) * P.pq - (m * xg) * ur_wp;
-  if (!opt_.full_rigid_body) return;
-  const double yg = vh.cg[1], ixy = vh.ixy, iyz = vh.iyz, izx = vh.ixz;
+  if (!full_) return;
+  const double yg = yg_, ixy = ixy_, iyz = iyz_, izx = izx_;
   f[0] += (-m * yg) * P.pq;
   f[1] += (m * yg) * (P.rr + P.pp);
   f[2] += (-m * yg) * P.qr;
   f[3] += -(iz - iy) * P.qr - ((P.rr - P.qq) * iyz - P.pq * izx + P.pr * ixy) - (m * yg) * vp_uq;
   f[4] += -((P.pp - P.rr) * izx - P.qr * ixy + P.pq * iyz);
   f[5] += -((P.qq - P.pp) * ixy - P.pr * iyz + P.qr * izx) + (m * yg) * wq_vr;
+}
+
+template <typename T>
+void RigidBody<T>::accelerations(const std::array<T, 6>& rhs, std::array<T, 6>& acc) const {
+  if (ainv_const_) {  // no added mass is free: a double inverse (scalar-times-Jet products)
+    for (int i = 0; i < 6; ++i) {
+      T s = ainvd_(i, 0) * rhs[0];
+      for (int j = 1; j < 6; ++j) s += ainvd_(i, j) * rhs[j];
+      acc[i] = s;
+    }
+    return;
+  }
+  for (int i = 0; i < 6; ++i) {
+    T s = ainv_(i, 0) * rhs[0];
+    for (int j = 1; j < 6; ++j) s += ainv_(i, j) * rhs[j];
+    acc[i] = s;
+  }
 }
 
 }  // namespace subsim

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "model/maneuver.h"
-#include "model/simulator.h"
+#include "model/trajectory.h"
 
 namespace subsim {
 namespace detail {

@@ -10,7 +10,7 @@
 #include "model/dynamics.h"
 #include "model/maneuver.h"
 #include "model/run_clock.h"
-#include "model/simulator.h"
+#include "model/trajectory.h"
 #include "model/vehicle.h"
 #include "model/zigzag_event.h"
 

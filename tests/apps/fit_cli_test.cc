@@ -235,6 +235,33 @@ TEST_F(FitCli, BadFitOptionsAreRefusedBeforeAnyWork) {
   EXPECT_NE(r.err.find("column `psi` appears twice (columns 2 and 4)"), std::string::npos) << r.err;
 }
 
+// One set of rules for a fit's options, wherever they are given (subsim::validate): every broken
+// rule at once, each named as the caller gave it (the command line's options; the keys of a fit
+// file, where the loader reports the line).
+TEST_F(FitCli, TheFitRulesNameEveryProblemAsTheCallerGaveIt) {
+  const std::string trial = " --trial zigzag20=" + shipped("trials/nps_auv2_zigzag20.csv");
+  Result r = run("fit --vehicle nps_auv2" + trial +
+                 " --free NDR --no-plots --multistart 0 --duration -3 --segment 0 --cross-validate --out " +
+                 (dir_ / "f").string());
+  EXPECT_EQ(r.code, 2);
+  for (const char* m :
+       {"fit: --multistart: expected at least 1", "fit: --duration: expected a positive number",
+        "fit: --segment: expected a positive number of seconds", "fit: --cross-validate: needs at least 2 trials"})
+    EXPECT_NE(r.err.find(m), std::string::npos) << m << "\n" << r.err;
+  r = run("fit --vehicle nps_auv2" + trial + " --no-plots --out " + (dir_ / "f").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("give --free or a fit file with `free:`"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "f"));
+  // The same rules through a fit file: its keys.
+  const fs::path cfg = dir_ / "fit.yaml";
+  std::ofstream(cfg) << "vehicle: nps_auv2\ntrials:\n  - {maneuver: zigzag20, data: "
+                     << shipped("trials/nps_auv2_zigzag20.csv") << "}\nfree: [NDR]\ncross_validate: true\n";
+  r = run("fit --config " + cfg.string() + " --no-plots --out " + (dir_ / "g").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("fit: " + cfg.string() + ": cross_validate: needs at least 2 trials"), std::string::npos)
+      << r.err;
+}
+
 // A fit file holds the --set overrides, so that it reruns the fit exactly; the fitted vehicle
 // carries them.
 TEST_F(FitCli, AFitFileWithSetRerunsTheSameFit) {
