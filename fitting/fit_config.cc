@@ -156,21 +156,10 @@ static void read_overrides(MapReader& top, const std::string& path, ErrorList& e
   }
 }
 
-FitConfig load_fit_config(const std::string& path) {
-  YAML::Node root = load_yaml_file(path);
-  ErrorList errors;
-  FitConfig c;
-  c.file = path;
-  MapReader top(root, path, "", errors);
-  c.vehicle = path_relative_to(path, top.string("vehicle"));
-  read_overrides(top, path, errors, c.set);
-  for (auto [key, file] :
-       {std::pair{"sensors", &c.sensors}, {"priors_from", &c.priors_from}, {"start_from", &c.start_from}})
-    if (top.has(key)) *file = path_relative_to(path, top.string(key));
-  if (top.has("model"))
-    c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
-  c.duration = top.optional_number("duration");
-  if (c.duration && !(*c.duration > 0)) top.error("duration", "expected a positive number of seconds");
+namespace {
+
+// `huber:` or `loss: {kind, scale}`.
+void read_loss(MapReader& top, FitConfig& c) {
   if (top.has("huber")) {
     const double h = top.number("huber");
     if (!(h > 0)) top.error("huber", "expected a positive threshold in σ");
@@ -184,7 +173,10 @@ FitConfig load_fit_config(const std::string& path) {
     c.loss = RobustLoss{*loss_of(kind), scale};
     l->finish();
   }
-  if (top.has("max_iterations")) c.max_iterations = top.integer("max_iterations");
+}
+
+// `sigma:` per channel and `sensor_positions:` (x y z, u v w).
+void read_channels(MapReader& top, ErrorList& errors, FitConfig& c) {
   if (auto sg = top.map("sigma")) {
     for (const std::string& k : sg->keys_consuming_all()) {
       const auto col = column_of(k);
@@ -208,6 +200,10 @@ FitConfig load_fit_config(const std::string& path) {
       c.sensor_positions[*col] = {v[0], v[1], v[2]};
     }
   }
+}
+
+// `free:`: names, or {name, initial, lower, upper, prior}.
+void read_free(MapReader& top, const std::string& path, ErrorList& errors, FitConfig& c) {
   if (!top.has("free")) {
     errors.add(top.where() + ": missing required key `free` (a list of coefficients)");
   } else {
@@ -242,6 +238,53 @@ FitConfig load_fit_config(const std::string& path) {
       }
     }
   }
+}
+
+// A trial's `format:`: the log's time column and clock, and its columns as subsim channels.
+void read_trial_format(MapReader& f, const std::string& path, ErrorList& errors, MeasurementFormat& format) {
+  format.time_column = f.string("time_column", std::string("t"));
+  format.time_offset = f.number("time_offset", 0.0);
+  if (f.has("time_zero")) format.time_zero_first = f.choice("time_zero", {"first", "log"}) == "first";
+  if (auto cols = f.map("columns")) {
+    for (const std::string& key : cols->keys_consuming_all()) {
+      YAML::Node val = cols->node(key);
+      const std::string where = cols->where(key);
+      try {
+        if (val.IsScalar()) {  // CHANNEL: EXPR
+          format.mappings.push_back(parse_mapping(key + "=" + val.Scalar(), where));
+          continue;
+        }
+        MapReader cm(val, path, key_path(cols->path(), key), errors);
+        if (cm.has("channel")) {  // SOURCE: {channel, scale, offset}
+          const std::string ch = cm.string("channel");
+          const auto col = column_of(ch);
+          ColumnMapping map;
+          map.text = ch + "=" + key;
+          if (!col)
+            cm.error("channel", "not a subsim output channel: `" + ch + "`");
+          else
+            map.channel = *col;
+          map.terms = {{cm.number("scale", 1.0), key}};
+          map.offset = cm.number("offset", 0.0);
+          if (cm.has("unit")) map.unit = cm.string("unit");
+          cm.finish();
+          format.mappings.push_back(map);
+        } else {  // CHANNEL: {expr, unit}
+          const std::string expr = cm.string("expr");
+          const std::string unit = cm.has("unit") ? ":" + cm.string("unit") : std::string();
+          cm.finish();
+          format.mappings.push_back(parse_mapping(key + unit + "=" + expr, where));
+        }
+      } catch (const InputError& e) {
+        for (const auto& msg : e.messages()) errors.add(msg);
+      }
+    }
+  }
+  f.finish();
+}
+
+// `trials:`: {maneuver, data, initial, format}.
+void read_trials(MapReader& top, const std::string& path, ErrorList& errors, FitConfig& c) {
   if (!top.has("trials")) {
     errors.add(top.where() + ": missing required key `trials`");
   } else {
@@ -263,52 +306,16 @@ FitConfig load_fit_config(const std::string& path) {
             if (const auto v = read_finite(in->node(k), in->where(k), errors)) t.initial[k] = *v;
           }
         }
-        if (auto f = m.map("format")) {
-          t.format.time_column = f->string("time_column", std::string("t"));
-          t.format.time_offset = f->number("time_offset", 0.0);
-          if (f->has("time_zero")) t.format.time_zero_first = f->choice("time_zero", {"first", "log"}) == "first";
-          if (auto cols = f->map("columns")) {
-            for (const std::string& key : cols->keys_consuming_all()) {
-              YAML::Node val = cols->node(key);
-              const std::string where = cols->where(key);
-              try {
-                if (val.IsScalar()) {  // CHANNEL: EXPR
-                  t.format.mappings.push_back(parse_mapping(key + "=" + val.Scalar(), where));
-                  continue;
-                }
-                MapReader cm(val, path, key_path(cols->path(), key), errors);
-                if (cm.has("channel")) {  // SOURCE: {channel, scale, offset}
-                  const std::string ch = cm.string("channel");
-                  const auto col = column_of(ch);
-                  ColumnMapping map;
-                  map.text = ch + "=" + key;
-                  if (!col)
-                    cm.error("channel", "not a subsim output channel: `" + ch + "`");
-                  else
-                    map.channel = *col;
-                  map.terms = {{cm.number("scale", 1.0), key}};
-                  map.offset = cm.number("offset", 0.0);
-                  if (cm.has("unit")) map.unit = cm.string("unit");
-                  cm.finish();
-                  t.format.mappings.push_back(map);
-                } else {  // CHANNEL: {expr, unit}
-                  const std::string expr = cm.string("expr");
-                  const std::string unit = cm.has("unit") ? ":" + cm.string("unit") : std::string();
-                  cm.finish();
-                  t.format.mappings.push_back(parse_mapping(key + unit + "=" + expr, where));
-                }
-              } catch (const InputError& e) {
-                for (const auto& msg : e.messages()) errors.add(msg);
-              }
-            }
-          }
-          f->finish();
-        }
+        if (auto f = m.map("format")) read_trial_format(*f, path, errors, t.format);
         m.finish();
         c.trials.push_back(t);
       }
     }
   }
+}
+
+// `ties:`: {coefficient, to, factor}.
+void read_ties(MapReader& top, const std::string& path, ErrorList& errors, FitConfig& c) {
   if (top.has("ties")) {
     YAML::Node ts = top.node("ties");
     if (!ts.IsSequence()) top.error("ties", "expected a list of {coefficient, to, factor}");
@@ -326,6 +333,10 @@ FitConfig load_fit_config(const std::string& path) {
       c.ties.push_back(t);
     }
   }
+}
+
+// The list keys (bias, initial_state, current, inputs), each entry read by its list parser.
+void read_lists(MapReader& top, const std::string& path, ErrorList& errors, FitConfig& c) {
   // A list key read with a list parser: each entry, with its line in the message.
   auto name_list = [&](const char* key, auto&& parse) {
     if (!top.has(key)) return false;
@@ -358,6 +369,32 @@ FitConfig load_fit_config(const std::string& path) {
     if (n == "none") return;
     for (Column col : parse_inputs(n, w)) c.inputs->push_back(col);
   });
+}
+
+}  // namespace
+
+FitConfig load_fit_config(const std::string& path) {
+  YAML::Node root = load_yaml_file(path);
+  ErrorList errors;
+  FitConfig c;
+  c.file = path;
+  MapReader top(root, path, "", errors);
+  c.vehicle = path_relative_to(path, top.string("vehicle"));
+  read_overrides(top, path, errors, c.set);
+  for (auto [key, file] :
+       {std::pair{"sensors", &c.sensors}, {"priors_from", &c.priors_from}, {"start_from", &c.start_from}})
+    if (top.has(key)) *file = path_relative_to(path, top.string(key));
+  if (top.has("model"))
+    c.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
+  c.duration = top.optional_number("duration");
+  if (c.duration && !(*c.duration > 0)) top.error("duration", "expected a positive number of seconds");
+  read_loss(top, c);
+  if (top.has("max_iterations")) c.max_iterations = top.integer("max_iterations");
+  read_channels(top, errors, c);
+  read_free(top, path, errors, c);
+  read_trials(top, path, errors, c);
+  read_ties(top, path, errors, c);
+  read_lists(top, path, errors, c);
   if (top.has("segment")) c.segment = top.positive("segment");
   if (top.has("multistart")) c.multistart = top.integer("multistart");
   if (top.has("seed")) {

@@ -312,19 +312,26 @@ std::optional<Column> column_of(const std::string& name) {
   return std::nullopt;
 }
 
-Measurements load_measurements(const std::string& path, const MeasurementFormat& fmt) {
-  const std::string text = read_input_file(path);
-  std::istringstream in(text);
-  std::string line;
-  if (!std::getline(in, line)) throw InputError({path + ":1: empty file, expected a header line"});
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);  // UTF-8 byte order mark
-  if (const auto bad = first_invalid_utf8(line))                  // the column names go into the reports (JSON)
-    throw InputError({path + ":1:" + std::to_string(*bad + 1) +
-                      ": the header has a byte that is not UTF-8; column names are UTF-8 text"});
-  bool ok = true;
-  const auto header = split(line, ok);
-  ErrorList errors;
-  if (!ok) errors.add(path + ":1: unterminated quote in the header");
+namespace {
+
+// A channel, the time or an autopilot target of a log, as a linear combination of its columns.
+struct Resolved {
+  Column channel;
+  std::vector<std::pair<double, size_t>> terms;
+  double offset = 0, factor = 1;
+  std::string name;
+  std::optional<Target> target;
+};
+
+// The log's columns as subsim's: the time, the channels and the targets.
+struct ResolvedColumns {
+  std::optional<Resolved> time;
+  std::vector<Resolved> used, targets;
+};
+
+// The header's columns by name; an empty or repeated name is an error.
+std::map<std::string, size_t> header_index(const std::vector<std::string>& header, const std::string& path,
+                                           ErrorList& errors) {
   std::map<std::string, size_t> index;
   for (size_t j = 0; j < header.size(); ++j) {
     if (header[j].empty()) errors.add(path + ":1: column " + std::to_string(j + 1) + " has no name");
@@ -333,47 +340,49 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
       errors.add(path + ":1: column `" + header[j] + "` appears twice (columns " + std::to_string(it->second + 1) +
                  " and " + std::to_string(j + 1) + "); a log must name each column once");
   }
-  // The time and the channels, each as a linear combination of source columns.
-  struct Resolved {
-    Column channel;
-    std::vector<std::pair<double, size_t>> terms;
-    double offset = 0, factor = 1;
-    std::string name;
-    std::optional<Target> target;
-  };
-  std::optional<Resolved> time;
-  std::vector<Resolved> used;
-  auto resolve = [&](const ColumnMapping& m) -> std::optional<Resolved> {
-    Resolved r;
-    r.channel = m.channel;
-    r.target = m.target;
-    r.offset = m.offset;
-    r.name = m.text.empty() ? (m.target ? target_name(*m.target) : column_names()[m.channel]) : m.text;
-    bool good = true;
-    for (const auto& [f, src] : m.terms) {
-      const auto it = index.find(src);
-      if (it == index.end()) {
-        errors.add(path + ":1: mapping `" + r.name + "`: column `" + src + "` is not in the header");
-        good = false;
-        continue;
-      }
-      r.terms.push_back({f, it->second});
+  return index;
+}
+
+// One mapping (--map, a fit file's `format: columns:`) against the header.
+std::optional<Resolved> resolve_mapping(const ColumnMapping& m, const std::map<std::string, size_t>& index,
+                                        const MeasurementFormat& fmt, const std::string& path, ErrorList& errors) {
+  Resolved r;
+  r.channel = m.channel;
+  r.target = m.target;
+  r.offset = m.offset;
+  r.name = m.text.empty() ? (m.target ? target_name(*m.target) : column_names()[m.channel]) : m.text;
+  bool good = true;
+  for (const auto& [f, src] : m.terms) {
+    const auto it = index.find(src);
+    if (it == index.end()) {
+      errors.add(path + ":1: mapping `" + r.name + "`: column `" + src + "` is not in the header");
+      good = false;
+      continue;
     }
-    if (!m.unit.empty()) {
-      try {
-        r.factor = m.target ? unit_factor_of(m.unit, dimension_of(*m.target), target_name(*m.target), fmt.units,
-                                             path + ": mapping `" + r.name + "`")
-                            : unit_factor(m.unit, m.channel, fmt.units, path + ": mapping `" + r.name + "`");
-      } catch (const InputError& e) {
-        for (const auto& msg : e.messages()) errors.add(msg);
-        good = false;
-      }
+    r.terms.push_back({f, it->second});
+  }
+  if (!m.unit.empty()) {
+    try {
+      r.factor = m.target ? unit_factor_of(m.unit, dimension_of(*m.target), target_name(*m.target), fmt.units,
+                                           path + ": mapping `" + r.name + "`")
+                          : unit_factor(m.unit, m.channel, fmt.units, path + ": mapping `" + r.name + "`");
+    } catch (const InputError& e) {
+      for (const auto& msg : e.messages()) errors.add(msg);
+      good = false;
     }
-    if (!good) return std::nullopt;
-    return r;
-  };
+  }
+  if (!good) return std::nullopt;
+  return r;
+}
+
+// The mappings, else the header's own names (subsim channels and autopilot targets).
+ResolvedColumns resolve_columns(const std::vector<std::string>& header, const std::map<std::string, size_t>& index,
+                                const MeasurementFormat& fmt, const std::string& path, ErrorList& errors) {
+  ResolvedColumns rc;
+  std::optional<Resolved>& time = rc.time;
+  std::vector<Resolved>& used = rc.used;
+  std::vector<Resolved>& targets = rc.targets;
   std::map<std::string, std::string> mapped;
-  std::vector<Resolved> targets;
   for (const auto& m : fmt.mappings) {
     const std::string key = m.target ? target_name(*m.target) : column_names()[m.channel];
     if (const auto prev = mapped.find(key); prev != mapped.end()) {
@@ -381,7 +390,7 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
       continue;
     }
     mapped[key] = m.text;
-    auto r = resolve(m);
+    auto r = resolve_mapping(m, index, fmt, path, errors);
     if (!r) continue;
     if (m.target)
       targets.push_back(*r);
@@ -416,65 +425,94 @@ Measurements load_measurements(const std::string& path, const MeasurementFormat&
       used.push_back(Resolved{*c, {{1.0, j}}, 0.0, 1.0, h, std::nullopt});
     }
   }
+  return rc;
+}
+
+// One data row into out (line number lineno); a problem is an error naming the line and column.
+void read_row(const std::string& line, int lineno, const std::vector<std::string>& header, const ResolvedColumns& rc,
+              const MeasurementFormat& fmt, const std::string& path, ErrorList& errors, Measurements& out) {
+  const std::optional<Resolved>& time = rc.time;
+  const std::vector<Resolved>& used = rc.used;
+  const std::vector<Resolved>& targets = rc.targets;
+  bool ok = true;
+  const auto cells = split(line, ok);
+  const std::string where = path + ":" + std::to_string(lineno);
+  if (!ok) {
+    errors.add(where + ": unterminated quote");
+    return;
+  }
+  if (cells.size() != header.size()) {
+    errors.add(where + ": expected " + std::to_string(header.size()) + " columns, got " + std::to_string(cells.size()));
+    return;
+  }
+  std::vector<double> raw(cells.size(), NAN);
+  std::vector<bool> read(cells.size(), false);
+  auto cell = [&](size_t j, bool allow_missing) -> double {
+    if (read[j]) return raw[j];
+    read[j] = true;
+    const std::string& s = cells[j];
+    if (allow_missing && (s.empty() || s == "nan" || s == "NaN" || s == "NAN")) return raw[j] = NAN;
+    double v = 0;
+    if (!parse_number(s, v)) {
+      errors.add(where + ": column `" + header[j] + "`: expected a number, got `" + s + "`");
+      return raw[j] = NAN;
+    }
+    return raw[j] = v;
+  };
+  auto value = [&](const Resolved& r, bool allow_missing) {
+    double sum = r.offset;
+    bool missing = false;
+    for (const auto& [f, j] : r.terms) {
+      const double x = cell(j, allow_missing);
+      missing |= std::isnan(x);
+      sum += f * x;
+    }
+    sum *= r.factor;
+    if (!missing && !std::isfinite(sum)) {
+      errors.add(where + ": `" + r.name + "` is not finite here (" + std::to_string(sum) + ")");
+      return static_cast<double>(NAN);
+    }
+    return sum;
+  };
+  const double t = value(*time, false) + fmt.time_offset;
+  if (!std::isfinite(t)) return;
+  if (!out.t.empty() && !(t > out.t.back())) {
+    errors.add(where + ": time " + cells[time->terms[0].second] + " does not increase");
+    return;
+  }
+  out.t.push_back(t);
+  for (size_t k = 0; k < used.size(); ++k) out.values[k].push_back(value(used[k], true));
+  for (size_t k = 0; k < targets.size(); ++k) out.target_values[k].push_back(value(targets[k], true));
+}
+
+}  // namespace
+
+Measurements load_measurements(const std::string& path, const MeasurementFormat& fmt) {
+  const std::string text = read_input_file(path);
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line)) throw InputError({path + ":1: empty file, expected a header line"});
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line = line.substr(3);  // UTF-8 byte order mark
+  if (const auto bad = first_invalid_utf8(line))                  // the column names go into the reports (JSON)
+    throw InputError({path + ":1:" + std::to_string(*bad + 1) +
+                      ": the header has a byte that is not UTF-8; column names are UTF-8 text"});
+  bool ok = true;
+  const auto header = split(line, ok);
+  ErrorList errors;
+  if (!ok) errors.add(path + ":1: unterminated quote in the header");
+  const std::map<std::string, size_t> index = header_index(header, path, errors);
+  const ResolvedColumns rc = resolve_columns(header, index, fmt, path, errors);
   errors.throw_if_any();
   Measurements out;
-  for (const auto& u : used) out.channels.push_back(u.channel);
-  out.values.assign(used.size(), {});
-  for (const auto& u : targets) out.targets.push_back(*u.target);
-  out.target_values.assign(targets.size(), {});
+  for (const auto& u : rc.used) out.channels.push_back(u.channel);
+  out.values.assign(rc.used.size(), {});
+  for (const auto& u : rc.targets) out.targets.push_back(*u.target);
+  out.target_values.assign(rc.targets.size(), {});
   int lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line == "\r") continue;
-    const auto cells = split(line, ok);
-    const std::string where = path + ":" + std::to_string(lineno);
-    if (!ok) {
-      errors.add(where + ": unterminated quote");
-      continue;
-    }
-    if (cells.size() != header.size()) {
-      errors.add(where + ": expected " + std::to_string(header.size()) + " columns, got " +
-                 std::to_string(cells.size()));
-      continue;
-    }
-    std::vector<double> raw(cells.size(), NAN);
-    std::vector<bool> read(cells.size(), false);
-    auto cell = [&](size_t j, bool allow_missing) -> double {
-      if (read[j]) return raw[j];
-      read[j] = true;
-      const std::string& s = cells[j];
-      if (allow_missing && (s.empty() || s == "nan" || s == "NaN" || s == "NAN")) return raw[j] = NAN;
-      double v = 0;
-      if (!parse_number(s, v)) {
-        errors.add(where + ": column `" + header[j] + "`: expected a number, got `" + s + "`");
-        return raw[j] = NAN;
-      }
-      return raw[j] = v;
-    };
-    auto value = [&](const Resolved& r, bool allow_missing) {
-      double sum = r.offset;
-      bool missing = false;
-      for (const auto& [f, j] : r.terms) {
-        const double x = cell(j, allow_missing);
-        missing |= std::isnan(x);
-        sum += f * x;
-      }
-      sum *= r.factor;
-      if (!missing && !std::isfinite(sum)) {
-        errors.add(where + ": `" + r.name + "` is not finite here (" + std::to_string(sum) + ")");
-        return static_cast<double>(NAN);
-      }
-      return sum;
-    };
-    const double t = value(*time, false) + fmt.time_offset;
-    if (!std::isfinite(t)) continue;
-    if (!out.t.empty() && !(t > out.t.back())) {
-      errors.add(where + ": time " + cells[time->terms[0].second] + " does not increase");
-      continue;
-    }
-    out.t.push_back(t);
-    for (size_t k = 0; k < used.size(); ++k) out.values[k].push_back(value(used[k], true));
-    for (size_t k = 0; k < targets.size(); ++k) out.target_values[k].push_back(value(targets[k], true));
+    read_row(line, lineno, header, rc, fmt, path, errors, out);
   }
   errors.throw_if_any();
   if (out.t.empty()) throw InputError({path + ": no data rows"});

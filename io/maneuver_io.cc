@@ -106,17 +106,10 @@ void read_autopilot(MapReader& top, Maneuver& m, const Vehicle& vehicle) {
   m.autopilot = ap;
 }
 
-}  // namespace
-
-Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle) { return load_maneuver(path, vehicle, {}); }
-
-Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const std::vector<Override>& overrides) {
-  YAML::Node root = load_yaml_file(path);
-  provenance_note_role("maneuver", path);
-  ErrorList errors;
-  // A speed given by --set replaces the file's (u, u_kt and u_lengths_per_s exclude each
-  // other, and u_design_fraction goes with u_lengths_per_s only): `--set maneuver.initial.u_kt=8`
-  // runs every maneuver at 8 kt, whichever way its file states the speed.
+// A speed given by --set replaces the file's (u, u_kt and u_lengths_per_s exclude each other, and
+// u_design_fraction goes with u_lengths_per_s only): `--set maneuver.initial.u_kt=8` runs every
+// maneuver at 8 kt, whichever way its file states the speed.
+void drop_overridden_speed(YAML::Node& root, const std::vector<Override>& overrides) {
   const std::vector<std::string> speed_keys = {"u", "u_kt", "u_lengths_per_s", "u_design_fraction"};
   std::optional<std::string> speed_set;
   for (const auto& o : overrides)
@@ -130,6 +123,189 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const st
           !(*speed_set == "u_design_fraction" && k == "u_lengths_per_s"))
         in.remove(k);
   }
+}
+
+// `initial:`: the state at t = 0 (angles in degrees), the speed in one of its forms.
+void read_initial(MapReader& in, const Vehicle& vehicle, Maneuver& m, ErrorList& errors) {
+  auto& s = m.initial;
+  for (const char* k : {"u", "u_kt", "u_lengths_per_s", "u_design_fraction", "v", "w", "p", "q", "r", "x", "y", "z",
+                        "phi", "theta", "psi", "rpm"})
+    if (in.has(k)) m.initial_keys.push_back(k);
+  s.u = in.number("u", 0.0);
+  // Forward speed in knots or in vehicle lengths per second, for maneuvers shared by vehicles
+  // of either unit system and of any size.
+  const int given = in.has("u") + in.has("u_kt") + in.has("u_lengths_per_s");
+  if (given > 1) in.error("u", "give only one of u, u_kt, u_lengths_per_s");
+  if (in.has("u_kt")) s.u = in.number("u_kt") * vehicle.constants.knot;
+  if (in.has("u_lengths_per_s")) {
+    const double l = in.number("u_lengths_per_s");
+    if (!(l >= 0 && l <= 5))
+      in.error("u_lengths_per_s",
+               "expected 0 to 5 vehicle lengths per second ahead (for a run astern give u), got " + std::to_string(l));
+    s.u = l * vehicle.length;
+  }
+  // A fraction of the vehicle's design speed; with u_lengths_per_s beside it, that is the
+  // speed of a vehicle that states no design speed.
+  if (in.has("u_design_fraction")) {
+    const double f = in.number("u_design_fraction");
+    if (!(f >= 0 && f <= 3))
+      in.error("u_design_fraction", "expected 0 to 3 times the design speed, got " + std::to_string(f));
+    else if (in.has("u") || in.has("u_kt"))
+      in.error("u_design_fraction", "give u_design_fraction alone or with u_lengths_per_s, not with u or u_kt");
+    else if (vehicle.design_speed > 0)
+      s.u = f * vehicle.design_speed;
+    else if (!in.has("u_lengths_per_s"))
+      in.error("u_design_fraction",
+               "the vehicle (" + vehicle.file + ") has no design_speed; add u_lengths_per_s as the fallback");
+  }
+  s.v = in.number("v", 0.0);
+  s.w = in.number("w", 0.0);
+  s.p = in.number("p", 0.0) * kDegToRad;
+  s.q = in.number("q", 0.0) * kDegToRad;
+  s.r = in.number("r", 0.0) * kDegToRad;
+  s.x = in.number("x", 0.0);
+  s.y = in.number("y", 0.0);
+  s.z = in.number("z", 0.0);
+  s.phi = in.number("phi", 0.0) * kDegToRad;
+  s.theta = in.number("theta", 0.0) * kDegToRad;
+  s.psi = in.number("psi", 0.0) * kDegToRad;
+  if (in.has("rpm")) {
+    YAML::Node n = in.node("rpm");
+    if (!(n.IsScalar() && n.Scalar() == "steady")) s.rpm = read_finite(n, in.where("rpm"), errors);
+  }
+  if (std::abs(s.theta) > 89.0 * kDegToRad)
+    in.error("theta", "initial pitch must lie within ±89° (Euler angles are singular at ±90°)");
+  in.finish();
+}
+
+// `controls:`: the surfaces' schedules (degrees).
+void read_controls(MapReader& c, Maneuver& m) {
+  m.rudder = read_schedule(c, "rudder", kDegToRad);
+  Schedule both = read_schedule(c, "stern_planes", kDegToRad);
+  m.stern_starboard = read_schedule(c, "stern_starboard", kDegToRad);
+  m.stern_port = read_schedule(c, "stern_port", kDegToRad);
+  if (!both.empty()) {
+    if (!m.stern_starboard.empty() || !m.stern_port.empty())
+      c.error("stern_planes", "give either stern_planes or stern_starboard/stern_port");
+    m.stern_starboard = both;
+    m.stern_port = both;
+  }
+  m.bow = read_schedule(c, "bow_planes", kDegToRad);
+  c.finish();
+}
+
+// `propulsion:`: the motor command and its table, as the vehicle's propulsion model takes them.
+void read_propulsion(MapReader& p, const Vehicle& vehicle, Maneuver& m, ErrorList& errors) {
+  const std::string cmd = p.choice("command", {"torque", "power", "rpm", "rpm_ratio", "speed"}, "rpm");
+  m.motor = cmd == "torque"  ? MotorCommand::Torque
+            : cmd == "power" ? MotorCommand::Power
+            : cmd == "speed" ? MotorCommand::Speed
+                             : MotorCommand::Rpm;
+  m.command = read_schedule(p, "table", 1.0);
+  m.rpm_ratio = cmd == "rpm_ratio";
+  if (m.command.empty() && m.motor != MotorCommand::Rpm)
+    p.error("table", "a " + cmd + " command needs a table [[t, value], ...]");
+  if (m.rpm_ratio && m.command.empty()) p.error("table", "an rpm_ratio command needs a table [[t, ratio], ...]");
+  p.finish();
+  const auto kind = vehicle.propulsion.kind;
+  if (m.motor != MotorCommand::Rpm && kind != PropulsionKind::Rihsim) {
+    // Models without a shaft: a torque command of zero means no drive (the propeller is
+    // stopped and unloaded, as a free-wheeling propeller nearly is); anything else is an error.
+    bool zero_torque = m.motor == MotorCommand::Torque;
+    for (double y : m.command.values()) zero_torque = zero_torque && y == 0.0;
+    if (zero_torque) {
+      m.motor = MotorCommand::Rpm;
+      m.command = Schedule(0.0);
+      m.initial.rpm = 0.0;
+    } else {
+      errors.add(p.where() + ": command `" + cmd +
+                 "` needs the rihsim propulsion model; this vehicle's propulsion takes rpm "
+                 "(or a zero torque: no drive)");
+    }
+  }
+  if (m.motor == MotorCommand::Speed && !vehicle.propulsion.rihsim.has_fxp)
+    errors.add(p.where() + ": command `speed` needs propulsion.rihsim.command_speed in the vehicle");
+}
+
+// `buoyancy_steps:`: changes of buoyancy at given times and places.
+void read_buoyancy_steps(MapReader& top, const std::string& path, const Vehicle& vehicle, Maneuver& m,
+                         ErrorList& errors) {
+  YAML::Node seq = top.node("buoyancy_steps");
+  if (!seq.IsSequence()) {
+    top.error("buoyancy_steps", "expected a list of {t, fraction_of_weight | delta, at}");
+  } else {
+    for (size_t i = 0; i < seq.size(); ++i) {
+      MapReader b(seq[i], path, "buoyancy_steps[" + std::to_string(i) + "]", errors);
+      BuoyancyStep s;
+      s.t = b.number("t");
+      const bool frac = b.has("fraction_of_weight"), abs = b.has("delta");
+      if (frac == abs) b.error("fraction_of_weight", "give exactly one of fraction_of_weight, delta");
+      if (frac) s.delta = b.number("fraction_of_weight") * vehicle.weight;
+      if (abs) s.delta = b.number("delta");
+      s.at = read_position(b, "at", vehicle);
+      if (s.t < 0) b.error("t", "must be >= 0");
+      b.finish();
+      m.buoyancy_steps.push_back(s);
+    }
+  }
+}
+
+// `events:`: the zig-zag (on the rudder, or on the stern planes in the vertical plane).
+void read_events(MapReader& top, const std::string& path, Maneuver& m, ErrorList& errors) {
+  YAML::Node seq = top.node("events");
+  if (!seq.IsSequence()) {
+    top.error("events", "expected a list of events");
+  } else {
+    for (size_t i = 0; i < seq.size(); ++i) {
+      MapReader e(seq[i], path, "events[" + std::to_string(i) + "]", errors);
+      const std::string type = e.choice("type", {"zigzag", "vertical_zigzag"});
+      if (type == "zigzag" || type == "vertical_zigzag") {
+        const bool vertical = type == "vertical_zigzag";
+        if (m.zigzag) e.error("type", "only one zigzag or vertical_zigzag event per maneuver");
+        ZigZag z;
+        z.plane = vertical ? ZigZagPlane::Vertical : ZigZagPlane::Horizontal;
+        const char* surface = vertical ? "stern_planes" : "rudder";
+        z.angle = e.number(surface) * kDegToRad;
+        z.check = e.positive(vertical ? "pitch" : "heading") * kDegToRad;
+        z.start = e.number("start", 0.0);
+        if (z.angle == 0)
+          e.error(surface, std::string("the zig-zag ") + (vertical ? "plane" : "rudder") + " angle must not be 0");
+        if (vertical && z.check >= 0.5 * kPi) e.error("pitch", "the check pitch must be below 90 degrees");
+        if (!vertical && !m.rudder.empty()) e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
+        if (vertical && (!m.stern_starboard.empty() || !m.stern_port.empty()))
+          e.error("type", "a vertical_zigzag event drives the stern planes; remove controls.stern_planes");
+        m.zigzag = z;
+      }
+      e.finish();
+    }
+  }
+}
+
+// An autopilot drives its channels alone: no table or zig-zag of the same channel beside it.
+void check_autopilot_channels(MapReader& top, const Maneuver& m, ErrorList& errors) {
+  if (!m.autopilot) return;
+  const auto& ap = *m.autopilot;
+  const bool zz_h = m.zigzag && !m.zigzag->vertical(), zz_v = m.zigzag && m.zigzag->vertical();
+  if (ap.heading && (!m.rudder.empty() || zz_h))
+    errors.add(top.where("autopilot") +
+               ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
+  if ((ap.pitch || ap.roll) && (!m.stern_starboard.empty() || !m.stern_port.empty() || zz_v))
+    errors.add(top.where("autopilot") +
+               ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any "
+               "vertical_zigzag event (the roll loop drives them too)");
+  if (ap.speed && (!m.command.empty() || m.motor != MotorCommand::Rpm))
+    errors.add(top.where("autopilot") + ": the speed autopilot drives the rpm; remove the propulsion table");
+}
+
+}  // namespace
+
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle) { return load_maneuver(path, vehicle, {}); }
+
+Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const std::vector<Override>& overrides) {
+  YAML::Node root = load_yaml_file(path);
+  provenance_note_role("maneuver", path);
+  ErrorList errors;
+  drop_overridden_speed(root, overrides);
   apply_overrides(root, overrides, "maneuver", errors);
   errors.throw_if_any();
 
@@ -144,172 +320,18 @@ Maneuver load_maneuver(const std::string& path, const Vehicle& vehicle, const st
   if (top.has("model"))
     m.model = top.choice("model", {"revised", "augmented"}) == "augmented" ? ModelKind::Augmented : ModelKind::Revised;
 
-  if (auto in = top.map("initial", true)) {
-    auto& s = m.initial;
-    for (const char* k : {"u", "u_kt", "u_lengths_per_s", "u_design_fraction", "v", "w", "p", "q", "r", "x", "y", "z",
-                          "phi", "theta", "psi", "rpm"})
-      if (in->has(k)) m.initial_keys.push_back(k);
-    s.u = in->number("u", 0.0);
-    // Forward speed in knots or in vehicle lengths per second, for maneuvers shared by vehicles
-    // of either unit system and of any size.
-    const int given = in->has("u") + in->has("u_kt") + in->has("u_lengths_per_s");
-    if (given > 1) in->error("u", "give only one of u, u_kt, u_lengths_per_s");
-    if (in->has("u_kt")) s.u = in->number("u_kt") * vehicle.constants.knot;
-    if (in->has("u_lengths_per_s")) {
-      const double l = in->number("u_lengths_per_s");
-      if (!(l >= 0 && l <= 5))
-        in->error(
-            "u_lengths_per_s",
-            "expected 0 to 5 vehicle lengths per second ahead (for a run astern give u), got " + std::to_string(l));
-      s.u = l * vehicle.length;
-    }
-    // A fraction of the vehicle's design speed; with u_lengths_per_s beside it, that is the
-    // speed of a vehicle that states no design speed.
-    if (in->has("u_design_fraction")) {
-      const double f = in->number("u_design_fraction");
-      if (!(f >= 0 && f <= 3))
-        in->error("u_design_fraction", "expected 0 to 3 times the design speed, got " + std::to_string(f));
-      else if (in->has("u") || in->has("u_kt"))
-        in->error("u_design_fraction", "give u_design_fraction alone or with u_lengths_per_s, not with u or u_kt");
-      else if (vehicle.design_speed > 0)
-        s.u = f * vehicle.design_speed;
-      else if (!in->has("u_lengths_per_s"))
-        in->error("u_design_fraction",
-                  "the vehicle (" + vehicle.file + ") has no design_speed; add u_lengths_per_s as the fallback");
-    }
-    s.v = in->number("v", 0.0);
-    s.w = in->number("w", 0.0);
-    s.p = in->number("p", 0.0) * kDegToRad;
-    s.q = in->number("q", 0.0) * kDegToRad;
-    s.r = in->number("r", 0.0) * kDegToRad;
-    s.x = in->number("x", 0.0);
-    s.y = in->number("y", 0.0);
-    s.z = in->number("z", 0.0);
-    s.phi = in->number("phi", 0.0) * kDegToRad;
-    s.theta = in->number("theta", 0.0) * kDegToRad;
-    s.psi = in->number("psi", 0.0) * kDegToRad;
-    if (in->has("rpm")) {
-      YAML::Node n = in->node("rpm");
-      if (!(n.IsScalar() && n.Scalar() == "steady")) s.rpm = read_finite(n, in->where("rpm"), errors);
-    }
-    if (std::abs(s.theta) > 89.0 * kDegToRad)
-      in->error("theta", "initial pitch must lie within ±89° (Euler angles are singular at ±90°)");
-    in->finish();
-  }
+  if (auto in = top.map("initial", true)) read_initial(*in, vehicle, m, errors);
 
-  if (auto c = top.map("controls")) {
-    m.rudder = read_schedule(*c, "rudder", kDegToRad);
-    Schedule both = read_schedule(*c, "stern_planes", kDegToRad);
-    m.stern_starboard = read_schedule(*c, "stern_starboard", kDegToRad);
-    m.stern_port = read_schedule(*c, "stern_port", kDegToRad);
-    if (!both.empty()) {
-      if (!m.stern_starboard.empty() || !m.stern_port.empty())
-        c->error("stern_planes", "give either stern_planes or stern_starboard/stern_port");
-      m.stern_starboard = both;
-      m.stern_port = both;
-    }
-    m.bow = read_schedule(*c, "bow_planes", kDegToRad);
-    c->finish();
-  }
+  if (auto c = top.map("controls")) read_controls(*c, m);
 
-  if (auto p = top.map("propulsion")) {
-    const std::string cmd = p->choice("command", {"torque", "power", "rpm", "rpm_ratio", "speed"}, "rpm");
-    m.motor = cmd == "torque"  ? MotorCommand::Torque
-              : cmd == "power" ? MotorCommand::Power
-              : cmd == "speed" ? MotorCommand::Speed
-                               : MotorCommand::Rpm;
-    m.command = read_schedule(*p, "table", 1.0);
-    m.rpm_ratio = cmd == "rpm_ratio";
-    if (m.command.empty() && m.motor != MotorCommand::Rpm)
-      p->error("table", "a " + cmd + " command needs a table [[t, value], ...]");
-    if (m.rpm_ratio && m.command.empty()) p->error("table", "an rpm_ratio command needs a table [[t, ratio], ...]");
-    p->finish();
-    const auto kind = vehicle.propulsion.kind;
-    if (m.motor != MotorCommand::Rpm && kind != PropulsionKind::Rihsim) {
-      // Models without a shaft: a torque command of zero means no drive (the propeller is
-      // stopped and unloaded, as a free-wheeling propeller nearly is); anything else is an error.
-      bool zero_torque = m.motor == MotorCommand::Torque;
-      for (double y : m.command.values()) zero_torque = zero_torque && y == 0.0;
-      if (zero_torque) {
-        m.motor = MotorCommand::Rpm;
-        m.command = Schedule(0.0);
-        m.initial.rpm = 0.0;
-      } else {
-        errors.add(p->where() + ": command `" + cmd +
-                   "` needs the rihsim propulsion model; this vehicle's propulsion takes rpm "
-                   "(or a zero torque: no drive)");
-      }
-    }
-    if (m.motor == MotorCommand::Speed && !vehicle.propulsion.rihsim.has_fxp)
-      errors.add(p->where() + ": command `speed` needs propulsion.rihsim.command_speed in the vehicle");
-  }
+  if (auto p = top.map("propulsion")) read_propulsion(*p, vehicle, m, errors);
 
-  if (top.has("buoyancy_steps")) {
-    YAML::Node seq = top.node("buoyancy_steps");
-    if (!seq.IsSequence()) {
-      top.error("buoyancy_steps", "expected a list of {t, fraction_of_weight | delta, at}");
-    } else {
-      for (size_t i = 0; i < seq.size(); ++i) {
-        MapReader b(seq[i], path, "buoyancy_steps[" + std::to_string(i) + "]", errors);
-        BuoyancyStep s;
-        s.t = b.number("t");
-        const bool frac = b.has("fraction_of_weight"), abs = b.has("delta");
-        if (frac == abs) b.error("fraction_of_weight", "give exactly one of fraction_of_weight, delta");
-        if (frac) s.delta = b.number("fraction_of_weight") * vehicle.weight;
-        if (abs) s.delta = b.number("delta");
-        s.at = read_position(b, "at", vehicle);
-        if (s.t < 0) b.error("t", "must be >= 0");
-        b.finish();
-        m.buoyancy_steps.push_back(s);
-      }
-    }
-  }
+  if (top.has("buoyancy_steps")) read_buoyancy_steps(top, path, vehicle, m, errors);
 
-  if (top.has("events")) {
-    YAML::Node seq = top.node("events");
-    if (!seq.IsSequence()) {
-      top.error("events", "expected a list of events");
-    } else {
-      for (size_t i = 0; i < seq.size(); ++i) {
-        MapReader e(seq[i], path, "events[" + std::to_string(i) + "]", errors);
-        const std::string type = e.choice("type", {"zigzag", "vertical_zigzag"});
-        if (type == "zigzag" || type == "vertical_zigzag") {
-          const bool vertical = type == "vertical_zigzag";
-          if (m.zigzag) e.error("type", "only one zigzag or vertical_zigzag event per maneuver");
-          ZigZag z;
-          z.plane = vertical ? ZigZagPlane::Vertical : ZigZagPlane::Horizontal;
-          const char* surface = vertical ? "stern_planes" : "rudder";
-          z.angle = e.number(surface) * kDegToRad;
-          z.check = e.positive(vertical ? "pitch" : "heading") * kDegToRad;
-          z.start = e.number("start", 0.0);
-          if (z.angle == 0)
-            e.error(surface, std::string("the zig-zag ") + (vertical ? "plane" : "rudder") + " angle must not be 0");
-          if (vertical && z.check >= 0.5 * kPi) e.error("pitch", "the check pitch must be below 90 degrees");
-          if (!vertical && !m.rudder.empty())
-            e.error("type", "a zigzag event drives the rudder; remove controls.rudder");
-          if (vertical && (!m.stern_starboard.empty() || !m.stern_port.empty()))
-            e.error("type", "a vertical_zigzag event drives the stern planes; remove controls.stern_planes");
-          m.zigzag = z;
-        }
-        e.finish();
-      }
-    }
-  }
+  if (top.has("events")) read_events(top, path, m, errors);
 
   read_autopilot(top, m, vehicle);
-  if (m.autopilot) {
-    const auto& ap = *m.autopilot;
-    const bool zz_h = m.zigzag && !m.zigzag->vertical(), zz_v = m.zigzag && m.zigzag->vertical();
-    if (ap.heading && (!m.rudder.empty() || zz_h))
-      errors.add(top.where("autopilot") +
-                 ": the heading autopilot drives the rudder; remove controls.rudder and any zigzag event");
-    if ((ap.pitch || ap.roll) && (!m.stern_starboard.empty() || !m.stern_port.empty() || zz_v))
-      errors.add(top.where("autopilot") +
-                 ": the depth and pitch autopilots drive the stern planes; remove controls.stern_planes and any "
-                 "vertical_zigzag event (the roll loop drives them too)");
-    if (ap.speed && (!m.command.empty() || m.motor != MotorCommand::Rpm))
-      errors.add(top.where("autopilot") + ": the speed autopilot drives the rpm; remove the propulsion table");
-  }
+  check_autopilot_channels(top, m, errors);
 
   if (auto c = top.map("current")) {
     m.current = {c->number("north", 0.0), c->number("east", 0.0), c->number("down", 0.0)};

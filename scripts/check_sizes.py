@@ -20,13 +20,8 @@ FILE_LIMIT, FUNCTION_LIMIT = 600, 120
 KNOWN = {
     "io/input.cc": (633, "the YAML reader and the UTF-8 and name-list helpers: to split"),
     "scripts/make_vehicles.py": (669, "the generator of the shipped vehicles: data tables to move out"),
-    "subsim::compute_metric": (245, "one function per metric family"),
-    "subsim::load_fit_config": (217, "the fit file: one reader per section"),
-    "subsim::load_maneuver": (217, "the maneuver file: one reader per section"),
     "subsim::estimate_coefficients": (215, "one function per term group"),
-    "subsim::load_geometry": (198, "the geometry file: one reader per section"),
     "subsim::run_prediction": (189, "draws, runs and bands apart"),
-    "subsim::load_measurements": (172, "the log reader: columns, rows and checks apart"),
     "subsim::simulate_cvodes": (160, "the CVODES driver: setup, stepping and output apart"),
     "subsim::run_sensitivity": (155, "one function per method"),
     "subsim::fit_multistart": (135, "starts, runs and the summary apart"),

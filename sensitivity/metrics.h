@@ -16,6 +16,7 @@
 
 #include "model/math.h"
 #include "model/simulator.h"
+#include "sensitivity/metric_series.h"
 
 namespace subsim {
 
@@ -116,284 +117,62 @@ MetricContext metric_context(const Vehicle& v, const Maneuver& m);
 
 namespace metric_detail {
 
-// One channel of a trajectory: times, values and, when the trajectory has them
-// (Trajectory::rates), the time derivatives at the rows. Between rows a channel is the cubic
-// Hermite interpolant of values and derivatives (third order in the output interval, so that a
-// metric does not depend on output_dt to first order), else the straight line.
+// From the execute point to where the heading has changed by 90° (180°): advance, transfer, tactical diameter.
 template <typename T>
-struct Series {
-  std::vector<double> t;
-  std::vector<T> y;
-  std::vector<T> d;  // dy/dt per row, or empty
-};
-
-inline int rate_index(Column c) {
-  if (c >= cX && c <= cR) return c - cX;
-  if (c == cSpeed) return kRateSpeed;
-  return -1;
+T track_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  // From the execute point, when the heading has changed by 90° (180° for the diameter).
+  // The execute point is the state at the event time itself (interpolated between rows).
+  const auto h = heading_change(tr);
+  const auto pe = point_at<T>(h.t, ctx.event_time);
+  const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
+  Series<T> hs = h;
+  for (auto& y : hs.y) y = T(sgn) * y;
+  for (auto& y : hs.d) y = T(sgn) * y;
+  const auto c = crossing(hs, m == Metric::TacticalDiameter ? 180.0 : 90.0, ctx.event_time);
+  if (!c) return nan;
+  const T dx = at_crossing(tr, cX, *c) - at_point(tr, cX, pe);
+  const T dy = at_crossing(tr, cY, *c) - at_point(tr, cY, pe);
+  const double psi_e = value_of(at_point(tr, cPsi, pe));
+  const auto [along, cross] = track(dx, dy, psi_e);
+  if (m == Metric::Advance) return along / ctx.length;
+  return T(sgn) * cross / ctx.length;
 }
 
+// The steady turn's diameter (ITTC), from the track's arc over its heading change.
 template <typename T>
-Series<T> series(const Trajectory<T>& tr, Column c) {
-  Series<T> s;
-  for (const auto& r : tr.rows) s.t.push_back(value_of(r[cT])), s.y.push_back(r[c]);
-  const int k = rate_index(c);
-  if (k >= 0 && tr.rates.size() == tr.rows.size())
-    for (const auto& r : tr.rates) s.d.push_back(r[k]);
-  return s;
-}
-
-// Heading change from the first row, unwrapped across ±180°, in degrees.
-template <typename T>
-Series<T> heading_change(const Trajectory<T>& tr) {
-  Series<T> s;
-  T acc(0.0);
-  for (size_t i = 0; i < tr.rows.size(); ++i) {
-    if (i > 0) {
-      T d = tr.rows[i][cPsi] - tr.rows[i - 1][cPsi];
-      if (value_of(d) > 180.0) d -= T(360.0);
-      if (value_of(d) < -180.0) d += T(360.0);
-      acc += d;
-    }
-    s.t.push_back(value_of(tr.rows[i][cT]));
-    s.y.push_back(acc);
-  }
-  if (tr.rates.size() == tr.rows.size())
-    for (const auto& r : tr.rates) s.d.push_back(r[cPsi - cX]);
-  return s;
-}
-
-// Pitch change from the first row, in degrees.
-template <typename T>
-Series<T> pitch_change(const Trajectory<T>& tr) {
-  Series<T> s = series(tr, cTheta);
-  const T y0 = s.y.front();
-  for (auto& y : s.y) y = y - y0;
-  if (tr.rates.size() == tr.rows.size()) {
-    s.d.clear();
-    for (const auto& r : tr.rates) s.d.push_back(r[cTheta - cX]);
-  }
-  return s;
-}
-
-// The channel on the interval [t_{i-1}, t_i] at fraction f, and its derivative in f.
-template <typename T, typename F>
-T interpolate(const Series<T>& s, size_t i, const F& f) {
-  const T &y0 = s.y[i - 1], &y1 = s.y[i];
-  if (s.d.empty()) return y0 + (y1 - y0) * f;
-  const double h = s.t[i] - s.t[i - 1];
-  const F f2 = f * f, f3 = f2 * f;
-  return (2.0 * f3 - 3.0 * f2 + 1.0) * y0 + (f3 - 2.0 * f2 + f) * (h * s.d[i - 1]) + (3.0 * f2 - 2.0 * f3) * y1 +
-         (f3 - f2) * (h * s.d[i]);
-}
-template <typename T, typename F>
-T slope_in_f(const Series<T>& s, size_t i, const F& f) {
-  const T &y0 = s.y[i - 1], &y1 = s.y[i];
-  if (s.d.empty()) return y1 - y0;
-  const double h = s.t[i] - s.t[i - 1];
-  const F f2 = f * f;
-  return (6.0 * f2 - 6.0 * f) * (y0 - y1) + (3.0 * f2 - 4.0 * f + 1.0) * (h * s.d[i - 1]) +
-         (3.0 * f2 - 2.0 * f) * (h * s.d[i]);
-}
-
-// A point inside the row interval [t_{i-1}, t_i]: the row index i and the fraction f.
-template <typename T>
-using Point = std::pair<size_t, T>;
-
-// The first crossing of `level` by y at or after t0, or nullopt. The interval is the first whose
-// end rows straddle the level; inside it the root of the interpolant, found in double and then
-// carried to T by one Newton step (exact to first order in the Jet's dual part).
-template <typename T>
-std::optional<Point<T>> crossing(const Series<T>& s, double level, double t0) {
-  for (size_t i = 1; i < s.y.size(); ++i) {
-    if (s.t[i] < t0) continue;
-    const double a = value_of(s.y[i - 1]) - level, b = value_of(s.y[i]) - level;
-    if (a == 0.0 && s.t[i - 1] >= t0) return Point<T>(i, T(0.0));
-    if (!((a < 0) != (b < 0) || b == 0.0)) continue;
-    if (s.d.empty()) return Point<T>(i, (T(level) - s.y[i - 1]) / (s.y[i] - s.y[i - 1]));
-    double lo = 0, hi = 1;
-    for (int k = 0; k < 60; ++k) {
-      const double mid = 0.5 * (lo + hi);
-      const double ym = value_of(interpolate(s, i, mid)) - level;
-      if ((ym < 0) == (a < 0) && ym != 0.0)
-        lo = mid;
-      else
-        hi = mid;
-    }
-    const double f = 0.5 * (lo + hi);
-    const T g = slope_in_f(s, i, f);
-    if (value_of(g) == 0.0) return Point<T>(i, T(f));
-    return Point<T>(i, T(f) - (interpolate(s, i, f) - T(level)) / g);
-  }
-  return std::nullopt;
-}
-
-// The row interval that holds time t (clamped to the run), as a point.
-template <typename T>
-Point<T> point_at(const std::vector<double>& t, double at) {
-  size_t i = 1;
-  while (i + 1 < t.size() && t[i] < at) ++i;
-  const double f = std::clamp((at - t[i - 1]) / (t[i] - t[i - 1]), 0.0, 1.0);
-  return Point<T>(i, T(f));
-}
-
-// Time of a point.
-template <typename T>
-T time_at(const Series<T>& s, const Point<T>& c) {
-  return T(s.t[c.first - 1]) + (s.t[c.first] - s.t[c.first - 1]) * c.second;
-}
-template <typename T>
-T crossing_time(const Series<T>& s, const Point<T>& c) {
-  return time_at(s, c);
-}
-
-// A channel of the trajectory at a point: the interpolant of the two rows around it alone (no
-// copy of the whole channel).
-template <typename T>
-T at_point(const Trajectory<T>& tr, Column col, const Point<T>& c) {
-  const size_t i = c.first;
-  Series<T> s;
-  s.t = {value_of(tr.rows[i - 1][cT]), value_of(tr.rows[i][cT])};
-  s.y = {tr.rows[i - 1][col], tr.rows[i][col]};
-  const int k = rate_index(col);
-  if (k >= 0 && tr.rates.size() == tr.rows.size()) s.d = {tr.rates[i - 1][k], tr.rates[i][k]};
-  return interpolate(s, 1, c.second);
-}
-template <typename T>
-T at_crossing(const Trajectory<T>& tr, Column col, const Point<T>& c) {
-  return at_point(tr, col, c);
-}
-
-// The largest value of sign·y over t in [t0, t1]: the best row, refined inside its two
-// neighbouring intervals by the interpolant's stationary point (cubic Hermite) or the parabola
-// through the three rows (no derivatives). Returns sign·peak, or nullopt for an empty window.
-template <typename T>
-std::optional<T> peak(const Series<T>& s, double t0, double t1, double sign = 1.0) {
-  std::optional<size_t> best;
-  for (size_t i = 0; i < s.y.size(); ++i)
-    if (s.t[i] >= t0 && s.t[i] <= t1 && (!best || sign * value_of(s.y[i]) > sign * value_of(s.y[*best]))) best = i;
-  if (!best) return std::nullopt;
-  const size_t m = *best;
-  T p = T(sign) * s.y[m];
-  if (!s.d.empty()) {
-    // Stationary points of the cubic on the intervals either side of row m: the roots of its
-    // quadratic derivative in f; the value there (exact in T: the slope is 0).
-    for (size_t i : {m, m + 1}) {
-      if (i < 1 || i >= s.y.size() || s.t[i - 1] < t0 || s.t[i] > t1) continue;
-      const double h = s.t[i] - s.t[i - 1];
-      const double y0 = value_of(s.y[i - 1]), y1 = value_of(s.y[i]);
-      const double d0 = h * value_of(s.d[i - 1]), d1 = h * value_of(s.d[i]);
-      const double A = 6 * (y0 - y1) + 3 * d0 + 3 * d1, B = -6 * (y0 - y1) - 4 * d0 - 2 * d1, C = d0;
-      std::vector<double> roots;
-      if (std::abs(A) < 1e-14 * (std::abs(B) + std::abs(C) + 1e-300)) {
-        if (B != 0) roots.push_back(-C / B);
-      } else {
-        const double disc = B * B - 4 * A * C;
-        if (disc >= 0) {
-          const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
-          if (q != 0) roots.push_back(q / A), roots.push_back(C / q);
-        }
-      }
-      for (double f : roots)
-        if (f > 0 && f < 1) {
-          const T v = T(sign) * interpolate(s, i, f);
-          if (value_of(v) > value_of(p)) p = v;
-        }
-    }
-    return T(sign) * p;
-  }
-  if (m > 0 && m + 1 < s.y.size() && s.t[m - 1] >= t0 && s.t[m + 1] <= t1) {
-    const T a = T(sign) * s.y[m - 1], c = T(sign) * s.y[m + 1];
-    const T den = a - 2.0 * p + c;
-    if (value_of(den) < 0.0) {
-      const T d = 0.5 * (a - c) / den;  // vertex offset in rows, in (-1/2, 1/2) at a peak
-      p = p - 0.25 * (a - c) * d;
-    }
-  }
-  return T(sign) * p;
-}
-
-template <typename T>
-T lerp(const T& a, const T& b, const T& f) {
-  return a + (b - a) * f;
-}
-
-// Mean of y over rows with t >= t0.
-template <typename T>
-std::optional<T> mean_after(const Series<T>& s, double t0) {
-  T acc(0.0);
-  int n = 0;
-  for (size_t i = 0; i < s.y.size(); ++i)
-    if (s.t[i] >= t0) acc += s.y[i], ++n;
-  if (n == 0) return std::nullopt;
-  return acc / double(n);
-}
-
-template <typename T>
-T abs_of(const T& x) {
-  return value_of(x) < 0 ? T(-x) : x;
-}
-
-// Along-track and cross-track displacement from (x0, y0) relative to heading psi0 (deg).
-template <typename T>
-std::pair<T, T> track(const T& dx, const T& dy, double psi0_deg) {
-  const double c = std::cos(psi0_deg * M_PI / 180), s = std::sin(psi0_deg * M_PI / 180);
-  return {dx * c + dy * s, -dx * s + dy * c};
-}
-
-}  // namespace metric_detail
-
-// One metric of a trajectory; NaN when the trajectory does not define it (a turn that never
-// reaches 90°, a crashback that never stops, a zig-zag with too few flips).
-template <typename T>
-T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
-  using namespace metric_detail;
+T turning_diameter(const Trajectory<T>& tr, Metric, const MetricContext& ctx) {
   using std::sqrt;
   const T nan(std::numeric_limits<double>::quiet_NaN());
-  if (tr.rows.size() < 3) return nan;
+  const double t_end = value_of(tr.rows.back()[cT]);
+  const auto& first = tr.rows.front();
+  // ITTC: the diameter of the horizontal track circle in the steady turn (the last quarter
+  // of the run): twice the track's arc length over its heading change. Each chord between
+  // rows becomes its arc, chord·(δ/2)/sin(δ/2) with δ the heading change across it, which is
+  // exact on a circle whatever the output interval.
+  using std::sin;
+  const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
+  const auto h = heading_change(tr);
+  T arc(0.0), turn(0.0);
+  for (size_t i = 1; i < tr.rows.size(); ++i) {
+    if (h.t[i - 1] < t0) continue;
+    const T dx = tr.rows[i][cX] - tr.rows[i - 1][cX], dy = tr.rows[i][cY] - tr.rows[i - 1][cY];
+    const T chord = sqrt(dx * dx + dy * dy);
+    const T d = (h.y[i] - h.y[i - 1]) * (M_PI / 180);
+    arc += std::abs(value_of(d)) > 1e-9 ? T(chord * (0.5 * d) / sin(0.5 * d)) : chord;
+    turn += d;
+  }
+  if (std::abs(value_of(turn)) < 1e-12) return nan;
+  return 2.0 * arc / abs_of(turn) / ctx.length;
+}
+
+// The steady turn's rate and speed loss; the time to answer a rudder reversal.
+template <typename T>
+T turn_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
   const double t_end = value_of(tr.rows.back()[cT]);
   const auto& first = tr.rows.front();
   switch (m) {
-    case Metric::Advance:
-    case Metric::Transfer:
-    case Metric::TacticalDiameter: {
-      // From the execute point, when the heading has changed by 90° (180° for the diameter).
-      // The execute point is the state at the event time itself (interpolated between rows).
-      const auto h = heading_change(tr);
-      const auto pe = point_at<T>(h.t, ctx.event_time);
-      const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
-      Series<T> hs = h;
-      for (auto& y : hs.y) y = T(sgn) * y;
-      for (auto& y : hs.d) y = T(sgn) * y;
-      const auto c = crossing(hs, m == Metric::TacticalDiameter ? 180.0 : 90.0, ctx.event_time);
-      if (!c) return nan;
-      const T dx = at_crossing(tr, cX, *c) - at_point(tr, cX, pe);
-      const T dy = at_crossing(tr, cY, *c) - at_point(tr, cY, pe);
-      const double psi_e = value_of(at_point(tr, cPsi, pe));
-      const auto [along, cross] = track(dx, dy, psi_e);
-      if (m == Metric::Advance) return along / ctx.length;
-      return T(sgn) * cross / ctx.length;
-    }
-    case Metric::TurningDiameter: {
-      // ITTC: the diameter of the horizontal track circle in the steady turn (the last quarter
-      // of the run): twice the track's arc length over its heading change. Each chord between
-      // rows becomes its arc, chord·(δ/2)/sin(δ/2) with δ the heading change across it, which is
-      // exact on a circle whatever the output interval.
-      using std::sin;
-      const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
-      const auto h = heading_change(tr);
-      T arc(0.0), turn(0.0);
-      for (size_t i = 1; i < tr.rows.size(); ++i) {
-        if (h.t[i - 1] < t0) continue;
-        const T dx = tr.rows[i][cX] - tr.rows[i - 1][cX], dy = tr.rows[i][cY] - tr.rows[i - 1][cY];
-        const T chord = sqrt(dx * dx + dy * dy);
-        const T d = (h.y[i] - h.y[i - 1]) * (M_PI / 180);
-        arc += std::abs(value_of(d)) > 1e-9 ? T(chord * (0.5 * d) / sin(0.5 * d)) : chord;
-        turn += d;
-      }
-      if (std::abs(value_of(turn)) < 1e-12) return nan;
-      return 2.0 * arc / abs_of(turn) / ctx.length;
-    }
     case Metric::TurnRate: {
       const double t0 = value_of(first[cT]) + 0.75 * (t_end - value_of(first[cT]));
       const auto r = mean_after(series(tr, cR), t0);
@@ -415,62 +194,72 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       if (!c) return nan;
       return crossing_time(series(tr, cR), *c) - ctx.reversal_time;
     }
-    case Metric::Overshoot1:
-    case Metric::Overshoot2:
-    case Metric::Period:
-    case Metric::FirstExecuteTime:
-    case Metric::PitchOvershoot1:
-    case Metric::PitchOvershoot2:
-    case Metric::DepthOvershoot1: {
-      // The checks: where the heading change (the pitch change in a vertical zig-zag) reaches
-      // ±(check angle), alternating sides, starting with the side reached first.
-      const bool pitch_metric =
-          m == Metric::PitchOvershoot1 || m == Metric::PitchOvershoot2 || m == Metric::DepthOvershoot1;
-      const bool on_pitch =
-          pitch_metric || ((m == Metric::Period || m == Metric::FirstExecuteTime) && ctx.zigzag_vertical);
-      if (pitch_metric != ctx.zigzag_vertical && m != Metric::Period && m != Metric::FirstExecuteTime) return nan;
-      const auto h = on_pitch ? pitch_change(tr) : heading_change(tr);
-      const double H = ctx.zigzag_check;
-      if (H <= 0) return nan;
-      std::vector<T> checks;
-      double dir = 0, first_dir = 0;
-      double t0 = ctx.event_time;
-      while (checks.size() < 3) {
-        const auto cp = crossing(h, +H, t0), cm = crossing(h, -H, t0);
-        std::optional<std::pair<size_t, T>> c;
-        if (dir == 0) {
-          dir = (cp && (!cm || cp->first <= cm->first)) ? 1.0 : -1.0;
-          first_dir = dir;
-        } else {
-          dir = -dir;
-        }
-        c = dir > 0 ? cp : cm;
-        if (!c) break;
-        checks.push_back(crossing_time(h, *c));
-        t0 = value_of(checks.back()) + 1e-9;
-      }
-      if (checks.empty()) return nan;
-      if (m == Metric::FirstExecuteTime) return checks[0] - ctx.event_time;
-      if (m == Metric::Period) return checks.size() < 3 ? nan : checks[2] - checks[0];
-      if (m == Metric::DepthOvershoot1) {
-        // From the first check (the first reversal of the planes) the depth goes on changing the
-        // way the pitch drove it until it turns: that further change.
-        if (checks.size() < 2) return nan;
-        const auto pc = point_at<T>(h.t, value_of(checks[0]));
-        const T z1 = at_point(tr, cZ, pc);
-        Series<T> z = series(tr, cZ);
-        // A nose-up pitch (θ > 0) makes the vehicle rise (z falls), so the depth keeps changing
-        // with the sign −first_dir.
-        const double side = -first_dir;
-        const auto p = peak(z, value_of(checks[0]), value_of(checks[1]), side);
-        return p ? T(side) * (*p - z1) / ctx.length : nan;
-      }
-      const size_t k = (m == Metric::Overshoot1 || m == Metric::PitchOvershoot1) ? 0 : 1;
-      if (checks.size() < k + 2) return nan;
-      const double side = k == 0 ? first_dir : -first_dir;
-      const auto p = peak(h, value_of(checks[k]), value_of(checks[k + 1]), side);
-      return p ? T(side) * *p - H : nan;
+    default:
+      break;
+  }
+  return nan;
+}
+
+// The zig-zag's overshoots, period and first execute time (heading, or pitch and depth in the vertical plane).
+template <typename T>
+T zigzag_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  // The checks: where the heading change (the pitch change in a vertical zig-zag) reaches
+  // ±(check angle), alternating sides, starting with the side reached first.
+  const bool pitch_metric =
+      m == Metric::PitchOvershoot1 || m == Metric::PitchOvershoot2 || m == Metric::DepthOvershoot1;
+  const bool on_pitch = pitch_metric || ((m == Metric::Period || m == Metric::FirstExecuteTime) && ctx.zigzag_vertical);
+  if (pitch_metric != ctx.zigzag_vertical && m != Metric::Period && m != Metric::FirstExecuteTime) return nan;
+  const auto h = on_pitch ? pitch_change(tr) : heading_change(tr);
+  const double H = ctx.zigzag_check;
+  if (H <= 0) return nan;
+  std::vector<T> checks;
+  double dir = 0, first_dir = 0;
+  double t0 = ctx.event_time;
+  while (checks.size() < 3) {
+    const auto cp = crossing(h, +H, t0), cm = crossing(h, -H, t0);
+    std::optional<std::pair<size_t, T>> c;
+    if (dir == 0) {
+      dir = (cp && (!cm || cp->first <= cm->first)) ? 1.0 : -1.0;
+      first_dir = dir;
+    } else {
+      dir = -dir;
     }
+    c = dir > 0 ? cp : cm;
+    if (!c) break;
+    checks.push_back(crossing_time(h, *c));
+    t0 = value_of(checks.back()) + 1e-9;
+  }
+  if (checks.empty()) return nan;
+  if (m == Metric::FirstExecuteTime) return checks[0] - ctx.event_time;
+  if (m == Metric::Period) return checks.size() < 3 ? nan : checks[2] - checks[0];
+  if (m == Metric::DepthOvershoot1) {
+    // From the first check (the first reversal of the planes) the depth goes on changing the
+    // way the pitch drove it until it turns: that further change.
+    if (checks.size() < 2) return nan;
+    const auto pc = point_at<T>(h.t, value_of(checks[0]));
+    const T z1 = at_point(tr, cZ, pc);
+    Series<T> z = series(tr, cZ);
+    // A nose-up pitch (θ > 0) makes the vehicle rise (z falls), so the depth keeps changing
+    // with the sign −first_dir.
+    const double side = -first_dir;
+    const auto p = peak(z, value_of(checks[0]), value_of(checks[1]), side);
+    return p ? T(side) * (*p - z1) / ctx.length : nan;
+  }
+  const size_t k = (m == Metric::Overshoot1 || m == Metric::PitchOvershoot1) ? 0 : 1;
+  if (checks.size() < k + 2) return nan;
+  const double side = k == 0 ? first_dir : -first_dir;
+  const auto p = peak(h, value_of(checks[k]), value_of(checks[k + 1]), side);
+  return p ? T(side) * *p - H : nan;
+}
+
+// A depth change: its maximum, overshoot, settling time, time to 90 % and to one length.
+template <typename T>
+T depth_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  const double t_end = value_of(tr.rows.back()[cT]);
+  const auto& first = tr.rows.front();
+  switch (m) {
     case Metric::DepthChangeMax:
     case Metric::DepthOvershoot:
     case Metric::SettlingTime: {
@@ -497,6 +286,34 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       }
       return T(0.0);
     }
+    case Metric::DepthTime90: {  // from the event until |z − z0| first reaches 90 % of its final value
+      Series<T> dz = series(tr, cZ);
+      const double sgn = value_of(dz.y.back() - first[cZ]) < 0 ? -1.0 : 1.0;
+      for (auto& y : dz.y) y = T(sgn) * (y - first[cZ]);
+      for (auto& d : dz.d) d = T(sgn) * d;
+      const double level = 0.9 * value_of(dz.y.back());
+      if (!(level > 0)) return nan;
+      const auto c = crossing(dz, level, ctx.event_time);
+      return c ? crossing_time(dz, *c) - ctx.event_time : nan;
+    }
+    case Metric::TimeToDepthChange: {  // until |z − z0| reaches one vehicle length
+      Series<T> dz = series(tr, cZ);
+      for (auto& y : dz.y) y = abs_of(T(y - first[cZ]));
+      const auto c = crossing(dz, ctx.length, 0.0);
+      return c ? crossing_time(dz, *c) : nan;
+    }
+    default:
+      break;
+  }
+  return nan;
+}
+
+// The largest pitch, roll or |α| of the run.
+template <typename T>
+T angle_peak(const Trajectory<T>& tr, Metric m, const MetricContext&) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  const double t_end = value_of(tr.rows.back()[cT]);
+  switch (m) {
     case Metric::PitchMax: {
       const auto th = series(tr, cTheta);
       const auto hi = peak(th, 0.0, t_end, 1.0), lo = peak(th, 0.0, t_end, -1.0);
@@ -509,86 +326,136 @@ T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
       if (!hi || !lo) return nan;
       return std::abs(value_of(*hi)) >= std::abs(value_of(*lo)) ? *hi : *lo;
     }
-    case Metric::DepthTime90: {  // from the event until |z − z0| first reaches 90 % of its final value
-      Series<T> dz = series(tr, cZ);
-      const double sgn = value_of(dz.y.back() - first[cZ]) < 0 ? -1.0 : 1.0;
-      for (auto& y : dz.y) y = T(sgn) * (y - first[cZ]);
-      for (auto& d : dz.d) d = T(sgn) * d;
-      const double level = 0.9 * value_of(dz.y.back());
-      if (!(level > 0)) return nan;
-      const auto c = crossing(dz, level, ctx.event_time);
-      return c ? crossing_time(dz, *c) - ctx.event_time : nan;
-    }
-    case Metric::HeadingOvershoot:
-    case Metric::HeadingTime90: {  // a commanded heading change: its overshoot, and 90 % of it
-      Series<T> h = heading_change(tr);
-      const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
-      for (auto& y : h.y) y = T(sgn) * y;
-      for (auto& d : h.d) d = T(sgn) * d;
-      const double final_change = value_of(h.y.back());
-      if (!(final_change > 0)) return nan;
-      if (m == Metric::HeadingOvershoot) {
-        const auto p = peak(h, ctx.event_time, t_end, 1.0);
-        return p ? *p - h.y.back() : nan;
-      }
-      const auto c = crossing(h, 0.9 * final_change, ctx.event_time);
-      return c ? crossing_time(h, *c) - ctx.event_time : nan;
-    }
     case Metric::AlphaMax: {  // |α|: continuous where α itself wraps at ±180° (a tumble)
       Series<T> a = series(tr, cAlpha);
       for (auto& y : a.y) y = abs_of(y);
       const auto hi = peak(a, 0.0, t_end, 1.0);
       return hi ? *hi : nan;
     }
-    case Metric::StoppingTime:
-    case Metric::StoppingDistance:
-    case Metric::HeadingChange:
-    case Metric::OffTrack: {
-      const auto us = series(tr, cU);
-      const auto c = crossing(us, 0.0, ctx.event_time);
-      if (!c) return nan;
-      const auto pe = point_at<T>(us.t, ctx.event_time);  // the execute point
-      if (m == Metric::StoppingTime) return crossing_time(us, *c) - ctx.event_time;
-      if (m == Metric::HeadingChange) {
-        const auto h = heading_change(tr);
-        return interpolate(h, c->first, c->second) - interpolate(h, pe.first, pe.second);
-      }
-      const T dx = at_crossing(tr, cX, *c) - at_point(tr, cX, pe);
-      const T dy = at_crossing(tr, cY, *c) - at_point(tr, cY, pe);
-      const auto [along, cross] = track(dx, dy, value_of(at_point(tr, cPsi, pe)));
-      if (m == Metric::StoppingDistance) return along / ctx.length;
-      return abs_of(cross) / ctx.length;
-    }
-    case Metric::TimeToDepthChange: {  // until |z − z0| reaches one vehicle length
-      Series<T> dz = series(tr, cZ);
-      for (auto& y : dz.y) y = abs_of(T(y - first[cZ]));
-      const auto c = crossing(dz, ctx.length, 0.0);
-      return c ? crossing_time(dz, *c) : nan;
-    }
-    case Metric::PositionError:
-    case Metric::AttitudeError:
-    case Metric::VelocityError: {  // RMS over the output rows against the nominal run
-      const auto* nom = ctx.nominal;
-      if (!nom || nom->rows.size() != tr.rows.size()) return nan;
-      const Column base = m == Metric::PositionError ? cX : m == Metric::AttitudeError ? cPhi : cU;
-      T acc(0.0);
-      for (size_t i = 0; i < tr.rows.size(); ++i)
-        for (int k = 0; k < 3; ++k) {
-          T d = tr.rows[i][base + k] - nom->rows[i][base + k];
-          if (m == Metric::AttitudeError) {
-            while (value_of(d) > 180.0) d -= T(360.0);
-            while (value_of(d) < -180.0) d += T(360.0);
-          }
-          acc += d * d;
-        }
-      const double unit = m == Metric::AttitudeError ? 1.0 : ctx.length;
-      const T ms = acc / double(tr.rows.size());
-      return value_of(ms) > 0 ? T(sqrt(ms)) / unit : T(0.0);
-    }
-    case Metric::count:
+    default:
       break;
   }
   return nan;
+}
+
+// A commanded heading change: its overshoot and the time to 90 % of it.
+template <typename T>
+T heading_step_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  const double t_end = value_of(tr.rows.back()[cT]);
+  // a commanded heading change: its overshoot, and 90 % of it
+  Series<T> h = heading_change(tr);
+  const double sgn = value_of(h.y.back()) < 0 ? -1.0 : 1.0;
+  for (auto& y : h.y) y = T(sgn) * y;
+  for (auto& d : h.d) d = T(sgn) * d;
+  const double final_change = value_of(h.y.back());
+  if (!(final_change > 0)) return nan;
+  if (m == Metric::HeadingOvershoot) {
+    const auto p = peak(h, ctx.event_time, t_end, 1.0);
+    return p ? *p - h.y.back() : nan;
+  }
+  const auto c = crossing(h, 0.9 * final_change, ctx.event_time);
+  return c ? crossing_time(h, *c) - ctx.event_time : nan;
+}
+
+// A crashback: the time and distance to stop, the heading change and the off-track distance.
+template <typename T>
+T stopping_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  const auto us = series(tr, cU);
+  const auto c = crossing(us, 0.0, ctx.event_time);
+  if (!c) return nan;
+  const auto pe = point_at<T>(us.t, ctx.event_time);  // the execute point
+  if (m == Metric::StoppingTime) return crossing_time(us, *c) - ctx.event_time;
+  if (m == Metric::HeadingChange) {
+    const auto h = heading_change(tr);
+    return interpolate(h, c->first, c->second) - interpolate(h, pe.first, pe.second);
+  }
+  const T dx = at_crossing(tr, cX, *c) - at_point(tr, cX, pe);
+  const T dy = at_crossing(tr, cY, *c) - at_point(tr, cY, pe);
+  const auto [along, cross] = track(dx, dy, value_of(at_point(tr, cPsi, pe)));
+  if (m == Metric::StoppingDistance) return along / ctx.length;
+  return abs_of(cross) / ctx.length;
+}
+
+// RMS of position, attitude or velocity against the nominal run.
+template <typename T>
+T error_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  using std::sqrt;
+  const T nan(std::numeric_limits<double>::quiet_NaN());
+  // RMS over the output rows against the nominal run
+  const auto* nom = ctx.nominal;
+  if (!nom || nom->rows.size() != tr.rows.size()) return nan;
+  const Column base = m == Metric::PositionError ? cX : m == Metric::AttitudeError ? cPhi : cU;
+  T acc(0.0);
+  for (size_t i = 0; i < tr.rows.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      T d = tr.rows[i][base + k] - nom->rows[i][base + k];
+      if (m == Metric::AttitudeError) {
+        while (value_of(d) > 180.0) d -= T(360.0);
+        while (value_of(d) < -180.0) d += T(360.0);
+      }
+      acc += d * d;
+    }
+  const double unit = m == Metric::AttitudeError ? 1.0 : ctx.length;
+  const T ms = acc / double(tr.rows.size());
+  return value_of(ms) > 0 ? T(sqrt(ms)) / unit : T(0.0);
+}
+
+}  // namespace metric_detail
+
+// One metric of a trajectory; NaN when the trajectory does not define it (a turn that never
+// reaches 90°, a crashback that never stops, a zig-zag with too few flips).
+template <typename T>
+T compute_metric(const Trajectory<T>& tr, Metric m, const MetricContext& ctx) {
+  using namespace metric_detail;
+  if (tr.rows.size() < 3) return T(std::numeric_limits<double>::quiet_NaN());
+  switch (m) {
+    case Metric::Advance:
+    case Metric::Transfer:
+    case Metric::TacticalDiameter:
+      return track_metric(tr, m, ctx);
+    case Metric::TurningDiameter:
+      return turning_diameter(tr, m, ctx);
+    case Metric::TurnRate:
+    case Metric::SpeedLoss:
+    case Metric::SpeedLossMax:
+    case Metric::ReversalTime:
+      return turn_metric(tr, m, ctx);
+    case Metric::Overshoot1:
+    case Metric::Overshoot2:
+    case Metric::Period:
+    case Metric::FirstExecuteTime:
+    case Metric::PitchOvershoot1:
+    case Metric::PitchOvershoot2:
+    case Metric::DepthOvershoot1:
+      return zigzag_metric(tr, m, ctx);
+    case Metric::DepthChangeMax:
+    case Metric::DepthOvershoot:
+    case Metric::SettlingTime:
+    case Metric::DepthTime90:
+    case Metric::TimeToDepthChange:
+      return depth_metric(tr, m, ctx);
+    case Metric::PitchMax:
+    case Metric::RollMax:
+    case Metric::AlphaMax:
+      return angle_peak(tr, m, ctx);
+    case Metric::HeadingOvershoot:
+    case Metric::HeadingTime90:
+      return heading_step_metric(tr, m, ctx);
+    case Metric::StoppingTime:
+    case Metric::StoppingDistance:
+    case Metric::HeadingChange:
+    case Metric::OffTrack:
+      return stopping_metric(tr, m, ctx);
+    case Metric::PositionError:
+    case Metric::AttitudeError:
+    case Metric::VelocityError:
+      return error_metric(tr, m, ctx);
+    case Metric::count:
+      break;
+  }
+  return T(std::numeric_limits<double>::quiet_NaN());
 }
 
 }  // namespace subsim
