@@ -222,7 +222,11 @@ YAML::Node bseries_propulsion(const Geometry& g, double xuu, std::vector<std::st
   return out;
 }
 
-Estimates estimate_coefficients(const Geometry& g) {
+namespace {
+
+// The geometry's checks before any estimate: a hull of 3 stations or more, longer than its
+// diameter, surfaces whose tips clear the hull.
+void check_estimable(const Geometry& g) {
   if (g.offsets.size() < 3) throw InputError({g.file + ": hull: fewer than 3 stations"});
   for (const auto& o : g.offsets)
     if (!(o[1] >= 0)) throw InputError({g.file + ": hull: a negative radius at " + std::to_string(o[0])});
@@ -238,23 +242,36 @@ Estimates estimate_coefficients(const Geometry& g) {
     if (present && !(s->span > g.radius_at(s->x_post)))
       throw InputError({g.file + ": " + name + ".span: the tip (" + std::to_string(s->span) +
                         ") must be outside the hull's radius there (" + std::to_string(g.radius_at(s->x_post)) + ")"});
-  Estimates e;
-  const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
-  const auto& fin = g.fins;
-  const double xf = fin.x_post;
-  auto add = [&](const char* name, const char* symbol, double value, const std::string& method) {
+}
+
+// What every term group adds to: the estimates, and add(name, symbol, value, method) with the
+// prime from the coefficient's length exponent.
+struct TermSink {
+  const Geometry& g;
+  Estimates& e;
+  void operator()(const char* name, const char* symbol, double value, const std::string& method) const {
     const auto id = term_id(name);
     if (!id) throw std::logic_error(std::string("estimate: unknown coefficient ") + name);
+    const double q = 0.5 * g.rho;
     const double scale = term_table()[*id].k == 0 ? 1.0 : q * std::pow(g.length, term_table()[*id].k);
     e.coefficients.push_back({name, symbol, value, value / scale, method, 0.0, 0.0, std::string()});
-  };
-  // Hull areas and volume.
-  const double xt = x_tail(g), xb = x_nose(g);
-  e.volume = integrate([&](double x) { return kPi * std::pow(g.radius_at(x), 2); }, xt, xb, 2000);
-  e.planform_area = integrate([&](double x) { return 2 * g.radius_at(x); }, xt, xb, 2000);
-  e.wetted_area = integrate([&](double x) { return 2 * kPi * g.radius_at(x); }, xt, xb, 2000);
-  e.frontal_area = kPi * d * d / 4;
+  }
+};
 
+// The added masses the other groups use.
+struct AddedMass {
+  double Xud, Yvd, Zwd, Zqd, Yrd;
+};
+
+// The added masses (strip theory, the equivalent spheroid, the fins in roll) and their Kirchhoff
+// cross terms.
+AddedMass added_mass_terms(TermSink& b) {
+  [[maybe_unused]] const Geometry& g = b.g;
+  [[maybe_unused]] Estimates& e = b.e;
+  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
+  [[maybe_unused]] const auto& fin = g.fins;
+  [[maybe_unused]] const double xf = fin.x_post;
+  auto& add = b;
   // ---- added mass
   const std::string strip = "strip theory, Blevins (1979) sections with the fin-body section (Prestero 2001 §3.4)";
   const double Xud = -prolate_spheroid_k1(l, d) * rho * 4.0 / 3.0 * kPi * (l / 2) * (d / 2) * (d / 2);
@@ -289,6 +306,19 @@ Estimates estimate_coefficients(const Geometry& g) {
   add("MRP", "Mrp", Kpd - Nrd, kirch);
   add("NWP", "Nwp", Zqd, kirch);
   add("NPQ", "Npq", -(Kpd - Mqd), kirch);
+  return {Xud, Yvd, Zwd, Zqd, Yrd};
+}
+
+// Body lift, fin, sail and bow-plane lift, and the Munk moment: the linear damping and control
+// terms.
+void lift_terms(TermSink& b, const AddedMass& am) {
+  [[maybe_unused]] const Geometry& g = b.g;
+  [[maybe_unused]] Estimates& e = b.e;
+  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
+  [[maybe_unused]] const auto& fin = g.fins;
+  [[maybe_unused]] const double xf = fin.x_post;
+  auto& add = b;
+  const double Xud = am.Xud, Yvd = am.Yvd, Zwd = am.Zwd, Zqd = am.Zqd, Yrd = am.Yrd;
   // ---- body lift (Hoerner 1965, as Prestero 2001 eq. 3.40-3.44) and the Munk moment
   const double cydb = 0.003 * (l / d) * 180.0 / kPi;  // per rad
   const double x_cp = g.origin_from_nose - 0.65 * l;  // centre of pressure 0.65 l aft of the nose
@@ -347,6 +377,21 @@ Estimates estimate_coefficients(const Geometry& g) {
     add("KRU", "Kur", Fs * zs * xs, sl);
     add("KPU", "Kup", -Fs * zs * zs, sl);
   }
+}
+
+// Crossflow drag of the hull, fins, sail and bow planes.
+void crossflow_terms(TermSink& b) {
+  [[maybe_unused]] const Geometry& g = b.g;
+  [[maybe_unused]] Estimates& e = b.e;
+  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
+  [[maybe_unused]] const auto& fin = g.fins;
+  [[maybe_unused]] const double xf = fin.x_post;
+  auto& add = b;
+  const double xt = x_tail(g), xb = x_nose(g);
+  const bool x_tail = fin.layout == FinSet::Layout::X;
+  const double xs = g.sail_present ? g.sail.x_post : 0.0, xbp = g.bow_planes_present ? g.bow_planes.x_post : 0.0;
+  const std::string sail_txt = g.sail_present ? " + sail lift" : "",
+                    bow_txt = g.bow_planes_present ? " + bow-plane lift" : "";
   // ---- crossflow drag (Hoerner 1965: C_dc of a cylinder, C_df of the fins; Prestero eq. 3.10-3.16)
   // An X tail's four fins meet a sway or heave velocity at 45°: 4 · cos³45° = √2/2 of the pair's.
   const double cdc = g.hull_crossflow_cd,
@@ -371,6 +416,16 @@ Estimates estimate_coefficients(const Geometry& g) {
       cf + ", x²|x| moment");
   add("KPABP", "Kpp", -fd * std::pow(fin.span, 3) - fdb * std::pow(g.bow_planes_present ? g.bow_planes.span : 0.0, 3),
       "fin crossflow drag at the tip radius (Prestero 2001 eq. 3.19)" + bow_txt);
+}
+
+// The axial drag, the propeller (B-series) and the fins' areas in its race.
+void axial_and_propulsion_terms(TermSink& b) {
+  [[maybe_unused]] const Geometry& g = b.g;
+  [[maybe_unused]] Estimates& e = b.e;
+  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
+  [[maybe_unused]] const auto& fin = g.fins;
+  [[maybe_unused]] const double xf = fin.x_post;
+  auto& add = b;
   // ---- axial drag: a friction line with Hoerner's form factor 1 + 60 (d/l)³ + 0.0025 l/d
   // (Hoerner 1965; Prestero 2001 eq. 3.6-3.8), on the frontal area's coefficient.
   double cd = g.axial_cd;
@@ -410,6 +465,11 @@ Estimates estimate_coefficients(const Geometry& g) {
   } else {
     e.propulsion = g.propulsion;
   }
+}
+
+// Each estimate's prior σ from its method's rule, the checks that every number is finite, and
+// what the methods leave out.
+void finish_estimates(const Geometry& g, Estimates& e) {
   for (auto& c : e.coefficients) {
     for (const auto& rule : prior_rules())
       for (const auto& n : rule.names)
@@ -435,6 +495,25 @@ Estimates estimate_coefficients(const Geometry& g) {
                      g.propeller.present ? "the propeller's astern quadrants (B-series: J >= 0 only)"
                                          : "the propeller: copied from the geometry file's propulsion block"};
   if (!zero.empty()) e.not_estimated.push_back("required terms written as 0: " + zero);
+}
+
+}  // namespace
+
+Estimates estimate_coefficients(const Geometry& g) {
+  check_estimable(g);
+  Estimates e;
+  // Hull areas and volume.
+  const double xt = x_tail(g), xb = x_nose(g);
+  e.volume = integrate([&](double x) { return kPi * std::pow(g.radius_at(x), 2); }, xt, xb, 2000);
+  e.planform_area = integrate([&](double x) { return 2 * g.radius_at(x); }, xt, xb, 2000);
+  e.wetted_area = integrate([&](double x) { return 2 * kPi * g.radius_at(x); }, xt, xb, 2000);
+  e.frontal_area = kPi * g.diameter * g.diameter / 4;
+  TermSink b{g, e};
+  const AddedMass am = added_mass_terms(b);
+  lift_terms(b, am);
+  crossflow_terms(b);
+  axial_and_propulsion_terms(b);
+  finish_estimates(g, e);
   return e;
 }
 

@@ -20,13 +20,8 @@ FILE_LIMIT, FUNCTION_LIMIT = 600, 120
 KNOWN = {
     "io/input.cc": (633, "the YAML reader and the UTF-8 and name-list helpers: to split"),
     "scripts/make_vehicles.py": (669, "the generator of the shipped vehicles: data tables to move out"),
-    "subsim::estimate_coefficients": (215, "one function per term group"),
-    "subsim::run_prediction": (189, "draws, runs and bands apart"),
-    "subsim::simulate_cvodes": (160, "the CVODES driver: setup, stepping and output apart"),
-    "subsim::run_sensitivity": (155, "one function per method"),
     "subsim::fit_multistart": (135, "starts, runs and the summary apart"),
     "subsim::evaluate_thesis_claims": (131, "the claims as a table"),
-    "subsim::prediction_files": (128, "one writer per file"),
 }
 
 

@@ -247,6 +247,221 @@ void check_posterior(const FitPosterior& post, const Vehicle& v) {
   errs.throw_if_any();
 }
 
+namespace {
+
+// What the stages of a prediction share: the inputs, the run's settings, the coefficients that
+// move with each drawn one (itself and whatever is tied to it), the metrics and the sizes.
+struct PredictWork {
+  const Vehicle& v;
+  const Maneuver& m;
+  const FitPosterior& post;
+  const PredictSettings& s;
+  SimSettings sim;
+  std::vector<std::vector<std::pair<int, double>>> moves;  // (id, prime per prime of the leader)
+  MetricContext ctx;
+  std::vector<Metric> metrics;
+  size_t P = 0, R = 0, K = 0;
+  // The vehicle's coefficients with the drawn primes (and their ties) in place.
+  std::vector<double> coefficients_of(const std::vector<double>& primes) const {
+    std::vector<double> c = coefficients_as<double>(v);
+    for (size_t j = 0; j < P; ++j)
+      for (const auto& [id, f] : moves[j]) c[id] = f * primes[j] * v.scale[id];
+    return c;
+  }
+};
+
+// The draws, in order, before any run: estimate + L·z, L the covariance's factor, z standard
+// normal from the seed.
+void draw_samples(const PredictWork& w, PredictResult& r) {
+  const FitPosterior& post = w.post;
+  const size_t P = w.P;
+  const PredictSettings& s = w.s;
+  const Eigen::MatrixXd L = covariance_factor(post.covariance);
+  boost::random::mt19937_64 rng(s.seed);
+  boost::random::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd z(static_cast<Eigen::Index>(P));
+  for (size_t i = 0; i < s.samples; ++i) {
+    for (size_t j = 0; j < P; ++j) z(static_cast<Eigen::Index>(j)) = normal(rng);
+    const Eigen::VectorXd d = L * z;
+    std::vector<double> p(P);
+    for (size_t j = 0; j < P; ++j) p[j] = post.estimate[j] + d(static_cast<Eigen::Index>(j));
+    r.draws.push_back(std::move(p));
+  }
+}
+
+// Each draw's run: its band channels per row, its metrics, or why it failed.
+struct SampleRuns {
+  std::vector<std::vector<double>> values;  // [sample][row · kC + channel]
+  std::vector<std::vector<double>> mvals;   // [sample][metric]
+  std::vector<std::string> failure;         // [sample], empty when the run went through
+};
+
+SampleRuns run_samples(const PredictWork& w, const PredictResult& r, sweep::Progress& progress, size_t total) {
+  const Vehicle& v = w.v;
+  const Maneuver& m = w.m;
+  const PredictSettings& s = w.s;
+  const size_t R = w.R, K = w.K;
+  const MetricContext& ctx = w.ctx;
+  const std::vector<Metric>& metrics = w.metrics;
+  SampleRuns out;
+  std::vector<std::vector<double>>& values = out.values;
+  std::vector<std::vector<double>>& mvals = out.mvals;
+  std::vector<std::string>& failure = out.failure;
+  values.resize(s.samples);
+  mvals.assign(s.samples, std::vector<double>(K, NAN));
+  failure.resize(s.samples);
+  // Under MPI each rank simulates its own draws (i mod size); the runs are gathered in index
+  // order (docs/scaling.md).
+  const bool ranks = distributed::size() > 1;
+  std::string error;
+  try {
+    parallel_for(
+        s.samples, s.threads,
+        [&](size_t i) {
+          if (ranks && !distributed::mine(i)) return;
+          try {
+            Trajectory<double> tr = simulate<double>(v, m, w.sim, w.coefficients_of(r.draws[i]));
+            if (tr.rows.size() != R) {
+              failure[i] = "the run has " + std::to_string(tr.rows.size()) + " rows, the nominal " + std::to_string(R);
+              return;
+            }
+            for (size_t k = 0; k < K; ++k) mvals[i][k] = compute_metric(tr, metrics[k], ctx);
+            unwrap_angles(tr.rows);
+            values[i].resize(R * kC);
+            for (size_t row = 0; row < R; ++row)
+              for (size_t q = 0; q < kC; ++q) values[i][row * kC + q] = tr.rows[row][kBandChannels[q]];
+          } catch (const DivergenceError& e) {
+            failure[i] = e.what();
+          }
+        },
+        [&](size_t d) { progress(d, total); });
+  } catch (const std::exception& e) {
+    if (!ranks) throw;
+    error = e.what();
+  }
+  if (ranks) {
+    const std::string any = distributed::agree(error);
+    if (!any.empty()) throw std::runtime_error("a run failed on " + any);
+    distributed::gather_rows(mvals, K);
+    distributed::gather_rows(values, R * kC);
+    distributed::gather_strings(failure);
+    distributed::report_share("predict", s.samples);
+    for (size_t i = 0; i < s.samples; ++i)
+      if (!failure[i].empty()) values[i].clear();  // as a one-process run leaves a failed run's
+  }
+  return out;
+}
+
+// The linearisation: d y / d prime of every band channel (jac[row][channel]) and metric (grad)
+// by Jets through the nominal run.
+struct Linearisation {
+  std::vector<std::vector<std::vector<double>>> jac;
+  std::vector<std::vector<double>> grad;
+};
+
+Linearisation linearise(const PredictWork& w, sweep::Progress& progress, size_t total) {
+  const Vehicle& v = w.v;
+  const Maneuver& m = w.m;
+  const PredictSettings& s = w.s;
+  const size_t P = w.P, R = w.R, K = w.K;
+  const MetricContext& ctx = w.ctx;
+  const std::vector<Metric>& metrics = w.metrics;
+  const auto& moves = w.moves;
+  Linearisation out;
+  auto& jac = out.jac;
+  auto& grad = out.grad;
+  sweep::JetSeeds seeds(P);
+  for (size_t j = 0; j < P; ++j)
+    for (const auto& [id, f] : moves[j]) seeds[j].push_back({id, f * v.scale[id]});
+  jac.assign(R, std::vector<std::vector<double>>(kC, std::vector<double>(P, 0.0)));
+  grad.assign(K, std::vector<double>(P, NAN));
+  sweep::jet_sweep(
+      v, m, w.sim, seeds, R, s.threads,
+      [&](size_t j, const Trajectory<sweep::JetChunk>& tr, int d) {
+        for (size_t row = 0; row < R; ++row)
+          for (size_t q = 0; q < kC; ++q) jac[row][q][j] = tr.rows[row][kBandChannels[q]].v[d];
+        for (size_t k = 0; k < K; ++k)
+          if (!is_error_norm(metrics[k])) grad[k][j] = compute_metric(tr, metrics[k], ctx).v[d];
+      },
+      [&](size_t d) { progress(s.samples + d, total); });
+  return out;
+}
+
+// The failed draws and those whose metrics are not defined, each with its reason.
+void tally_failures(const PredictWork& w, const SampleRuns& runs, PredictResult& r) {
+  const PredictSettings& s = w.s;
+  const size_t K = w.K;
+  const std::vector<Metric>& metrics = w.metrics;
+  const auto& failure = runs.failure;
+  const auto& mvals = runs.mvals;
+  for (size_t i = 0; i < s.samples; ++i) {
+    if (!failure[i].empty()) {
+      r.failures.push_back({i, r.draws[i], failure[i]});
+      continue;
+    }
+    ++r.runs_ok;
+    std::string undefined;
+    for (size_t k = 0; k < K; ++k)
+      if (!std::isfinite(mvals[i][k]))
+        undefined += std::string(undefined.empty() ? "" : ", ") + metric_table()[static_cast<int>(metrics[k])].name;
+    if (!undefined.empty()) r.failures.push_back({i, r.draws[i], "metric not defined on this run: " + undefined});
+  }
+  if (r.runs_ok < 2)
+    throw DivergenceError(0.0, "predict: " + std::to_string(s.samples - r.runs_ok) + " of " +
+                                   std::to_string(s.samples) + " runs diverged, too few left for a band; the first: " +
+                                   (r.failures.empty() ? std::string("-") : r.failures.front().message));
+}
+
+// The bands per channel and row and the metrics' distributions, beside the linearised σ.
+void summarise(const PredictWork& w, const SampleRuns& runs, const Linearisation& lin,
+               const std::vector<std::array<double, kColumnCount>>& unwrapped_nominal,
+               const std::vector<double>& nominal_metrics, PredictResult& r) {
+  const PredictSettings& s = w.s;
+  const size_t P = w.P, R = w.R, K = w.K;
+  const std::vector<Metric>& metrics = w.metrics;
+  const auto& failure = runs.failure;
+  const auto& values = runs.values;
+  const auto& mvals = runs.mvals;
+  const auto& jac = lin.jac;
+  const auto& grad = lin.grad;
+  auto linear_sd = [&](const std::vector<double>& g) {
+    double acc = 0;
+    for (size_t a = 0; a < P; ++a)
+      for (size_t b = 0; b < P; ++b) acc += g[a] * w.post.covariance[a][b] * g[b];
+    return std::sqrt(std::max(acc, 0.0));
+  };
+  for (size_t q = 0; q < kC; ++q) {
+    ChannelBand b;
+    b.channel = kBandChannels[q];
+    std::vector<double> x;
+    for (size_t row = 0; row < R; ++row) {
+      x.clear();
+      for (size_t i = 0; i < s.samples; ++i)
+        if (failure[i].empty()) x.push_back(values[i][row * kC + q]);
+      const Moments mo = moments(x);
+      b.nominal.push_back(unwrapped_nominal[row][kBandChannels[q]]);
+      b.p05.push_back(mo.p05), b.p50.push_back(mo.p50), b.p95.push_back(mo.p95);
+      b.mean.push_back(mo.mean), b.sd.push_back(mo.sd);
+      b.sd_linear.push_back(linear_sd(jac[row][q]));
+    }
+    r.bands.push_back(std::move(b));
+  }
+  for (size_t k = 0; k < K; ++k) {
+    MetricDistribution d;
+    d.metric = metrics[k];
+    d.nominal = nominal_metrics[k];
+    for (size_t i = 0; i < s.samples; ++i) d.values.push_back(failure[i].empty() ? mvals[i][k] : NAN);
+    const Moments mo = moments(d.values);
+    d.mean = mo.mean, d.sd = mo.sd, d.p025 = mo.p025, d.p05 = mo.p05, d.p50 = mo.p50, d.p95 = mo.p95, d.p975 = mo.p975;
+    for (double y : d.values) d.samples_used += std::isfinite(y);
+    d.gradient = grad[k];
+    d.sd_linear = is_error_norm(metrics[k]) ? NAN : linear_sd(grad[k]);
+    r.metrics.push_back(std::move(d));
+  }
+}
+
+}  // namespace
+
 PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPosterior& post, const PredictSettings& s) {
   check_posterior(post, v);
   if (s.samples < 2) throw InputError({"predict: samples must be at least 2"});
@@ -259,10 +474,13 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
   r.names = post.names, r.estimate = post.estimate;
   const size_t P = post.names.size();
   for (size_t j = 0; j < P; ++j) r.sigma.push_back(std::sqrt(post.covariance[j][j]));
+  PredictWork w{v, m, post, s, sim, {}, {}, {}};
+  w.P = P;
   std::vector<int> ids;
   for (const auto& n : post.names) ids.push_back(*term_id(n));
   // Per drawn coefficient, the coefficients that move with it: itself, and whatever is tied to it.
-  std::vector<std::vector<std::pair<int, double>>> moves(P);  // (id, prime per prime of the leader)
+  auto& moves = w.moves;
+  moves.resize(P);
   for (size_t j = 0; j < P; ++j) moves[j].push_back({ids[j], 1.0});
   for (const auto& t : post.ties) {
     const auto it = std::find(post.names.begin(), post.names.end(), t.leader);
@@ -300,140 +518,16 @@ PredictResult run_prediction(const Vehicle& v, const Maneuver& m, const FitPoste
   auto unwrapped_nominal = nominal.rows;
   unwrap_angles(unwrapped_nominal);
 
-  // The draws, in order, before any run.
-  {
-    const Eigen::MatrixXd L = covariance_factor(post.covariance);
-    boost::random::mt19937_64 rng(s.seed);
-    boost::random::normal_distribution<double> normal(0.0, 1.0);
-    Eigen::VectorXd z(static_cast<Eigen::Index>(P));
-    for (size_t i = 0; i < s.samples; ++i) {
-      for (size_t j = 0; j < P; ++j) z(static_cast<Eigen::Index>(j)) = normal(rng);
-      const Eigen::VectorXd d = L * z;
-      std::vector<double> p(P);
-      for (size_t j = 0; j < P; ++j) p[j] = post.estimate[j] + d(static_cast<Eigen::Index>(j));
-      r.draws.push_back(std::move(p));
-    }
-  }
-  auto coefficients_of = [&](const std::vector<double>& primes) {
-    std::vector<double> c = coefficients_as<double>(v);
-    for (size_t j = 0; j < P; ++j)
-      for (const auto& [id, f] : moves[j]) c[id] = f * primes[j] * v.scale[id];
-    return c;
-  };
-
+  w.ctx = ctx;
+  w.metrics = metrics;
+  w.R = R, w.K = K;
+  draw_samples(w, r);
   sweep::Progress progress(s.progress, "predict");
   const size_t chunks = sweep::jet_chunks(P), total = s.samples + chunks;
-  std::vector<std::vector<double>> values(s.samples);  // [sample][row · kC + channel]
-  std::vector<std::vector<double>> mvals(s.samples, std::vector<double>(K, NAN));
-  std::vector<std::string> failure(s.samples);
-  // Under MPI each rank simulates its own draws (i mod size); the runs are gathered in index
-  // order (docs/scaling.md).
-  const bool ranks = distributed::size() > 1;
-  std::string error;
-  try {
-    parallel_for(
-        s.samples, s.threads,
-        [&](size_t i) {
-          if (ranks && !distributed::mine(i)) return;
-          try {
-            Trajectory<double> tr = simulate<double>(v, m, sim, coefficients_of(r.draws[i]));
-            if (tr.rows.size() != R) {
-              failure[i] = "the run has " + std::to_string(tr.rows.size()) + " rows, the nominal " + std::to_string(R);
-              return;
-            }
-            for (size_t k = 0; k < K; ++k) mvals[i][k] = compute_metric(tr, metrics[k], ctx);
-            unwrap_angles(tr.rows);
-            values[i].resize(R * kC);
-            for (size_t row = 0; row < R; ++row)
-              for (size_t q = 0; q < kC; ++q) values[i][row * kC + q] = tr.rows[row][kBandChannels[q]];
-          } catch (const DivergenceError& e) {
-            failure[i] = e.what();
-          }
-        },
-        [&](size_t d) { progress(d, total); });
-  } catch (const std::exception& e) {
-    if (!ranks) throw;
-    error = e.what();
-  }
-  if (ranks) {
-    const std::string any = distributed::agree(error);
-    if (!any.empty()) throw std::runtime_error("a run failed on " + any);
-    distributed::gather_rows(mvals, K);
-    distributed::gather_rows(values, R * kC);
-    distributed::gather_strings(failure);
-    distributed::report_share("predict", s.samples);
-    for (size_t i = 0; i < s.samples; ++i)
-      if (!failure[i].empty()) values[i].clear();  // as a one-process run leaves a failed run's
-  }
-
-  // The linearisation: d y / d prime of every channel and metric by Jets through the nominal run.
-  sweep::JetSeeds seeds(P);
-  for (size_t j = 0; j < P; ++j)
-    for (const auto& [id, f] : moves[j]) seeds[j].push_back({id, f * v.scale[id]});
-  std::vector<std::vector<std::vector<double>>> jac(R,
-                                                    std::vector<std::vector<double>>(kC, std::vector<double>(P, 0.0)));
-  std::vector<std::vector<double>> grad(K, std::vector<double>(P, NAN));
-  sweep::jet_sweep(
-      v, m, sim, seeds, R, s.threads,
-      [&](size_t j, const Trajectory<sweep::JetChunk>& tr, int d) {
-        for (size_t row = 0; row < R; ++row)
-          for (size_t q = 0; q < kC; ++q) jac[row][q][j] = tr.rows[row][kBandChannels[q]].v[d];
-        for (size_t k = 0; k < K; ++k)
-          if (!is_error_norm(metrics[k])) grad[k][j] = compute_metric(tr, metrics[k], ctx).v[d];
-      },
-      [&](size_t d) { progress(s.samples + d, total); });
-  auto linear_sd = [&](const std::vector<double>& g) {
-    double acc = 0;
-    for (size_t a = 0; a < P; ++a)
-      for (size_t b = 0; b < P; ++b) acc += g[a] * post.covariance[a][b] * g[b];
-    return std::sqrt(std::max(acc, 0.0));
-  };
-
-  for (size_t i = 0; i < s.samples; ++i) {
-    if (!failure[i].empty()) {
-      r.failures.push_back({i, r.draws[i], failure[i]});
-      continue;
-    }
-    ++r.runs_ok;
-    std::string undefined;
-    for (size_t k = 0; k < K; ++k)
-      if (!std::isfinite(mvals[i][k]))
-        undefined += std::string(undefined.empty() ? "" : ", ") + metric_table()[static_cast<int>(metrics[k])].name;
-    if (!undefined.empty()) r.failures.push_back({i, r.draws[i], "metric not defined on this run: " + undefined});
-  }
-  if (r.runs_ok < 2)
-    throw DivergenceError(0.0, "predict: " + std::to_string(s.samples - r.runs_ok) + " of " +
-                                   std::to_string(s.samples) + " runs diverged, too few left for a band; the first: " +
-                                   (r.failures.empty() ? std::string("-") : r.failures.front().message));
-
-  for (size_t q = 0; q < kC; ++q) {
-    ChannelBand b;
-    b.channel = kBandChannels[q];
-    std::vector<double> x;
-    for (size_t row = 0; row < R; ++row) {
-      x.clear();
-      for (size_t i = 0; i < s.samples; ++i)
-        if (failure[i].empty()) x.push_back(values[i][row * kC + q]);
-      const Moments mo = moments(x);
-      b.nominal.push_back(unwrapped_nominal[row][kBandChannels[q]]);
-      b.p05.push_back(mo.p05), b.p50.push_back(mo.p50), b.p95.push_back(mo.p95);
-      b.mean.push_back(mo.mean), b.sd.push_back(mo.sd);
-      b.sd_linear.push_back(linear_sd(jac[row][q]));
-    }
-    r.bands.push_back(std::move(b));
-  }
-  for (size_t k = 0; k < K; ++k) {
-    MetricDistribution d;
-    d.metric = metrics[k];
-    d.nominal = nominal_metrics[k];
-    for (size_t i = 0; i < s.samples; ++i) d.values.push_back(failure[i].empty() ? mvals[i][k] : NAN);
-    const Moments mo = moments(d.values);
-    d.mean = mo.mean, d.sd = mo.sd, d.p025 = mo.p025, d.p05 = mo.p05, d.p50 = mo.p50, d.p95 = mo.p95, d.p975 = mo.p975;
-    for (double y : d.values) d.samples_used += std::isfinite(y);
-    d.gradient = grad[k];
-    d.sd_linear = is_error_norm(metrics[k]) ? NAN : linear_sd(grad[k]);
-    r.metrics.push_back(std::move(d));
-  }
+  const SampleRuns runs = run_samples(w, r, progress, total);
+  const Linearisation lin = linearise(w, progress, total);
+  tally_failures(w, runs, r);
+  summarise(w, runs, lin, unwrapped_nominal, nominal_metrics, r);
   return r;
 }
 

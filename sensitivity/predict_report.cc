@@ -174,133 +174,149 @@ std::string prediction_report_markdown(const PredictResult& r, const FitPosterio
   return o.str();
 }
 
-std::map<std::string, std::string> prediction_files(const PredictResult& r) {
-  std::map<std::string, std::string> f;
-  char b[64];
-  auto put = [&](std::ostringstream& o, double x) {
-    if (std::isfinite(x)) {
-      std::snprintf(b, sizeof b, "%.9g", x);
-      o << b;
-    }
-  };
-  {
-    std::ostringstream o;
-    o << "t";
+namespace {
+
+// A number as the tables write it (%.9g), nothing for a non-finite one.
+void put_number(std::ostringstream& o, double x) {
+  if (std::isfinite(x)) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.9g", x);
+    o << b;
+  }
+}
+
+// bands.csv: per row, each band channel's nominal, Monte Carlo 5, 50 and 95 % and linearised 5 and 95 %.
+std::string bands_csv(const PredictResult& r) {
+  std::ostringstream o;
+  o << "t";
+  for (const auto& band : r.bands) {
+    const std::string c = column_names()[band.channel];
+    o << "," << c << "_nominal," << c << "_p05," << c << "_p50," << c << "_p95," << c << "_linear_p05," << c
+      << "_linear_p95";
+  }
+  o << "\n";
+  for (size_t i = 0; i < r.times.size(); ++i) {
+    put_number(o, r.times[i]);
     for (const auto& band : r.bands) {
-      const std::string c = column_names()[band.channel];
-      o << "," << c << "_nominal," << c << "_p05," << c << "_p50," << c << "_p95," << c << "_linear_p05," << c
-        << "_linear_p95";
+      for (double x : {band.nominal[i], band.p05[i], band.p50[i], band.p95[i],
+                       band.nominal[i] - kZ95 * band.sd_linear[i], band.nominal[i] + kZ95 * band.sd_linear[i]})
+        o << ",", put_number(o, x);
     }
     o << "\n";
-    for (size_t i = 0; i < r.times.size(); ++i) {
-      put(o, r.times[i]);
-      for (const auto& band : r.bands) {
-        for (double x : {band.nominal[i], band.p05[i], band.p50[i], band.p95[i],
-                         band.nominal[i] - kZ95 * band.sd_linear[i], band.nominal[i] + kZ95 * band.sd_linear[i]})
-          o << ",", put(o, x);
-      }
-      o << "\n";
-    }
-    f["bands.csv"] = o.str();
   }
-  {
-    std::ostringstream o;
-    o << "sample,status";
-    for (const auto& n : r.names) o << "," << n;
-    for (const auto& d : r.metrics) o << "," << metric_name(d.metric);
+  return o.str();
+}
+
+// samples.csv: each draw, its status, its primes and its metrics.
+std::string samples_csv(const PredictResult& r) {
+  std::ostringstream o;
+  o << "sample,status";
+  for (const auto& n : r.names) o << "," << n;
+  for (const auto& d : r.metrics) o << "," << metric_name(d.metric);
+  o << "\n";
+  std::vector<std::string> status(r.samples, "ok");
+  for (const auto& fl : r.failures)
+    if (fl.message.rfind("metric not defined", 0) != 0) status[fl.index] = "diverged";
+  for (size_t i = 0; i < r.samples; ++i) {
+    o << i << "," << status[i];
+    for (double x : r.draws[i]) o << ",", put_number(o, x);
+    for (const auto& d : r.metrics) o << ",", put_number(o, d.values[i]);
     o << "\n";
-    std::vector<std::string> status(r.samples, "ok");
-    for (const auto& fl : r.failures)
-      if (fl.message.rfind("metric not defined", 0) != 0) status[fl.index] = "diverged";
-    for (size_t i = 0; i < r.samples; ++i) {
-      o << i << "," << status[i];
-      for (double x : r.draws[i]) o << ",", put(o, x);
-      for (const auto& d : r.metrics) o << ",", put(o, d.values[i]);
+  }
+  return o.str();
+}
+
+// histograms.dat: one block per metric: bin centre, count, and the linearised Gaussian as expected counts.
+std::string histograms_dat(const PredictResult& r) {
+  // One block per metric: bin centre, count, and the linearised Gaussian as expected counts.
+  std::ostringstream o;
+  for (const auto& d : r.metrics) {
+    std::vector<double> x;
+    for (double y : d.values)
+      if (std::isfinite(y)) x.push_back(y);
+    o << "# " << metric_name(d.metric) << " (" << metric_unit(d.metric) << ")\n";
+    double lo = x.empty() ? d.nominal : *std::min_element(x.begin(), x.end());
+    double hi = x.empty() ? d.nominal : *std::max_element(x.begin(), x.end());
+    if (std::isfinite(d.sd_linear))
+      lo = std::min(lo, d.nominal - 3 * d.sd_linear), hi = std::max(hi, d.nominal + 3 * d.sd_linear);
+    if (!(hi > lo)) lo -= 0.5, hi += 0.5;
+    const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(x.size()))), 5, 40);
+    const double w = (hi - lo) / bins;
+    std::vector<int> count(bins, 0);
+    for (double y : x) ++count[std::min(bins - 1, static_cast<int>((y - lo) / w))];
+    for (int k = 0; k < bins; ++k) {
+      const double c = lo + (k + 0.5) * w;
+      double gauss = NAN;
+      if (std::isfinite(d.sd_linear) && d.sd_linear > 0)
+        gauss = static_cast<double>(x.size()) * w * std::exp(-0.5 * std::pow((c - d.nominal) / d.sd_linear, 2)) /
+                (d.sd_linear * std::sqrt(2 * M_PI));
+      o << c << " " << count[k] << " ";
+      if (std::isfinite(gauss))
+        o << gauss;
+      else
+        o << "NaN";
       o << "\n";
     }
-    f["samples.csv"] = o.str();
+    o << "\n\n";
   }
-  {
-    // One block per metric: bin centre, count, and the linearised Gaussian as expected counts.
-    std::ostringstream o;
-    for (const auto& d : r.metrics) {
-      std::vector<double> x;
-      for (double y : d.values)
-        if (std::isfinite(y)) x.push_back(y);
-      o << "# " << metric_name(d.metric) << " (" << metric_unit(d.metric) << ")\n";
-      double lo = x.empty() ? d.nominal : *std::min_element(x.begin(), x.end());
-      double hi = x.empty() ? d.nominal : *std::max_element(x.begin(), x.end());
-      if (std::isfinite(d.sd_linear))
-        lo = std::min(lo, d.nominal - 3 * d.sd_linear), hi = std::max(hi, d.nominal + 3 * d.sd_linear);
-      if (!(hi > lo)) lo -= 0.5, hi += 0.5;
-      const int bins = std::clamp(static_cast<int>(std::sqrt(static_cast<double>(x.size()))), 5, 40);
-      const double w = (hi - lo) / bins;
-      std::vector<int> count(bins, 0);
-      for (double y : x) ++count[std::min(bins - 1, static_cast<int>((y - lo) / w))];
-      for (int k = 0; k < bins; ++k) {
-        const double c = lo + (k + 0.5) * w;
-        double gauss = NAN;
-        if (std::isfinite(d.sd_linear) && d.sd_linear > 0)
-          gauss = static_cast<double>(x.size()) * w * std::exp(-0.5 * std::pow((c - d.nominal) / d.sd_linear, 2)) /
-                  (d.sd_linear * std::sqrt(2 * M_PI));
-        o << c << " " << count[k] << " ";
-        if (std::isfinite(gauss))
-          o << gauss;
-        else
-          o << "NaN";
-        o << "\n";
-      }
-      o << "\n\n";
-    }
-    f["histograms.dat"] = o.str();
+  return o.str();
+}
+
+// plots.gp: the bands and the metrics' histograms.
+std::string plots_gp(const PredictResult& r) {
+  // Column of channel c's nominal in bands.csv (1-based for gnuplot).
+  auto col = [&](Column c) {
+    for (size_t k = 0; k < r.bands.size(); ++k)
+      if (r.bands[k].channel == c) return static_cast<int>(2 + 6 * k);
+    return 2;
+  };
+  std::ostringstream o;
+  o << "# gnuplot plots.gp: bands.png (the 5-95 % bands of the main channels about the nominal run: Monte Carlo\n"
+       "# shaded with its median, linearised dashed) and metrics.png (histograms of the metrics, with the\n"
+       "# linearised Gaussian)\n"
+       "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10' noenhanced\nset output "
+       "'bands.png'\n"
+       "set multiplot layout 3,2 title "
+    << gnuplot_quote(r.maneuver + ": " + r.vehicle + ", " + std::to_string(r.samples) +
+                     " draws from the fit: the 5-95 % band as the deviation from the nominal run")
+    << "\nset grid\nset key below\n";
+  for (const Column c : {cPsi, cR, cZ, cTheta, cPhi, cU}) {
+    const int k = col(c);
+    auto dev = [&](int colno) { return "($" + std::to_string(colno) + "-$" + std::to_string(k) + ")"; };
+    o << "set xlabel " << gnuplot_quote(axis_label(cT, r.units)) << "\nset ylabel "
+      << gnuplot_quote(axis_label(c, r.units, " - nominal")) << "\n"
+      << "plot 'bands.csv' every ::1 using 1:" << dev(k + 1) << ":" << dev(k + 3)
+      << " with filledcurves lc rgb '#a0c0e8' title '5-95 % (Monte Carlo)', \\\n"
+      << "     '' every ::1 using 1:" << dev(k + 2) << " with lines lc rgb '#2060a0' title 'median', \\\n"
+      << "     '' every ::1 using 1:" << dev(k + 4)
+      << " with lines dt 2 lw 1.5 lc rgb '#c03020' title '5-95 % (linearised)', \\\n"
+      << "     '' every ::1 using 1:" << dev(k + 5) << " with lines dt 2 lw 1.5 lc rgb '#c03020' notitle\n";
   }
-  {
-    // Column of channel c's nominal in bands.csv (1-based for gnuplot).
-    auto col = [&](Column c) {
-      for (size_t k = 0; k < r.bands.size(); ++k)
-        if (r.bands[k].channel == c) return static_cast<int>(2 + 6 * k);
-      return 2;
-    };
-    std::ostringstream o;
-    o << "# gnuplot plots.gp: bands.png (the 5-95 % bands of the main channels about the nominal run: Monte Carlo\n"
-         "# shaded with its median, linearised dashed) and metrics.png (histograms of the metrics, with the\n"
-         "# linearised Gaussian)\n"
-         "set datafile separator ','\nset terminal pngcairo size 1400,1000 font ',10' noenhanced\nset output "
-         "'bands.png'\n"
-         "set multiplot layout 3,2 title "
-      << gnuplot_quote(r.maneuver + ": " + r.vehicle + ", " + std::to_string(r.samples) +
-                       " draws from the fit: the 5-95 % band as the deviation from the nominal run")
-      << "\nset grid\nset key below\n";
-    for (const Column c : {cPsi, cR, cZ, cTheta, cPhi, cU}) {
-      const int k = col(c);
-      auto dev = [&](int colno) { return "($" + std::to_string(colno) + "-$" + std::to_string(k) + ")"; };
-      o << "set xlabel " << gnuplot_quote(axis_label(cT, r.units)) << "\nset ylabel "
-        << gnuplot_quote(axis_label(c, r.units, " - nominal")) << "\n"
-        << "plot 'bands.csv' every ::1 using 1:" << dev(k + 1) << ":" << dev(k + 3)
-        << " with filledcurves lc rgb '#a0c0e8' title '5-95 % (Monte Carlo)', \\\n"
-        << "     '' every ::1 using 1:" << dev(k + 2) << " with lines lc rgb '#2060a0' title 'median', \\\n"
-        << "     '' every ::1 using 1:" << dev(k + 4)
-        << " with lines dt 2 lw 1.5 lc rgb '#c03020' title '5-95 % (linearised)', \\\n"
-        << "     '' every ::1 using 1:" << dev(k + 5) << " with lines dt 2 lw 1.5 lc rgb '#c03020' notitle\n";
+  o << "unset multiplot\n";
+  const size_t n = r.metrics.size();
+  if (n > 0) {
+    const int cols = n > 4 ? 3 : 2, rows = static_cast<int>((n + cols - 1) / cols);
+    o << "set datafile separator whitespace\nset output 'metrics.png'\nset style fill solid 0.5\n"
+      << "set multiplot layout " << rows << "," << cols
+      << " title 'metrics over the draws'\nset ylabel 'number of runs'\n";
+    for (size_t k = 0; k < n; ++k) {
+      const auto& d = r.metrics[k];
+      o << "set xlabel " << gnuplot_quote(metric_axis_label(metric_table()[static_cast<int>(d.metric)])) << "\n"
+        << "plot 'histograms.dat' index " << k << " using 1:2 with boxes lc rgb '#a0c0e8' title 'Monte Carlo', \\\n"
+        << "     '' index " << k << " using 1:3 with lines lw 2 lc rgb '#c03020' title 'linearised'\n";
     }
     o << "unset multiplot\n";
-    const size_t n = r.metrics.size();
-    if (n > 0) {
-      const int cols = n > 4 ? 3 : 2, rows = static_cast<int>((n + cols - 1) / cols);
-      o << "set datafile separator whitespace\nset output 'metrics.png'\nset style fill solid 0.5\n"
-        << "set multiplot layout " << rows << "," << cols
-        << " title 'metrics over the draws'\nset ylabel 'number of runs'\n";
-      for (size_t k = 0; k < n; ++k) {
-        const auto& d = r.metrics[k];
-        o << "set xlabel " << gnuplot_quote(metric_axis_label(metric_table()[static_cast<int>(d.metric)])) << "\n"
-          << "plot 'histograms.dat' index " << k << " using 1:2 with boxes lc rgb '#a0c0e8' title 'Monte Carlo', \\\n"
-          << "     '' index " << k << " using 1:3 with lines lw 2 lc rgb '#c03020' title 'linearised'\n";
-      }
-      o << "unset multiplot\n";
-    }
-    f["plots.gp"] = o.str();
   }
-  return f;
+  return o.str();
+}
+
+}  // namespace
+
+std::map<std::string, std::string> prediction_files(const PredictResult& r) {
+  return {{"bands.csv", bands_csv(r)},
+          {"samples.csv", samples_csv(r)},
+          {"histograms.dat", histograms_dat(r)},
+          {"plots.gp", plots_gp(r)}};
 }
 
 }  // namespace subsim

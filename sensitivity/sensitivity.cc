@@ -165,6 +165,147 @@ std::vector<SensParameter> sensitivity_parameters(const Vehicle& v, const SensSe
   return out;
 }
 
+namespace {
+
+// The method's own limits and the study's size, before any run.
+void check_study(const SensSettings& s, const SensResult& r) {
+  if (s.method == SensMethod::Morris && (s.trajectories < 2 || s.levels < 2 || s.levels % 2))
+    throw InputError({"sensitivity: morris needs at least 2 trajectories and an even number of levels >= 2"});
+  if (s.method == SensMethod::Sobol && s.samples < 8)
+    throw InputError({"sensitivity: sobol needs at least 8 base samples"});
+  if (s.bootstrap < 0) throw InputError({"sensitivity: bootstrap must be >= 0"});
+  if (s.method == SensMethod::Sobol &&
+      (s.replicates < 1 || s.samples / static_cast<size_t>(std::max(s.replicates, 1)) < 4))
+    throw InputError({"sensitivity: replicates must be >= 1 with at least 4 base samples each (samples " +
+                      std::to_string(s.samples) + ", replicates " + std::to_string(s.replicates) + ")"});
+  {  // the study's size, before any run
+    const double k = static_cast<double>(r.params.size());
+    const double runs = s.method == SensMethod::Sobol    ? static_cast<double>(s.samples) * (k + 2)
+                        : s.method == SensMethod::Morris ? static_cast<double>(s.trajectories) * (k + 1)
+                                                         : 2 * k + 1;
+    if (runs > s.max_runs)
+      throw InputError({"sensitivity: the study asks for " + std::to_string(static_cast<long long>(runs)) +
+                        " runs, above the limit of " + std::to_string(static_cast<long long>(s.max_runs)) +
+                        " (--max-runs raises it; each run keeps about 0.3 kB and takes a simulation)"});
+  }
+}
+
+// What every method runs on: the inputs, the run's settings, the metrics' context (with the
+// nominal run), the sizes, and the model from a point of the unit cube to the metrics.
+struct Study {
+  const Vehicle& v;
+  const Maneuver& m;
+  const SensSettings& s;
+  const SimSettings& sim;
+  const MetricContext& ctx;
+  const Trajectory<double>& nominal;
+  size_t P, K;
+  UnitModel at_primes_unit;
+  Progress& progress;
+  // Runs a design (points in the unit cube), records its failures, and returns the outputs
+  // metric by metric ([metric][point]).
+  std::vector<std::vector<double>> run_design(const std::vector<std::vector<double>>& points, SensResult& r) const {
+    const Evaluations ev =
+        evaluate_all(at_primes_unit, points, K, s.threads, [&](size_t d, size_t n) { progress(d, n); });
+    r.runs = points.size();
+    record_failures(r, ev, [&](size_t i) { return primes_of_unit(r.params, points[i]); });
+    std::vector<std::vector<double>> y(K, std::vector<double>(points.size()));
+    for (size_t i = 0; i < points.size(); ++i)
+      for (size_t k = 0; k < K; ++k) y[k][i] = ev.y[i][k];
+    return y;
+  }
+};
+
+// One at a time: two runs per parameter, at value·(1 ∓ percent/100) or at its bounds.
+void run_oat(const Study& st, SensResult& r) {
+  const size_t P = st.P, K = st.K;
+  auto report = [&](size_t d, size_t n) { st.progress(d, n); };
+  std::vector<std::vector<double>> pts, primes;
+  for (size_t j = 0; j < P; ++j)
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double> x(P);
+      for (size_t i = 0; i < P; ++i)
+        x[i] = (r.params[i].nominal - r.params[i].lower) / (r.params[i].upper - r.params[i].lower);
+      const bool flip = !r.params[j].bounded && r.params[j].nominal < 0;  // −x % is the upper end
+      x[j] = flip ? 1 - side : side;
+      pts.push_back(x);
+      primes.push_back(primes_of_unit(r.params, x));
+    }
+  const Evaluations ev = evaluate_all(st.at_primes_unit, pts, K, st.s.threads, report);
+  r.runs = pts.size();
+  record_failures(r, ev, [&](size_t i) { return primes[i]; });
+  r.oat.assign(K, std::vector<OatEffect>(P));
+  for (size_t k = 0; k < K; ++k)
+    for (size_t j = 0; j < P; ++j) {
+      const double base = is_error_norm(r.metrics[k]) ? 0.0 : r.nominal[k];
+      r.oat[k][j] = {ev.y[2 * j][k] - base, ev.y[2 * j + 1][k] - base};
+    }
+}
+
+// Local: the Jet derivatives d y / d ln c of every metric and channel through the nominal run.
+void run_local(const Study& st, SensResult& r) {
+  const Vehicle& v = st.v;
+  const Maneuver& m = st.m;
+  const MetricContext& ctx = st.ctx;
+  const size_t P = st.P, K = st.K;
+  Progress& progress = st.progress;
+  const size_t chunks = sweep::jet_chunks(P);
+  const size_t C = std::size(kLocalChannels);
+  const size_t R = st.nominal.rows.size();
+  r.local_channels.assign(std::begin(kLocalChannels), std::end(kLocalChannels));
+  r.local.assign(K, std::vector<double>(P, NAN));
+  r.local_series.assign(P, std::vector<std::vector<double>>(R, std::vector<double>(C, 0.0)));
+  sweep::JetSeeds seeds;
+  for (const auto& p : r.params) seeds.push_back({{p.id, v.dimensional[p.id]}});  // d c / d ln c
+  sweep::jet_sweep(
+      v, m, st.sim, seeds, R, st.s.threads,
+      [&](size_t j, const Trajectory<sweep::JetChunk>& tr, int d) {
+        for (size_t i = 0; i < R; ++i)
+          for (size_t q = 0; q < C; ++q) r.local_series[j][i][q] = tr.rows[i][kLocalChannels[q]].v[d];
+        for (size_t k = 0; k < K; ++k) {
+          const Metric mk = r.metrics[k];
+          if (is_error_norm(mk)) {  // the first-order error: RMS of the 3 channels' derivatives
+            const size_t q0 = mk == Metric::PositionError ? 0 : mk == Metric::AttitudeError ? 3 : 6;
+            double acc = 0;
+            for (size_t i = 0; i < R; ++i)
+              for (size_t q = q0; q < q0 + 3; ++q) acc += r.local_series[j][i][q] * r.local_series[j][i][q];
+            r.local[k][j] = std::sqrt(acc / R) / (mk == Metric::AttitudeError ? 1.0 : ctx.length);
+          } else {
+            r.local[k][j] = compute_metric(tr, mk, ctx).v[d];
+          }
+        }
+      },
+      [&](size_t d) { progress(d, chunks); });
+  r.runs = chunks;
+  r.local_rms.assign(C, std::vector<double>(P, 0.0));
+  for (size_t q = 0; q < C; ++q)
+    for (size_t j = 0; j < P; ++j) {
+      double acc = 0;
+      for (size_t i = 0; i < R; ++i) acc += r.local_series[j][i][q] * r.local_series[j][i][q];
+      r.local_rms[q][j] = std::sqrt(acc / R);
+    }
+}
+
+// Morris's elementary effects on r-trajectory designs.
+void run_morris(const Study& st, SensResult& r) {
+  const SensSettings& s = st.s;
+  const MorrisDesign d = morris_design(static_cast<int>(st.P), s.trajectories, s.levels, s.seed);
+  const auto y = st.run_design(d.points, r);
+  r.trajectories = s.trajectories, r.levels = s.levels;
+  for (size_t k = 0; k < st.K; ++k) r.morris.push_back(morris_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
+}
+
+// Sobol's indices on a Saltelli design.
+void run_sobol(const Study& st, SensResult& r) {
+  const SensSettings& s = st.s;
+  const SaltelliDesign d = saltelli_design(static_cast<int>(st.P), s.samples, s.replicates, s.seed);
+  const auto y = st.run_design(d.points, r);
+  r.samples = d.n, r.replicates = d.replicates;
+  for (size_t k = 0; k < st.K; ++k) r.sobol.push_back(sobol_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
+}
+
+}  // namespace
+
 SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettings& s0) {
   SensSettings s = s0;
   SimSettings sim = s.sim;
@@ -186,25 +327,7 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
   if (s.kind) ctx.kind = *s.kind;
   r.kind = ctx.kind;
   r.metrics = study_metrics(s.metrics, ctx.kind, m, "sensitivity");
-  if (s.method == SensMethod::Morris && (s.trajectories < 2 || s.levels < 2 || s.levels % 2))
-    throw InputError({"sensitivity: morris needs at least 2 trajectories and an even number of levels >= 2"});
-  if (s.method == SensMethod::Sobol && s.samples < 8)
-    throw InputError({"sensitivity: sobol needs at least 8 base samples"});
-  if (s.bootstrap < 0) throw InputError({"sensitivity: bootstrap must be >= 0"});
-  if (s.method == SensMethod::Sobol &&
-      (s.replicates < 1 || s.samples / static_cast<size_t>(std::max(s.replicates, 1)) < 4))
-    throw InputError({"sensitivity: replicates must be >= 1 with at least 4 base samples each (samples " +
-                      std::to_string(s.samples) + ", replicates " + std::to_string(s.replicates) + ")"});
-  {  // the study's size, before any run
-    const double k = static_cast<double>(r.params.size());
-    const double runs = s.method == SensMethod::Sobol    ? static_cast<double>(s.samples) * (k + 2)
-                        : s.method == SensMethod::Morris ? static_cast<double>(s.trajectories) * (k + 1)
-                                                         : 2 * k + 1;
-    if (runs > s.max_runs)
-      throw InputError({"sensitivity: the study asks for " + std::to_string(static_cast<long long>(runs)) +
-                        " runs, above the limit of " + std::to_string(static_cast<long long>(s.max_runs)) +
-                        " (--max-runs raises it; each run keeps about 0.3 kB and takes a simulation)"});
-  }
+  check_study(s, r);
 
   // The nominal run: the reference of the error norms, and the check that the metrics exist.
   std::vector<double> nominal_primes;
@@ -227,96 +350,20 @@ SensResult run_sensitivity(const Vehicle& v, const Maneuver& m, const SensSettin
     return metrics_at(v, m, sim, r.params, primes_of_unit(r.params, x), r.metrics, ctx);
   };
   Progress progress(s.progress, method_name(s.method));
-  auto report = [&](size_t d, size_t n) { progress(d, n); };
-  // Runs a design (points in the unit cube), records its failures, and returns the outputs
-  // metric by metric ([metric][point]).
-  auto run_design = [&](const std::vector<std::vector<double>>& points) {
-    const Evaluations ev = evaluate_all(at_primes_unit, points, K, s.threads, report);
-    r.runs = points.size();
-    record_failures(r, ev, [&](size_t i) { return primes_of_unit(r.params, points[i]); });
-    std::vector<std::vector<double>> y(K, std::vector<double>(points.size()));
-    for (size_t i = 0; i < points.size(); ++i)
-      for (size_t k = 0; k < K; ++k) y[k][i] = ev.y[i][k];
-    return y;
-  };
-
+  const Study st{v, m, s, sim, ctx, nominal, P, K, at_primes_unit, progress};
   switch (s.method) {
-    case SensMethod::Oat: {
-      // Two runs per parameter: at value·(1 ∓ percent/100), or at its bounds.
-      std::vector<std::vector<double>> pts, primes;
-      for (size_t j = 0; j < P; ++j)
-        for (int side = 0; side < 2; ++side) {
-          std::vector<double> x(P);
-          for (size_t i = 0; i < P; ++i)
-            x[i] = (r.params[i].nominal - r.params[i].lower) / (r.params[i].upper - r.params[i].lower);
-          const bool flip = !r.params[j].bounded && r.params[j].nominal < 0;  // −x % is the upper end
-          x[j] = flip ? 1 - side : side;
-          pts.push_back(x);
-          primes.push_back(primes_of_unit(r.params, x));
-        }
-      const Evaluations ev = evaluate_all(at_primes_unit, pts, K, s.threads, report);
-      r.runs = pts.size();
-      record_failures(r, ev, [&](size_t i) { return primes[i]; });
-      r.oat.assign(K, std::vector<OatEffect>(P));
-      for (size_t k = 0; k < K; ++k)
-        for (size_t j = 0; j < P; ++j) {
-          const double base = is_error_norm(r.metrics[k]) ? 0.0 : r.nominal[k];
-          r.oat[k][j] = {ev.y[2 * j][k] - base, ev.y[2 * j + 1][k] - base};
-        }
+    case SensMethod::Oat:
+      run_oat(st, r);
       break;
-    }
-    case SensMethod::Local: {
-      const size_t chunks = sweep::jet_chunks(P);
-      const size_t C = std::size(kLocalChannels);
-      const size_t R = nominal.rows.size();
-      r.local_channels.assign(std::begin(kLocalChannels), std::end(kLocalChannels));
-      r.local.assign(K, std::vector<double>(P, NAN));
-      r.local_series.assign(P, std::vector<std::vector<double>>(R, std::vector<double>(C, 0.0)));
-      sweep::JetSeeds seeds;
-      for (const auto& p : r.params) seeds.push_back({{p.id, v.dimensional[p.id]}});  // d c / d ln c
-      sweep::jet_sweep(
-          v, m, sim, seeds, R, s.threads,
-          [&](size_t j, const Trajectory<sweep::JetChunk>& tr, int d) {
-            for (size_t i = 0; i < R; ++i)
-              for (size_t q = 0; q < C; ++q) r.local_series[j][i][q] = tr.rows[i][kLocalChannels[q]].v[d];
-            for (size_t k = 0; k < K; ++k) {
-              const Metric mk = r.metrics[k];
-              if (is_error_norm(mk)) {  // the first-order error: RMS of the 3 channels' derivatives
-                const size_t q0 = mk == Metric::PositionError ? 0 : mk == Metric::AttitudeError ? 3 : 6;
-                double acc = 0;
-                for (size_t i = 0; i < R; ++i)
-                  for (size_t q = q0; q < q0 + 3; ++q) acc += r.local_series[j][i][q] * r.local_series[j][i][q];
-                r.local[k][j] = std::sqrt(acc / R) / (mk == Metric::AttitudeError ? 1.0 : ctx.length);
-              } else {
-                r.local[k][j] = compute_metric(tr, mk, ctx).v[d];
-              }
-            }
-          },
-          [&](size_t d) { progress(d, chunks); });
-      r.runs = chunks;
-      r.local_rms.assign(C, std::vector<double>(P, 0.0));
-      for (size_t q = 0; q < C; ++q)
-        for (size_t j = 0; j < P; ++j) {
-          double acc = 0;
-          for (size_t i = 0; i < R; ++i) acc += r.local_series[j][i][q] * r.local_series[j][i][q];
-          r.local_rms[q][j] = std::sqrt(acc / R);
-        }
+    case SensMethod::Local:
+      run_local(st, r);
       break;
-    }
-    case SensMethod::Morris: {
-      const MorrisDesign d = morris_design(static_cast<int>(P), s.trajectories, s.levels, s.seed);
-      const auto y = run_design(d.points);
-      r.trajectories = s.trajectories, r.levels = s.levels;
-      for (size_t k = 0; k < K; ++k) r.morris.push_back(morris_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
+    case SensMethod::Morris:
+      run_morris(st, r);
       break;
-    }
-    case SensMethod::Sobol: {
-      const SaltelliDesign d = saltelli_design(static_cast<int>(P), s.samples, s.replicates, s.seed);
-      const auto y = run_design(d.points);
-      r.samples = d.n, r.replicates = d.replicates;
-      for (size_t k = 0; k < K; ++k) r.sobol.push_back(sobol_indices(d, y[k], s.bootstrap, s.seed + 1 + k));
+    case SensMethod::Sobol:
+      run_sobol(st, r);
       break;
-    }
   }
   return r;
 }
