@@ -167,9 +167,14 @@ FitResult run_fit(const Vehicle& v, const std::vector<FitTrial>& trials, FitSett
   return m.fits[m.best];
 }
 
-Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s, int starts,
-                          std::uint64_t seed) {
-  if (starts < 1) throw InputError({"fit: --multistart needs at least 1 start"});
+namespace {
+
+// The starts: the given start, then a Latin hypercube inside the bounds (each coefficient's range
+// cut into `starts` strata, one point per stratum, the strata shuffled independently per
+// coefficient by Boost's portable generators); a coefficient without bounds spans ±50 % of its
+// start.
+std::vector<std::vector<double>> multistart_design(const Vehicle& v, const FitSettings& s, int starts,
+                                                   std::uint64_t seed) {
   const size_t n = s.free.size();
   std::vector<double> lo(n), hi(n), p0(n);
   for (size_t j = 0; j < n; ++j) {
@@ -183,8 +188,6 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
     lo[j] = f.lower.value_or(p0[j] - half);
     hi[j] = f.upper.value_or(p0[j] + half);
   }
-  // The Latin hypercube: each coefficient's range cut into `starts` strata, one point per
-  // stratum, the strata shuffled independently per coefficient (Boost's portable generators).
   boost::random::mt19937 rng(static_cast<uint32_t>(seed));
   boost::random::uniform_01<double> u01;
   std::vector<std::vector<double>> unit(starts, std::vector<double>(n));
@@ -197,83 +200,79 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
     }
     for (int i = 0; i < starts; ++i) unit[i][j] = (perm[i] + u01(rng)) / starts;
   }
-  Multistart ms;
-  ms.starts.push_back(p0);
+  std::vector<std::vector<double>> out{p0};
   for (int i = 0; i < starts; ++i) {
     std::vector<double> p(n);
     for (size_t j = 0; j < n; ++j) p[j] = lo[j] + unit[i][j] * (hi[j] - lo[j]);
-    ms.starts.push_back(p);
+    out.push_back(p);
   }
-  // Under MPI each rank fits its own starts (i mod size) and the summaries the multistart needs
-  // are gathered (docs/scaling.md); the best start's full result is then the fit of that start,
-  // which is deterministic, redone on the ranks that did not fit it.
-  const bool ranks = distributed::size() > 1;
-  auto fit_start = [&](const std::vector<double>& st) {
-    FitSettings si = s;
-    si.verbose = false;
-    si.progress = false;
-    for (size_t j = 0; j < n; ++j) si.free[j].initial = st[j];
-    try {
-      return fit_coefficients(v, trials, si);
-    } catch (const StartDivergesError& e) {  // a start in an unstable corner: a failed start
-      FitResult f;
-      f.termination = e.what();
-      f.cost_final = NAN;
-      for (size_t j = 0; j < n; ++j) f.names.push_back(s.free[j].name);
-      f.initial = st;
-      f.estimate.assign(n, NAN);
-      f.std_error.assign(n, NAN);
-      return f;
-    }
-  };
-  std::string error;
-  ms.fits.resize(ms.starts.size());
-  for (size_t i = 0; i < ms.starts.size(); ++i) {
-    if (ranks && !distributed::mine(i)) continue;
-    try {
-      ms.fits[i] = fit_start(ms.starts[i]);
-    } catch (const std::exception& e) {
-      if (!ranks) throw;
-      error = e.what();
-      break;
-    }
+  return out;
+}
+
+// The fit from one start; a start in an unstable corner is a failed start, not an error.
+FitResult fit_from(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s,
+                   const std::vector<double>& st) {
+  const size_t n = s.free.size();
+  FitSettings si = s;
+  si.verbose = false;
+  si.progress = false;
+  for (size_t j = 0; j < n; ++j) si.free[j].initial = st[j];
+  try {
+    return fit_coefficients(v, trials, si);
+  } catch (const StartDivergesError& e) {  // a start in an unstable corner: a failed start
+    FitResult f;
+    f.termination = e.what();
+    f.cost_final = NAN;
+    for (size_t j = 0; j < n; ++j) f.names.push_back(s.free[j].name);
+    f.initial = st;
+    f.estimate.assign(n, NAN);
+    f.std_error.assign(n, NAN);
+    return f;
   }
-  if (ranks) {
-    const std::string any = distributed::agree(error);
-    if (!any.empty()) throw std::runtime_error("a fit failed on " + any);
-    // [converged, cost, iterations, estimate..., σ...] and the termination text of every start
-    std::vector<std::vector<double>> rows(ms.starts.size());
-    std::vector<std::string> why(ms.starts.size());
-    for (size_t i = 0; i < rows.size(); ++i) {
-      if (!distributed::mine(i)) continue;
-      const auto& f = ms.fits[i];
-      rows[i] = {f.converged ? 1.0 : 0.0, f.cost_final, static_cast<double>(f.iterations)};
-      rows[i].insert(rows[i].end(), f.estimate.begin(), f.estimate.end());
-      rows[i].insert(rows[i].end(), f.std_error.begin(), f.std_error.end());
-      why[i] = f.termination;
-    }
-    distributed::gather_rows(rows, 3 + 2 * n);
-    distributed::gather_strings(why);
-    distributed::report_share("multistart", rows.size());
-    for (size_t i = 0; i < rows.size(); ++i) {
-      if (distributed::mine(i)) continue;
-      FitResult f;
-      f.converged = rows[i][0] != 0.0;
-      f.cost_final = rows[i][1];
-      f.iterations = static_cast<int>(rows[i][2]);
-      for (size_t j = 0; j < n; ++j) f.names.push_back(s.free[j].name);
-      f.initial = ms.starts[i];
-      f.estimate.assign(rows[i].begin() + 3, rows[i].begin() + 3 + static_cast<std::ptrdiff_t>(n));
-      f.std_error.assign(rows[i].begin() + 3 + static_cast<std::ptrdiff_t>(n), rows[i].end());
-      f.termination = why[i];
-      f.summary_only = true;
-      ms.fits[i] = std::move(f);
-    }
+}
+
+// Under MPI: the summaries of the other ranks' starts (converged, cost, iterations, estimates,
+// σ and the termination text), gathered in index order.
+void gather_starts(const FitSettings& s, Multistart& ms, const std::string& error) {
+  const size_t n = s.free.size();
+  const std::string any = distributed::agree(error);
+  if (!any.empty()) throw std::runtime_error("a fit failed on " + any);
+  // [converged, cost, iterations, estimate..., σ...] and the termination text of every start
+  std::vector<std::vector<double>> rows(ms.starts.size());
+  std::vector<std::string> why(ms.starts.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (!distributed::mine(i)) continue;
+    const auto& f = ms.fits[i];
+    rows[i] = {f.converged ? 1.0 : 0.0, f.cost_final, static_cast<double>(f.iterations)};
+    rows[i].insert(rows[i].end(), f.estimate.begin(), f.estimate.end());
+    rows[i].insert(rows[i].end(), f.std_error.begin(), f.std_error.end());
+    why[i] = f.termination;
   }
-  // Distinct optima: converged fits whose final costs agree to 1e-6 relative and whose
-  // estimates agree within 1e-3 of their standard error (or 1e-6 relative) share an optimum.
-  // The best: the lowest final cost among the converged fits, or, when none converged, among
-  // those that ran at all.
+  distributed::gather_rows(rows, 3 + 2 * n);
+  distributed::gather_strings(why);
+  distributed::report_share("multistart", rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (distributed::mine(i)) continue;
+    FitResult f;
+    f.converged = rows[i][0] != 0.0;
+    f.cost_final = rows[i][1];
+    f.iterations = static_cast<int>(rows[i][2]);
+    for (size_t j = 0; j < n; ++j) f.names.push_back(s.free[j].name);
+    f.initial = ms.starts[i];
+    f.estimate.assign(rows[i].begin() + 3, rows[i].begin() + 3 + static_cast<std::ptrdiff_t>(n));
+    f.std_error.assign(rows[i].begin() + 3 + static_cast<std::ptrdiff_t>(n), rows[i].end());
+    f.termination = why[i];
+    f.summary_only = true;
+    ms.fits[i] = std::move(f);
+  }
+}
+
+// The best start (the lowest final cost among the converged fits, or, when none converged, among
+// those that ran at all) and the distinct optima: converged fits whose final costs agree to 1e-6
+// relative and whose estimates agree within 1e-3 of their standard error (or 1e-6 relative)
+// share an optimum.
+void rank_starts(const FitSettings& s, Multistart& ms) {
+  const size_t n = s.free.size();
   bool any = false;
   for (size_t i = 0; i < ms.fits.size(); ++i)
     if (ms.fits[i].converged && (!any || ms.fits[i].cost_final < ms.fits[ms.best].cost_final)) ms.best = i, any = true;
@@ -299,7 +298,34 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
     if (ms.optimum[i] == static_cast<size_t>(-1)) ms.optimum[i] = reps.size(), reps.push_back(i);
   }
   ms.distinct = reps.size();
-  if (ms.fits[ms.best].summary_only) ms.fits[ms.best] = fit_start(ms.starts[ms.best]);
+}
+
+}  // namespace
+
+Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials, const FitSettings& s, int starts,
+                          std::uint64_t seed) {
+  if (starts < 1) throw InputError({"fit: --multistart needs at least 1 start"});
+  Multistart ms;
+  ms.starts = multistart_design(v, s, starts, seed);
+  // Under MPI each rank fits its own starts (i mod size) and the summaries the multistart needs
+  // are gathered (docs/scaling.md); the best start's full result is then the fit of that start,
+  // which is deterministic, redone on the ranks that did not fit it.
+  const bool ranks = distributed::size() > 1;
+  std::string error;
+  ms.fits.resize(ms.starts.size());
+  for (size_t i = 0; i < ms.starts.size(); ++i) {
+    if (ranks && !distributed::mine(i)) continue;
+    try {
+      ms.fits[i] = fit_from(v, trials, s, ms.starts[i]);
+    } catch (const std::exception& e) {
+      if (!ranks) throw;
+      error = e.what();
+      break;
+    }
+  }
+  if (ranks) gather_starts(s, ms, error);
+  rank_starts(s, ms);
+  if (ms.fits[ms.best].summary_only) ms.fits[ms.best] = fit_from(v, trials, s, ms.starts[ms.best]);
   return ms;
 }
 

@@ -7,6 +7,7 @@ add_library(subsim_io
   atomic_file.cc
   input.cc
   maneuver_io.cc
+  map_reader.cc
   provenance.cc
   table_schema.cc
   trajectory_csv.cc

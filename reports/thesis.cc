@@ -137,135 +137,160 @@ std::vector<ThesisCase> run_thesis_cases(const Vehicle& v, const std::string& di
   return out;
 }
 
+namespace {
+
+// A claims list and how a claim is added to it.
+struct ClaimList {
+  std::vector<Claim>& out;
+  void operator()(std::string id, std::string man, std::string st, std::string crit, std::string meas,
+                  bool holds) const {
+    out.push_back({std::move(id), std::move(man), std::move(st), std::move(crit), std::move(meas), holds});
+  }
+};
+
+// thesis §10.1: the buoyant rise at zero speed.
+void buoyant_rise_claims(const ThesisCase* c, const ClaimList& add) {
+  const auto &A = c->augmented, &R = c->revised;
+  // End of the initial UPFRAC = 1 interval.
+  double t_up = 0;
+  bool started = false;
+  for (const auto& r : A.rows) {
+    if (r[cUpfrac] >= 1.0 - 1e-12)
+      started = true, t_up = r[cT];
+    else if (started)
+      break;
+  }
+  add("10.1a", "buoyant_rise", "AUGMENTED: for the first ≈25 s the flow angle is high and UPFRAC = 1",
+      "UPFRAC = 1 from the start until at least t = 20 s", fmt("UPFRAC = 1 until t = %.1f s", t_up), t_up >= 20.0);
+  const double th_max = max_of(A, cTheta);
+  add("10.1b", "buoyant_rise", "AUGMENTED: the fin crossflow drag pitches the boat bow up", "max θ > 5°",
+      fmt("max θ = %.2f°", th_max), th_max > 5.0);
+  const double u_max = max_of(A, cU), w_max = max_of(A, cW, -1e300, 1e300, true);
+  add("10.1c", "buoyant_rise", "AUGMENTED: the net buoyancy along the tilted axis builds forward speed",
+      "max u > 0.25 max |w|", fmt("max u = %.2f, max |w| = %.2f (ratio %.2f)", u_max, w_max, u_max / w_max),
+      u_max > 0.25 * w_max);
+  const double T = A.rows.back()[cT];
+  const double a_mean = mean_of(A, cAlpha, T - 25.0, T, true);
+  const double up_mean = mean_of(A, cUpfrac, T - 25.0, T, false);
+  add("10.1d", "buoyant_rise", "AUGMENTED: equilibrium at an angle of attack of about 50°, in the blending band",
+      "mean |α| over the last 25 s in 30–60° and 0 < mean UPFRAC < 1",
+      fmt("mean |α| = %.1f°, mean UPFRAC = %.2f", a_mean, up_mean),
+      a_mean > 30 && a_mean < 60 && up_mean > 0 && up_mean < 1);
+  const double rth = max_of(R, cTheta, -1e300, 1e300, true);
+  add("10.1e", "buoyant_rise", "REVISED: no up-pitch; the boat rises with θ ≈ 0", "max |θ| ≤ 2°",
+      fmt("max |θ| = %.2f°", rth), rth <= 2.0);
+  const double ru = max_of(R, cU, -1e300, 1e300, true), rw = max_of(R, cW, -1e300, 1e300, true);
+  add("10.1f", "buoyant_rise", "REVISED: no forward speed", "max |u| ≤ 0.1 max |w|",
+      fmt("max |u| = %.2f, max |w| = %.2f (ratio %.2f)", ru, rw, ru / rw), ru <= 0.1 * rw);
+}
+
+// thesis §10.2: the heavy sink.
+void heavy_sink_claims(const ThesisCase* c, const ClaimList& add) {
+  const auto &A = c->augmented, &R = c->revised;
+  const double T = A.rows.back()[cT];
+  const double dth = std::abs(mean_of(A, cTheta, T - 10, T, false) - mean_of(R, cTheta, T - 10, T, false));
+  const double du = std::abs(mean_of(A, cU, T - 10, T, false) - mean_of(R, cU, T - 10, T, false));
+  const double uref = std::max(1e-9, mean_of(R, cSpeed, T - 10, T, false));
+  add("10.2a", "heavy_sink", "both models converge to the same equilibrium",
+      "over the last 10 s the mean θ agrees within 2° and the mean u within 10 % of the speed",
+      fmt("|Δθ| = %.1f°, |Δu| = %.2f (speed %.2f)", dth, du, uref), dth < 2.0 && du < 0.1 * uref);
+  const double aa = mean_of(A, cAlpha, T - 10, T, true), ar = mean_of(R, cAlpha, T - 10, T, true);
+  add("10.2b", "heavy_sink", "the equilibrium is in the linear regime", "mean |α| over the last 10 s < 30° in both",
+      fmt("mean |α| = %.1f° (augmented), %.1f° (revised)", aa, ar), aa < 30 && ar < 30);
+  double last_up = 0;
+  for (const auto& r : A.rows)
+    if (r[cUpfrac] > 0.0) last_up = r[cT];
+  add("10.2c", "heavy_sink", "the high-angle EOM act only in the first ≈5 s", "UPFRAC = 0 after t = 10 s",
+      fmt("UPFRAC > 0 until t = %.1f s", last_up), last_up <= 10.0);
+  auto roll_travel = [](const Trajectory<double>& tr) {
+    double s = 0;
+    for (size_t i = 1; i < tr.rows.size(); ++i) s += std::abs(tr.rows[i][cP]) * (tr.rows[i][cT] - tr.rows[i - 1][cT]);
+    return s;  // ∫|p| dt, deg
+  };
+  const double ra = roll_travel(A), rr = roll_travel(R);
+  add("10.2d", "heavy_sink", "with BG = 0 both models spin in roll (free-wheeling propeller torque)",
+      "∫|p| dt > 360° in both", fmt("∫|p| dt = %.0f° (augmented), %.0f° (revised)", ra, rr), ra > 360 && rr > 360);
+}
+
+// thesis §10.3: the 15° turn and its rudder reversal.
+void turn15_claims(const ThesisCase* c, const ClaimList& add) {
+  const auto &A = c->augmented, &R = c->revised;
+  const double t_flip = 30.0;
+  const double ta = first_sign_change(A, cR, t_flip) - t_flip;
+  const double tr = first_sign_change(R, cR, t_flip) - t_flip;
+  add("10.3a", "turn15", "AUGMENTED takes longer to reverse heading",
+      "time from the rudder reversal to the sign change of r: augmented > revised",
+      fmt("%.1f s (augmented), %.1f s (revised)", ta, tr), ta > tr);
+  add("10.3b", "turn15", "AUGMENTED: the boat hardly answers the helm and takes ≈20 s to change direction",
+      "that time ≥ 15 s", fmt("%.1f s", ta), ta >= 15.0);
+  const double u0 = A.rows.front()[cU];
+  const double da = (u0 - min_of(A, cU)) / u0, dr = (u0 - min_of(R, cU)) / u0;
+  add("10.3c", "turn15", "AUGMENTED: a larger speed drop than REVISED", "(u0 − min u)/u0: augmented > revised",
+      fmt("%.1f %% (augmented), %.1f %% (revised)", 100 * da, 100 * dr), da > dr);
+  const double sa = stddev_of(A, cPhi, 10.0, 30.0), sr = stddev_of(R, cPhi, 10.0, 30.0);
+  add("10.3d", "turn15", "AUGMENTED: no roll oscillation in the steady turn; REVISED: roll oscillates",
+      "std dev of φ over 10–30 s: augmented < half of revised", fmt("%.2f° (augmented), %.2f° (revised)", sa, sr),
+      sa < 0.5 * sr);
+  const int nv = sign_changes(R, cV, t_flip, R.rows.back()[cT]);
+  const double u_hump = max_of(R, cU, t_flip, R.rows.back()[cT]);
+  const bool hump = u_hump > at(R, cU, t_flip) && u_hump > R.rows.back()[cU];
+  add("10.3e", "turn15", "REVISED: v crosses zero once after the reversal, which gives a hump in u",
+      "one sign change of v after 30 s and a local maximum of u",
+      std::to_string(nv) + " sign change(s) of v; u " +
+          fmt("%.2f at 30 s, max %.2f, %.2f at the end", at(R, cU, t_flip), u_hump, R.rows.back()[cU]),
+      nv == 1 && hump);
+}
+
+// thesis §10.4: the 10/10 zig-zag.
+void zigzag10_claims(const ThesisCase* c, const ClaimList& add) {
+  const auto za = zigzag_metrics(c->augmented), zr = zigzag_metrics(c->revised);
+  const bool ok = std::abs(za.overshoot1 - zr.overshoot1) <= std::max(1.0, 0.2 * std::abs(zr.overshoot1)) &&
+                  std::abs(za.period - zr.period) <= 0.1 * zr.period;
+  add("10.4", "zigzag10", "the two models are qualitatively the same (linear regime)",
+      "first overshoot within 20 % (or 1°) and period within 10 %",
+      fmt("overshoot %.2f° / %.2f°, ", za.overshoot1, zr.overshoot1) +
+          fmt("period %.1f s / %.1f s (augmented / revised)", za.period, zr.period),
+      ok);
+}
+
+// thesis §10.5: the crashback.
+void crashback_claims(const ThesisCase* c, const ClaimList& add) {
+  const auto &A = c->augmented, &R = c->revised;
+  const double t_rev = first_sign_change(A, cCr, 0.0);  // race at the rudder reverses
+  double dpsi_before = 0, dpsi_after = 0, dr_after = 0;
+  for (size_t i = 0; i < A.rows.size() && i < R.rows.size(); ++i) {
+    const double t = A.rows[i][cT];
+    const double dp = std::abs(A.rows[i][cPsi] - R.rows[i][cPsi]);
+    if (t <= t_rev)
+      dpsi_before = std::max(dpsi_before, dp);
+    else
+      dpsi_after = std::max(dpsi_after, dp), dr_after = std::max(dr_after, std::abs(A.rows[i][cR] - R.rows[i][cR]));
+  }
+  add("10.5a", "crashback", "the two runs agree closely until the race at the rudder reverses",
+      "max |Δψ| ≤ 2° before c_r first turns negative",
+      fmt("c_r < 0 from t = %.1f s; max |Δψ| before: %.2f°", t_rev, dpsi_before), dpsi_before <= 2.0);
+  add("10.5b", "crashback", "then heading and yaw rate diverge", "after it, max |Δψ| > 20° or max |Δr| > 5°/s",
+      fmt("max |Δψ| = %.1f°, max |Δr| = %.1f°/s", dpsi_after, dr_after), dpsi_after > 20 || dr_after > 5);
+  const double dre_after = at(A, cDre, t_rev + 1.0), dr_cmd = at(A, cDr, t_rev + 1.0);
+  add("10.5c", "crashback", "caused by the sign change of the effective rudder deflection",
+      "1 s after c_r < 0, δ_re has the opposite sign of δr", fmt("δr = %.1f°, δ_re = %.1f°", dr_cmd, dre_after),
+      dre_after * dr_cmd < 0);
+}
+
+}  // namespace
+
 std::vector<Claim> evaluate_thesis_claims(const std::vector<ThesisCase>& cases) {
   std::vector<Claim> out;
-  auto add = [&](std::string id, std::string man, std::string st, std::string crit, std::string meas, bool holds) {
-    out.push_back({std::move(id), std::move(man), std::move(st), std::move(crit), std::move(meas), holds});
-  };
-
-  if (const auto* c = find(cases, "buoyant_rise")) {
-    const auto &A = c->augmented, &R = c->revised;
-    // End of the initial UPFRAC = 1 interval.
-    double t_up = 0;
-    bool started = false;
-    for (const auto& r : A.rows) {
-      if (r[cUpfrac] >= 1.0 - 1e-12)
-        started = true, t_up = r[cT];
-      else if (started)
-        break;
-    }
-    add("10.1a", "buoyant_rise", "AUGMENTED: for the first ≈25 s the flow angle is high and UPFRAC = 1",
-        "UPFRAC = 1 from the start until at least t = 20 s", fmt("UPFRAC = 1 until t = %.1f s", t_up), t_up >= 20.0);
-    const double th_max = max_of(A, cTheta);
-    add("10.1b", "buoyant_rise", "AUGMENTED: the fin crossflow drag pitches the boat bow up", "max θ > 5°",
-        fmt("max θ = %.2f°", th_max), th_max > 5.0);
-    const double u_max = max_of(A, cU), w_max = max_of(A, cW, -1e300, 1e300, true);
-    add("10.1c", "buoyant_rise", "AUGMENTED: the net buoyancy along the tilted axis builds forward speed",
-        "max u > 0.25 max |w|", fmt("max u = %.2f, max |w| = %.2f (ratio %.2f)", u_max, w_max, u_max / w_max),
-        u_max > 0.25 * w_max);
-    const double T = A.rows.back()[cT];
-    const double a_mean = mean_of(A, cAlpha, T - 25.0, T, true);
-    const double up_mean = mean_of(A, cUpfrac, T - 25.0, T, false);
-    add("10.1d", "buoyant_rise", "AUGMENTED: equilibrium at an angle of attack of about 50°, in the blending band",
-        "mean |α| over the last 25 s in 30–60° and 0 < mean UPFRAC < 1",
-        fmt("mean |α| = %.1f°, mean UPFRAC = %.2f", a_mean, up_mean),
-        a_mean > 30 && a_mean < 60 && up_mean > 0 && up_mean < 1);
-    const double rth = max_of(R, cTheta, -1e300, 1e300, true);
-    add("10.1e", "buoyant_rise", "REVISED: no up-pitch; the boat rises with θ ≈ 0", "max |θ| ≤ 2°",
-        fmt("max |θ| = %.2f°", rth), rth <= 2.0);
-    const double ru = max_of(R, cU, -1e300, 1e300, true), rw = max_of(R, cW, -1e300, 1e300, true);
-    add("10.1f", "buoyant_rise", "REVISED: no forward speed", "max |u| ≤ 0.1 max |w|",
-        fmt("max |u| = %.2f, max |w| = %.2f (ratio %.2f)", ru, rw, ru / rw), ru <= 0.1 * rw);
-  }
-
-  if (const auto* c = find(cases, "heavy_sink")) {
-    const auto &A = c->augmented, &R = c->revised;
-    const double T = A.rows.back()[cT];
-    const double dth = std::abs(mean_of(A, cTheta, T - 10, T, false) - mean_of(R, cTheta, T - 10, T, false));
-    const double du = std::abs(mean_of(A, cU, T - 10, T, false) - mean_of(R, cU, T - 10, T, false));
-    const double uref = std::max(1e-9, mean_of(R, cSpeed, T - 10, T, false));
-    add("10.2a", "heavy_sink", "both models converge to the same equilibrium",
-        "over the last 10 s the mean θ agrees within 2° and the mean u within 10 % of the speed",
-        fmt("|Δθ| = %.1f°, |Δu| = %.2f (speed %.2f)", dth, du, uref), dth < 2.0 && du < 0.1 * uref);
-    const double aa = mean_of(A, cAlpha, T - 10, T, true), ar = mean_of(R, cAlpha, T - 10, T, true);
-    add("10.2b", "heavy_sink", "the equilibrium is in the linear regime", "mean |α| over the last 10 s < 30° in both",
-        fmt("mean |α| = %.1f° (augmented), %.1f° (revised)", aa, ar), aa < 30 && ar < 30);
-    double last_up = 0;
-    for (const auto& r : A.rows)
-      if (r[cUpfrac] > 0.0) last_up = r[cT];
-    add("10.2c", "heavy_sink", "the high-angle EOM act only in the first ≈5 s", "UPFRAC = 0 after t = 10 s",
-        fmt("UPFRAC > 0 until t = %.1f s", last_up), last_up <= 10.0);
-    auto roll_travel = [](const Trajectory<double>& tr) {
-      double s = 0;
-      for (size_t i = 1; i < tr.rows.size(); ++i) s += std::abs(tr.rows[i][cP]) * (tr.rows[i][cT] - tr.rows[i - 1][cT]);
-      return s;  // ∫|p| dt, deg
-    };
-    const double ra = roll_travel(A), rr = roll_travel(R);
-    add("10.2d", "heavy_sink", "with BG = 0 both models spin in roll (free-wheeling propeller torque)",
-        "∫|p| dt > 360° in both", fmt("∫|p| dt = %.0f° (augmented), %.0f° (revised)", ra, rr), ra > 360 && rr > 360);
-  }
-
-  if (const auto* c = find(cases, "turn15")) {
-    const auto &A = c->augmented, &R = c->revised;
-    const double t_flip = 30.0;
-    const double ta = first_sign_change(A, cR, t_flip) - t_flip;
-    const double tr = first_sign_change(R, cR, t_flip) - t_flip;
-    add("10.3a", "turn15", "AUGMENTED takes longer to reverse heading",
-        "time from the rudder reversal to the sign change of r: augmented > revised",
-        fmt("%.1f s (augmented), %.1f s (revised)", ta, tr), ta > tr);
-    add("10.3b", "turn15", "AUGMENTED: the boat hardly answers the helm and takes ≈20 s to change direction",
-        "that time ≥ 15 s", fmt("%.1f s", ta), ta >= 15.0);
-    const double u0 = A.rows.front()[cU];
-    const double da = (u0 - min_of(A, cU)) / u0, dr = (u0 - min_of(R, cU)) / u0;
-    add("10.3c", "turn15", "AUGMENTED: a larger speed drop than REVISED", "(u0 − min u)/u0: augmented > revised",
-        fmt("%.1f %% (augmented), %.1f %% (revised)", 100 * da, 100 * dr), da > dr);
-    const double sa = stddev_of(A, cPhi, 10.0, 30.0), sr = stddev_of(R, cPhi, 10.0, 30.0);
-    add("10.3d", "turn15", "AUGMENTED: no roll oscillation in the steady turn; REVISED: roll oscillates",
-        "std dev of φ over 10–30 s: augmented < half of revised", fmt("%.2f° (augmented), %.2f° (revised)", sa, sr),
-        sa < 0.5 * sr);
-    const int nv = sign_changes(R, cV, t_flip, R.rows.back()[cT]);
-    const double u_hump = max_of(R, cU, t_flip, R.rows.back()[cT]);
-    const bool hump = u_hump > at(R, cU, t_flip) && u_hump > R.rows.back()[cU];
-    add("10.3e", "turn15", "REVISED: v crosses zero once after the reversal, which gives a hump in u",
-        "one sign change of v after 30 s and a local maximum of u",
-        std::to_string(nv) + " sign change(s) of v; u " +
-            fmt("%.2f at 30 s, max %.2f, %.2f at the end", at(R, cU, t_flip), u_hump, R.rows.back()[cU]),
-        nv == 1 && hump);
-  }
-
-  if (const auto* c = find(cases, "zigzag10")) {
-    const auto za = zigzag_metrics(c->augmented), zr = zigzag_metrics(c->revised);
-    const bool ok = std::abs(za.overshoot1 - zr.overshoot1) <= std::max(1.0, 0.2 * std::abs(zr.overshoot1)) &&
-                    std::abs(za.period - zr.period) <= 0.1 * zr.period;
-    add("10.4", "zigzag10", "the two models are qualitatively the same (linear regime)",
-        "first overshoot within 20 % (or 1°) and period within 10 %",
-        fmt("overshoot %.2f° / %.2f°, ", za.overshoot1, zr.overshoot1) +
-            fmt("period %.1f s / %.1f s (augmented / revised)", za.period, zr.period),
-        ok);
-  }
-
-  if (const auto* c = find(cases, "crashback")) {
-    const auto &A = c->augmented, &R = c->revised;
-    const double t_rev = first_sign_change(A, cCr, 0.0);  // race at the rudder reverses
-    double dpsi_before = 0, dpsi_after = 0, dr_after = 0;
-    for (size_t i = 0; i < A.rows.size() && i < R.rows.size(); ++i) {
-      const double t = A.rows[i][cT];
-      const double dp = std::abs(A.rows[i][cPsi] - R.rows[i][cPsi]);
-      if (t <= t_rev)
-        dpsi_before = std::max(dpsi_before, dp);
-      else
-        dpsi_after = std::max(dpsi_after, dp), dr_after = std::max(dr_after, std::abs(A.rows[i][cR] - R.rows[i][cR]));
-    }
-    add("10.5a", "crashback", "the two runs agree closely until the race at the rudder reverses",
-        "max |Δψ| ≤ 2° before c_r first turns negative",
-        fmt("c_r < 0 from t = %.1f s; max |Δψ| before: %.2f°", t_rev, dpsi_before), dpsi_before <= 2.0);
-    add("10.5b", "crashback", "then heading and yaw rate diverge", "after it, max |Δψ| > 20° or max |Δr| > 5°/s",
-        fmt("max |Δψ| = %.1f°, max |Δr| = %.1f°/s", dpsi_after, dr_after), dpsi_after > 20 || dr_after > 5);
-    const double dre_after = at(A, cDre, t_rev + 1.0), dr_cmd = at(A, cDr, t_rev + 1.0);
-    add("10.5c", "crashback", "caused by the sign change of the effective rudder deflection",
-        "1 s after c_r < 0, δ_re has the opposite sign of δr", fmt("δr = %.1f°, δ_re = %.1f°", dr_cmd, dre_after),
-        dre_after * dr_cmd < 0);
-  }
+  const ClaimList add{out};
+  // The claims of each maneuver of the thesis's chapter 10, where the cases hold it.
+  const std::pair<const char*, void (*)(const ThesisCase*, const ClaimList&)> table[] = {
+      {"buoyant_rise", buoyant_rise_claims},
+      {"heavy_sink", heavy_sink_claims},
+      {"turn15", turn15_claims},
+      {"zigzag10", zigzag10_claims},
+      {"crashback", crashback_claims}};
+  for (const auto& [maneuver, claims] : table)
+    if (const auto* c = find(cases, maneuver)) claims(c, add);
   return out;
 }
 

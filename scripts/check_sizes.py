@@ -2,9 +2,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Sizes of the sources outside tests/ (ctest: Docs.SizesWithinLimits; docs/architecture.md):
 no file over 600 lines and no function over 120 lines, function lengths as pmccabe (Debian's
-package of that name) counts them. The few that are still larger are listed in KNOWN with
-where they go; a new one, or a listed one that grew, fails. Prints the largest files and
-functions either way.
+package of that name) counts them. A file or function over them fails, unless KNOWN lists it
+(with its length and where it is to go; none does today, and a listed one may not grow). Prints
+the largest files and functions either way.
 
     scripts/check_sizes.py [REPO]
 """
@@ -16,13 +16,8 @@ import sys
 
 root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), ".."))
 FILE_LIMIT, FUNCTION_LIMIT = 600, 120
-# Larger than the limits today, with their length now: each is to be split, none may grow.
-KNOWN = {
-    "io/input.cc": (633, "the YAML reader and the UTF-8 and name-list helpers: to split"),
-    "scripts/make_vehicles.py": (669, "the generator of the shipped vehicles: data tables to move out"),
-    "subsim::fit_multistart": (135, "starts, runs and the summary apart"),
-    "subsim::evaluate_thesis_claims": (131, "the claims as a table"),
-}
+# Larger than the limits, with their length and where each goes (to be split; none may grow).
+KNOWN = {}
 
 
 def sources():
