@@ -71,14 +71,7 @@ std::optional<FieldInfo> metric_field(const std::string& name) {
 }
 
 void write_table(const std::string& path, const std::string& csv, Units units, const std::string& title) {
-  const std::string schema = path + ".schema.json";
-  write_file_atomic(schema, table_schema_json(path, csv, units, title, metric_field));
-  try {
-    write_file_atomic(path, csv);
-  } catch (...) {
-    std::remove(schema.c_str());
-    throw;
-  }
+  write_csv_table(path, csv, units, title, metric_field);
 }
 
 void write_table(ReportDir& rd, const std::string& name, const std::string& csv, Units units,

@@ -4,8 +4,10 @@
 #include <boost/uuid/detail/sha1.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
+#include <sstream>
 #include <vector>
 
 #include "io/version.h"
@@ -107,6 +109,27 @@ nlohmann::ordered_json provenance_json() {
   j["inputs"] = nlohmann::ordered_json::array();
   for (const auto& f : r.files) j["inputs"].push_back({{"path", f.path}, {"bytes", f.bytes}, {"sha1", f.sha1}});
   return j;
+}
+
+nlohmann::ordered_json provenance_of(const nlohmann::ordered_json& source, const std::string& written_by) {
+  nlohmann::ordered_json p;
+  p["subsim_version"] = subsim_version();
+  p["written_by"] = written_by;
+  for (const char* role : {"vehicle", "maneuver"}) {
+    if (!source.contains(role)) continue;
+    const std::string path = source[role].get<std::string>();
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string content = bytes.str();
+    p[role] = {{"path", std::filesystem::weakly_canonical(path).string()},
+               {"bytes", content.size()},
+               {"sha1", sha1_hex(content)}};
+    const std::string ov = std::string(role) + "_overrides";
+    p[ov] = source.contains(ov) ? source[ov] : nlohmann::ordered_json::array();
+  }
+  if (source.contains("options")) p["options"] = source["options"];
+  return p;
 }
 
 }  // namespace subsim

@@ -23,6 +23,12 @@ void provenance_note_role(const std::string& role, const std::string& path);
 //  "inputs": [{path, bytes, sha1}]}.
 nlohmann::ordered_json provenance_json();
 
+// The provenance of a table written by a program embedding subsim (the Python module):
+// {"subsim_version", "written_by", ROLE: {path, bytes, sha1}, ROLE_overrides: [...], "options"}
+// for each role ("vehicle", "maneuver") that `source` names by path, in that order; `source` is
+// {"vehicle": PATH, "vehicle_overrides": [...], "maneuver": PATH, ..., "options": {...}}.
+nlohmann::ordered_json provenance_of(const nlohmann::ordered_json& source, const std::string& written_by);
+
 // SHA-1 of a byte string, 40 hex digits (Boost.Uuid's; an identity for a file, not a signature).
 std::string sha1_hex(const std::string& bytes);
 

@@ -2,11 +2,13 @@
 #include "io/table_schema.h"
 
 #include <array>
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <utility>
 #include <vector>
 
+#include "io/atomic_file.h"
 #include "io/provenance.h"
 #include "io/version.h"
 #include "model/simulator.h"
@@ -150,7 +152,8 @@ std::optional<FieldInfo> describe_field(const std::string& name, Units units, co
 }
 
 std::string table_schema_json(const std::string& file_name, const std::string& csv, Units units,
-                              const std::string& title, const FieldDescriber& extra) {
+                              const std::string& title, const FieldDescriber& extra,
+                              const nlohmann::ordered_json* provenance) {
   nlohmann::ordered_json fields = nlohmann::ordered_json::array();
   for (const auto& f : header_fields(csv)) {
     const auto info = describe_field(f, units, extra);
@@ -171,10 +174,26 @@ std::string table_schema_json(const std::string& file_name, const std::string& c
   j["dialect"] = {{"delimiter", ","}, {"header", true}};
   j["schema"] = {{"fields", fields}, {"missingValues", {"", "nan"}}};
   j["units"] = units == Units::SI ? "si (m, kg, s, N)" : "fss (ft, slug, s, lbf)";
-  j["provenance"] = provenance_json();
-  if (!provenance_enabled()) j["provenance"]["note"] = "written by a program embedding subsim; no inputs recorded";
+  if (provenance) {
+    j["provenance"] = *provenance;
+  } else {
+    j["provenance"] = provenance_json();
+    if (!provenance_enabled()) j["provenance"]["note"] = "written by a program embedding subsim; no inputs recorded";
+  }
   j["subsim_version"] = subsim_version();
   return j.dump(2) + "\n";
+}
+
+void write_csv_table(const std::string& path, const std::string& csv, Units units, const std::string& title,
+                     const FieldDescriber& extra, const nlohmann::ordered_json* provenance) {
+  const std::string schema = path + ".schema.json";
+  write_file_atomic(schema, table_schema_json(path, csv, units, title, extra, provenance));
+  try {
+    write_file_atomic(path, csv);
+  } catch (...) {
+    std::remove(schema.c_str());
+    throw;
+  }
 }
 
 }  // namespace subsim

@@ -2,7 +2,7 @@
 # The Python module `subsim` (docs/python.md): the native part _core (pybind11) and the package
 # around it, laid out in the build tree as build/python/subsim (PYTHONPATH=build/python) and
 # installed under SUBSIM_PYTHON_INSTALL_DIR (Debian's lib/python3/dist-packages by default).
-pybind11_add_module(subsim_python MODULE module.cc)
+pybind11_add_module(subsim_python MODULE module.cc interrupt.cc)
 set_target_properties(subsim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/subsim)
 target_link_libraries(subsim_python PRIVATE subsim::model subsim::io subsim::reports subsim::estimation subsim::verification subsim::fitting subsim::sensitivity subsim::datasets

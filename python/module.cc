@@ -26,81 +26,24 @@
 #include "fitting/measurements.h"
 #include "io/atomic_file.h"
 #include "io/maneuver_io.h"
+#include "io/provenance.h"
 #include "io/table_schema.h"
+#include "io/trajectory_csv.h"
 #include "io/vehicle_io.h"
 #include "io/version.h"
 #include "model/interrupt.h"
 #include "model/simulator.h"
+#include "python/interrupt.h"
 #include "sensitivity/sensitivity.h"
 #include "verification/cvodes.h"
 
 namespace py = pybind11;
 using namespace subsim;
+using subsim_py::interrupt_poll;
+using subsim_py::long_call;
+using subsim_py::main_thread_id;
 
 namespace {
-
-// ---- Ctrl-C: while a long call runs (on the main thread or on any other), SIGINT goes to a
-// handler that sets a flag the simulator polls, and then passes the signal on to the handler
-// that was there before (Python's), so that the main thread also sees KeyboardInterrupt. The
-// handler is installed by the first long call and put back by the last one to end.
-// While a call on the main thread runs, that call raises KeyboardInterrupt itself and the
-// signal is not passed on (it would be raised twice).
-std::atomic<bool> g_sigint{false};
-std::atomic<int> g_main_calls{0};
-struct sigaction g_previous {};
-std::mutex g_guard_mu;
-int g_guards = 0;
-
-std::thread::id& main_thread_id() {
-  static std::thread::id id;
-  return id;
-}
-
-extern "C" void on_sigint(int sig) {
-  g_sigint.store(true);
-  const auto prev = g_previous.sa_handler;
-  if (g_main_calls.load() == 0 && !(g_previous.sa_flags & SA_SIGINFO) && prev != SIG_DFL && prev != SIG_IGN &&
-      prev != nullptr)
-    prev(sig);
-}
-
-class SigintGuard {
- public:
-  SigintGuard() : main_(std::this_thread::get_id() == main_thread_id()) {
-    std::lock_guard<std::mutex> lk(g_guard_mu);
-    if (main_) ++g_main_calls;
-    if (g_guards++ == 0) {
-      g_sigint.store(false);
-      struct sigaction sa {};
-      sa.sa_handler = on_sigint;
-      sigemptyset(&sa.sa_mask);
-      if (sigaction(SIGINT, &sa, &g_previous) != 0) g_previous = {};
-    }
-  }
-  ~SigintGuard() {
-    std::lock_guard<std::mutex> lk(g_guard_mu);
-    if (main_) --g_main_calls;
-    if (--g_guards == 0) sigaction(SIGINT, &g_previous, nullptr);
-  }
-  SigintGuard(const SigintGuard&) = delete;
-  SigintGuard& operator=(const SigintGuard&) = delete;
-  static bool tripped() { return g_sigint.load(std::memory_order_relaxed); }
-
- private:
-  bool main_;
-};
-
-std::function<bool()> interrupt_poll() {
-  return [] { return SigintGuard::tripped(); };
-}
-
-// Runs fn with the GIL released and Ctrl-C watched.
-template <typename F>
-auto long_call(F&& fn) {
-  SigintGuard guard;
-  py::gil_scoped_release release;
-  return fn();
-}
 
 // ---- Vehicles and maneuvers: a file (or shipped name) and the overrides on it, loaded by the
 // CLI's own loader, so that a coefficient set from Python is exactly `--set vehicle.coefficients.X=V`.
@@ -267,6 +210,66 @@ std::optional<Column> channel_of(const std::string& name, const char* what) {
   return c;
 }
 
+// The fit of a FitConfig, as a dict for subsim.FitResult: what `subsim fit` runs (prepare_fit,
+// run_fit, the curves, cross-validation when asked). vehicle_overrides: the vehicle's own, for
+// the fitted vehicle.
+py::dict run_fit_config(const FitConfig& cfg, const std::vector<std::string>& vehicle_overrides, bool verbose) {
+  PreparedFit p = prepare_fit(cfg);
+  FitSettings& s = p.settings;
+  s.verbose = verbose;
+  s.sim.interrupted = interrupt_poll();
+  FitResult r;
+  std::optional<Multistart> ms;
+  std::vector<TrialCurves> curves;
+  std::vector<CrossValidation> cv;
+  long_call([&] {
+    r = run_fit(p.vehicle, p.trials, s, cfg.multistart, cfg.seed.value_or(1), &ms);
+    for (const auto& t : p.trials) curves.push_back(trial_curves(p.vehicle, t, s, r));
+    if (cfg.cross_validate) cv = cross_validate(p.vehicle, p.trials, s, r);
+    return 0;
+  });
+  nlohmann::ordered_json report = fit_report_json(r, p.vehicle);
+  if (ms) report["multistart"] = multistart_json(*ms);
+  if (cfg.cross_validate) report["cross_validation"] = cross_validation_json(cv);
+  py::dict d;
+  d["report"] = json_to_py(report);
+  d["names"] = r.names;
+  d["initial"] = r.initial;
+  d["estimate"] = r.estimate;
+  d["std_error"] = r.std_error;
+  d["correlation"] = r.correlation;
+  d["covariance"] = r.covariance;
+  d["converged"] = r.converged;
+  d["cost_initial"] = r.cost_initial;
+  d["cost_final"] = r.cost_final;
+  d["iterations"] = r.iterations;
+  d["verdict"] = verdict_line(r);
+  std::vector<bool> undetermined;
+  for (size_t k = 0; k < r.names.size(); ++k) undetermined.push_back(unidentifiable(r, k));
+  d["undetermined"] = undetermined;
+  // The fitted vehicle: the vehicle's file and overrides, and each value the fit writes.
+  std::vector<std::string> fitted_overrides = vehicle_overrides;
+  for (const auto& f : fitted_values(r, s))
+    if (f.write)
+      for (const auto& o : coefficient_overrides(p.vehicle, f.name, f.prime)) fitted_overrides.push_back(o);
+  d["fitted_overrides"] = fitted_overrides;
+  py::list cl;
+  for (const auto& c : curves) {
+    py::dict cd;
+    cd["trial"] = c.trial;
+    cd["t"] = c.t;
+    std::vector<std::string> ch;
+    for (auto k : c.channels) ch.push_back(column_names()[k]);
+    cd["channels"] = ch;
+    cd["measured"] = c.measured;
+    cd["initial"] = c.initial;
+    cd["fitted"] = c.fitted;
+    cl.append(cd);
+  }
+  d["curves"] = cl;
+  return d;
+}
+
 // fit(): a FitConfig as `subsim fit` builds one from its options, run by the same functions.
 py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std::string>>& trials,
                 const std::vector<py::dict>& free, std::optional<std::string> sensors,
@@ -332,56 +335,20 @@ py::dict fit_py(const PyVehicle& v, const std::vector<std::pair<std::string, std
   cfg.clip = clip;
   cfg.segment = segment;
   cfg.multistart = multistart;
-  PreparedFit p = prepare_fit(cfg);
-  FitSettings& s = p.settings;
-  s.verbose = verbose;
-  s.sim.interrupted = interrupt_poll();
-  FitResult r;
-  std::optional<Multistart> ms;
-  std::vector<TrialCurves> curves;
-  long_call([&] {
-    r = run_fit(p.vehicle, p.trials, s, multistart, seed, &ms);
-    for (const auto& t : p.trials) curves.push_back(trial_curves(p.vehicle, t, s, r));
-    return 0;
-  });
-  nlohmann::ordered_json report = fit_report_json(r, p.vehicle);
-  if (ms) report["multistart"] = multistart_json(*ms);
-  py::dict d;
-  d["report"] = json_to_py(report);
-  d["names"] = r.names;
-  d["initial"] = r.initial;
-  d["estimate"] = r.estimate;
-  d["std_error"] = r.std_error;
-  d["correlation"] = r.correlation;
-  d["covariance"] = r.covariance;
-  d["converged"] = r.converged;
-  d["cost_initial"] = r.cost_initial;
-  d["cost_final"] = r.cost_final;
-  d["iterations"] = r.iterations;
-  d["verdict"] = verdict_line(r);
-  std::vector<bool> undetermined;
-  for (size_t k = 0; k < r.names.size(); ++k) undetermined.push_back(unidentifiable(r, k));
-  d["undetermined"] = undetermined;
-  // The fitted vehicle: the vehicle's file and overrides, and each value the fit writes.
-  std::vector<std::string> fitted_overrides = v.overrides;
-  for (const auto& f : fitted_values(r, s))
-    if (f.write)
-      for (const auto& o : coefficient_overrides(p.vehicle, f.name, f.prime)) fitted_overrides.push_back(o);
-  d["fitted_overrides"] = fitted_overrides;
-  py::list cl;
-  for (const auto& c : curves) {
-    py::dict cd;
-    cd["trial"] = c.trial;
-    cd["t"] = c.t;
-    std::vector<std::string> ch;
-    for (auto k : c.channels) ch.push_back(column_names()[k]);
-    cd["channels"] = ch;
-    cd["measured"] = c.measured;
-    cd["initial"] = c.initial;
-    cd["fitted"] = c.fitted;
-    cl.append(cd);
-  }
-  d["curves"] = cl;
+  cfg.seed = seed;
+  return run_fit_config(cfg, v.overrides, verbose);
+}
+
+// A fit as `subsim fit --config` runs it: the fit file's every key (cross-validation included);
+// the vehicle's own overrides are the file's vehicle.* `set:` entries.
+py::dict fit_file_py(const std::string& path, bool verbose) {
+  const FitConfig cfg = load_fit_config(path);
+  std::vector<std::string> vehicle_set;
+  for (const auto& e : cfg.set)
+    if (parse_override(e).document == "vehicle") vehicle_set.push_back(e);
+  py::dict d = run_fit_config(cfg, vehicle_set, verbose);
+  d["vehicle_file"] = resolve_vehicle(cfg.vehicle);
+  d["vehicle_overrides"] = vehicle_set;
   return d;
 }
 
@@ -529,10 +496,20 @@ PYBIND11_MODULE(_core, mod) {
   });
   mod.def("coefficient_doc",
           [](const std::string& name) { return std::string(term_table()[coefficient_id(name)].doc); });
-  mod.def("table_schema", [](const std::string& file_name, const std::string& csv_header, const std::string& units,
-                             const std::string& title) {
-    return table_schema_json(file_name, csv_header, units == "si" ? Units::SI : Units::FootSlugSecond, title);
-  });
+  // The command line's table writers: a CSV (rows × names, numbers that read back exactly) and,
+  // with a title, its sidecar PATH.schema.json whose provenance names the files in `source`.
+  mod.def("write_table",
+          [](const std::string& path, const std::vector<std::string>& names,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& data, const std::string& units,
+             std::optional<std::string> title, const std::string& source_json) {
+            if (data.ndim() != 2 || static_cast<size_t>(data.shape(1)) != names.size())
+              throw py::value_error("write_table: expected rows × " + std::to_string(names.size()) + " values");
+            const std::string csv =
+                table_csv_text(names, data.data(), static_cast<size_t>(data.shape(0)), CsvNumbers::RoundTrip);
+            if (!title) return write_file_atomic(path, csv);
+            const auto prov = provenance_of(nlohmann::ordered_json::parse(source_json), "the subsim Python module");
+            write_csv_table(path, csv, units == "si" ? Units::SI : Units::FootSlugSecond, *title, {}, &prov);
+          });
   mod.def("channel_names", [] { return std::vector<std::string>(column_names().begin(), column_names().end()); });
 
   py::class_<PyVehicle>(mod, "Vehicle")
@@ -581,6 +558,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("simulate_derivatives", &derivatives_py, py::arg("vehicle"), py::arg("maneuver"), py::arg("params"),
           py::arg("model") = py::none(), py::arg("dt") = py::none(), py::arg("output_dt") = py::none(),
           py::arg("duration") = py::none(), py::arg("threads") = 0);
+  mod.def("fit_file", &fit_file_py, py::arg("path"), py::arg("verbose") = false);
   mod.def("fit", &fit_py, py::arg("vehicle"), py::arg("trials"), py::arg("free"), py::arg("sensors"),
           py::arg("priors_from"), py::arg("start_from"), py::arg("sigma"), py::arg("model"), py::arg("loss"),
           py::arg("loss_scale"), py::arg("max_iterations"), py::arg("duration"), py::arg("maps"),

@@ -17,8 +17,6 @@ subsim.DivergenceError (a RuntimeError, with the time in ``.time``). Long calls 
 and end in KeyboardInterrupt on Ctrl-C.
 """
 
-import csv as _csv
-import hashlib as _hashlib
 import json as _json
 import os as _os
 import tempfile as _tempfile
@@ -29,7 +27,7 @@ import numpy as _np
 from . import _core
 
 __all__ = [
-    "load_vehicle", "load_maneuver", "estimate", "simulate", "simulate_derivatives", "fit", "sensitivity",
+    "load_vehicle", "load_maneuver", "estimate", "simulate", "simulate_derivatives", "fit", "fit_file", "sensitivity",
     "shipped_vehicles", "shipped_maneuvers", "coefficient_names", "channel_names", "datasets_dir",
     "Vehicle", "Maneuver", "Trajectory", "Derivatives", "FitResult", "SensitivityResult",
     "DivergenceError", "__version__",
@@ -275,68 +273,17 @@ class Trajectory(_Mapping):
 
     def to_csv(self, path, columns=None):
         """The channels (all, or these) as CSV with a header: a log ``fit`` can read; with its
-        sidecar PATH.schema.json (units, meanings, provenance), as the command line writes."""
-        cols = columns or self.columns
+        sidecar PATH.schema.json (units, meanings, provenance), by the command line's writer."""
+        cols = list(columns or self.columns)
         units = self.source.get("units", "si" if self.units.get("x") == "m" else "fss")
-        schema = _json.loads(_core.table_schema(_path(path), ",".join(cols) + "\n", units,
-                                                self.source.get("title", "subsim trajectory")))
-        schema["provenance"] = _provenance(self.source)
-        _write_text(_path(path) + ".schema.json", _json.dumps(schema, indent=2) + "\n")
-        try:
-            _write_csv(path, cols, _np.column_stack([self[c] for c in cols]))
-        except BaseException:
-            _os.unlink(_path(path) + ".schema.json")
-            raise
+        src = {k: self.source[k] for k in ("vehicle", "vehicle_overrides", "maneuver", "maneuver_overrides", "options")
+               if k in self.source}
+        _core.write_table(_path(path), cols, _np.column_stack([self[c] for c in cols]), units,
+                          self.source.get("title", "subsim trajectory"), _json.dumps(src))
 
     def __repr__(self):
         return "<subsim.Trajectory %d rows × %d channels, %s model, t = 0 … %g s>" % (
             self.rows, len(self.columns), self.model, self.data[-1, 0] if self.rows else 0)
-
-
-def _file_record(path):
-    with open(path, "rb") as f:
-        data = f.read()
-    return {"path": _os.path.realpath(path), "bytes": len(data), "sha1": _hashlib.sha1(data).hexdigest()}
-
-
-def _provenance(source):
-    p = {"subsim_version": __version__, "written_by": "the subsim Python module"}
-    for role in ("vehicle", "maneuver"):
-        if role in source:
-            p[role] = _file_record(source[role])
-            p[role + "_overrides"] = source.get(role + "_overrides", [])
-    if "options" in source:
-        p["options"] = source["options"]
-    return p
-
-
-def _write_text(path, text):
-    d = _os.path.dirname(_os.path.abspath(path))
-    fd, tmp = _tempfile.mkstemp(dir=d, prefix=".tmp-")
-    try:
-        with _os.fdopen(fd, "w") as f:
-            f.write(text)
-        _os.replace(tmp, path)
-    except BaseException:
-        _os.unlink(tmp)
-        raise
-
-
-def _write_csv(path, columns, data):
-    # Atomically: a temporary file in the same folder, renamed into place.
-    path = _path(path)
-    d = _os.path.dirname(_os.path.abspath(path))
-    fd, tmp = _tempfile.mkstemp(dir=d, prefix=".tmp-", suffix=".csv")
-    try:
-        with _os.fdopen(fd, "w", newline="") as f:
-            w = _csv.writer(f)
-            w.writerow(columns)
-            for row in data:
-                w.writerow(["%.17g" % x if _np.isfinite(x) else "" for x in row])
-        _os.replace(tmp, path)
-    except BaseException:
-        _os.unlink(tmp)
-        raise
 
 
 class Derivatives:
@@ -467,7 +414,7 @@ def _trial_data_path(data, tmpdir, k):
         raise ValueError("trial data: column %r, row %d is %r; a missing sample is NaN, a measurement finite"
                          % (cols[j], i, arr[i, j]))
     path = _os.path.join(tmpdir, "trial%d.csv" % k)
-    _write_csv(path, cols, arr)
+    _core.write_table(path, cols, arr, "si", None, "{}")
     return path
 
 
@@ -515,6 +462,13 @@ def fit(vehicle, trials, free, sensors=None, priors_from=None, start_from=None, 
                       inputs=None if inputs is None else list(inputs), clip=bool(clip), segment=segment,
                       multistart=multistart, seed=int(seed), maneuver_set=man_set, verbose=bool(verbose))
     return FitResult(d, vehicle)
+
+
+def fit_file(path, verbose=False):
+    """Runs a fit file as ``subsim fit --config PATH`` does (docs/fitting.md): every key of the
+    file, ``cross_validate`` included (``report["cross_validation"]``). Returns a FitResult."""
+    d = _core.fit_file(_path(path), verbose=bool(verbose))
+    return FitResult(d, load_vehicle(d["vehicle_file"], d["vehicle_overrides"]))
 
 
 # ---------------------------------------------------------------------------------------------

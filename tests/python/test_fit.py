@@ -97,3 +97,23 @@ def test_start_from_an_estimated_vehicle(tmp_path):
     with pytest.raises(ValueError, match="another reference length"):
         subsim.fit(subsim.load_vehicle("nps_auv2"), [("zigzag20", data)], free=["YVU"],
                    start_from=tmp_path / "remus_est.yaml", sigma={"psi": 0.1})
+
+
+def test_a_fit_file_runs_as_the_command_line_runs_it(tmp_path, trial, cli_report):
+    """fit_file takes every key of a fit file (set, duration, cross_validate, ...) and gives the
+    command line's estimates and cross-validation."""
+    cfg = tmp_path / "fit.yaml"
+    cfg.write_text("vehicle: nps_auv2\nsensors: ins_dvl_depth\nduration: 40\ncross_validate: true\n"
+                   "set: [vehicle.coefficients.NRU=-0.0125]\nfree: [YVU, NRU, NDR]\ntrials:\n"
+                   "  - {maneuver: zigzag20, data: %s}\n  - {maneuver: turning_circle, data: %s}\n"
+                   % (trial("nps_auv2_zigzag20.csv"), trial("nps_auv2_turning_circle.csv")))
+    f = subsim.fit_file(cfg)
+    ref = cli_report("fit", "--config", cfg)
+    for c in ref["coefficients"]:
+        assert f.estimates[c["name"]] == pytest.approx(c["estimate"], rel=1e-12)
+    py_cv, cli_cv = f.report["cross_validation"], ref["cross_validation"]
+    assert len(py_cv) == len(cli_cv) > 0 and {c["left_out"] for c in py_cv} == {"zigzag20", "turning_circle"}
+    for a, b in zip(py_cv, cli_cv):
+        assert (a["left_out"], a["channel"], a["samples"]) == (b["left_out"], b["channel"], b["samples"])
+        assert a["rms_predicted"] == pytest.approx(b["rms_predicted"], rel=1e-9)
+    assert f.fitted_vehicle.coefficients["NRU"] == pytest.approx(f.estimates["NRU"], rel=1e-12)

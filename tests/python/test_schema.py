@@ -122,3 +122,32 @@ def test_the_python_modules_csv_has_one(tmp_path, nps):
     with open(nps, "rb") as f:
         assert p["vehicle"]["sha1"] == hashlib.sha1(f.read()).hexdigest()
     assert p["vehicle_overrides"] == ["vehicle.coefficients.NDR=-0.02"] and p["options"]["duration"] == 10
+
+
+def test_the_python_modules_table_is_the_command_lines_writer(tmp_path, run_cli):
+    """to_csv writes through the command line's writer: the same sidecar fields as `simulate
+    --out`, the same values (to the CLI's 9 digits; the module's read back exactly), and a
+    column name with a comma quoted as CSV quotes it."""
+    t = subsim.simulate(subsim.load_vehicle("nps_auv2"), "turning_circle", duration=10)
+    t.to_csv(tmp_path / "py.csv")
+    run_cli("simulate", "--vehicle", "nps_auv2", "--maneuver", "turning_circle", "--duration", "10",
+            "--out", tmp_path / "cli.csv")
+    side = {}
+    for n in ("py", "cli"):
+        with open(str(tmp_path / n) + ".csv.schema.json") as f:
+            side[n] = json.load(f)
+    assert side["py"]["schema"] == side["cli"]["schema"] and side["py"]["units"] == side["cli"]["units"]
+    assert side["py"]["provenance"]["written_by"] == "the subsim Python module"
+    rows = {}
+    for n in ("py", "cli"):
+        with open(tmp_path / (n + ".csv"), newline="") as f:
+            rows[n] = list(csv.reader(f))
+    assert rows["py"][0] == rows["cli"][0] and len(rows["py"]) == len(rows["cli"])
+    for a, b in zip(rows["py"][1:], rows["cli"][1:]):
+        for x, y in zip(a, b):
+            assert float(x) == pytest.approx(float(y), rel=1e-8, abs=1e-6)
+    odd = {"t": [0.0, 1.0], 'psi, "deg"': [1.5, float("nan")]}
+    subsim._core.write_table(str(tmp_path / "odd.csv"), list(odd), [[0.0, 1.5], [1.0, float("nan")]], "si", None, "{}")
+    with open(tmp_path / "odd.csv", newline="") as f:
+        back = list(csv.reader(f))
+    assert back == [["t", 'psi, "deg"'], ["0", "1.5"], ["1", ""]]
