@@ -411,11 +411,21 @@ FitConfig load_fit_config(const std::string& path) {
   return c;
 }
 
-std::vector<std::string> apply_start(const Vehicle& sv, const Vehicle& v, std::vector<FreeCoefficient>& free) {
-  if (!(std::abs(sv.length - v.length) <= 1e-9 * v.length) || sv.units != v.units)
-    throw InputError({"start_from: " + sv.file + " has another reference length or units (" +
-                      round_trip_text(sv.length) + " against the vehicle's " + round_trip_text(v.length) +
+namespace {
+
+// Another vehicle file's primes mean the same as the vehicle's only on the same reference length
+// and units.
+void require_comparable_primes(const Vehicle& other, const Vehicle& v, const char* key) {
+  if (!(std::abs(other.length - v.length) <= 1e-9 * v.length) || other.units != v.units)
+    throw InputError({std::string(key) + ": " + other.file + " has another reference length or units (" +
+                      round_trip_text(other.length) + " against the vehicle's " + round_trip_text(v.length) +
                       "): its primes are not the vehicle's; give the same vehicle's estimate or fit"});
+}
+
+}  // namespace
+
+std::vector<std::string> apply_start(const Vehicle& sv, const Vehicle& v, std::vector<FreeCoefficient>& free) {
+  require_comparable_primes(sv, v, "start_from");
   std::vector<std::string> without;
   for (auto& f : free) {
     if (f.initial) continue;
@@ -429,9 +439,10 @@ std::vector<std::string> apply_start(const Vehicle& sv, const Vehicle& v, std::v
   return without;
 }
 
-std::vector<std::string> apply_priors(const Vehicle& pv, std::vector<FreeCoefficient>& free) {
+std::vector<std::string> apply_priors(const Vehicle& pv, const Vehicle& v, std::vector<FreeCoefficient>& free) {
   if (pv.priors.empty())
     throw InputError({"priors_from: " + pv.file + " has no `priors:` (subsim estimate writes them)"});
+  require_comparable_primes(pv, v, "priors_from");
   std::vector<std::string> without;
   for (auto& f : free) {
     if (f.prior_mean && f.prior_sigma) continue;
@@ -531,7 +542,7 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
   s.free = free;
   if (cfg.priors_from) {
     const std::string pf = resolve_vehicle(*cfg.priors_from);
-    p.without_prior = apply_priors(load_vehicle(pf), s.free);
+    p.without_prior = apply_priors(load_vehicle(pf), veh, s.free);
   }
   if (cfg.sensors) {
     const std::string sp = resolve_sensors(*cfg.sensors);

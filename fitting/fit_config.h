@@ -93,8 +93,9 @@ std::vector<std::string> apply_start(const Vehicle& start, const Vehicle& v, std
 // Gaussian priors from a vehicle file's `priors:` (subsim estimate's): each free coefficient
 // without a prior of its own gets mean = the file's prime, σ = its prior σ, and the file and
 // method as its source. Returns the free coefficients the file has no prior for. Throws
-// InputError when the file has no priors at all.
-std::vector<std::string> apply_priors(const Vehicle& priors, std::vector<FreeCoefficient>& free);
+// InputError when the file has no priors at all, or when its reference length or units are not
+// the vehicle's v (its primes would not be comparable), as apply_start does.
+std::vector<std::string> apply_priors(const Vehicle& priors, const Vehicle& v, std::vector<FreeCoefficient>& free);
 
 // List options, each throwing InputError that names `what` (the option or key) and the entry:
 Tie parse_tie(const std::string& text, const std::string& what);  // COEF=LEADER, COEF=FACTOR*LEADER

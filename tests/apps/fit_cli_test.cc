@@ -416,6 +416,13 @@ TEST_F(FitCli, StartFromTheEstimatesAndTheLikelyCauseOfAMisfit) {
   EXPECT_NE(other.code, 0);
   EXPECT_NE(other.err.find("has another reference length"), std::string::npos) << other.err;
   EXPECT_FALSE(fs::exists(dir_ / "other"));
+  // Priors from another vehicle's primes are as wrong as a start from them.
+  const Result priors = run("fit --vehicle nps_auv2 --trial zigzag20=" + zz.string() + " --no-plots --priors-from " +
+                            est.string() + " --free YVU --out " + (dir_ / "other").string());
+  EXPECT_NE(priors.code, 0);
+  EXPECT_NE(priors.err.find("priors_from: " + est.string() + " has another reference length"), std::string::npos)
+      << priors.err;
+  EXPECT_FALSE(fs::exists(dir_ / "other"));
 }
 
 }  // namespace

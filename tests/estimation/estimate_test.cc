@@ -274,7 +274,7 @@ TEST(Estimate, AFitFromTheEstimatesWithTheirPriorsRecoversTheTruth) {
       s.free.push_back(c);
     }
     if (priors) {
-      EXPECT_TRUE(apply_priors(est, s.free).empty());
+      EXPECT_TRUE(apply_priors(est, truth, s.free).empty());
     }
     const FitResult r = fit_coefficients(truth, trials, s);
     std::printf("%s priors: %s, cost %.4g, collinearity %.3g, condition %.3g\n", priors ? "with" : "without",
