@@ -39,7 +39,7 @@ int cmd_verify(int argc, char** argv) {
     vs.sim.duration = x;
   }
   for (const auto& name : parse_name_list(vm["params"].as<std::string>(), "--params", true)) {
-    if (!term_id(name)) throw Usage("--params: unknown coefficient `" + name + "`");
+    if (!term_id(name)) throw Usage("--params: " + unknown_coefficient_text(name));
     vs.params.push_back(name);
   }
   const std::string out = vm["out"].as<std::string>();

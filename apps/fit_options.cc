@@ -88,7 +88,7 @@ FitConfig fit_config_of(const po::variables_map& vm) {
   if (vm.count("free")) {
     cfg.free.clear();
     for (const auto& n : parse_name_list(vm["free"].as<std::string>(), "--free")) {
-      if (!term_id(n)) throw Usage("--free: unknown coefficient `" + n + "`");
+      if (!term_id(n)) throw Usage("--free: " + unknown_coefficient_text(n));
       FreeCoefficient c;
       c.name = n;
       cfg.free.push_back(c);

@@ -97,7 +97,7 @@ class FitRun {
     std::vector<double> start(n_);
     for (size_t j = 0; j < n_; ++j) {
       const auto id = term_id(s.free[j].name);
-      if (!id) throw InputError({"fit: unknown coefficient `" + s.free[j].name + "`"});
+      if (!id) throw InputError({"fit: " + unknown_coefficient_text(s.free[j].name)});
       start[j] = s.free[j].initial.value_or(v.prime[*id]);
       pscale_.push_back(prime_scale(v, *id));
       res_.names.push_back(s.free[j].name);

@@ -43,7 +43,7 @@ Tie parse_tie(const std::string& e, const std::string& what) {
   }
   t.leader = rhs;
   for (const std::string* n : {&t.coefficient, &t.leader})
-    if (!term_id(*n)) throw InputError({what + " " + e + ": unknown coefficient `" + *n + "`"});
+    if (!term_id(*n)) throw InputError({what + " " + e + ": " + unknown_coefficient_text(*n)});
   return t;
 }
 
@@ -230,8 +230,8 @@ void read_free(MapReader& top, const std::string& path, ErrorList& errors, FitCo
           m.finish();
         }
         if (!term_id(f.name))
-          errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": unknown coefficient `" + f.name +
-                     "`");
+          errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": " +
+                     unknown_coefficient_text(f.name));
         if (f.lower && f.upper && !(*f.lower < *f.upper))
           errors.add(path + ":" + std::to_string(line_of(fr[i])) + ": " + where + ": lower must be below upper");
         c.free.push_back(f);
@@ -328,7 +328,7 @@ void read_ties(MapReader& top, const std::string& path, ErrorList& errors, FitCo
       for (const std::string* n : {&t.coefficient, &t.leader})
         if (!term_id(*n))
           errors.add(path + ":" + std::to_string(line_of(ts[i])) + ": ties[" + std::to_string(i) +
-                     "]: unknown coefficient `" + *n + "`");
+                     "]: " + unknown_coefficient_text(*n));
       m.finish();
       c.ties.push_back(t);
     }
@@ -515,7 +515,7 @@ PreparedFit prepare_fit(const FitConfig& cfg) {
     for (const auto& c : free) {
       const std::string w = "fit: free coefficient `" + c.name + "`: ";
       if (!term_id(c.name)) {
-        errs.add("fit: unknown coefficient `" + c.name + "` among the free ones");
+        errs.add("fit: " + unknown_coefficient_text(c.name) + " among the free ones");
         continue;
       }
       if (std::find(seen.begin(), seen.end(), c.name) != seen.end()) errs.add(w + "named twice");

@@ -180,7 +180,7 @@ std::vector<std::vector<double>> multistart_design(const Vehicle& v, const FitSe
   for (size_t j = 0; j < n; ++j) {
     const auto& f = s.free[j];
     const auto id = term_id(f.name);
-    if (!id) throw InputError({"fit: unknown coefficient `" + f.name + "`"});
+    if (!id) throw InputError({"fit: " + unknown_coefficient_text(f.name)});
     p0[j] = f.initial.value_or(v.prime[*id]);
     const double half = 0.5 * std::abs(p0[j]);
     if ((!f.lower || !f.upper) && half == 0)

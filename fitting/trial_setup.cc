@@ -284,7 +284,7 @@ FreeSet free_set(const Vehicle& v, const FitSettings& s, const std::vector<doubl
   for (size_t j = 0; j < s.free.size(); ++j) {
     const auto id = term_id(s.free[j].name);
     if (!id) {
-      errs.add("fit: unknown coefficient `" + s.free[j].name + "`");
+      errs.add("fit: " + unknown_coefficient_text(s.free[j].name));
       continue;
     }
     for (int prev : fs.ids)

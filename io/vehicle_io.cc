@@ -385,7 +385,9 @@ void read_coefficients(MapReader& top, Vehicle& v) {
       continue;
     }
     if (!id) {
-      c->error(key, "unknown coefficient (see docs/model.md for the names)");
+      const std::string near = nearest_coefficient(key);
+      c->error(key, "unknown coefficient (see docs/model.md for the names)" +
+                        (near.empty() ? std::string() : "; did you mean `" + near + "`?"));
       continue;
     }
     YAML::Node val = c->node(key);
@@ -408,7 +410,9 @@ void read_priors(MapReader& top, Vehicle& v) {
   for (const std::string& key : pr->keys_consuming_all()) {
     const auto id = term_id(key);
     if (!id) {
-      pr->error(key, "unknown coefficient (see docs/model.md for the names)");
+      const std::string near = nearest_coefficient(key);
+      pr->error(key, "unknown coefficient (see docs/model.md for the names)" +
+                         (near.empty() ? std::string() : "; did you mean `" + near + "`?"));
       continue;
     }
     Vehicle::Prior p;

@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "model/terms.h"
 
+#include <algorithm>
+#include <cctype>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 namespace subsim {
 namespace {
@@ -245,6 +249,44 @@ int term_id_or_die(std::string_view name) {
   auto id = term_id(name);
   if (!id) throw std::logic_error("unknown coefficient name in code: " + std::string(name));
   return *id;
+}
+
+std::string nearest_coefficient(std::string_view name) {
+  auto upper = [](std::string_view s) {
+    std::string u(s);
+    for (auto& ch : u) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    return u;
+  };
+  const std::string want = upper(name);
+  // Levenshtein distance, one row at a time.
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+      size_t diag = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= b.size(); ++j) {
+        const size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string best;
+  size_t best_d = std::numeric_limits<size_t>::max();
+  for (const auto& t : term_table()) {
+    const std::string n(t.name);
+    const size_t d = n == want ? 0 : distance(want, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  if (best_d == 0 || (best_d <= 2 && 2 * best_d < want.size())) return best;
+  return {};
+}
+
+std::string unknown_coefficient_text(std::string_view name) {
+  const std::string near = nearest_coefficient(name);
+  return "unknown coefficient `" + std::string(name) + "`" + (near.empty() ? "" : "; did you mean `" + near + "`?");
 }
 
 }  // namespace subsim

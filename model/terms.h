@@ -9,6 +9,7 @@
 
 #include <array>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -114,6 +115,11 @@ struct TermInfo {
 const std::vector<TermInfo>& term_table();
 // Id of a term by name, or nullopt.
 std::optional<int> term_id(std::string_view name);
+// The coefficient a misspelt name most likely means: the same name in another case, else the
+// nearest by edit distance (at most 2 edits, and fewer than half the name's letters); "" if none.
+std::string nearest_coefficient(std::string_view name);
+// "unknown coefficient `NAME`", with "; did you mean `X`?" when nearest_coefficient finds one.
+std::string unknown_coefficient_text(std::string_view name);
 // Id of a term that must exist (throws std::logic_error otherwise: a programming error).
 int term_id_or_die(std::string_view name);
 int term_count();

@@ -81,7 +81,7 @@ PyVehicle load_py_vehicle(const std::string& name_or_path, const std::vector<std
 
 int coefficient_id(const std::string& name) {
   const auto id = term_id(name);
-  if (!id) throw py::key_error("unknown coefficient `" + name + "` (docs/vehicles.md lists them)");
+  if (!id) throw py::key_error(unknown_coefficient_text(name) + " (docs/vehicles.md lists them)");
   return *id;
 }
 

@@ -84,8 +84,8 @@ SensConfig load_sensitivity_config(const std::string& path) {
           m.finish();
         }
         if (!term_id(name))
-          errors.add(path + ":" + std::to_string(line_of(ps[i])) + ": " + where + ": unknown coefficient `" + name +
-                     "`");
+          errors.add(path + ":" + std::to_string(line_of(ps[i])) + ": " + where + ": " +
+                     unknown_coefficient_text(name));
         s.params.push_back(name);
       }
     }

@@ -137,7 +137,7 @@ std::vector<SensParameter> sensitivity_parameters(const Vehicle& v, const SensSe
   for (const auto& n : names) {
     const auto id = term_id(n);
     if (!id) {
-      errs.add("sensitivity: unknown coefficient `" + n + "` (subsim describe --vehicle V lists them)");
+      errs.add("sensitivity: " + unknown_coefficient_text(n) + " (subsim describe --vehicle V lists them)");
       continue;
     }
     if (std::any_of(out.begin(), out.end(), [&](const SensParameter& p) { return p.id == *id; })) {
@@ -408,7 +408,7 @@ TrajectoryDerivatives trajectory_derivatives(const Vehicle& v, const Maneuver& m
   sweep::JetSeeds seeds;
   for (const auto& name : params) {
     const auto id = term_id(name);
-    if (!id) throw InputError({"derivatives: unknown coefficient `" + name + "`"});
+    if (!id) throw InputError({"derivatives: " + unknown_coefficient_text(name)});
     seeds.push_back({{*id, v.scale[*id]}});  // d dimensional / d prime
   }
   out.params = params;

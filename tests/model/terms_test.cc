@@ -80,6 +80,20 @@ TEST(TermTable, NpsAuv2ExtraTermsExist) {
     EXPECT_TRUE(term_id(n).has_value()) << n;
 }
 
+// A misspelt coefficient gets the name it most likely means: another case, a letter dropped,
+// doubled or swapped; a name far from every coefficient gets no suggestion.
+TEST(TermTable, AMisspeltNameSuggestsTheNearest) {
+  EXPECT_EQ(nearest_coefficient("ndr"), "NDR");
+  EXPECT_EQ(nearest_coefficient("XUABUU"), "XUABU");  // a letter doubled
+  EXPECT_EQ(nearest_coefficient("XUAUB"), "XUABU");   // two letters swapped: two edits
+  EXPECT_EQ(nearest_coefficient("QQQQQQQQ"), "");
+  EXPECT_EQ(nearest_coefficient("Q"), "");  // one letter: any one-edit match would be a guess
+  EXPECT_EQ(unknown_coefficient_text("mqu"), "unknown coefficient `mqu`; did you mean `MQU`?");
+  EXPECT_EQ(unknown_coefficient_text("QQQQQQQQ"), "unknown coefficient `QQQQQQQQ`");
+  // Every name is its own nearest.
+  for (const auto& t : term_table()) EXPECT_EQ(nearest_coefficient(t.name), std::string(t.name));
+}
+
 TEST(PrimeConversion, DimensionalIsHalfRhoLToTheK) {
   Vehicle v = load_vehicle(test::vehicle_path("nps_auv2"));
   const double q = 0.5 * v.constants.rho;

@@ -49,3 +49,11 @@ def test_a_diverging_run_is_a_divergence_error():
     with pytest.raises(subsim.DivergenceError, match="diverged") as e:
         subsim.simulate(v, "zigzag20")
     assert isinstance(e.value, RuntimeError) and 0 < e.value.time < 5
+
+
+def test_a_misspelt_coefficient_suggests_the_nearest_name():
+    v = subsim.load_vehicle("nps_auv2")
+    with pytest.raises(KeyError, match="did you mean `NDR`"):
+        v.coefficients["ndr"]
+    with pytest.raises(ValueError, match="did you mean `YRU`"):
+        subsim.fit(v, {"zigzag20": subsim.datasets_dir() + "/trials/nps_auv2_zigzag20.csv"}, free=["YRUU"])
