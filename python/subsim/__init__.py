@@ -388,6 +388,47 @@ class FitResult:
                      _np.asarray(c["fitted"][k], dtype=float))
                 for k, ch in enumerate(c["channels"])}
 
+    def table(self):
+        """One row per free coefficient, from the report: name, initial, estimate, σ (and σ
+        inflated on a misfit), the 95 % interval, the prior's mean, σ and shift, whether it is at
+        a bound and whether the data determine it. A list of dicts (to_pandas makes it a frame)."""
+        rows = []
+        for c in self.report["coefficients"]:
+            p = c.get("prior") or {}
+            nan = float("nan")
+            rows.append({"name": c["name"], "initial": c["initial"], "estimate": c["estimate"],
+                         "std_error": c["std_error"] if c["std_error"] is not None else nan,
+                         "std_error_inflated": c.get("std_error_inflated", nan),
+                         "ci95_low": c["ci95"][0] if c["ci95"][0] is not None else nan,
+                         "ci95_high": c["ci95"][1] if c["ci95"][1] is not None else nan,
+                         "prior_mean": p.get("mean", nan), "prior_sigma": p.get("sigma", nan),
+                         "prior_shift_sigma": p.get("shift_sigma", nan),
+                         "at_bound": c["at_bound"], "determined": c["determined"]})
+        return rows
+
+    def to_pandas(self):
+        """The coefficients' table (``table()``) as a pandas DataFrame indexed by name."""
+        import pandas as pd
+        return pd.DataFrame(self.table()).set_index("name")
+
+    def summary(self):
+        """What ``subsim fit`` prints: the verdict and its reasons, then each estimate with its σ
+        (inflated on a misfit), prior and whether it is determined."""
+        g = self.goodness_of_fit or {}
+        lines = ["fit: %s after %d iterations, cost %.6g -> %.6g" % (
+            "converged" if self.converged else "NOT converged", self.iterations, self.cost_initial, self.cost_final),
+            self.verdict]
+        lines += ["  " + why for why in g.get("reasons", [])]
+        lines += ["Likely cause: " + h for h in g.get("likely_cause", [])]
+        for r in self.table():
+            line = "  %-8s %.8g -> %.8g ± %.3g" % (r["name"], r["initial"], r["estimate"], r["std_error"])
+            if r["std_error_inflated"] == r["std_error_inflated"]:
+                line += " (inflated ± %.3g)" % r["std_error_inflated"]
+            if r["prior_sigma"] == r["prior_sigma"]:
+                line += "  (prior %.6g ± %.3g)" % (r["prior_mean"], r["prior_sigma"])
+            lines.append(line + ("" if r["determined"] else "  (not determined)"))
+        return "\n".join(lines)
+
     def __repr__(self):
         est = ", ".join("%s %.6g ± %.2g" % (n, self.estimates[n], self.sigma[n]) for n in self.names)
         return "<subsim.FitResult %s: %s; %s>" % ("converged" if self.converged else "NOT converged", est,

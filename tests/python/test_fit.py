@@ -117,3 +117,25 @@ def test_a_fit_file_runs_as_the_command_line_runs_it(tmp_path, trial, cli_report
         assert (a["left_out"], a["channel"], a["samples"]) == (b["left_out"], b["channel"], b["samples"])
         assert a["rms_predicted"] == pytest.approx(b["rms_predicted"], rel=1e-9)
     assert f.fitted_vehicle.coefficients["NRU"] == pytest.approx(f.estimates["NRU"], rel=1e-12)
+
+
+def test_the_summary_is_what_the_command_line_prints(trial, run_cli, tmp_path):
+    """summary() prints what `subsim fit` prints after its report (the verdict, its reasons and
+    each estimate with σ, prior and determination); table() holds the report's coefficients."""
+    v = subsim.load_vehicle("nps_auv2")
+    log = trial("nps_auv2_zigzag20.csv")
+    f = subsim.fit(v, {"zigzag20": log}, free={"YVU": {}, "NRU": {"prior_mean": -0.016, "prior_sigma": 0.004},
+                                               "NDR": {}}, sensors="ins_dvl_depth", duration=40)
+    cfg = tmp_path / "fit.yaml"
+    cfg.write_text("vehicle: nps_auv2\nsensors: ins_dvl_depth\nduration: 40\nfree:\n  - YVU\n"
+                   "  - {name: NRU, prior: {mean: -0.016, sigma: 0.004}}\n  - NDR\n"
+                   "trials:\n  - {maneuver: zigzag20, data: %s}\n" % log)
+    out = run_cli("fit", "--config", cfg, "--no-plots", "--out", tmp_path / "r").stdout.splitlines()
+    mine = f.summary().splitlines()
+    assert mine[0] == out[0].split("; report in")[0]
+    assert mine[1:] == out[1:]
+    rows = {r["name"]: r for r in f.table()}
+    assert list(rows) == ["YVU", "NRU", "NDR"]
+    assert rows["NRU"]["prior_sigma"] == 0.004 and rows["YVU"]["prior_sigma"] != rows["YVU"]["prior_sigma"]
+    assert rows["NDR"]["ci95_low"] < rows["NDR"]["estimate"] < rows["NDR"]["ci95_high"]
+    assert all(r["determined"] for r in rows.values())
