@@ -5,6 +5,7 @@
 #include <boost/random/mersenne_twister.hpp>
 #include <boost/random/uniform_01.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -313,6 +314,7 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
   const bool ranks = distributed::size() > 1;
   std::string error;
   ms.fits.resize(ms.starts.size());
+  const auto t0 = std::chrono::steady_clock::now();
   for (size_t i = 0; i < ms.starts.size(); ++i) {
     if (ranks && !distributed::mine(i)) continue;
     try {
@@ -322,6 +324,10 @@ Multistart fit_multistart(const Vehicle& v, const std::vector<FitTrial>& trials,
       error = e.what();
       break;
     }
+    if (s.progress)  // one line per start on stderr (each start's iterations are not shown)
+      std::fprintf(stderr, "fit: multistart: start %zu of %zu: %s, cost %.6g  %.1f s\n", i + 1, ms.starts.size(),
+                   ms.fits[i].converged ? "converged" : "not converged", ms.fits[i].cost_final,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   if (ranks) gather_starts(s, ms, error);
   rank_starts(s, ms);
@@ -341,6 +347,9 @@ std::vector<CrossValidation> cross_validate(const Vehicle& v, const std::vector<
     si.verbose = false;
     si.progress = false;
     const FitResult r = fit_coefficients(v, rest, si);
+    if (s.progress)  // one line per held-out trial on stderr
+      std::fprintf(stderr, "fit: cross-validation: %zu of %zu, %s left out: %s, cost %.6g\n", k + 1, trials.size(),
+                   trials[k].name.c_str(), r.converged ? "converged" : "not converged", r.cost_final);
     // The held-out trial's own biases and offsets are unknown to the other trials' fit: none.
     const auto pred = simulated(fitted_vehicle(v, s, r), trials[k], s, {});
     const auto inputs = input_channels(trials[k], s);

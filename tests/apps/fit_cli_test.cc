@@ -214,6 +214,15 @@ TEST_F(FitCli, MultistartReportsTheBestStart) {
   EXPECT_NE(r.out.find("reporting the best, start " + std::to_string(best)), std::string::npos) << r.out;
   const subsim::Vehicle fv = subsim::load_vehicle((d / "fitted_vehicle.yaml").string());
   EXPECT_EQ(fv.prime_of("YVU"), runs[best]["estimate"][0].get<double>());
+  // --progress: a line per start, and per held-out trial of a cross-validation.
+  const Result p =
+      run("fit --config " + cfg.string() + " --trial turning_circle=" + shipped("trials/nps_auv2_turning_circle.csv") +
+          " --multistart 2 --cross-validate --progress --no-plots --out " + (dir_ / "p").string());
+  ASSERT_TRUE(p.code == 0 || p.code == 4) << p.err;
+  for (const char* line : {"fit: multistart: start 1 of 3: ", "fit: multistart: start 3 of 3: ",
+                           "fit: cross-validation: 1 of 2, zigzag20 left out: ",
+                           "fit: cross-validation: 2 of 2, turning_circle left out: "})
+    EXPECT_NE(p.err.find(line), std::string::npos) << line << "\n" << p.err;
 }
 
 // Bad fit options are refused before any work, with exit 2 and no report.
