@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "io/input.h"
+#include "model/terms.h"
 
 namespace subsim {
 namespace fs = std::filesystem;
@@ -74,22 +75,6 @@ std::vector<CatalogEntry> list(const std::string& sub) {
   return out;
 }
 
-// Levenshtein distance, for the nearest shipped names.
-size_t distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> d(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t prev = d[0];
-    d[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t cur = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      prev = cur;
-    }
-  }
-  return d[b.size()];
-}
-
 std::string resolve(const std::string& arg, const std::string& sub) {
   std::error_code ec;  // a name too long for the file system is simply not a file
   const fs::path p = fs::path(datasets_dir()) / sub / (arg + ".yaml");
@@ -113,7 +98,7 @@ std::string resolve(const std::string& arg, const std::string& sub) {
                       " (a moved or copied subsim: set SUBSIM_DATASETS to its datasets folder, or install it with "
                       "cmake --install, which puts them in share/subsim/datasets beside bin/)"});
   std::vector<std::pair<size_t, std::string>> near;
-  for (const auto& e : list(sub)) near.push_back({distance(arg, e.name), e.name});
+  for (const auto& e : list(sub)) near.push_back({edit_distance(arg, e.name), e.name});
   std::sort(near.begin(), near.end());
   std::string names;
   for (size_t i = 0; i < near.size() && i < 3; ++i) names += (i ? ", " : "") + near[i].second;

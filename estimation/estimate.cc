@@ -249,6 +249,16 @@ void check_estimable(const Geometry& g) {
 struct TermSink {
   const Geometry& g;
   Estimates& e;
+  // What every term group reads: the geometry and the estimates, ρ, ½ρ, the hull's length and
+  // diameter, the fins and their post.
+  struct View {
+    const Geometry& g;
+    Estimates& e;
+    double rho, q, l, d;
+    const FinSet& fin;
+    double xf;
+  };
+  View view() const { return {g, e, g.rho, 0.5 * g.rho, g.hull_length, g.diameter, g.fins, g.fins.x_post}; }
   void operator()(const char* name, const char* symbol, double value, const std::string& method) const {
     const auto id = term_id(name);
     if (!id) throw std::logic_error(std::string("estimate: unknown coefficient ") + name);
@@ -266,11 +276,7 @@ struct AddedMass {
 // The added masses (strip theory, the equivalent spheroid, the fins in roll) and their Kirchhoff
 // cross terms.
 AddedMass added_mass_terms(TermSink& b) {
-  [[maybe_unused]] const Geometry& g = b.g;
-  [[maybe_unused]] Estimates& e = b.e;
-  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
-  [[maybe_unused]] const auto& fin = g.fins;
-  [[maybe_unused]] const double xf = fin.x_post;
+  [[maybe_unused]] auto [g, e, rho, q, l, d, fin, xf] = b.view();
   auto& add = b;
   // ---- added mass
   const std::string strip = "strip theory, Blevins (1979) sections with the fin-body section (Prestero 2001 §3.4)";
@@ -312,11 +318,7 @@ AddedMass added_mass_terms(TermSink& b) {
 // Body lift, fin, sail and bow-plane lift, and the Munk moment: the linear damping and control
 // terms.
 void lift_terms(TermSink& b, const AddedMass& am) {
-  [[maybe_unused]] const Geometry& g = b.g;
-  [[maybe_unused]] Estimates& e = b.e;
-  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
-  [[maybe_unused]] const auto& fin = g.fins;
-  [[maybe_unused]] const double xf = fin.x_post;
+  [[maybe_unused]] auto [g, e, rho, q, l, d, fin, xf] = b.view();
   auto& add = b;
   const double Xud = am.Xud, Yvd = am.Yvd, Zwd = am.Zwd, Zqd = am.Zqd, Yrd = am.Yrd;
   // ---- body lift (Hoerner 1965, as Prestero 2001 eq. 3.40-3.44) and the Munk moment
@@ -381,11 +383,7 @@ void lift_terms(TermSink& b, const AddedMass& am) {
 
 // Crossflow drag of the hull, fins, sail and bow planes.
 void crossflow_terms(TermSink& b) {
-  [[maybe_unused]] const Geometry& g = b.g;
-  [[maybe_unused]] Estimates& e = b.e;
-  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
-  [[maybe_unused]] const auto& fin = g.fins;
-  [[maybe_unused]] const double xf = fin.x_post;
+  [[maybe_unused]] auto [g, e, rho, q, l, d, fin, xf] = b.view();
   auto& add = b;
   const double xt = x_tail(g), xb = x_nose(g);
   const bool x_tail = fin.layout == FinSet::Layout::X;
@@ -420,11 +418,7 @@ void crossflow_terms(TermSink& b) {
 
 // The axial drag, the propeller (B-series) and the fins' areas in its race.
 void axial_and_propulsion_terms(TermSink& b) {
-  [[maybe_unused]] const Geometry& g = b.g;
-  [[maybe_unused]] Estimates& e = b.e;
-  [[maybe_unused]] const double rho = g.rho, q = 0.5 * rho, l = g.hull_length, d = g.diameter;
-  [[maybe_unused]] const auto& fin = g.fins;
-  [[maybe_unused]] const double xf = fin.x_post;
+  [[maybe_unused]] auto [g, e, rho, q, l, d, fin, xf] = b.view();
   auto& add = b;
   // ---- axial drag: a friction line with Hoerner's form factor 1 + 60 (d/l)³ + 0.0025 l/d
   // (Hoerner 1965; Prestero 2001 eq. 3.6-3.8), on the frontal area's coefficient.

@@ -251,6 +251,21 @@ int term_id_or_die(std::string_view name) {
   return *id;
 }
 
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> row(b.size() + 1);  // one row at a time
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
 std::string nearest_coefficient(std::string_view name) {
   auto upper = [](std::string_view s) {
     std::string u(s);
@@ -258,26 +273,11 @@ std::string nearest_coefficient(std::string_view name) {
     return u;
   };
   const std::string want = upper(name);
-  // Levenshtein distance, one row at a time.
-  auto distance = [](const std::string& a, const std::string& b) {
-    std::vector<size_t> row(b.size() + 1);
-    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= a.size(); ++i) {
-      size_t diag = row[0];
-      row[0] = i;
-      for (size_t j = 1; j <= b.size(); ++j) {
-        const size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
-        diag = up;
-      }
-    }
-    return row[b.size()];
-  };
   std::string best;
   size_t best_d = std::numeric_limits<size_t>::max();
   for (const auto& t : term_table()) {
     const std::string n(t.name);
-    const size_t d = n == want ? 0 : distance(want, n);
+    const size_t d = n == want ? 0 : edit_distance(want, n);
     if (d < best_d) best_d = d, best = n;
   }
   if (best_d == 0 || (best_d <= 2 && 2 * best_d < want.size())) return best;

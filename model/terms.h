@@ -115,6 +115,9 @@ struct TermInfo {
 const std::vector<TermInfo>& term_table();
 // Id of a term by name, or nullopt.
 std::optional<int> term_id(std::string_view name);
+// Levenshtein distance between two names (the nearest-name suggestions of coefficients and of
+// shipped files).
+size_t edit_distance(std::string_view a, std::string_view b);
 // The coefficient a misspelt name most likely means: the same name in another case, else the
 // nearest by edit distance (at most 2 edits, and fewer than half the name's letters); "" if none.
 std::string nearest_coefficient(std::string_view name);

@@ -2,10 +2,13 @@
 // Helpers shared by the tests: shipped file paths and small vehicle edits.
 #pragma once
 
+#include <initializer_list>
 #include <string>
+#include <utility>
 
 #include "io/vehicle_io.h"
 #include "model/simulator.h"
+#include "model/terms.h"
 
 namespace subsim::test {
 
@@ -38,6 +41,21 @@ inline void zero_groups(Vehicle& v, std::initializer_list<Group> groups) {
     for (Group g : groups)
       if (term_table()[i].group == g) v.prime[i] = 0.0;
   convert_primes(v);
+}
+
+// A vehicle built in code (no file): 10 length units long, weight = buoyancy = 2000, the given
+// primes and every other coefficient 0.
+inline Vehicle vehicle_in_code(std::initializer_list<std::pair<const char*, double>> primes) {
+  Vehicle v;
+  v.name = "in code";
+  v.length = 10;
+  v.weight = v.buoyancy = 2000;
+  v.ixx = 50, v.iyy = v.izz = 800;
+  v.prime.assign(term_count(), 0.0);
+  v.given.assign(term_count(), false);
+  for (const auto& [n, x] : primes) v.prime[term_id_or_die(n)] = x;
+  convert_primes(v);
+  return v;
 }
 
 }  // namespace subsim::test

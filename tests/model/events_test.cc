@@ -14,6 +14,7 @@
 #include "model/run_clock.h"
 #include "model/terms.h"
 #include "model/zigzag_event.h"
+#include "test_util.h"
 
 namespace subsim {
 namespace detail {
@@ -22,16 +23,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 Vehicle vehicle_with(std::initializer_list<std::pair<const char*, double>> primes) {
-  Vehicle v;
-  v.name = "events";
-  v.length = 10;
-  v.weight = v.buoyancy = 2000;
-  v.ixx = 50, v.iyy = v.izz = 800;
-  v.prime.assign(term_count(), 0.0);
-  v.given.assign(term_count(), false);
-  for (const auto& [n, x] : primes) v.prime[term_id_or_die(n)] = x;
-  convert_primes(v);
-  return v;
+  return test::vehicle_in_code(primes);
 }
 
 TEST(RunClock, StopsAtTheGridOutputsBreakpointsAndTheEnd) {

@@ -15,21 +15,13 @@
 #include "model/revised_hydrodynamics.h"
 #include "model/rigid_body.h"
 #include "model/terms.h"
+#include "test_util.h"
 
 namespace subsim {
 namespace {
 
 Vehicle vehicle_with(std::initializer_list<std::pair<const char*, double>> primes) {
-  Vehicle v;
-  v.name = "parts";
-  v.length = 10;
-  v.weight = v.buoyancy = 2000;
-  v.ixx = 50, v.iyy = v.izz = 800;
-  v.prime.assign(term_count(), 0.0);
-  v.given.assign(term_count(), false);
-  for (const auto& [n, x] : primes) v.prime[term_id_or_die(n)] = x;
-  convert_primes(v);
-  return v;
+  return test::vehicle_in_code(primes);
 }
 
 std::array<double, 6> zero6() { return {0, 0, 0, 0, 0, 0}; }
