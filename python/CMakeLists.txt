@@ -7,7 +7,7 @@ set_target_properties(subsim_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/subsim)
 target_link_libraries(subsim_python PRIVATE subsim::model subsim::io subsim::reports subsim::estimation subsim::verification subsim::fitting subsim::sensitivity subsim::datasets
                                             subsim::warnings)
-foreach(_f __init__.py)
+foreach(_f __init__.py __init__.pyi py.typed)
   configure_file(subsim/${_f} ${PROJECT_BINARY_DIR}/python/subsim/${_f} COPYONLY)
 endforeach()
 
@@ -18,5 +18,5 @@ file(RELATIVE_PATH _rel "/prefix/${SUBSIM_PYTHON_INSTALL_DIR}/subsim" "/prefix/$
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/install/_layout.py
      "# Written at install: the datasets folder, relative to this package's folder.\nDATASETS = \"${_rel}\"\n")
 install(TARGETS subsim_python LIBRARY DESTINATION ${SUBSIM_PYTHON_INSTALL_DIR}/subsim)
-install(FILES subsim/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/install/_layout.py
+install(FILES subsim/__init__.py subsim/__init__.pyi subsim/py.typed ${CMAKE_CURRENT_BINARY_DIR}/install/_layout.py
         DESTINATION ${SUBSIM_PYTHON_INSTALL_DIR}/subsim)

@@ -21,7 +21,7 @@ missing, checked = [], 0
 for f in files:
     if f.startswith(("tests/fuzz/corpus/", "build")):
         continue
-    if not (re.search(r"\.(cc|h|py|sh)$", f) or f.endswith(("CMakeLists.txt", ".cmake.in")) or f == ".ci/run"):
+    if not (re.search(r"\.(cc|h|py|pyi|sh)$", f) or f.endswith(("CMakeLists.txt", ".cmake.in")) or f == ".ci/run"):
         continue
     path = os.path.join(root, f)
     if not os.path.isfile(path):

@@ -83,7 +83,9 @@ sys.exit(0 if worst < 1e-8 else 1)
 PY
 if [[ -n $python ]]; then
   site=$prefix/lib/python3/dist-packages
-  [[ -e $site/subsim/__init__.py ]] || { echo "Python module not installed in $site"; exit 1; }
+  for f in __init__.py __init__.pyi py.typed; do
+    [[ -e $site/subsim/$f ]] || { echo "Python module not installed in $site: no subsim/$f"; exit 1; }
+  done
   (unset SUBSIM_DATASETS; cd "$work" && PYTHONPATH=$site PYTHONDONTWRITEBYTECODE=1 "$python" - "$prefix" "$cli" <<'PY'
 import os, sys
 import subsim

@@ -17,7 +17,7 @@ echo "package: $(basename "$deb") ($(du -k "$deb" | cut -f1) kB)"
 dpkg-deb --field "$deb" Package Version Architecture Depends
 dpkg-deb --contents "$deb" | awk '{print $6}' > "$work/contents.txt"  # (a file: grep -q would cut the pipe)
 expected=(./usr/bin/subsim ./usr/share/subsim/datasets/vehicles/nps_auv2.yaml ./usr/include/subsim/model/simulator.h)
-[ -n "$with_python" ] && expected+=(./usr/lib/python3/dist-packages/subsim/__init__.py)
+[ -n "$with_python" ] && expected+=(./usr/lib/python3/dist-packages/subsim/__init__.py ./usr/lib/python3/dist-packages/subsim/__init__.pyi)
 # The libraries and the CMake package in Debian's multiarch folder.
 multiarch=$(gcc -print-multiarch)
 expected+=("./usr/lib/$multiarch/libsubsim_model.a" "./usr/lib/$multiarch/cmake/subsim/subsimConfig.cmake")
