@@ -397,7 +397,8 @@ void crossflow_terms(TermSink& b) {
   const double fds = g.sail_present ? q * g.sail.area * g.sail.crossflow_cd : 0.0;          // the sail, in sway
   const double fdb = g.bow_planes_present ? 2 * q * g.bow_planes.area * g.bow_planes.crossflow_cd : 0.0;  // in heave
   auto hull = [&](const std::function<double(double)>& w) {
-    return integrate([&](double x) { return 2 * g.radius_at(x) * w(x); }, xt, xb, 2000);
+    return integrate([&](double x) { return 2 * b.g.radius_at(x) * w(x); }, xt, xb,
+                     2000);  // b.g: a lambda may not capture a binding (C++17)
   };
   const std::string cf = "crossflow drag, Hoerner C_dc " + std::to_string(cdc).substr(0, 4) + " and fin C_df";
   auto x_ax = [](double x) { return x * std::abs(x); };
